@@ -1,10 +1,12 @@
-"""``pcaoa scenario list | show NAME``: the built-in scenarios as editable JSON (SPEC §9.2)."""
+"""``pcaoa scenario list | show NAME | random``: scenarios as editable JSON (SPEC §9.2)."""
 
 from __future__ import annotations
 
 import argparse
 import json
 from typing import Any
+
+from ._args import nonnegative_int, positive_int
 
 
 def add_parser(sub: Any) -> None:
@@ -20,6 +22,15 @@ def add_parser(sub: Any) -> None:
     show = action.add_parser("show", help="print a preset (or a validated scenario file) as JSON")
     show.add_argument("name", help="preset name or scenario JSON file")
     show.set_defaults(run=run_show)
+    rnd = action.add_parser("random", help="print a random scenario (random peaks, off-diagonal start and goal)")
+    rnd.add_argument("--seed", type=nonnegative_int, required=True, help="random seed")
+    rnd.add_argument("--peaks", type=positive_int, default=10, help="number of random peaks (default: 10)")
+    rnd.add_argument("--clearance", type=float, default=0.0, help="required height above the terrain (default: 0)")
+    rnd.add_argument("--threats", type=nonnegative_int, default=0, help="number of no-fly cylinders (default: 0)")
+    rnd.add_argument("--size", type=float, default=100.0, help="box side, x, y, z in [0, SIZE] (default: 100)")
+    rnd.add_argument("--wall", action="store_true",
+                     help="add a ridge above the box top between start and goal (no feasible path)")
+    rnd.set_defaults(run=run_random)
     p.set_defaults(run=run_list)
 
 
@@ -35,4 +46,13 @@ def run_show(args: argparse.Namespace) -> int:
     from ..uav.scenario import load_scenario
 
     print(json.dumps(load_scenario(args.name).to_dict(), indent=2))
+    return 0
+
+
+def run_random(args: argparse.Namespace) -> int:
+    from ..uav.random_scenarios import random_scenario
+
+    doc = random_scenario(args.seed, peaks=args.peaks, clearance=args.clearance, threats=args.threats,
+                          size=args.size, wall=args.wall)
+    print(json.dumps(doc, indent=2))
     return 0

@@ -14,6 +14,7 @@ from typing import Any
 
 from .constraints import Certification, certify
 from .problem import UAVProblem
+from .random_scenarios import random_scenario
 from .scenario import (
     Limits,
     Scenario,
@@ -31,7 +32,7 @@ __all__ = [
     "AnalyticTerrain", "Peak", "Terrain", "terrain_from_dict", "Scenario", "Threat", "Limits", "ScenarioError",
     "scenario_from_dict", "load_scenario", "list_presets", "get_preset", "bspline_basis", "smooth",
     "fit_control_points", "certify", "Certification", "UAVProblem", "plan", "Plan", "PlannerOutput",
-    "register_planner", "list_planners",
+    "register_planner", "list_planners", "random_scenario",
 ]
 
 _LAZY = {"plan", "Plan", "PlannerOutput", "register_planner", "list_planners"}
