@@ -67,7 +67,7 @@ def test_csv_files(tmp_path, rows):
     p = write_runs_csv(rows, tmp_path / "runs.csv")
     data = list(csv.DictReader(p.open()))
     assert len(data) == len(rows) and "history" not in data[0]
-    assert set(data[0]) == set(COLUMN_NAMES) - {"history"}
+    assert set(data[0]) == set(COLUMN_NAMES) - {"history", "extra"}
     s = write_summary_csv(summarize_rows(rows), tmp_path / "summary.csv")
     srows = list(csv.DictReader(s.open()))
     assert len(srows) == 6 and {"f_mean", "error_median", "nfev_mean", "time_mean_s"} <= set(srows[0])

@@ -9,13 +9,13 @@ import numpy as np
 import pytest
 
 from pcaoa.errors import ParameterError, UnknownAlgorithmError
+from pcaoa.experiments.executors import run_experiment
 from pcaoa.experiments.runner import (
     AlgorithmSpec,
     build_grid,
     execute_run,
     make_budget,
     parse_algorithms,
-    run_experiment,
     seed_keys,
 )
 from pcaoa.experiments.store import SCHEMA_VERSION, TIMING_COLUMNS, ResultStore, StoreError

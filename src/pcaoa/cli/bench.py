@@ -72,6 +72,7 @@ def add_parser(sub: Any) -> None:
 
 def run(args: argparse.Namespace) -> int:
     from ..errors import MissingDependencyError, ParameterError
+    from ..experiments.executors import run_experiment
     from ..experiments.report import (
         convergence_curves,
         paper_layout_md,
@@ -81,7 +82,7 @@ def run(args: argparse.Namespace) -> int:
         write_summary_csv,
     )
     from ..experiments.reproduce import command_line
-    from ..experiments.runner import build_grid, parse_algorithms, run_experiment
+    from ..experiments.runner import build_grid, parse_algorithms
     from ..experiments.store import ResultStore
 
     for t in args.transform:

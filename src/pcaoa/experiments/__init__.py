@@ -1,5 +1,6 @@
 """Experiments: grids of runs, resumable storage, statistics and reports (SPEC §7–8, §10)."""
 
+from .executors import run_experiment
 from .runner import (
     PROTOCOLS,
     TRANSFORMS,
@@ -12,7 +13,6 @@ from .runner import (
     execute_run,
     make_budget,
     parse_algorithms,
-    run_experiment,
     seed_keys,
 )
 from .store import SCHEMA_VERSION, ResultStore, StoreError

@@ -95,10 +95,10 @@ def summarize_rows(rows: Iterable[Row]) -> dict[CellKey, Cell]:
 
 # ------------------------------------------------------------------------- CSV
 def write_runs_csv(rows: Iterable[Row], path: str | Path) -> Path:
-    """Every run, one line each (all stored columns but the convergence history)."""
+    """Every run, one line each (all stored columns but the convergence history and ``extra``)."""
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
-    cols = [c for c in COLUMN_NAMES if c != "history"]
+    cols = [c for c in COLUMN_NAMES if c not in ("history", "extra")]
     with path.open("w", newline="", encoding="utf-8") as fh:
         w = csv.writer(fh)
         w.writerow(cols)

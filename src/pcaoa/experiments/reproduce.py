@@ -18,6 +18,7 @@ from pathlib import Path
 from typing import Any
 
 from ..errors import MissingDependencyError, ParameterError
+from .executors import run_experiment
 from .paper import paper_table
 from .report import (
     bias_md,
@@ -32,7 +33,7 @@ from .report import (
     write_runs_csv,
     write_summary_csv,
 )
-from .runner import AlgorithmSpec, build_grid, run_experiment
+from .runner import AlgorithmSpec, build_grid
 from .stats import BIAS_FUNCTIONS
 from .store import ResultStore
 
@@ -173,7 +174,7 @@ def reproduce(
     seed
         Master seed.
     workers, dask_scheduler
-        Executors (see :func:`~pcaoa.experiments.runner.run_experiment`).
+        Executors (see :func:`~pcaoa.experiments.executors.run_experiment`).
     iterations
         Override the paper's 500 iterations (for quick checks only; the reports say so).
     algorithms

@@ -10,34 +10,29 @@ transform instance (shift vector, sign flips, rotation) of run ``r`` is drawn fr
 ``instance_rng(function, dim, r, master)`` and is therefore shared by every
 algorithm as well.
 
-Runs go to one of three executors: inline (``workers=1``), a local process pool
-created once per experiment, or an existing Dask cluster. Only the driving process
-writes to the :class:`~pcaoa.experiments.store.ResultStore`, one committed row per
-finished run.
+The executors that run a grid (inline, a process pool, Dask) live in
+:mod:`pcaoa.experiments.executors`.
 """
 
 from __future__ import annotations
 
 import json
-import os
-import sys
 import time
 import zlib
-from collections.abc import Callable, Iterable, Iterator, Mapping, Sequence
+from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass
-from typing import Any, Protocol, TextIO
+from typing import Any, Protocol
 
 import numpy as np
 
 from ..errors import MissingDependencyError, ParameterError, PcaoaError, UnknownAlgorithmError
 from ..problem import Problem
-from .store import ResultStore
 
 __all__ = [
     "TRANSFORMS", "PROTOCOLS", "PAPER_ITERATIONS", "AlgorithmSpec", "Budget", "RunSpec",
     "ProblemFactory", "benchmark_problem", "parse_algorithms", "make_budget", "build_grid",
-    "seed_keys", "execute_run", "run_experiment", "ExperimentError", "Progress", "HISTORY_POINTS",
-    "default_workers", "function_dim",
+    "seed_keys", "execute_run", "ExperimentError", "HISTORY_POINTS", "function_dim", "RunExecutor",
+    "run_seed", "run_row",
 ]
 
 #: transforms of the benchmark functions (SPEC §7.3); ``bias`` = shifted, except sign flips for F8
@@ -222,6 +217,12 @@ class ProblemFactory(Protocol):
     def __call__(self, function: str, dim: int, transform: str, instance: int, master: int) -> Problem: ...
 
 
+class RunExecutor(Protocol):
+    """``execute(spec, factory) -> row``: computes one run (must be picklable for workers)."""
+
+    def __call__(self, spec: RunSpec, factory: ProblemFactory | None = None) -> dict[str, Any]: ...
+
+
 def _benchmarks() -> Any:
     try:
         from .. import benchmarks
@@ -336,27 +337,17 @@ def _error(problem: Problem, f: float) -> float | None:
     return 0.0 if e < 1e-8 else e  # SPEC §7.2: errors below 1e-8 count as 0
 
 
-def execute_run(spec: RunSpec, factory: ProblemFactory | None = None) -> dict[str, Any]:
-    """Run one :class:`RunSpec` and return its store row (executed in workers).
+def run_seed(spec: RunSpec) -> np.random.SeedSequence:
+    """The run's random stream: ``SeedSequence(master, spawn_key=spec.seed_keys)`` (SPEC §1)."""
+    return np.random.SeedSequence(spec.master, spawn_key=spec.seed_keys)
 
-    Raises
-    ------
-    ExperimentError
-        If the run fails; the message names the run and the cause.
+
+def run_row(spec: RunSpec, **values: Any) -> dict[str, Any]:
+    """A store row of ``spec``: its identity columns plus ``values`` (the run's results).
+
+    ``extra`` (a dict) is stored as JSON; ``finished_at`` is set here.
     """
-    from ..minimize import minimize
-
-    make = factory or benchmark_problem
-    try:
-        problem = make(spec.function, spec.dim, spec.transform, spec.run, spec.master)
-        ss = np.random.SeedSequence(spec.master, spawn_key=spec.seed_keys)
-        res = minimize(problem, algorithm=spec.algorithm.name, max_iter=spec.budget.max_iter,
-                       max_evals=spec.budget.max_evals, rng=ss, **spec.algorithm.optimizer_params())
-    except PcaoaError as exc:
-        raise ExperimentError(f"{spec.algorithm.label} on {spec.function} (D={spec.dim}, {spec.transform}, "
-                              f"run {spec.run}): {exc}") from exc
-    d = res.to_dict()
-    return {
+    row: dict[str, Any] = {
         "run_key": spec.key,
         "algorithm": spec.algorithm.name,
         "variant": spec.algorithm.variant,
@@ -370,213 +361,47 @@ def execute_run(spec: RunSpec, factory: ProblemFactory | None = None) -> dict[st
         "max_evals": spec.budget.max_evals,
         "master": spec.master,
         "seed_keys": json.dumps(list(spec.seed_keys)),
-        "params": json.dumps(d["params"], sort_keys=True),
-        "x": json.dumps(d["x"]),
-        "f": float(res.fun),
-        "f_star": problem.f_star,
-        "error": _error(problem, float(res.fun)),
-        "nfev": int(res.nfev),
-        "nit": int(res.nit),
-        "time_s": float(res.time_s),
-        "message": res.message,
-        "history": json.dumps(_thin(d["history"])),
-        "finished_at": time.time(),
     }
+    row.update(values)
+    row["extra"] = json.dumps(values.get("extra") or {}, sort_keys=True)
+    row["finished_at"] = time.time()
+    return row
 
 
-# -------------------------------------------------------------------- progress
-class Progress:
-    """Runs done / total with an ETA on one stderr line (silent when not a TTY)."""
+def execute_run(spec: RunSpec, factory: ProblemFactory | None = None) -> dict[str, Any]:
+    """Run one :class:`RunSpec` and return its store row (executed in workers).
 
-    def __init__(self, total: int, *, done: int = 0, label: str = "runs", quiet: bool = False,
-                 stream: TextIO | None = None) -> None:
-        self.stream = stream if stream is not None else sys.stderr
-        self.enabled = not quiet and bool(getattr(self.stream, "isatty", lambda: False)())
-        self.total, self.done, self.label = int(total), int(done), label
-        self._start_done = self.done
-        self._t0 = time.perf_counter()
-        self._last = 0.0
+    A problem with a ``trace()`` method (e.g. a BBOB problem of
+    :mod:`pcaoa.experiments.bbob`) has its result stored under ``extra["trace"]``.
 
-    def update(self, n: int = 1) -> None:
-        self.done += n
-        now = time.perf_counter()
-        if self.enabled and (now - self._last > 0.2 or self.done >= self.total):
-            self._last = now
-            self.stream.write("\r" + self.line(now) + "\x1b[K")
-            self.stream.flush()
-
-    def line(self, now: float | None = None) -> str:
-        now = time.perf_counter() if now is None else now
-        el = now - self._t0
-        new = self.done - self._start_done
-        pct = 100.0 * self.done / self.total if self.total else 100.0
-        eta = el / new * (self.total - self.done) if new > 0 else float("nan")
-        return (f"{self.label}: {self.done}/{self.total} ({pct:5.1f}%)  elapsed {_hms(el)}"
-                f"  ETA {_hms(eta) if np.isfinite(eta) else '?'}")
-
-    def close(self) -> None:
-        if self.enabled:
-            self.stream.write("\n")
-            self.stream.flush()
-
-
-def _hms(seconds: float) -> str:
-    s = int(round(seconds))
-    h, rem = divmod(s, 3600)
-    m, s = divmod(rem, 60)
-    return f"{h}:{m:02d}:{s:02d}" if h else f"{m}:{s:02d}"
-
-
-# ------------------------------------------------------------------- executors
-def _inline(specs: Sequence[RunSpec], factory: ProblemFactory | None) -> Iterator[dict[str, Any]]:
-    for spec in specs:
-        yield execute_run(spec, factory)
-
-
-#: thread-count variables of the BLAS libraries; worker processes get 1 unless the user set them
-BLAS_THREAD_VARS: tuple[str, ...] = ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS")
-
-
-def _pool(specs: Sequence[RunSpec], factory: ProblemFactory | None, workers: int) -> Iterator[dict[str, Any]]:
-    import multiprocessing
-    from concurrent.futures import ProcessPoolExecutor, as_completed
-
-    # Fresh ("spawn") workers with single-threaded BLAS: N processes each running a
-    # multi-threaded BLAS oversubscribe the cores (CMA-ES ran 4x slower on 2 cores).
-    saved = {k: os.environ.get(k) for k in BLAS_THREAD_VARS}
-    for k in BLAS_THREAD_VARS:
-        os.environ.setdefault(k, "1")
-    try:  # one pool per experiment; its processes start during the submissions
-        pool = ProcessPoolExecutor(max_workers=workers, mp_context=multiprocessing.get_context("spawn"))
-        futures = [pool.submit(execute_run, spec, factory) for spec in specs]
-    finally:
-        for k, v in saved.items():
-            if v is None:
-                os.environ.pop(k, None)
-            else:
-                os.environ[k] = v
-    try:
-        for fut in as_completed(futures):
-            yield fut.result()
-    finally:
-        pool.shutdown(wait=True, cancel_futures=True)
-
-
-def _dask(specs: Sequence[RunSpec], factory: ProblemFactory | None, scheduler: Any) -> Iterator[dict[str, Any]]:
-    try:
-        import distributed
-    except ImportError:
-        raise MissingDependencyError(
-            "--dask-scheduler needs Dask distributed: pip install pcaoa[distributed]"
-        ) from None
-    own = isinstance(scheduler, str)
-    try:
-        client = distributed.Client(scheduler, timeout=30) if own else scheduler
-    except OSError as exc:
-        raise ExperimentError(f"cannot reach the Dask scheduler at {scheduler}: {exc}") from None
-    futures: list[Any] = []
-    try:
-        futures = [client.submit(execute_run, spec, factory, pure=False) for spec in specs]
-        for fut in distributed.as_completed(futures):
-            yield fut.result()
-    finally:
-        for fut in futures:
-            fut.cancel()
-        if own:
-            client.close()
-
-
-def run_experiment(
-    specs: Sequence[RunSpec],
-    store: ResultStore,
-    *,
-    workers: int | None = None,
-    dask_scheduler: str | Any | None = None,
-    factory: ProblemFactory | None = None,
-    quiet: bool = False,
-    label: str = "runs",
-    on_row: Callable[[dict[str, Any]], None] | None = None,
-) -> int:
-    """Run every spec not yet in ``store``, writing each row as it finishes.
-
-    Parameters
-    ----------
-    specs
-        The experiment's runs (see :func:`build_grid`).
-    store
-        Where finished runs go; runs already stored are skipped (resume).
-    workers
-        Local processes (default: every core); 1 runs inline in this process.
-    dask_scheduler
-        Address ``tcp://HOST:PORT`` of a running Dask scheduler (or a
-        ``distributed.Client``); overrides ``workers``.
-    factory
-        Problem factory (default :func:`benchmark_problem`); must be picklable.
-    quiet
-        No progress line.
-
-    Returns
-    -------
-    int
-        Number of runs computed now (0 when everything was already stored).
-
-    Notes
-    -----
-    The local pool starts its workers with ``spawn`` and single-threaded BLAS
-    (``OPENBLAS_NUM_THREADS`` etc. = 1 unless already set); start Dask workers with
-    the same variables set. Workers compute; only this process writes the store.
-
-    Examples
-    --------
-    >>> import tempfile, pathlib, numpy as np
-    >>> from pcaoa import Problem
-    >>> def sphere(function, dim, transform, instance, master):
-    ...     return Problem(lambda X: np.sum(X**2, axis=1), [(-5, 5)] * dim, name=function, f_star=0.0)
-    >>> grid = build_grid([AlgorithmSpec("aoa", "paper")], ["sphere"], [3], runs=2, iterations=5,
-    ...                   factory=sphere)
-    >>> with tempfile.TemporaryDirectory() as d, ResultStore(pathlib.Path(d) / "r.sqlite") as st:
-    ...     run_experiment(grid, st, workers=1, factory=sphere, quiet=True), len(st)
-    (2, 2)
+    Raises
+    ------
+    ExperimentError
+        If the run fails; the message names the run and the cause.
     """
-    done = store.finished_keys()
-    todo = [s for s in specs if s.key not in done]
-    progress = Progress(len(specs), done=len(specs) - len(todo), label=label, quiet=quiet)
-    if not todo:
-        progress.close()
-        return 0
-    if factory is not None and (dask_scheduler is not None or workers != 1):
-        import pickle
+    from ..minimize import minimize
 
-        try:
-            pickle.dumps(factory)
-        except Exception as exc:  # lambdas, closures, local functions
-            raise ParameterError(f"the problem factory cannot be sent to worker processes ({exc}); use a "
-                                 "module-level function, or workers=1") from None
-    if dask_scheduler is not None:
-        results = _dask(todo, factory, dask_scheduler)
-    else:
-        n = default_workers() if workers is None else int(workers)
-        if n < 1:
-            raise ParameterError(f"--workers must be a positive integer, got {workers}")
-        n = min(n, len(todo))
-        results = _inline(todo, factory) if n == 1 else _pool(todo, factory, n)
-    count = 0
+    make = factory or benchmark_problem
     try:
-        for row in results:
-            store.add(row)
-            count += 1
-            if on_row is not None:
-                on_row(row)
-            progress.update()
-    finally:
-        close = getattr(results, "close", None)
-        if close is not None:
-            close()
-        progress.close()
-    return count
-
-
-def default_workers() -> int:
-    """All cores of this machine."""
-    return os.cpu_count() or 1
-
+        problem = make(spec.function, spec.dim, spec.transform, spec.run, spec.master)
+        res = minimize(problem, algorithm=spec.algorithm.name, max_iter=spec.budget.max_iter,
+                       max_evals=spec.budget.max_evals, rng=run_seed(spec), **spec.algorithm.optimizer_params())
+    except PcaoaError as exc:
+        raise ExperimentError(f"{spec.algorithm.label} on {spec.function} (D={spec.dim}, {spec.transform}, "
+                              f"run {spec.run}): {exc}") from exc
+    d = res.to_dict()
+    trace = getattr(problem, "trace", None)
+    return run_row(
+        spec,
+        params=json.dumps(d["params"], sort_keys=True),
+        x=json.dumps(d["x"]),
+        f=float(res.fun),
+        f_star=problem.f_star,
+        error=_error(problem, float(res.fun)),
+        nfev=int(res.nfev),
+        nit=int(res.nit),
+        time_s=float(res.time_s),
+        message=res.message,
+        history=json.dumps(_thin(d["history"])),
+        extra={"trace": trace()} if callable(trace) else {},
+    )

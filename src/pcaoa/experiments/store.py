@@ -21,7 +21,8 @@ from ..errors import PcaoaError
 __all__ = ["SCHEMA_VERSION", "RUN_COLUMNS", "TIMING_COLUMNS", "ResultStore", "StoreError"]
 
 #: bump when the ``runs`` table changes; older databases are refused with a clear message
-SCHEMA_VERSION = 1
+#: (version 1, without the ``extra`` column, is upgraded in place)
+SCHEMA_VERSION = 2
 
 #: columns of the ``runs`` table, in order, with their SQL types
 RUN_COLUMNS: tuple[tuple[str, str], ...] = (
@@ -49,7 +50,12 @@ RUN_COLUMNS: tuple[tuple[str, str], ...] = (
     ("message", "TEXT NOT NULL"),
     ("history", "TEXT NOT NULL"),  # JSON {"nit": [...], "nfev": [...], "best": [...]}
     ("finished_at", "REAL NOT NULL"),  # POSIX time the row was written
+    # JSON object: what an experiment kind records beyond the common columns (a BBOB run's
+    # improvement trace, a UAV plan's length and certificate); '{}' for plain runs
+    ("extra", "TEXT NOT NULL DEFAULT '{}'"),
 )
+#: columns a row may omit when written (they take these values)
+OPTIONAL_COLUMNS: dict[str, Any] = {"extra": "{}"}
 COLUMN_NAMES: tuple[str, ...] = tuple(c for c, _ in RUN_COLUMNS)
 #: columns that legitimately differ between two runs of the same experiment
 TIMING_COLUMNS: frozenset[str] = frozenset({"time_s", "finished_at"})
@@ -108,6 +114,10 @@ class ResultStore:
                 from .. import __version__
 
                 con.execute("INSERT INTO meta VALUES ('pcaoa_version', ?)", (__version__,))
+        elif int(row[0]) == 1:  # version 2 only added the 'extra' column
+            with con:
+                con.execute("ALTER TABLE runs ADD COLUMN extra TEXT NOT NULL DEFAULT '{}'")
+                con.execute("UPDATE meta SET value = ? WHERE key = 'schema_version'", (str(SCHEMA_VERSION),))
         elif int(row[0]) != SCHEMA_VERSION:
             raise StoreError(
                 f"{self.path} uses results schema version {row[0]}, this pcaoa writes version "
@@ -140,10 +150,10 @@ class ResultStore:
 
     def add(self, row: Mapping[str, Any]) -> None:
         """Write one finished run and commit at once (an existing key is kept)."""
-        missing = [c for c in COLUMN_NAMES if c not in row]
+        missing = [c for c in COLUMN_NAMES if c not in row and c not in OPTIONAL_COLUMNS]
         if missing:
             raise KeyError(f"run row lacks column(s) {missing}")
-        values = tuple(_encode(row[c]) for c in COLUMN_NAMES)
+        values = tuple(_encode(row.get(c, OPTIONAL_COLUMNS.get(c))) for c in COLUMN_NAMES)
         marks = ", ".join("?" * len(COLUMN_NAMES))
         with self._con:  # one transaction per row: committed when the block exits
             self._con.execute(f"INSERT OR IGNORE INTO runs ({', '.join(COLUMN_NAMES)}) VALUES ({marks})", values)
