@@ -22,6 +22,9 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from ..errors import ShapeError
+from .spline import SplineKind, control_net, smooth
+from .threats import threat_index_of
+from .validity import FEAS_TOL, MAX_DEPTH, MAX_EVALS, Proof, validity_of
 
 if TYPE_CHECKING:
     from .scenario import Scenario
@@ -30,9 +33,6 @@ __all__ = ["Certification", "certify", "path_terms", "turn_term", "resample", "T
 
 #: names of the violation terms, in report order
 TERMS = ("terrain", "box", "threat", "climb", "turn")
-
-#: tolerance of the certification (absolute, in length units)
-FEAS_TOL = 1e-9
 
 HeightFn = Callable[[NDArray[np.float64], NDArray[np.float64]], NDArray[np.float64]]
 
@@ -96,10 +96,8 @@ def path_terms(
             out2 += o * o
         viol["box"] = _integrate(np.sqrt(out2), seg)
     if "threat" in terms:
-        pen = np.zeros_like(x)
-        for t in scenario.threats:
-            inside = t.radius - np.hypot(x - t.x, y - t.y)
-            pen += np.maximum(np.minimum(inside, t.top - z), 0.0)
+        index = threat_index_of(scenario)  # spatially indexed: cost grows with the threats near the samples
+        pen = index.penetration(x, y, z) if len(index) else np.zeros_like(x)
         viol["threat"] = _integrate(pen, seg)
     if "climb" in terms:
         lim = scenario.limits.max_climb_deg
@@ -153,29 +151,35 @@ def resample(path: ArrayLike, spacing: float) -> NDArray[np.float64]:
 
 @dataclass
 class Certification:
-    """Outcome of the dense re-check of a path against the exact terrain.
+    """Outcome of the certification of a path: the proof of SPEC §9.7 and the dense sampled check.
 
     Attributes
     ----------
     feasible
-        Every check passed: all samples inside the box, at least ``clearance`` above
-        the terrain, outside every threat, within the limits.
+        The path is **proven** valid (every point of the curve, not only samples: inside the box, at
+        least ``clearance`` above the terrain, outside every threat) and within the flight limits.
+    proven
+        The proof succeeded (``status == "proven"``).
+    status
+        ``"proven"``, ``"violated"`` (a sampled point is invalid) or ``"unproven"`` (the proof hit its
+        depth / work limit with a negative bound).
     min_clearance
-        Smallest height of the path above the terrain, ``min_k z_k − T(x_k, y_k)``.
+        Smallest sampled height above the terrain, ``min z − T(x, y)`` (the sampled minimum).
+    clearance_lower_bound
+        Proven lower bound of ``z − T`` over the whole curve (compare with ``clearance``).
+    lower_bounds, sampled_margins
+        Per constraint (``terrain``: ``z − T − clearance``; ``threat``; ``box``), the proven lower
+        bound and the sampled minimum of its margin.
     terms
         Per-term violations (see the module docstring), at the dense spacing.
     spacing
-        Largest distance between checked points.
+        Largest distance between the initial samples.
     n_checked
-        Number of points checked.
+        Number of initial samples; ``n_refined`` more points were evaluated by the proof.
     worst
-        ``[x, y, z]`` of the point of smallest clearance.
-    clearance_lower_bound
-        A rigorous lower bound of the clearance of *every* point of the checked
-        polyline (not only of the checked points), from the terrain's slope bound
-        ``L``: on a segment with horizontal length ``h`` and height change ``v``
-        between points of clearance ``c0`` and ``c1``, clearance stays above
-        ``(c0 + c1 − L h − v) / 2``. ``None`` if the terrain gives no slope bound.
+        ``[x, y, z]`` of the evaluated point of smallest margin.
+    reason
+        Why the path is not feasible (``None`` when it is).
     """
 
     feasible: bool
@@ -185,57 +189,83 @@ class Certification:
     n_checked: int = 0
     worst: list[float] = field(default_factory=list)
     clearance_lower_bound: float | None = None
+    proven: bool = False
+    status: str = "unproven"
+    lower_bounds: dict[str, float] = field(default_factory=dict)
+    sampled_margins: dict[str, float] = field(default_factory=dict)
+    reason: str | None = None
+    n_refined: int = 0
+    depth: int = 0
+    proof: Proof | None = field(default=None, repr=False, compare=False)
 
     def to_dict(self) -> dict[str, Any]:
-        return {"feasible": self.feasible, "min_clearance": self.min_clearance, "terms": dict(self.terms),
-                "spacing": self.spacing, "n_checked": self.n_checked, "worst": list(self.worst),
-                "clearance_lower_bound": self.clearance_lower_bound}
+        def num(v: float) -> float | None:
+            return float(v) if np.isfinite(v) else None
+
+        return {"feasible": self.feasible, "proven": self.proven, "status": self.status,
+                "min_clearance": self.min_clearance, "clearance_lower_bound": self.clearance_lower_bound,
+                "lower_bounds": {k: num(v) for k, v in self.lower_bounds.items()},
+                "sampled_margins": {k: num(v) for k, v in self.sampled_margins.items()},
+                "terms": dict(self.terms), "spacing": self.spacing, "n_checked": self.n_checked,
+                "n_refined": self.n_refined, "depth": self.depth, "worst": list(self.worst), "reason": self.reason}
 
 
 def certify(scenario: Scenario, path: ArrayLike, spacing: float = 0.05, *,
-            control_points: ArrayLike | None = None) -> Certification:
-    """Re-check a path densely against the exact terrain (SPEC §9.3).
+            control_points: ArrayLike | None = None, kind: SplineKind | None = None,
+            max_depth: int = MAX_DEPTH, max_evals: int = MAX_EVALS) -> Certification:
+    """Prove a path valid (SPEC §9.7) and measure its violation terms densely (SPEC §9.3).
 
     Parameters
     ----------
     scenario
         The scenario.
     path
-        The path as a polyline ``(m, 3)``; points are inserted so that consecutive
-        checked points are at most ``spacing`` apart (pass the curve sampled at
-        ``<= spacing`` to certify the curve itself).
+        The path as a polyline ``(m, 3)``, proven as a polyline (every point of every segment).
     spacing
-        Check spacing (SPEC: ``<= 0.05``).
+        Spacing of the initial samples of the proof and of the violation terms (SPEC: ``<= 0.05``).
     control_points
         Interior control points, for the ``turn`` limit (checked on the waypoints
         ``S, c_1..c_n, D``); without them the path's own vertices are the waypoints.
+    kind
+        With ``control_points``: prove the spline of that kind through them (the curve itself)
+        instead of the polyline ``path``.
+    max_depth, max_evals
+        Limits of the proof (bisection levels, points evaluated); beyond them the path is unproven.
 
     Returns
     -------
     Certification
+        ``feasible`` means proven (and within the flight limits).
     """
-    pts = resample(path, spacing)
+    v = validity_of(scenario)
+    if kind is not None and control_points is not None:
+        proof: Proof = v.prove_spline(control_points, kind, spacing=spacing, max_depth=max_depth,
+                                      max_evals=max_evals)
+        pts = smooth(np.asarray(control_points, dtype=float).reshape(-1, 3), scenario.start, scenario.goal,
+                     ds=spacing, kind=kind)
+    else:
+        proof = v.prove_polyline(path, spacing=spacing, max_depth=max_depth, max_evals=max_evals)
+        pts = resample(path, spacing)
+    return _certification(scenario, proof, pts, spacing, control_points, path)
+
+
+def _certification(scenario: Scenario, proof: Proof, pts: NDArray[np.float64], spacing: float,
+                   control_points: ArrayLike | None, path: ArrayLike) -> Certification:
     x, y, z = pts[:, 0:1], pts[:, 1:2], pts[:, 2:3]
     _, viol, above = path_terms(x, y, z, scenario)
     terms = {k: float(v[0]) for k, v in viol.items()}
-    if control_points is not None:
-        from .spline import control_net
-
-        net = control_net(control_points, scenario.start, scenario.goal)
-    else:
-        net = np.asarray(path, dtype=float)
+    net = (control_net(control_points, scenario.start, scenario.goal) if control_points is not None
+           else np.asarray(path, dtype=float))
     terms["turn"] = float(turn_term(net, scenario.limits.max_turn_deg)[0])
-    above = above[:, 0]
-    i = int(np.argmin(above))
-    min_clear = float(above[i])
-    L = getattr(scenario.terrain, "slope_bound", None)
-    lower = None
-    if L is not None and np.isfinite(L) and pts.shape[0] > 1:
-        d = np.diff(pts, axis=0)
-        hh, vv = np.hypot(d[:, 0], d[:, 1]), np.abs(d[:, 2])
-        seg_lb = 0.5 * (above[:-1] + above[1:] - float(L) * hh - vv)  # Lipschitz bound on each segment
-        lower = float(min(seg_lb.min(), min_clear))
-    ok = min_clear >= scenario.clearance - FEAS_TOL
-    ok = ok and all(terms[k] <= FEAS_TOL for k in ("box", "threat", "climb", "turn"))
-    return Certification(feasible=bool(ok), min_clearance=min_clear, terms=terms, spacing=float(spacing),
-                         n_checked=int(pts.shape[0]), worst=pts[i].tolist(), clearance_lower_bound=lower)
+    limits_ok = all(terms[k] <= FEAS_TOL for k in ("climb", "turn"))
+    reason = proof.reason
+    if proof.proven and not limits_ok:
+        reason = "flight limits exceeded: " + ", ".join(f"{k} {terms[k]:.3g}" for k in ("climb", "turn")
+                                                        if terms[k] > FEAS_TOL)
+    clear = float(scenario.clearance)
+    return Certification(
+        feasible=bool(proof.proven and limits_ok), min_clearance=min(float(above.min()), proof.min_clearance),
+        terms=terms, spacing=float(spacing), n_checked=int(pts.shape[0]), worst=list(proof.worst),
+        clearance_lower_bound=clear + proof.lower["terrain"], proven=proof.proven, status=proof.status,
+        lower_bounds=dict(proof.lower), sampled_margins=dict(proof.sampled), reason=reason,
+        n_refined=proof.n_evaluated, depth=proof.depth, proof=proof)

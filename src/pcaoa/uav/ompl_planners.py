@@ -12,11 +12,9 @@ OMPL's path-length objective. A state is valid when it lies inside the box, at l
 cylinder (``margin`` is the ``extra_clearance`` parameter, default 1 % of the box height,
 tapering linearly to 0 within ``10 * margin`` of the start and the goal, which may sit
 just ``clearance`` above the ground). Motions (straight segments) are checked by a
-vectorised Python motion validator that samples the segment at spacing ``h = margin / K``
-with ``K = sqrt(1 + L**2) + 0.1`` (``L`` the terrain's slope bound, 0.1 the taper's rate):
-the clearance of a point moving at unit speed along a segment, less the required margin,
-changes at most ``K`` per unit length, so a segment whose samples all pass keeps at most
-``margin / 2`` short of its required margin *everywhere*, not only at the samples. The margin is there because the
+motion validator that calls the project's validity model (:mod:`pcaoa.uav.validity`): a
+segment is valid when it is *proven* (adaptive bisection with local terrain slope bounds, not
+samples) to keep half of its smallest tapered margin everywhere. The margin is there because the
 returned polyline is then fitted by the project's B-spline model (SPEC §9.3), which
 cuts corners; :func:`pcaoa.uav.planner.plan` certifies the fitted spline like every
 other plan. Climb and turn limits are not planned for (they show in the certificate).
@@ -60,12 +58,16 @@ from __future__ import annotations
 import math
 import time
 from dataclasses import dataclass, field
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 from numpy.typing import NDArray
 
 from ..errors import BudgetError, MissingDependencyError, ParameterError
+from .validity import scale_of, validity_of
+
+if TYPE_CHECKING:
+    from .scenario import Scenario
 
 __all__ = ["OMPL_PLANNERS", "OmplSolution", "ompl_available", "solve_ompl", "fit_and_lift", "ompl_planner"]
 
@@ -156,81 +158,55 @@ class OmplSolution:
 
 
 class _Validity:
-    """Box, terrain clearance and threat checks of one scenario, for states and segments."""
+    """OMPL's state and motion checks: :class:`pcaoa.uav.validity.Validity` with the planning margin.
 
-    def __init__(self, scenario: Any, margin: float, check_spacing: float | None = None) -> None:
-        b = np.asarray(scenario.bounds, dtype=float)
-        self.lo, self.hi = b[:, 0].copy(), b[:, 1].copy()
-        self.terrain = scenario.terrain
-        self.clearance = float(scenario.clearance)
+    A state needs ``margin`` (tapering to 0 within ``10 * margin`` of the start and the goal) above
+    the clearance and outside every threat; a motion (straight segment) is *proven* to keep half
+    the smallest tapered margin of the segment everywhere (the validity model's continuous
+    segment proof, not samples).
+    """
+
+    def __init__(self, scenario: Scenario, margin: float, check_spacing: float | None = None) -> None:
+        self.validity = validity_of(scenario)
         self.margin = margin
-        # the margin tapers to 0 within `taper` of the start and the goal, which may sit just `clearance` above
-        # the ground
         self.taper = 10.0 * margin
         self.ends = np.vstack([np.asarray(scenario.start, dtype=float), np.asarray(scenario.goal, dtype=float)])
-        threats = tuple(getattr(scenario, "threats", ()) or ())
-        self.tx = np.array([t.x for t in threats], dtype=float)
-        self.ty = np.array([t.y for t in threats], dtype=float)
-        self.tr = np.array([t.radius for t in threats], dtype=float)
-        self.ttop = np.array([t.top for t in threats], dtype=float)
-        self.has_threats = len(threats) > 0
-        L = float(scenario.terrain.slope_bound)
-        # along a unit-speed segment, z - T(x, y) changes at most sqrt(1 + L^2) per unit length,
-        # and the horizontal distance to a threat axis (or z - top) at most 1
-        self.rate = math.hypot(1.0, L) + 1.0 / 10.0  # + the taper's rate margin / taper
-        self.h = margin / self.rate if check_spacing is None else float(check_spacing)
-        # the float32 terrain (error ~1e-4) when the terrain has one: 5x faster; the tolerance covers its error
-        fast = getattr(scenario.terrain, "height_fast", None)
-        self.height = fast if callable(fast) else scenario.terrain.height
-        self.height_tol = 1e-3 if callable(fast) else 0.0
+        # initial piece length of the motion proof (the proof then bisects where it must)
+        self.h = 50.0 * margin if check_spacing is None else float(check_spacing)
         self.state_checks = 0
         self.motion_checks = 0
 
-    def points_ok(self, P: NDArray[np.float64], *, near_ends: bool = True, in_box: bool = False) -> bool:
-        """All rows of ``P`` (k, 3) are valid.
+    def _tapered(self, dist: NDArray[np.float64]) -> NDArray[np.float64]:
+        return self.margin * np.minimum(1.0, dist / self.taper)
 
-        ``near_ends=False`` promises that no row is within the taper distance of the start or goal;
-        ``in_box=True`` that all rows are inside the box (a segment between two valid states is).
-        """
-        if not in_box and (np.any(P < self.lo) or np.any(P > self.hi)):
-            return False
-        if near_ends:
-            d2 = np.minimum(((P - self.ends[0]) ** 2).sum(axis=1), ((P - self.ends[1]) ** 2).sum(axis=1))
-            m = self.margin * np.minimum(1.0, np.sqrt(d2) / self.taper)
-        else:
-            m = np.full(P.shape[0], self.margin)
-        if np.any(P[:, 2] - self.height(P[:, 0], P[:, 1]) < self.clearance + m + self.height_tol):
-            return False
-        if self.has_threats:
-            d2 = (P[:, 0:1] - self.tx) ** 2 + (P[:, 1:2] - self.ty) ** 2
-            inside = (d2 < (self.tr + m[:, None]) ** 2) & (P[:, 2:3] < self.ttop + m[:, None])
-            if np.any(inside):
-                return False
-        return True
+    def points_ok(self, P: NDArray[np.float64]) -> bool:
+        """All rows of ``P`` (k, 3) are valid with the tapered margin."""
+        d = np.sqrt(np.minimum(((P - self.ends[0]) ** 2).sum(axis=1), ((P - self.ends[1]) ** 2).sum(axis=1)))
+        g = self.validity.term_margins(P)
+        m = self._tapered(d)
+        return bool(np.all(g["box"] >= 0) and np.all(g["terrain"] >= m) and np.all(g["threat"] >= m))
 
     def state(self, s: Any) -> bool:
         self.state_checks += 1
         return self.points_ok(np.array([[s[0], s[1], s[2]]]))
 
-    def _near_ends(self, a: NDArray[np.float64], b: NDArray[np.float64]) -> bool:
+    def _end_distance(self, a: NDArray[np.float64], b: NDArray[np.float64]) -> float:
+        """Smallest distance from the segment ``a -> b`` to the start or the goal."""
         d = b - a
         dd = float(d @ d)
+        best = math.inf
         for e in self.ends:
             t = 0.0 if dd == 0.0 else min(1.0, max(0.0, float((e - a) @ d) / dd))
-            if float(np.sum((a + t * d - e) ** 2)) < self.taper**2:
-                return True
-        return False
+            best = min(best, float(np.linalg.norm(a + t * d - e)))
+        return best
 
     def motion(self, a: NDArray[np.float64], b: NDArray[np.float64]) -> bool:
-        """Segment ``a -> b`` passes at samples spaced ``<= h`` (coarse pass first, to reject fast)."""
+        """Segment ``a -> b`` is proven to keep half its smallest tapered margin everywhere."""
         self.motion_checks += 1
-        n = max(1, int(math.ceil(float(np.linalg.norm(b - a)) / self.h)))
-        t = np.linspace(0.0, 1.0, n + 1)
-        near = self._near_ends(a, b)
-        step = 32
-        if n > 4 * step and not self.points_ok(a + t[::step, None] * (b - a), near_ends=near, in_box=True):
-            return False
-        return self.points_ok(a + t[:, None] * (b - a), near_ends=near, in_box=True)
+        m = 0.5 * float(self._tapered(np.array(self._end_distance(a, b))))
+        proof = self.validity.prove_segments(a[None], b[None], spacing=self.h, offset=m, tightness=0.0,
+                                             max_depth=24)
+        return proof.proven
 
 
 def _densify(V: NDArray[np.float64], spacing: float) -> NDArray[np.float64]:
@@ -294,8 +270,8 @@ def solve_ompl(scenario: Any, planner: str = "InformedRRTstar", *, seed: int = 1
         Stop after this many planner iterations (reproducible budget).
     **params
         ``extra_clearance`` (clearance planned for on top of the scenario's, tapering to 0 near
-        the start and goal; default 1 % of the box height), ``check_spacing`` (segment check
-        spacing; default ``extra_clearance / sqrt(1 + L**2)``, see the module docstring), ``lift``
+        the start and goal; default 1 % of the box height), ``check_spacing`` (initial piece
+        length of the motion proof, which bisects further where it must; default ``50 * extra_clearance``), ``lift``
         (fit and lift onto the spline model, default True; planner functions only),
         ``simplify`` (default True), ``densify`` (output spacing, default 0.5) and the
         planner's own ``range``, ``goal_bias``, ``rewire_factor`` (RRT*, Informed RRT*)
@@ -408,17 +384,13 @@ def solve_ompl(scenario: Any, planner: str = "InformedRRTstar", *, seed: int = 1
                         params={**p, "extra_clearance": margin, "check_spacing": val.h})
 
 
-def _plan_feasible(scenario: Any, ctrl: NDArray[np.float64]) -> bool:
-    """The check :func:`pcaoa.uav.planner.plan` applies: the curve and its ``ds`` polyline, densely."""
-    from .constraints import certify
-    from .planner import scale_of
-    from .spline import smooth
+def _plan_feasible(scenario: Scenario, ctrl: NDArray[np.float64]) -> bool:
+    """The check :func:`pcaoa.uav.planner.plan` applies: the curve and its ``ds`` polyline, proven."""
+    from .lift import prove_curve
 
     scale = scale_of(scenario)
-    ds, spacing = 0.5 * scale, 0.05 * scale
-    S, G = scenario.start, scenario.goal
-    return bool(certify(scenario, smooth(ctrl, S, G, ds=spacing), spacing, control_points=ctrl).feasible
-                and certify(scenario, smooth(ctrl, S, G, ds=ds), spacing, control_points=ctrl).feasible)
+    cert, poly, _ = prove_curve(scenario, ctrl, kind="bspline", ds=0.5 * scale, spacing=0.05 * scale)
+    return bool(cert.feasible and poly.feasible)
 
 
 def fit_and_lift(scenario: Any, path: NDArray[np.float64], n_control: int, *, tol: float = 0.01,

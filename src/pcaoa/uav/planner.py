@@ -24,10 +24,12 @@ from numpy.typing import NDArray
 
 from ..errors import ParameterError, RegistryError, UnknownAlgorithmError
 from ..result import History, _jsonable
-from .constraints import Certification, certify
-from .problem import UAVProblem, scale_of
+from .constraints import Certification
+from .lift import lift_to_proof
+from .problem import UAVProblem
 from .scenario import Scenario, load_scenario
 from .spline import SplineKind, fit_control_points, smooth
+from .validity import scale_of
 
 __all__ = ["Plan", "PlannerOutput", "plan", "register_planner", "list_planners", "get_planner", "describe_planners",
            "scale_of", "PLANNER_MODULES"]
@@ -158,6 +160,7 @@ class Plan:
             "length": float(self.length),
             "feasible": bool(self.feasible),
             "min_clearance": float(self.min_clearance),
+            "clearance_lower_bound": _jsonable(self.certification.clearance_lower_bound),
             "terms": {k: float(v) for k, v in self.terms.items()},
             "cost": _jsonable(float(self.cost)),
             "control_points": np.asarray(self.control_points, dtype=float).tolist(),
@@ -177,7 +180,8 @@ class Plan:
     def summary(self) -> str:
         """A few human-readable lines."""
         return (f"{self.algorithm} on {self.scenario.name}: length {self.length:.2f}, "
-                f"{'feasible' if self.feasible else 'INFEASIBLE'}, min clearance {self.min_clearance:.3f}, "
+                f"{'proven feasible' if self.feasible else 'INFEASIBLE'}, min clearance {self.min_clearance:.3f} "
+                f"(proven >= {self.certification.clearance_lower_bound:.3f}), "
                 f"{self.nfev} FEs, {self.time_s:.2f} s")
 
 
@@ -205,6 +209,7 @@ def plan(
     margin: float | None = None,
     weights: Mapping[str, float] | None = None,
     spacing: float | None = None,
+    lift_attempts: int = 5,
     **params: Any,
 ) -> Plan:
     """Plan a path with a registered optimizer or planner and certify it.
@@ -231,7 +236,12 @@ def plan(
     kind, penalty, margin, weights
         Path model and cost options (see :class:`~pcaoa.uav.problem.UAVProblem`).
     spacing
-        Certification spacing (default ``0.05 × scale_of(scenario)``).
+        Initial sample spacing of the proof (default ``0.05 × scale_of(scenario)``).
+    lift_attempts
+        When the curve's dense samples pass but its proof does not (it dips between samples, or
+        touches the terrain too closely to prove), the interior control points are lifted by the
+        unproven amount and the curve proven again, at most this many times
+        (:func:`pcaoa.uav.lift.lift_to_proof`); ``0`` only proves.
     **params
         Algorithm parameters (validated by the algorithm).
 
@@ -290,15 +300,19 @@ def plan(
     n_used = ctrl.shape[0]
     if n_used != problem.n_control:  # a planner chose its own number of control points
         problem = UAVProblem(sc, n_used, ds, kind=kind, penalty=penalty, margin=margin, weights=weights)
+    lifted = lift_to_proof(sc, ctrl, kind=kind, ds=ds, spacing=spacing, attempts=lift_attempts)
+    if lifted.attempts:
+        extra["lift"] = lifted.info()
+    ctrl, cert, poly = lifted.control_points, lifted.curve, lifted.polyline
     cost = float(problem.details(ctrl.ravel())["cost"][0])
     path = smooth(ctrl, sc.start, sc.goal, ds=ds, kind=kind)
     curve = smooth(ctrl, sc.start, sc.goal, ds=spacing, kind=kind)
-    cert = certify(sc, curve, spacing, control_points=ctrl)  # the curve itself, densely
-    poly = certify(sc, path, spacing, control_points=ctrl)  # the output polyline, densely
     elapsed = time.perf_counter() - t0
     if not poly.feasible and cert.feasible:
         extra["polyline_certification"] = poly.to_dict()
     feasible = cert.feasible and poly.feasible
+    if not feasible:
+        cert.reason = lifted.reason or cert.reason or poly.reason
     length = float(np.linalg.norm(np.diff(curve, axis=0), axis=1).sum())  # Eq. (3) on the dense curve
     return Plan(
         scenario=sc, algorithm=algorithm, params=run_params, seed=rec_seed, nfev=nfev, time_s=elapsed,

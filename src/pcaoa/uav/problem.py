@@ -14,19 +14,9 @@ from .constraints import Certification, certify
 from .cost import PathCost
 from .scenario import Scenario, load_scenario
 from .spline import SplineKind, smooth
+from .validity import scale_of
 
 __all__ = ["UAVProblem", "scale_of"]
-
-
-def scale_of(scenario: Scenario) -> float:
-    """Length scale of a scenario relative to the 100 × 100 presets (1 for them).
-
-    The default spacings (``ds = 0.5``, certification ``0.05``) are in preset units;
-    for a larger box (a DEM in metres) they are multiplied by this scale.
-    """
-    b = np.asarray(scenario.bounds, dtype=float)
-    diag = float(np.hypot(b[0, 1] - b[0, 0], b[1, 1] - b[1, 0]))
-    return max(1.0, diag / (100.0 * np.sqrt(2.0)))
 
 
 class UAVProblem(Problem):

@@ -35,14 +35,21 @@ import os
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 from numpy.typing import NDArray
 
+from .constraints import certify
+from .lift import prove_curve
 from .reference_bound import cut_lower_bound
 from .reference_geometry import polyline_certificate, track_profile_path
 from .reference_path import lattice_routes, refine_track, shortcut
+from .spline import fit_control_points, smooth
+from .validity import scale_of
+
+if TYPE_CHECKING:
+    from .scenario import Scenario
 
 __all__ = [
     "ALGORITHM_VERSION",
@@ -175,7 +182,7 @@ def default_cache_dir() -> Path:
     return (Path(xdg) if xdg else Path.home() / ".cache") / "pcaoa"
 
 
-def _scenario_doc(scenario: Any) -> dict[str, Any]:
+def _scenario_doc(scenario: Scenario) -> dict[str, Any]:
     doc = scenario.to_dict()
     return json.loads(json.dumps(doc, default=_json_default))
 
@@ -190,7 +197,7 @@ def _json_default(obj: Any) -> Any:
     raise TypeError(f"cannot serialise {type(obj).__name__}")
 
 
-def scenario_key(scenario: Any, **options: Any) -> str:
+def scenario_key(scenario: Scenario, **options: Any) -> str:
     """sha256 of the canonical scenario JSON, the algorithm version and non-default options.
 
     The scenario ``name`` and ``description`` are left out: two scenarios with the same content share the cache entry.
@@ -216,7 +223,7 @@ def _cache_file(cache_dir: Path, key: str) -> Path:
 
 
 # ------------------------------------------------------------------------------------- computing
-def _ub_path(scenario: Any, *, spacing: float, opt_step: float, final_step: float, max_vertices: int,
+def _ub_path(scenario: Scenario, *, spacing: float, opt_step: float, final_step: float, max_vertices: int,
              maxfev: int, n_routes: int, route_keep: float = 0.01,
              scale: float = 1.0) -> tuple[FloatArray, dict[str, Any]]:
     """Best certified route: lattice -> shortcut -> ground-track refinement -> lifted hull profile."""
@@ -271,28 +278,17 @@ def _ub_path(scenario: Any, *, spacing: float, opt_step: float, final_step: floa
     return candidates[0][1], {"routes": notes, "lattice_s": t_lattice}
 
 
-def _scale_of(scenario: Any) -> float:
-    """Length scale relative to the 100 x 100 presets (as :func:`pcaoa.uav.planner.scale_of`)."""
-    b = np.asarray(scenario.bounds, dtype=float)
-    return max(1.0, float(np.hypot(b[0, 1] - b[0, 0], b[1, 1] - b[1, 0])) / (100.0 * math.sqrt(2.0)))
-
-
-def _core_certificate(scenario: Any, path: FloatArray) -> dict[str, Any] | None:
-    """The UAV core's dense certification of ``path`` (all flight terms), when the core is available."""
-    try:
-        from .constraints import certify
-    except ImportError:
+def _core_certificate(scenario: Scenario, path: FloatArray) -> dict[str, Any] | None:
+    """The UAV core's certification of ``path`` (all flight terms); ``None`` for a scenario without limits."""
+    if getattr(scenario, "limits", None) is None:  # a duck-typed scenario (tests): no flight terms to check
         return None
-    try:
-        c = certify(scenario, path, 0.05 * _scale_of(scenario))
-    except (AttributeError, TypeError):  # a duck-typed scenario without limits
-        return None
+    c = certify(scenario, path, 0.05 * scale_of(scenario))
     return {"feasible": bool(c.feasible), "min_clearance": float(c.min_clearance),
             "terms": {k: float(v) for k, v in c.terms.items()}, "spacing": float(c.spacing)}
 
 
 def compute_reference(
-    scenario: Any,
+    scenario: Scenario,
     *,
     cache_dir: str | Path | None = None,
     use_cache: bool = True,
@@ -364,7 +360,7 @@ def compute_reference(
     t0 = time.perf_counter()
     S, G = np.asarray(scenario.start, dtype=float), np.asarray(scenario.goal, dtype=float)
     lb0 = float(np.linalg.norm(G - S))
-    scale = _scale_of(scenario)
+    scale = scale_of(scenario)
     path, path_info = _ub_path(scenario, spacing=lattice_spacing * scale, opt_step=opt_step * scale,
                                final_step=final_step * scale, max_vertices=max_vertices, maxfev=maxfev,
                                n_routes=n_routes, scale=scale)
@@ -471,20 +467,15 @@ def gap_table(lengths: dict[str, Any], reference: Reference) -> dict[str, dict[s
 
 
 # --------------------------------------------------------------------------------------- planner
-def _spline_check(scenario: Any, ctrl: FloatArray, ds: float, spacing: float) -> tuple[bool, float, float]:
-    """``(feasible, length, min clearance)`` of a control net as :func:`pcaoa.uav.planner.plan` certifies it."""
-    from .constraints import certify
-    from .spline import smooth
-
+def _spline_check(scenario: Scenario, ctrl: FloatArray, ds: float, spacing: float) -> tuple[bool, float, float]:
+    """``(feasible, length, min clearance)`` of a control net as :func:`pcaoa.uav.planner.plan` proves it."""
+    c1, c2, _ = prove_curve(scenario, ctrl, kind="bspline", ds=ds, spacing=spacing)
     curve = smooth(ctrl, scenario.start, scenario.goal, ds=spacing)
-    poly = smooth(ctrl, scenario.start, scenario.goal, ds=ds)
-    c1 = certify(scenario, curve, spacing, control_points=ctrl)
-    c2 = certify(scenario, poly, spacing, control_points=ctrl)
     length = float(np.linalg.norm(np.diff(curve, axis=0), axis=1).sum())
     return bool(c1.feasible and c2.feasible), length, float(min(c1.min_clearance, c2.min_clearance))
 
 
-def _lift_until_feasible(scenario: Any, ctrl: FloatArray, ds: float, spacing: float,
+def _lift_until_feasible(scenario: Scenario, ctrl: FloatArray, ds: float, spacing: float,
                          lifts: tuple[float, ...]) -> tuple[FloatArray, float, float] | None:
     """Raise every control point by the smallest of ``lifts`` that makes the spline certified."""
     zmax = float(np.asarray(scenario.bounds, dtype=float)[2, 1])
@@ -497,7 +488,7 @@ def _lift_until_feasible(scenario: Any, ctrl: FloatArray, ds: float, spacing: fl
     return None
 
 
-def fit_reference_spline(scenario: Any, path: FloatArray, n_control: int, *, restarts: int = 6,
+def fit_reference_spline(scenario: Scenario, path: FloatArray, n_control: int, *, restarts: int = 6,
                          maxfev: int = 2000, time_limit: float | None = None) -> tuple[FloatArray, dict[str, Any]]:
     """Control points of the path model that follow the reference path and are certified feasible.
 
@@ -522,9 +513,7 @@ def fit_reference_spline(scenario: Any, path: FloatArray, n_control: int, *, res
     """
     from scipy.optimize import minimize as sp_minimize
 
-    from .planner import scale_of
     from .problem import UAVProblem
-    from .spline import fit_control_points
 
     t0 = time.perf_counter()
     scale = scale_of(scenario)
@@ -567,7 +556,7 @@ def fit_reference_spline(scenario: Any, path: FloatArray, n_control: int, *, res
     return best[0], info
 
 
-def reference_planner(scenario: Any, *, n_control: int = 5, rng: Any = None, max_iter: int | None = None,
+def reference_planner(scenario: Scenario, *, n_control: int = 5, rng: Any = None, max_iter: int | None = None,
                       time_limit: float | None = None, cache_dir: str | Path | None = None,
                       use_cache: bool = True, polish_restarts: int = 6, polish_fev: int = 2000,
                       **params: Any) -> Any:

@@ -27,7 +27,7 @@ from __future__ import annotations
 
 import math
 from functools import lru_cache
-from typing import Literal
+from typing import Any, Literal
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -36,7 +36,8 @@ from ..errors import ParameterError, ShapeError
 
 __all__ = [
     "sub_counts", "grid_basis", "SUBDIV", "bspline_basis", "basis_at", "smooth", "fit_control_points",
-    "sample_count", "sample_counts", "speed_matrix", "control_net", "SplineKind", "MAX_SAMPLES",
+    "sample_count", "sample_counts", "speed_matrix", "control_net", "SplineKind", "MAX_SAMPLES", "grid_params",
+    "smooth_params", "derivative_tools",
 ]
 
 SplineKind = Literal["bspline", "interp"]
@@ -148,8 +149,28 @@ def _speed_tools(n_control: int, kind: str) -> tuple[NDArray[np.float64], NDArra
                                                       NDArray[np.float64], NDArray[np.intp]]:
     """Sub-interval ends ``ub``, first-derivative basis at ``ub``, second-derivative basis at
     the knots, and the span index of each sub-interval."""
+    d1, knots, D2 = derivative_tools(n_control, kind)
+    J = knots.size - 1
+    ub = np.concatenate([np.linspace(knots[j], knots[j + 1], SUBDIV + 1)[:-1] for j in range(J)] + [[1.0]])
+    D1 = np.asarray(d1(ub))
+    span = np.repeat(np.arange(J), SUBDIV)
+    for a in (ub, D1, span):
+        a.setflags(write=False)
+    return ub, D1, D2, span
+
+
+@lru_cache(maxsize=64)
+def derivative_tools(n_control: int, kind: str = "bspline") -> tuple[Any, NDArray[np.float64], NDArray[np.float64]]:
+    """``(d1, knots, D2)``: the first-derivative basis (callable on parameters, rows ``(k, m)``),
+    the distinct knots, and the second-derivative basis at the knots, ``(2, J + 1, m)`` (left and
+    right limits; zeros for a degree below 2).
+
+    On a knot span a cubic's second derivative is linear, so ``max |C''|`` over the span is at one
+    of its ends: the speed bound of :mod:`pcaoa.uav.validity` uses this.
+    """
     from scipy.interpolate import BSpline, CubicSpline
 
+    _check(n_control, kind)
     m = n_control + 2
     if kind == "bspline":
         t, k = _knots(m)
@@ -160,20 +181,14 @@ def _speed_tools(n_control: int, kind: str) -> tuple[NDArray[np.float64], NDArra
         knots = np.linspace(0.0, 1.0, m)
         spl = CubicSpline(knots, np.eye(m), bc_type="natural")
         d1, d2 = spl.derivative(1), spl.derivative(2)
-    J = knots.size - 1
-    ub = np.concatenate([np.linspace(knots[j], knots[j + 1], SUBDIV + 1)[:-1] for j in range(J)] + [[1.0]])
-    D1 = np.asarray(d1(ub))
     if d2 is None:
-        D2 = np.zeros((J + 1, m))
-    else:  # left and right limits at each knot (C'' may jump for low degree)
+        D2 = np.zeros((2, knots.size, m))
+    else:
         eps = 1e-12
-        D2l = np.asarray(d2(np.clip(knots - eps, 0, 1)))
-        D2r = np.asarray(d2(np.clip(knots + eps, 0, 1)))
-        D2 = np.stack([D2l, D2r])  # (2, J+1, m)
-    span = np.repeat(np.arange(J), SUBDIV)
-    for a in (ub, D1, D2, span):
-        a.setflags(write=False)
-    return ub, D1, D2, span
+        D2 = np.stack([np.asarray(d2(np.clip(knots - eps, 0, 1))), np.asarray(d2(np.clip(knots + eps, 0, 1)))])
+    knots.setflags(write=False)
+    D2.setflags(write=False)
+    return d1, knots, D2
 
 
 def sub_counts(net: NDArray[np.float64], ds: float, kind: SplineKind = "bspline") -> NDArray[np.int64]:
@@ -185,10 +200,7 @@ def sub_counts(net: NDArray[np.float64], ds: float, kind: SplineKind = "bspline"
     ub, D1, D2, span = _speed_tools(net.shape[1] - 2, kind)
     w = np.diff(ub)
     V1 = np.linalg.norm(np.einsum("qm,nmc->nqc", D1, net), axis=2)  # |C'| at sub-interval ends
-    if D2.ndim == 3:
-        V2 = np.linalg.norm(np.einsum("sqm,nmc->nsqc", D2, net), axis=3).max(axis=1)  # |C''| at knots
-    else:
-        V2 = np.zeros((net.shape[0], D2.shape[0]))
+    V2 = np.linalg.norm(np.einsum("sqm,nmc->nsqc", D2, net), axis=3).max(axis=1)  # |C''| at knots
     M2 = np.maximum(V2[:, :-1], V2[:, 1:])[:, span]  # max |C''| on the sub-interval's span
     v = 0.5 * (V1[:, :-1] + V1[:, 1:] + M2 * w)
     n = np.ceil(np.minimum(v * w / ds, MAX_SAMPLES))
@@ -196,13 +208,29 @@ def sub_counts(net: NDArray[np.float64], ds: float, kind: SplineKind = "bspline"
     return np.maximum(n, 1).astype(np.int64)
 
 
-@lru_cache(maxsize=256)
-def _grid_basis_cached(n_control: int, kind: str, counts: tuple[int, ...]) -> NDArray[np.float64]:
-    ub = _speed_tools(n_control, kind)[0]
-    c = np.asarray(counts, dtype=np.int64)
+def grid_params(n_control: int, counts: ArrayLike, kind: SplineKind = "bspline") -> NDArray[np.float64]:
+    """Parameters of the refined grid with ``counts[q]`` uniform steps in sub-interval ``q``.
+
+    Every sub-interval end (hence every knot) is a grid point; shape ``(sum(counts) + 1,)``.
+    """
+    ub = _speed_tools(int(n_control), kind)[0]
+    c = np.asarray(counts, dtype=np.int64).ravel()
     q = np.repeat(np.arange(c.size), c)
     j = np.arange(q.size) - np.repeat(np.cumsum(c) - c, c)  # step index inside its sub-interval
-    u = np.append(ub[q] + (ub[q + 1] - ub[q]) * j / c[q], 1.0)
+    return np.append(ub[q] + (ub[q + 1] - ub[q]) * j / c[q], 1.0)
+
+
+def smooth_params(net: NDArray[np.float64], ds: float, kind: SplineKind = "bspline") -> NDArray[np.float64]:
+    """The parameters :func:`smooth` samples a control net ``(m, 3)`` (or ``(N, m, 3)``) at, for spacing ``ds``."""
+    net = np.asarray(net, dtype=float)
+    if net.ndim == 2:
+        net = net[None]
+    return grid_params(net.shape[1] - 2, sub_counts(net, ds, kind).max(axis=0), kind)
+
+
+@lru_cache(maxsize=256)
+def _grid_basis_cached(n_control: int, kind: str, counts: tuple[int, ...]) -> NDArray[np.float64]:
+    u = grid_params(n_control, counts, kind)  # type: ignore[arg-type]
     B = basis_at(u, n_control, kind)  # type: ignore[arg-type]
     B.setflags(write=False)
     return B
