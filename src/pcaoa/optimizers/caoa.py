@@ -8,17 +8,35 @@ import numpy as np
 
 from ..registry import register
 from .aoa import AOA_PARAMS, check_moa, resolve_phase_rule
-from .base import Float, Int, Optimizer, Param, Step
+from .base import Choice, Float, Int, Optimizer, Param, Step
 from .compact import init_pv, sample_pv, to_box, to_unit, update_pv
 from .operators import aoa_move, moa, mop
 
-__all__ = ["CAOA", "COMPACT_PARAMS"]
+__all__ = ["CAOA", "COMPACT_PARAMS", "COMPACT_VARIANT", "elitist_pair"]
 
 #: parameters of the compact machinery (SPEC §3)
 COMPACT_PARAMS: dict[str, Param] = {
     "n_p": Int(40, "virtual population size of the PV update", low=2),
     "lam": Float(10.0, "initial standard deviation of the PV (lambda)", low=0.0, low_open=True),
 }
+
+#: the ``variant`` of CAOA and PCAOA: the AOA family's two plus ``elitist`` (SPEC §5.5)
+COMPACT_VARIANT = Choice("paper", "'paper' follows the text; 'authors' ports the public code; "
+                         "'elitist' (beyond the paper, SPEC §5.5) compares the better candidate "
+                         "with the elite before the PV update", choices=("paper", "authors", "elitist"))
+
+
+def elitist_pair(
+    win: np.ndarray, lose: np.ndarray, f_win: np.ndarray, elite: np.ndarray, elite_f: np.ndarray
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """SPEC §5.5 step 2: ``w', l' = compete(w, elite)`` (the elite keeps ties).
+
+    Works row-wise on ``(G, d)`` arrays with ``(G,)`` values, or on one ``(d,)``
+    vector with a scalar value. Returns the new winner, loser and winner value.
+    """
+    better = np.asarray(f_win < elite_f)
+    col = better[..., None]
+    return np.where(col, win, elite), np.where(col, elite, win), np.where(better, f_win, elite_f)
 
 
 @register
@@ -38,8 +56,12 @@ class CAOA(Optimizer):
         Virtual population size.
     lam : float, default 10
         Initial PV standard deviation.
-    moa_min, moa_max, alpha, mu, phase_rule, variant
+    moa_min, moa_max, alpha, mu, phase_rule
         As for :class:`~pcaoa.optimizers.aoa.AOA`.
+    variant : {"paper", "authors", "elitist"}, default "paper"
+        ``"authors"`` ports ``CAOA.m``; ``"elitist"`` (beyond the paper, SPEC §5.5)
+        lets the better of the two candidates compete with the elite and updates the
+        PV with that winner/loser pair, the persistent elitism of compact DE.
 
     Notes
     -----
@@ -55,7 +77,7 @@ class CAOA(Optimizer):
     name: ClassVar[str] = "caoa"
     description: ClassVar[str] = "compact AOA: one perturbation vector and one elite, 2 FEs per iteration"
     reference: ClassVar[str] = "Wang et al., Neural Comput. Appl. (2023), Algorithm 1"
-    params: ClassVar[dict[str, Param]] = {**COMPACT_PARAMS, **AOA_PARAMS}
+    params: ClassVar[dict[str, Param]] = {**COMPACT_PARAMS, **AOA_PARAMS, "variant": COMPACT_VARIANT}
     variant_impls: ClassVar[dict[str, str]] = {"authors": "pcaoa.optimizers.authors.caoa:CAOAAuthors"}
 
     @classmethod
@@ -90,10 +112,13 @@ class CAOA(Optimizer):
         r1, r2, r3 = self.rng.random((3, self.dim))
         x2 = self.clip(aoa_move(self.elite, self.lower, self.upper, moa(t, T, p["moa_min"], p["moa_max"]),
                                 mop(t, T, p["alpha"]), r1, r2, r3, mu=p["mu"], phase_rule=self.phase_rule))
-        f = yield np.stack([x1, x2])
-        w, l = (0, 1) if f[0] <= f[1] else (1, 0)
         X = np.stack([x1, x2])
-        self.m, self.s = update_pv(self.m, self.s, to_unit(X[w], self.lower, self.upper),
-                                   to_unit(X[l], self.lower, self.upper), p["n_p"])  # Eq. (12)-(13)
-        if f[w] < self.elite_f:
-            self.elite, self.elite_f = X[w].copy(), float(f[w])
+        f = yield X
+        w, l = (0, 1) if f[0] <= f[1] else (1, 0)
+        win, lose, f_win = X[w], X[l], float(f[w])
+        if p["variant"] == "elitist":  # SPEC §5.5: the PV learns from (better of the two, elite)
+            win, lose, _ = elitist_pair(win, lose, f_win, self.elite, self.elite_f)
+        self.m, self.s = update_pv(self.m, self.s, to_unit(win, self.lower, self.upper),
+                                   to_unit(lose, self.lower, self.upper), p["n_p"])  # Eq. (12)-(13)
+        if f_win < self.elite_f:
+            self.elite, self.elite_f = X[w].copy(), f_win

@@ -10,8 +10,8 @@ from numpy.typing import NDArray
 from ..errors import ParameterError
 from ..registry import register
 from .aoa import AOA_PARAMS, check_moa, resolve_phase_rule
-from .base import Float, Int, Optimizer, Param, Step
-from .caoa import COMPACT_PARAMS
+from .base import Choice, Float, Int, Optimizer, Param, Step
+from .caoa import COMPACT_PARAMS, COMPACT_VARIANT, elitist_pair
 from .compact import init_pv, sample_pv, update_pv
 from .operators import aoa_move, moa, mop
 
@@ -19,7 +19,7 @@ __all__ = ["PCAOA", "merge_modules"]
 
 
 def merge_modules(
-    U: NDArray[np.float64], f: NDArray[np.float64], s_min: float
+    U: NDArray[np.float64], f: NDArray[np.float64], s_min: float, rebuild: str = "mean"
 ) -> tuple[NDArray[np.float64], NDArray[np.float64], int]:
     """Build a module from pooled individuals (SPEC §5.3).
 
@@ -31,13 +31,16 @@ def merge_modules(
         Their objective values (``+inf`` marks individuals that were not evaluated).
     s_min
         Floor of the new standard deviation.
+    rebuild
+        ``"mean"`` (SPEC §5.3): the new mean is the kept individuals' mean;
+        ``"best"`` (SPEC §5.5 option): it is the best kept individual.
 
     Returns
     -------
     m, s, best
-        Mean and standard deviation of the kept individuals (those strictly better
-        than the mean fitness of the pool, at least the two best), and the index of
-        the best individual in ``U``.
+        Mean (or best, see ``rebuild``) and standard deviation of the kept
+        individuals (those strictly better than the mean fitness of the pool, at
+        least the two best), and the index of the best individual in ``U``.
     """
     order = np.argsort(f, kind="stable")
     finite = np.isfinite(f)
@@ -46,7 +49,7 @@ def merge_modules(
     if keep.size < 2:
         keep = order[:2]
     kept = U[keep]
-    m = kept.mean(axis=0)
+    m = kept.mean(axis=0) if rebuild == "mean" else U[order[0]].copy()
     s = np.maximum(kept.std(axis=0), s_min)
     return m, s, int(order[0])
 
@@ -75,9 +78,17 @@ class PCAOA(Optimizer):
     lam : float, default 10
     s_min : float, default 1e-3
         Floor of a rebuilt module's standard deviation.
-    moa_min, moa_max, alpha, mu, phase_rule, variant
-        As for :class:`~pcaoa.optimizers.aoa.AOA`. ``variant="authors"`` runs the
-        faithful port of the authors' ``PCAOA.m`` (SPEC §5.4).
+    moa_min, moa_max, alpha, mu, phase_rule
+        As for :class:`~pcaoa.optimizers.aoa.AOA`.
+    variant : {"paper", "authors", "elitist"}, default "paper"
+        ``"authors"`` runs the faithful port of the authors' ``PCAOA.m`` (SPEC §5.4).
+        ``"elitist"`` (beyond the paper, SPEC §5.5): in each module the better of the
+        PV sample and the AOA candidate competes with the module's elite, and the PV
+        is updated with that winner/loser pair (persistent elitism, as compact DE).
+    rebuild : {"mean", "best"}, default "mean"
+        Mean of a module rebuilt by a communication or the reinforced strategy: the
+        mean of the kept individuals (SPEC §5.3) or the best kept one (SPEC §5.5
+        option). Not used by ``variant="authors"`` (it raises there).
 
     Notes
     -----
@@ -110,13 +121,19 @@ class PCAOA(Optimizer):
         **COMPACT_PARAMS,
         "s_min": Float(1e-3, "floor of a rebuilt module's standard deviation", low=0.0, low_open=True),
         **AOA_PARAMS,
+        "variant": COMPACT_VARIANT,
+        "rebuild": Choice("mean", "centre of a rebuilt module: 'mean' of the kept individuals "
+                          "(SPEC §5.3) or the 'best' kept one (SPEC §5.5)", choices=("mean", "best")),
     }
     variant_impls: ClassVar[dict[str, str]] = {"authors": "pcaoa.optimizers.authors.pcaoa:PCAOAAuthors"}
 
     @classmethod
     def _check_params(cls, p: dict[str, Any]) -> None:
         check_moa(p)
-        if p["variant"] == "paper" and p["n_p"] < 2 * p["modules"]:
+        if p["variant"] == "authors" and p["rebuild"] != "mean":
+            raise ParameterError("rebuild applies to variant 'paper' or 'elitist'; the authors' code "
+                                 "has no rebuild step (drop rebuild or choose another variant)")
+        if p["variant"] != "authors" and p["n_p"] < 2 * p["modules"]:
             raise ParameterError(
                 f"n_p ({p['n_p']}) must be at least 2 * modules ({2 * p['modules']}) so that each "
                 "module has at least one sample besides its elite in a communication"
@@ -176,6 +193,8 @@ class PCAOA(Optimizer):
         first = (f1 <= f2)[:, None]
         win, lose = np.where(first, x1, x2), np.where(first, x2, x1)
         f_win = np.minimum(f1, f2)
+        if p["variant"] == "elitist":  # SPEC §5.5: the PV learns from (better of the two, elite)
+            win, lose, f_win = elitist_pair(win, lose, f_win, self.elite, self.elite_f)
         self.m, self.s = update_pv(self.m, self.s, self._unit(win), self._unit(lose), p["n_p"])  # Eq. (12)-(13)
         improved = f_win < self.elite_f
         self.elite[improved] = win[improved]
@@ -212,7 +231,7 @@ class PCAOA(Optimizer):
             b += b >= a  # a random module other than a
             pu = np.concatenate([U[a], U[b]])
             pf = np.concatenate([F[a], F[b]])
-            m, s, i = merge_modules(pu, pf, self.p["s_min"])
+            m, s, i = merge_modules(pu, pf, self.p["s_min"], self.p["rebuild"])
             new.append((m, s, pu[i], pf[i]))
         for a, (m, s, u, fu) in enumerate(new):
             self.m[a], self.s[a] = m, s
@@ -221,7 +240,7 @@ class PCAOA(Optimizer):
     def _reinforce(self, t: int) -> Step:
         pair = self.rng.choice(self.p["modules"], size=2, replace=False)
         U, F = yield from self._pool(pair)
-        m, s, i = merge_modules(U.reshape(-1, self.dim), F.reshape(-1), self.p["s_min"])
+        m, s, i = merge_modules(U.reshape(-1, self.dim), F.reshape(-1), self.p["s_min"], self.p["rebuild"])
         pert = 0.1 * (1.0 - t / self.max_iter)
         m = np.clip(m + self.rng.normal(0.0, 1.0, self.dim) * pert, -1.0, 1.0)
         s = np.maximum(s, pert)
