@@ -11,7 +11,8 @@ from hypothesis import strategies as st
 
 import pcaoa
 from pcaoa.errors import MissingDependencyError
-from pcaoa.optimizers.baselines import cma_default_popsize, distinct_others
+from pcaoa.optimizers.cmaes import cma_default_popsize
+from pcaoa.optimizers.de import distinct_others
 
 
 def _shifted_sphere(dim: int = 10, seed: int = 2024) -> pcaoa.Problem:
@@ -92,7 +93,7 @@ def test_de_population_follows_scipys_popsize_rule():
 
 def test_de_latin_hypercube_has_one_member_per_stratum():
     p = _shifted_sphere(6)
-    from pcaoa.optimizers.baselines import DE
+    from pcaoa.optimizers.de import DE
 
     opt = DE(p, max_iter=3, rng=1, pop_size=20)
     opt.ask()

@@ -19,7 +19,6 @@ single loop in :func:`pcaoa.minimize` does (SPEC §1, STYLE principle 3).
 from __future__ import annotations
 
 from collections.abc import Generator, Sequence
-from dataclasses import dataclass
 from typing import Any, ClassVar, Literal
 
 import numpy as np
@@ -27,6 +26,7 @@ from numpy.typing import NDArray
 
 from ..errors import ParameterError, ShapeError
 from ..problem import Problem
+from .params import Bool, Choice, Float, Int, Param
 
 __all__ = ["Optimizer", "PopulationOptimizer", "Param", "Int", "Float", "Choice", "Bool", "Step", "as_generator"]
 
@@ -46,80 +46,6 @@ def as_generator(rng: int | np.random.Generator | np.random.SeedSequence | None)
     if isinstance(rng, (int, np.integer)) and rng < 0:
         raise ParameterError(f"a seed must be a non-negative integer, got {rng}")
     return np.random.default_rng(rng)
-
-
-# --------------------------------------------------------------------------- params
-@dataclass(frozen=True)
-class Param:
-    """Declaration of one algorithm parameter: its default and what it accepts."""
-
-    default: Any
-    doc: str = ""
-
-    def check(self, name: str, value: Any) -> Any:
-        return value
-
-
-@dataclass(frozen=True)
-class Int(Param):
-    low: int | None = None
-    high: int | None = None
-
-    def check(self, name: str, value: Any) -> Any:
-        if isinstance(value, bool) or not isinstance(value, (int, np.integer)):
-            if isinstance(value, float) and value.is_integer():
-                value = int(value)
-            else:
-                raise ParameterError(f"parameter {name!r} must be an integer, got {value!r}")
-        value = int(value)
-        if self.low is not None and value < self.low:
-            raise ParameterError(f"parameter {name!r} must be >= {self.low}, got {value}")
-        if self.high is not None and value > self.high:
-            raise ParameterError(f"parameter {name!r} must be <= {self.high}, got {value}")
-        return value
-
-
-@dataclass(frozen=True)
-class Float(Param):
-    low: float | None = None
-    high: float | None = None
-    low_open: bool = False
-    high_open: bool = False
-
-    def check(self, name: str, value: Any) -> Any:
-        if isinstance(value, bool) or not isinstance(value, (int, float, np.integer, np.floating)):
-            raise ParameterError(f"parameter {name!r} must be a number, got {value!r}")
-        value = float(value)
-        if not np.isfinite(value):
-            raise ParameterError(f"parameter {name!r} must be finite, got {value}")
-        if self.low is not None and (value < self.low or (self.low_open and value == self.low)):
-            op = ">" if self.low_open else ">="
-            raise ParameterError(f"parameter {name!r} must be {op} {self.low}, got {value}")
-        if self.high is not None and (value > self.high or (self.high_open and value == self.high)):
-            op = "<" if self.high_open else "<="
-            raise ParameterError(f"parameter {name!r} must be {op} {self.high}, got {value}")
-        return value
-
-
-@dataclass(frozen=True)
-class Choice(Param):
-    choices: tuple[Any, ...] = ()
-
-    def check(self, name: str, value: Any) -> Any:
-        if value not in self.choices:
-            raise ParameterError(
-                f"parameter {name!r} must be one of {', '.join(map(repr, self.choices))}; "
-                f"got {value!r}"
-            )
-        return value
-
-
-@dataclass(frozen=True)
-class Bool(Param):
-    def check(self, name: str, value: Any) -> Any:
-        if not isinstance(value, (bool, np.bool_)):
-            raise ParameterError(f"parameter {name!r} must be True or False, got {value!r}")
-        return bool(value)
 
 
 # ------------------------------------------------------------------------ optimizer

@@ -14,51 +14,16 @@ References
 
 from __future__ import annotations
 
-from dataclasses import dataclass
-from typing import Any, ClassVar
+from typing import ClassVar
 
 import numpy as np
 from numpy.typing import NDArray
 
-from ..errors import ParameterError
 from ..registry import register
-from .base import Float, Int, Param, PopulationOptimizer, Step
+from .base import PopulationOptimizer, Step
+from .params import Float, FloatOrPair, Int, Param
 
 __all__ = ["PSO", "FloatOrPair", "inertia"]
-
-
-@dataclass(frozen=True)
-class FloatOrPair(Param):
-    """A number, or a ``(start, end)`` pair of numbers, each in ``[low, high)``/``[low, high]``.
-
-    A pair is returned as a tuple of two floats.
-    """
-
-    low: float | None = None
-    high: float | None = None
-    high_open: bool = False
-
-    def _one(self, name: str, v: Any) -> float:
-        if isinstance(v, bool) or not isinstance(v, (int, float, np.integer, np.floating)):
-            raise ParameterError(f"parameter {name!r} must be a number or a pair of numbers, got {v!r}")
-        v = float(v)
-        if not np.isfinite(v):
-            raise ParameterError(f"parameter {name!r} must be finite, got {v}")
-        if self.low is not None and v < self.low:
-            raise ParameterError(f"parameter {name!r} must be >= {self.low}, got {v}")
-        if self.high is not None and (v > self.high or (self.high_open and v == self.high)):
-            op = "<" if self.high_open else "<="
-            raise ParameterError(f"parameter {name!r} must be {op} {self.high}, got {v}")
-        return v
-
-    def check(self, name: str, value: Any) -> Any:
-        if isinstance(value, (tuple, list, np.ndarray)):
-            if len(value) != 2:
-                raise ParameterError(
-                    f"parameter {name!r} must be a number or a (start, end) pair, got {len(value)} values"
-                )
-            return (self._one(name, value[0]), self._one(name, value[1]))
-        return self._one(name, value)
 
 
 def inertia(w: float | tuple[float, float], t: int, T: int) -> float:
