@@ -1,4 +1,7 @@
-"""``pcaoa bench``: run a grid of algorithms × functions × dimensions × transforms × runs."""
+"""``pcaoa bench``: run a grid of algorithms × functions × dimensions × transforms × runs.
+
+``--suite bbob`` runs the 24 noiseless BBOB functions instead (:mod:`pcaoa.experiments.bbob`).
+"""
 
 from __future__ import annotations
 
@@ -46,19 +49,30 @@ def add_parser(sub: Any) -> None:
         description="Run every combination of the given algorithms, functions, dimensions and transforms, "
         "RUNS times each, under a protocol; store each finished run at once in OUT/runs.sqlite (re-running the "
         "same command resumes) and write OUT/runs.csv, OUT/summary.csv, OUT/report.md and convergence plots.")
-    p.add_argument("--algorithms", type=_names, required=True,
-                   help="comma-separated registered names; NAME:authors picks the authors' variant")
+    p.add_argument("--suite", choices=("classic", "bbob"), default="classic",
+                   help="classic: the paper's F1-F23 (default); bbob: the 24 noiseless BBOB functions through "
+                   "IOHexperimenter (pip install pcaoa[bbob]), fixed-target ECDF and ERT reports")
+    p.add_argument("--algorithms", type=_names, default=None,
+                   help="comma-separated registered names; NAME:authors picks the authors' variant "
+                   "(required for the classic suite; bbob default: every registered optimizer)")
     p.add_argument("--variant", choices=("paper", "authors", "both"), default="paper",
                    help="variant of every algorithm that has one (default paper)")
-    p.add_argument("--functions", type=_functions, required=True, help="e.g. F1,F5,F9 or F1-F13")
-    p.add_argument("--dims", type=_dims, default=[30], help="comma-separated dimensions (default 30)")
+    p.add_argument("--functions", type=_functions, default=None,
+                   help="e.g. F1,F5,F9 or F1-F13 (required for classic; bbob: F1-F24 are its f1-f24, default all)")
+    p.add_argument("--dims", type=_dims, default=None,
+                   help="comma-separated dimensions (default 30; bbob: 2,5,10,20)")
+    p.add_argument("--instances", type=_dims, default=None,
+                   help="bbob: comma-separated instances (default 1,2,3,4,5), one run each")
+    p.add_argument("--evals-per-dim", type=positive_int, default=None,
+                   help="bbob: budget of each run in FEs per dimension (default 1000)")
     p.add_argument("--transform", type=_names, default=["none"],
                    help=f"one or more of {', '.join(TRANSFORMS)} (default none)")
     p.add_argument("--protocol", choices=PROTOCOLS, default="paper",
                    help="paper: 500 iterations, FEs not matched; equal-fe: --evals FEs each (default paper)")
     p.add_argument("--evals", type=positive_int, default=None, help="FE budget of equal-fe (default 10000·D)")
     p.add_argument("--iterations", type=positive_int, default=None, help="iterations of the paper protocol (500)")
-    p.add_argument("--runs", type=positive_int, default=30, help="runs per cell (default 30)")
+    p.add_argument("--runs", type=positive_int, default=None,
+                   help="runs per cell (default 30; bbob: runs per instance, default 1)")
     p.add_argument("--seed", type=nonnegative_int, default=0, help="master seed (default 0)")
     p.add_argument("--workers", type=positive_int, default=None, help="local worker processes (default: all cores)")
     p.add_argument("--dask-scheduler", default=None, metavar="ADDR",
@@ -70,8 +84,71 @@ def add_parser(sub: Any) -> None:
     p.set_defaults(run=run)
 
 
+def _command() -> str:
+    from ..experiments.reproduce import command_line
+
+    argv = sys.argv[1:] if sys.argv and sys.argv[0].endswith(("pcaoa", "__main__.py")) else None
+    return command_line(argv) if argv else "pcaoa bench"
+
+
+def _run_bbob(args: argparse.Namespace) -> int:
+    import time
+
+    from ..errors import ParameterError
+    from ..experiments.bbob import BBOB_DIMS, BBOB_INSTANCES, DEFAULT_EVALS_PER_DIM, bbob_grid, bbob_problem
+    from ..experiments.bbob_report import write_bbob_report
+    from ..experiments.executors import run_experiment
+    from ..experiments.runner import parse_algorithms
+    from ..experiments.store import ResultStore
+    from ..registry import list_optimizers
+
+    if args.transform != ["none"] or args.protocol != "paper" or args.evals is not None or args.iterations:
+        raise ParameterError("--suite bbob takes no --transform, --protocol, --evals or --iterations: its "
+                             "budget is --evals-per-dim (FEs per dimension)")
+    fids = []
+    for name in args.functions or [f"F{i}" for i in range(1, 25)]:
+        if not (name[:1] in "fF" and name[1:].isdigit() and 1 <= int(name[1:]) <= 24):
+            raise ParameterError(f"--suite bbob functions are F1 ... F24, got {name!r}")
+        fids.append(int(name[1:]))
+    specs = parse_algorithms(args.algorithms or list_optimizers(), args.variant)
+    evals = args.evals_per_dim or DEFAULT_EVALS_PER_DIM
+    grid = bbob_grid(specs, fids=fids, dims=args.dims or BBOB_DIMS, instances=args.instances or BBOB_INSTANCES,
+                     repetitions=args.runs or 1, evals_per_dim=evals, master=args.seed)
+    out = Path(args.out)
+    t0 = time.perf_counter()
+    with ResultStore(out / "runs.sqlite") as store:
+        n = run_experiment(grid, store, workers=args.workers, dask_scheduler=args.dask_scheduler, quiet=args.quiet,
+                           label="bbob", factory=bbob_problem)
+        keys = {s.key for s in grid}
+        rows = [r for r in store.rows() if r["run_key"] in keys]
+    elapsed = time.perf_counter() - t0
+    labels = [s.label for s in specs]
+    header = ["# pcaoa bench --suite bbob", "", f"Command: `{_command()}`", "",
+              f"BBOB noiseless f{', f'.join(map(str, fids))} (IOHexperimenter), dimensions "
+              f"{', '.join(map(str, sorted({s.dim for s in grid})))}, instances "
+              f"{', '.join(map(str, args.instances or BBOB_INSTANCES))} ({args.runs or 1} run each), "
+              f"budget {evals}·D FEs, master seed {args.seed}; {len(rows)} runs, {n} computed by this call "
+              f"in {elapsed:.0f} s.", ""]
+    files, notes = write_bbob_report(rows, labels, out, header=header, plots=not args.no_plots)
+    for note in notes:
+        print(f"pcaoa bench: {note}", file=sys.stderr)
+    if not args.quiet:
+        for path in files:
+            print(path)
+    return 0
+
+
 def run(args: argparse.Namespace) -> int:
     from ..errors import MissingDependencyError, ParameterError
+
+    if args.suite == "bbob":
+        return _run_bbob(args)
+    if args.algorithms is None or args.functions is None:
+        raise ParameterError("the classic suite needs --algorithms NAME[,NAME...] and --functions F1[,F2...]")
+    if args.instances is not None or args.evals_per_dim is not None:
+        raise ParameterError("--instances and --evals-per-dim apply to --suite bbob only")
+    args.dims = args.dims or [30]
+    args.runs = args.runs or 30
     from ..experiments.executors import run_experiment
     from ..experiments.report import (
         convergence_curves,
@@ -81,7 +158,6 @@ def run(args: argparse.Namespace) -> int:
         write_runs_csv,
         write_summary_csv,
     )
-    from ..experiments.reproduce import command_line
     from ..experiments.runner import build_grid, parse_algorithms
     from ..experiments.store import ResultStore
 
@@ -103,8 +179,7 @@ def run(args: argparse.Namespace) -> int:
         raise ParameterError(f"--control {control!r} is not one of the algorithms run: {', '.join(labels)}")
     cells = summarize_rows(rows)
     written = [write_runs_csv(rows, out / "runs.csv"), write_summary_csv(cells, out / "summary.csv")]
-    argv = sys.argv[1:] if sys.argv and sys.argv[0].endswith(("pcaoa", "__main__.py")) else None
-    parts = ["# pcaoa bench", "", f"Command: `{command_line(argv) if argv else 'pcaoa bench'}`", "",
+    parts = ["# pcaoa bench", "", f"Command: `{_command()}`", "",
              f"Protocol `{args.protocol}`, {args.runs} runs per cell, master seed {args.seed}.", ""]
     for t in args.transform:
         parts += [f"## Transform `{t}`", "", paper_layout_md(cells, labels, transform=t,
