@@ -19,13 +19,28 @@ def test_plan_export_writes_every_format(tmp_path, capsys):
     assert (out / "plan.waypoints").read_text().startswith("QGC WPL 110")
 
 
-def test_plan_export_without_origin_fails_cleanly_and_keeps_the_plan(tmp_path, capsys):
+def test_plan_export_without_origin_fails_before_planning(tmp_path, capsys):
     out = tmp_path / "o"
     code = main(["plan", "-n", "20", "--no-plots", "--out", str(out), "--export", "kml", "--quiet"])
     assert code == 2
     err = capsys.readouterr().err.strip()
     assert "--origin" in err and len(err.splitlines()) == 1
-    assert (out / "plan.json").exists()  # what was computed is not lost
+    assert not out.exists()  # refused before any work
+
+
+@pytest.mark.parametrize("argv, msg", [(["--export", ""], "no export format"),
+                                       (["--export", "wpl", "--export-spacing", "1e-6"], "65535 items"),
+                                       (["--export", "wpl", "--cruise-speed", "-3"], "cruise speed")])
+def test_plan_refuses_bad_export_options_before_planning(tmp_path, capsys, argv, msg):
+    import time
+
+    out = tmp_path / "o"
+    t0 = time.perf_counter()
+    code = main(["plan", "--no-plots", "--out", str(out), "--origin", "46.5,7.5,1000", "--quiet", *argv])
+    assert code == 2 and time.perf_counter() - t0 < 5.0
+    err = capsys.readouterr().err.strip()
+    assert msg in err and len(err.splitlines()) == 1 and "Traceback" not in err
+    assert not out.exists()
 
 
 @pytest.mark.parametrize("fmt", ["shp", "kml,xyz"])

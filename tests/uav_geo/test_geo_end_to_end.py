@@ -29,7 +29,8 @@ def test_plan_certify_export_on_a_dem(tmp_path, hgt_bump):
     paths = export_files(plan, tmp_path, "all", stem="dem")
     assert [p.suffix for p in paths] == [".plan", ".waypoints", ".geojson", ".kml"]
     qgc = json.loads(paths[0].read_text())
-    items = qgc["mission"]["items"]
+    items = [it for it in qgc["mission"]["items"] if it["command"] in (16, 22)]  # take-off and waypoints
+    assert [it["command"] for it in qgc["mission"]["items"]][-1] == 20  # return to launch
     for it in items:  # AMSL waypoint >= terrain + clearance at its position
         lat, lon, alt = it["params"][4:]
         x, y = scen.geo.from_lonlat(lon, lat)
@@ -38,7 +39,7 @@ def test_plan_certify_export_on_a_dem(tmp_path, hgt_bump):
     assert len(gj["geometry"]["coordinates"]) == len(items)
     ET.fromstring(paths[3].read_bytes())
     mavwp = pytest.importorskip("pymavlink.mavwp")
-    assert mavwp.MAVWPLoader().load(str(paths[1])) == len(items) + 1
+    assert mavwp.MAVWPLoader().load(str(paths[1])) == len(qgc["mission"]["items"]) + 1  # + home
 
 
 def test_plan_paper_preset_and_export_with_origin(tmp_path):
@@ -55,5 +56,5 @@ def test_plan_paper_preset_and_export_with_origin(tmp_path):
     np.testing.assert_allclose(m.amsl, m.local[:, 2] + 500.0)
     paths = export_files(plan, tmp_path, ["wpl", "kml"], origin="46.5,7.25,500", spacing=10.0)
     mavwp = pytest.importorskip("pymavlink.mavwp")
-    assert mavwp.MAVWPLoader().load(str(paths[0])) == len(m.local) + 1
+    assert mavwp.MAVWPLoader().load(str(paths[0])) == len(m.local) + 3  # home, take-off, speed, wps 1.., RTL
     ET.fromstring(paths[1].read_bytes())

@@ -35,8 +35,9 @@ class _Hill:
         return {"kind": "stand-in"}
 
 
-def _scenario(clearance=2.0, threats=()):
-    return types.SimpleNamespace(name="hill", terrain=_Hill(), clearance=clearance, threats=threats, geo=None)
+def _scenario(clearance=2.0, threats=(), **kw):
+    return types.SimpleNamespace(name="hill", terrain=_Hill(), clearance=clearance, threats=threats, geo=None,
+                                 bounds=np.array([[0.0, 100.0], [0.0, 100.0], [0.0, 80.0]]), **kw)
 
 
 def _plan(agl=5.0, n=600):
@@ -50,8 +51,16 @@ def _plan(agl=5.0, n=600):
 ORIGIN = (46.5, 7.25, 1000.0)
 
 
+def _flown(m):
+    """The polyline the autopilot flies: the take-off point above the start, then waypoints 1.."""
+    poly = m.local.copy()
+    poly[0, 2] = m.takeoff_z
+    return poly
+
+
 def _legs_clear(m, scen, h=0.01):
-    for a, b in zip(m.local[:-1], m.local[1:], strict=True):
+    poly = _flown(m)
+    for a, b in zip(poly[:-1], poly[1:], strict=True):
         k = max(2, int(np.linalg.norm(b - a) / h))
         p = a + np.linspace(0, 1, k)[:, None] * (b - a)
         if np.any(p[:, 2] < scen.terrain.height(p[:, 0], p[:, 1]) + scen.clearance - 1e-9):
@@ -107,7 +116,7 @@ def test_analytic_scenario_needs_an_origin():
 
 def test_infeasible_plans_are_refused_unless_forced():
     p = _plan(agl=1.0)  # below the 2 m clearance
-    with pytest.raises(ExportError, match="not clear"):
+    with pytest.raises(ExportError, match="break a limit"):
         build_mission(p, origin=ORIGIN, scenario=_scenario())
     m = build_mission(p, origin=ORIGIN, scenario=_scenario(), force=True)
     assert not m.report["legs_clear"] and m.report["min_leg_margin"] < 0
@@ -119,11 +128,12 @@ def test_infeasible_plans_are_refused_unless_forced():
 def test_threat_cylinders_count_in_the_leg_check():
     # the diagonal passes 1.41 from (25, 27): inside a 1.5 cylinder reaching 100, above one topping out at 3
     tall = types.SimpleNamespace(x=25.0, y=27.0, radius=1.5, top=100.0)
-    with pytest.raises(ExportError, match="not clear"):
+    with pytest.raises(ExportError, match="break a limit"):
         build_mission(_plan(), spacing=50.0, origin=ORIGIN, scenario=_scenario(threats=(tall,)))
     low = types.SimpleNamespace(x=25.0, y=27.0, radius=1.5, top=3.0)
     m = build_mission(_plan(), spacing=50.0, origin=ORIGIN, scenario=_scenario(threats=(low,)))
     assert m.report["legs_clear"]
+    assert m.fence["circles"] == [] and m.fence["skipped"][0]["threat"] == 0  # flown over: no 2-D fence circle
 
 
 def test_bad_options():
@@ -147,6 +157,12 @@ def mission():
     return build_mission(_plan(), spacing=20.0, origin=ORIGIN, scenario=_scenario())
 
 
+def _expected_commands(m, end="rtl"):
+    """Take-off, speed, waypoints 1.., end item."""
+    tail = {"rtl": [20], "land": [21], "loiter": [17], "none": []}[end]
+    return [22, 178] + [16] * (len(m.local) - 1) + tail
+
+
 @pytest.mark.parametrize("altitude, frame", [("amsl", 0), ("relative", 3), ("terrain", 10)])
 def test_wpl_loads_with_pymavlink(tmp_path, altitude, frame):
     mavwp = pytest.importorskip("pymavlink.mavwp")
@@ -156,24 +172,145 @@ def test_wpl_loads_with_pymavlink(tmp_path, altitude, frame):
     p = tmp_path / "m.waypoints"
     p.write_text(text)
     loader = mavwp.MAVWPLoader()
-    assert loader.load(str(p)) == len(m.local) + 1
+    cmds = _expected_commands(m)
+    assert loader.load(str(p)) == len(cmds) + 1
     home = loader.wp(0)
     assert (home.seq, home.frame, home.command, home.current) == (0, 0, 16, 1)
     assert (home.x, home.y, home.z) == pytest.approx((m.home[0], m.home[1], m.home[2]), abs=1e-6)
-    for i in range(len(m.local)):
-        w = loader.wp(i + 1)
-        assert w.seq == i + 1 and w.frame == frame and w.autocontinue == 1
-        assert w.command == (22 if i == 0 else 16)
+    got = [loader.wp(i) for i in range(1, len(cmds) + 1)]
+    assert [w.command for w in got] == cmds and all(w.autocontinue == 1 for w in got)
+    assert [w.seq for w in got] == list(range(1, len(cmds) + 1))
+    to, speed = got[0], got[1]
+    # take-off above the start, to the first waypoint's altitude (not the start's own)
+    assert to.frame == frame and (to.x, to.y) == pytest.approx((m.lat[0], m.lon[0]), abs=2e-8)
+    assert to.z == pytest.approx(max(m.alt[0], m.alt[1]), abs=1e-3)
+    assert (speed.frame, speed.param1, speed.param2) == (2, 1.0, pytest.approx(m.cruise_speed))
+    for i, w in enumerate(got[2:-1], start=1):
+        assert w.frame == frame
         assert (w.x, w.y) == pytest.approx((m.lat[i], m.lon[i]), abs=2e-8)
         assert w.z == pytest.approx(m.alt[i], abs=1e-3)
+    assert got[-1].command == 20 and got[-1].frame == 2
+
+
+def test_takeoff_goes_to_the_first_waypoints_height_and_that_leg_is_checked():
+    # the path climbs steeply from 1 m above the start: the take-off must reach waypoint 1's height
+    t = np.linspace(0.0, 1.0, 600)
+    x = y = 100.0 * t
+    z = _Hill().height(x, y) + 5.0 + 20.0 * np.minimum(t / 0.1, 1.0)
+    z[0] = 3.0
+    plan = {"scenario": "hill", "feasible": True, "path": np.column_stack([x, y, z]).tolist()}
+    m = build_mission(plan, spacing=15.0, origin=ORIGIN, scenario=_scenario(), altitude="terrain")
+    assert m.takeoff_z == pytest.approx(max(m.local[0, 2], m.local[1, 2]))
+    assert m.takeoff_alt == pytest.approx(m.alt[1]) and m.takeoff_alt > 10.0 and m.local[0, 2] == pytest.approx(3.0)
+    assert _legs_clear(m, _scenario())
+    # with an altitude band, the level leg from the take-off point must stay in the band too
+    tight = _scenario(agl_max=26.0)
+    mb = build_mission(plan, spacing=15.0, origin=ORIGIN, scenario=tight)
+    poly = _flown(mb)
+    for a, b in zip(poly[:-1], poly[1:], strict=True):
+        p = a + np.linspace(0, 1, 200)[:, None] * (b - a)
+        assert np.all(p[:, 2] - _Hill().height(p[:, 0], p[:, 1]) <= 26.0 + 1e-9)
+
+
+@pytest.mark.parametrize("end, cmd", [("rtl", 20), ("land", 21), ("loiter", 17), ("none", None)])
+def test_end_items(end, cmd):
+    m = build_mission(_plan(), spacing=20.0, origin=ORIGIN, scenario=_scenario(), end=end, altitude="relative")
+    items = json.loads(render(m, "qgc-plan"))["mission"]["items"]
+    assert [it["command"] for it in items] == _expected_commands(m, end)
+    last = items[-1]
+    if cmd == 20:
+        assert last["frame"] == 2 and "Altitude" not in last
+    elif cmd is not None:
+        assert last["params"][4:6] == pytest.approx([m.lat[-1], m.lon[-1]], abs=1e-8)  # at the goal
+        want = m.ground[-1] - m.home[2] if end == "land" else m.alt[-1]
+        assert last["params"][6] == pytest.approx(want, abs=1e-3)
+    with pytest.raises(ExportError, match="end item"):
+        build_mission(_plan(), origin=ORIGIN, scenario=_scenario(), end="crash")
+
+
+def test_geofence_from_the_box_and_the_threats():
+    far = types.SimpleNamespace(x=80.0, y=20.0, radius=6.0, top=100.0)
+    m = build_mission(_plan(), spacing=20.0, origin=ORIGIN, scenario=_scenario(threats=(far,)), cruise_speed=7.5)
+    doc = json.loads(render(m, "qgc-plan"))
+    fence = doc["geoFence"]
+    assert fence["version"] == 2 and len(fence["polygons"]) == 1 and len(fence["circles"]) == 1
+    poly = fence["polygons"][0]
+    assert poly["inclusion"] is True and poly["version"] == 1 and len(poly["polygon"]) == 4
+    geo = enu_georef(*ORIGIN)
+    corners = [(0, 100), (100, 100), (100, 0), (0, 0)]  # NW, NE, SE, SW: clockwise on a map
+    for (lat, lon), (cx, cy) in zip(poly["polygon"], corners, strict=True):
+        x, y = geo.from_lonlat(lon, lat)
+        assert (float(x), float(y)) == pytest.approx((cx, cy), abs=1e-3)
+    lat, lon = np.array(poly["polygon"]).T
+    area2 = np.sum(lon * np.roll(lat, -1) - np.roll(lon, -1) * lat)  # shoelace in (lon, lat): < 0 = clockwise
+    assert area2 < 0
+    circ = fence["circles"][0]
+    assert circ["inclusion"] is False and circ["version"] == 1 and circ["circle"]["radius"] == 6.0
+    x, y = geo.from_lonlat(circ["circle"]["center"][1], circ["circle"]["center"][0])
+    assert (float(x), float(y)) == pytest.approx((80.0, 20.0), abs=1e-3)
+    assert doc["mission"]["cruiseSpeed"] == 7.5 and doc["mission"]["hoverSpeed"] == 7.5
+    speed = doc["mission"]["items"][1]
+    assert speed["command"] == 178 and speed["params"][:2] == [1, 7.5]
+
+
+def test_spacings_beyond_the_item_limit_are_refused_before_any_work():
+    import time
+
+    from pcaoa.uav.export import MAX_MISSION_ITEMS, preflight
+
+    t0 = time.perf_counter()
+    for sp in (1e-9, 1e-6, 100.0 * math.sqrt(2) * 1.1 / MAX_MISSION_ITEMS):
+        with pytest.raises(ExportError, match="65535 items"):
+            build_mission(_plan(), spacing=sp, origin=ORIGIN, scenario=_scenario())
+    assert time.perf_counter() - t0 < 1.0
+    scen = types.SimpleNamespace(start=np.zeros(3), goal=np.array([3000.0, 4000.0, 0.0]), geo=None)
+    with pytest.raises(ExportError, match="at least 0.0763"):
+        preflight(scen, "wpl", origin=ORIGIN, spacing=0.05)
+    preflight(scen, "wpl", origin=ORIGIN, spacing=1.0)
+    for bad in ("", " , "):
+        with pytest.raises(ExportError, match="no export format"):
+            preflight(scen, bad, origin=ORIGIN)
+    with pytest.raises(ExportError, match="--origin"):
+        preflight(scen, "kml")
+    with pytest.raises(ExportError, match="cruise speed"):
+        preflight(scen, "kml", origin=ORIGIN, cruise_speed=0.0)
+
+
+def test_hand_edited_plans_are_rechecked_for_climb_and_turn_limits():
+    # a plan that climbs at about 45 degrees over its first 10 m, under a 30 degree climb limit
+    t = np.linspace(0.0, 1.0, 800)
+    x = y = 100.0 * t
+    z = _Hill().height(x, y) + 5.0 + np.minimum(100 * np.sqrt(2) * t, 14.0)
+    plan = {"scenario": "hill", "feasible": True, "path": np.column_stack([x, y, z]).tolist()}
+    lim = types.SimpleNamespace(max_climb_deg=30.0, max_turn_deg=None)
+    with pytest.raises(ExportError, match="steepest climb"):
+        build_mission(plan, origin=ORIGIN, scenario=_scenario(limits=lim))
+    m = build_mission(plan, origin=ORIGIN, scenario=_scenario(limits=lim), force=True)
+    assert not m.report["legs_clear"] and m.report["max_climb_deg"] > 30.0
+    # a sharp corner in the ground track under a 30 degree turn limit
+    corner = np.array([[0.0, 0.0, 50.0], [50.0, 0.0, 50.0], [50.0, 50.0, 50.0]])
+    plan2 = {"scenario": "hill", "feasible": True, "path": corner.tolist()}
+    turn = types.SimpleNamespace(max_climb_deg=None, max_turn_deg=30.0)
+    with pytest.raises(ExportError, match="sharpest turn 90"):
+        build_mission(plan2, origin=ORIGIN, scenario=_scenario(limits=turn))
+    assert build_mission(plan2, origin=ORIGIN, scenario=_scenario()).report["legs_clear"]
+
+
+def test_synthetic_terrain_is_recorded_in_the_files(mission):
+    assert mission.synthetic and mission.report["warnings"]
+    assert "synthetic" in json.loads(render(mission, "qgc-plan"))["pcaoa"]["warning"]
+    assert "synthetic" in json.loads(render(mission, "geojson"))["properties"]["warning"]
+    assert "synthetic" in render(mission, "kml")
 
 
 @pytest.mark.parametrize("altitude", ["amsl", "relative", "terrain"])
-def test_qgc_plan_has_the_required_fields(altitude):
+def test_qgc_plan_has_the_documented_structure(altitude):
     m = build_mission(_plan(), spacing=20.0, origin=ORIGIN, scenario=_scenario(), altitude=altitude)
     doc = json.loads(render(m, "qgc-plan", firmware="ardupilot", vehicle="fixed-wing"))
+    # QGroundControl Developer Guide, "Plan File Format": the top level, mission, geoFence, rallyPoints
     assert doc["fileType"] == "Plan" and doc["version"] == 1 and doc["groundStation"] == "QGroundControl"
     assert doc["geoFence"]["version"] == 2 and doc["rallyPoints"]["version"] == 2
+    assert set(doc["geoFence"]) == {"circles", "polygons", "version"}
     mis = doc["mission"]
     for key in ("version", "firmwareType", "globalPlanAltitudeMode", "vehicleType", "cruiseSpeed", "hoverSpeed",
                 "items", "plannedHomePosition"):
@@ -182,15 +319,18 @@ def test_qgc_plan_has_the_required_fields(altitude):
     assert mis["globalPlanAltitudeMode"] == {"amsl": 2, "relative": 1, "terrain": 4}[altitude]
     assert mis["plannedHomePosition"] == pytest.approx(list(m.home), abs=1e-6)
     items = mis["items"]
-    assert len(items) == len(m.local)
-    assert [it["command"] for it in items] == [22] + [16] * (len(items) - 1)
+    assert [it["command"] for it in items] == _expected_commands(m)
     assert [it["doJumpId"] for it in items] == list(range(1, len(items) + 1))
     frame = {"amsl": 0, "relative": 3, "terrain": 10}[altitude]
-    for it, lat, lon, a in zip(items, m.lat, m.lon, m.alt, strict=True):
+    nav = [it for it in items if it["command"] in (16, 22)]
+    lats = np.concatenate([[m.lat[0]], m.lat[1:]])
+    alts = np.concatenate([[m.takeoff_alt], m.alt[1:]])
+    for it, lat, lon, a in zip(nav, lats, m.lon, alts, strict=True):
         assert it["type"] == "SimpleItem" and it["autoContinue"] is True and it["frame"] == frame
         assert len(it["params"]) == 7 and it["params"][3] is None
         assert it["params"][4:6] == pytest.approx([lat, lon], abs=1e-8)
         assert a <= it["params"][6] <= a + 1e-3 and it["Altitude"] == it["params"][6]  # rounded up to the mm
+        assert it["AltitudeMode"] == mis["globalPlanAltitudeMode"]
 
 
 def test_geojson_is_rfc7946(mission):
@@ -198,10 +338,16 @@ def test_geojson_is_rfc7946(mission):
     assert doc["type"] == "Feature" and doc["geometry"]["type"] == "LineString"
     coords = np.asarray(doc["geometry"]["coordinates"])
     assert coords.shape == (len(mission.local), 3)
+    lon, lat, amsl = mission.track()
     assert np.all((coords[:, 0] >= -180) & (coords[:, 0] <= 180) & (coords[:, 1] >= -90) & (coords[:, 1] <= 90))
     np.testing.assert_allclose(coords[:, 0], mission.lon, atol=1e-8)  # longitude first
     np.testing.assert_allclose(coords[:, 1], mission.lat, atol=1e-8)
-    np.testing.assert_allclose(coords[:, 2], mission.amsl, atol=1e-3)
+    props = doc["properties"]
+    if props["ellipsoidal"]:
+        assert "ellipsoid" in props["altitude_reference"]
+    else:  # no geoid model: the altitudes are AMSL, and the Feature says so
+        np.testing.assert_allclose(coords[:, 2], amsl, atol=1e-3)
+        assert "NOT above the WGS 84 ellipsoid" in props["altitude_reference"]
     bb = doc["bbox"]
     assert len(bb) == 6 and bb[0] <= coords[:, 0].min() and bb[3] >= coords[:, 0].max()
     assert isinstance(doc["properties"], dict)
@@ -219,7 +365,8 @@ def test_kml_parses_with_matching_altitude_mode(altitude, mode):
     pts = np.array([[float(v) for v in c.split(",")] for c in ls.find("k:coordinates", ns).text.split()])
     np.testing.assert_allclose(pts[:, 0], m.lon, atol=1e-8)
     np.testing.assert_allclose(pts[:, 1], m.lat, atol=1e-8)
-    expect = m.amsl if mode == "absolute" else m.amsl - m.ground
+    _, _, amsl = m.track()
+    expect = amsl if mode == "absolute" else amsl - m.ground
     np.testing.assert_allclose(pts[:, 2], expect, atol=1e-3)
 
 

@@ -41,12 +41,13 @@ def test_cli_exports_an_analytic_plan_with_origin(tmp_path, capsys):
     assert main(["export", str(plan), "--format", "wpl"]) == 2
     assert "--origin LAT,LON,ALT" in capsys.readouterr().err
     assert main(["export", str(plan), "--format", "all", "--origin", "46.5,7.25,500", "--spacing", "30"]) == 0
-    out = capsys.readouterr().out
-    assert "inserted" in out
+    cap = capsys.readouterr()
+    assert "inserted" in cap.out
+    assert "synthetic terrain" in cap.err  # an analytic terrain at a real origin: warned
     for ext in (".plan", ".waypoints", ".geojson", ".kml"):
         assert (tmp_path / f"plan{ext}").stat().st_size > 0
     doc = json.loads((tmp_path / "plan.plan").read_text())
-    alts = [it["params"][6] for it in doc["mission"]["items"]]
+    alts = [it["params"][6] for it in doc["mission"]["items"] if it["command"] in (16, 22)]
     assert min(alts) >= 500.0 + 5.0 - 1e-9  # AMSL = z + ALT
     assert main(["export", str(plan), "-f", "geojson", "--origin", "46.5,7.25,500", "--out", "-"]) == 0
     assert json.loads(capsys.readouterr().out)["geometry"]["type"] == "LineString"
@@ -78,13 +79,32 @@ def test_cli_exports_a_dem_plan(tmp_path, hgt_bump, capsys):
     n = loader.load(str(tmp_path / "m.waypoints"))
     assert n >= 2 + 1
     dem = DEMTerrain.from_file(hgt_bump, resolution=300.0)
-    for i in range(1, n):
+    cmds = [loader.wp(i).command for i in range(1, n)]
+    assert cmds[:2] == [22, 178] and set(cmds[2:-1]) == {16} and cmds[-1] == 20
+    for i in [1, *range(3, n - 1)]:
         w = loader.wp(i)
-        assert w.frame == 0 and w.command == (22 if i == 1 else 16)
+        assert w.frame == 0
         x, y = scen.geo.from_lonlat(w.y, w.x)
         assert w.z >= float(dem.height(x, y)) + 40.0 - 1e-6  # AMSL >= terrain + clearance
     lon, lat = scen.geo.to_lonlat(scen.goal[0], scen.goal[1])
-    last = loader.wp(n - 1)
+    last = loader.wp(n - 2)
     assert (last.x, last.y) == pytest.approx((float(lat), float(lon)), abs=1e-7)
     assert main(["export", str(plan), "-f", "wpl", "--origin", "1,2,3"]) == 2
     assert "already georeferenced" in capsys.readouterr().err
+
+
+def test_cli_refuses_huge_item_counts_and_empty_formats_before_work(tmp_path, capsys):
+    scen = scenario_mod.scenario_from_dict(_analytic_doc())
+    plan = tmp_path / "plan.json"
+    plan.write_text(json.dumps(_hugging_plan(scen, agl=3.0)))
+    for sp in ("1e-9", "1e-6"):
+        assert main(["export", str(plan), "-f", "wpl", "--origin", "46.5,7.25,500", "--spacing", sp]) == 2
+        err = capsys.readouterr().err
+        assert "65535 items" in err and len(err.strip().splitlines()) == 1
+    assert main(["export", str(plan), "-f", "", "--origin", "46.5,7.25,500"]) == 2
+    assert "no export format" in capsys.readouterr().err
+    assert not list(tmp_path.glob("plan.*[!n]"))  # nothing but plan.json
+    assert main(["export", str(plan), "-f", "qgc-plan", "--origin", "46.5,7.25,500", "--end", "loiter",
+                 "--cruise-speed", "6"]) == 0
+    doc = json.loads((tmp_path / "plan.plan").read_text())
+    assert doc["mission"]["items"][-1]["command"] == 17 and doc["mission"]["cruiseSpeed"] == 6.0

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import argparse
-import json
 import sys
 from pathlib import Path
 from typing import Any
@@ -11,77 +10,105 @@ from typing import Any
 from . import CliError
 
 
+def add_mission_options(p: argparse.ArgumentParser, *, prefix: str = "") -> None:
+    """The mission options shared by ``pcaoa export`` and ``pcaoa plan --export``.
+
+    ``prefix`` names the spacing flag (``--spacing`` here, ``--export-spacing`` for ``plan``).
+    """
+    from ..uav.export import ALTITUDE_MODES, END_ITEMS
+
+    p.add_argument("--altitude", choices=ALTITUDE_MODES, default="amsl",
+                   help="altitude reference: amsl (frame 0, default), relative to home (frame 3), "
+                   "terrain (frame 10)")
+    p.add_argument(f"--{prefix}spacing", dest="spacing", type=float, default=None, metavar="METRES",
+                   help="largest distance between waypoints along the path (default: path length / 40; at most "
+                   "65,535 mission items)")
+    p.add_argument("--origin", default=None, metavar="LAT,LON,ALT",
+                   help="geographic anchor of an analytic scenario's (0, 0, 0) (x east, y north, metres)")
+    p.add_argument("--end", choices=END_ITEMS, default="rtl",
+                   help="item after the last waypoint: return to launch (default), land or loiter at the goal, none")
+    p.add_argument("--cruise-speed", type=float, default=None, metavar="M/S",
+                   help="speed written into the mission (default: the scenario vehicle's, else 10 m/s)")
+
+
+def mission_kwargs(args: argparse.Namespace) -> dict[str, Any]:
+    """:func:`pcaoa.uav.export.build_mission` keywords from the options of :func:`add_mission_options`."""
+    return {"altitude": args.altitude, "spacing": args.spacing, "origin": args.origin, "end": args.end,
+            "cruise_speed": args.cruise_speed}
+
+
 def add_parser(sub: Any) -> None:
-    from ..uav.export import ALTITUDE_MODES, FIRMWARE, FORMATS, VEHICLE
+    from ..uav.export import FIRMWARE, FORMATS, VEHICLE_TYPES
 
     p = sub.add_parser(
         "export",
         help="write a plan as a QGroundControl .plan, QGC WPL 110, GeoJSON or KML mission",
-        description="Turn a plan.json (written by pcaoa plan) into a mission file. Waypoints follow the dense "
-        "path at --spacing; every straight leg between waypoints is checked densely against terrain + "
-        "clearance, and waypoints are inserted until all legs are clear. DEM scenarios are georeferenced; "
-        "analytic ones need --origin LAT,LON,ALT (x east, y north in metres, AMSL = z + ALT).",
+        description="Turn a plan.json (written by pcaoa plan) into a mission file: take-off to the first "
+        "waypoint's height, waypoints along the dense path at --spacing, an end item (--end), and in .plan a "
+        "geofence. Every straight leg is rechecked densely against terrain + clearance, threats, the altitude "
+        "band and the climb and turn limits, and waypoints are inserted until all legs pass. DEM scenarios are "
+        "georeferenced; analytic ones need --origin LAT,LON,ALT (x east, y north in metres, AMSL = z + ALT).",
     )
     p.add_argument("plan", help="plan.json written by pcaoa plan")
     p.add_argument("--format", "-f", required=True, metavar="FORMAT",
                    help=f"one of {', '.join(FORMATS)}, a comma-separated list, or all")
-    p.add_argument("--altitude", choices=ALTITUDE_MODES, default="amsl",
-                   help="altitude reference: amsl (frame 0, default), relative to home (frame 3), "
-                   "terrain (frame 10)")
-    p.add_argument("--spacing", type=float, default=None, metavar="METRES",
-                   help="largest distance between waypoints along the path (default: path length / 40)")
-    p.add_argument("--origin", default=None, metavar="LAT,LON,ALT",
-                   help="geographic anchor of an analytic scenario's (0, 0, 0)")
+    add_mission_options(p)
     p.add_argument("--out", "-o", default=None, metavar="FILE",
                    help="output file (one format), folder (several), or - for standard output "
                    "(default: next to the plan, with the format's extension)")
     p.add_argument("--firmware", default="px4", help=f"qgc-plan firmwareType: {', '.join(FIRMWARE)} (default px4)")
     p.add_argument("--vehicle", default="quadrotor",
-                   help=f"qgc-plan vehicleType: {', '.join(VEHICLE)} (default quadrotor)")
+                   help=f"qgc-plan vehicleType: {', '.join(VEHICLE_TYPES)} (default quadrotor)")
     p.add_argument("--force", action="store_true", help="export even if the plan or a leg is not clear")
     p.set_defaults(run=run)
 
 
-def _read_plan(path: Path) -> dict[str, Any]:
-    try:
-        doc = json.loads(path.read_text(encoding="utf-8"))
-    except json.JSONDecodeError as exc:
-        raise CliError(f"{path} is not JSON ({exc}); give a plan.json written by pcaoa plan") from None
-    if not isinstance(doc, dict) or "path" not in doc:
-        raise CliError(f"{path} is not a plan (no 'path'); give a plan.json written by pcaoa plan")
-    return doc
+def print_warnings(report: dict[str, Any]) -> None:
+    """The mission's warnings (synthetic terrain, legs not clear under --force), one line each on stderr."""
+    for w in report.get("warnings", []):
+        print(f"pcaoa: warning: {w}", file=sys.stderr)
+    if not report.get("legs_clear", True):
+        print("pcaoa: warning: some legs break a limit (terrain + clearance, threats, band, climb or turn; --force)",
+              file=sys.stderr)
+
+
+def summary(report: dict[str, Any]) -> str:
+    return (f"{report['waypoints']} waypoints ({report['inserted']} inserted for clear legs), min leg clearance "
+            f"{report['min_leg_clearance']:.3f}, altitude {report['altitude']} (frame {report['frame']}), "
+            f"take-off to z {report['takeoff_z']:.2f}, end {report['end']}, geofence "
+            f"{report['fence']['circles']} circle(s)")
 
 
 def run(args: argparse.Namespace) -> int:
-    from ..uav.export import FORMATS, build_mission, parse_formats, render
+    from ..uav.export import FORMATS, build_mission, parse_formats, read_plan, render
 
     plan_path = Path(args.plan)
-    plan = _read_plan(plan_path)
     formats = parse_formats(args.format)
-    mission = build_mission(plan, altitude=args.altitude, spacing=args.spacing, origin=args.origin,
-                            force=args.force, base_dir=plan_path.parent)
+    if args.out == "-" and len(formats) != 1:
+        raise CliError("--out - (standard output) takes a single --format")
+    plan = read_plan(plan_path)
+    mission = build_mission(plan, force=args.force, base_dir=plan_path.parent, **mission_kwargs(args))
     opts = {"firmware": args.firmware, "vehicle": args.vehicle}
+    texts = [(f, render(mission, f, **{k: v for k, v in opts.items() if k in FORMATS[f].options}))
+             for f in formats]
     rep = mission.report
-    summary = (f"{rep['waypoints']} waypoints ({rep['inserted']} inserted for clear legs), min leg clearance "
-               f"{rep['min_leg_clearance']:.3f}, altitude {rep['altitude']} (frame {rep['frame']})")
+    print_warnings(rep)
     if args.out == "-":
-        if len(formats) != 1:
-            raise CliError("--out - (standard output) takes a single --format")
-        sys.stdout.write(render(mission, formats[0], **(opts if formats[0] == "qgc-plan" else {})))
-        print(f"pcaoa export: {summary}", file=sys.stderr)
+        sys.stdout.write(texts[0][1])
+        print(f"pcaoa export: {summary(rep)}", file=sys.stderr)
         return 0
     if args.out is None:
-        targets = [plan_path.with_suffix(FORMATS[f]) for f in formats]
+        targets = [plan_path.with_suffix(FORMATS[f].extension) for f in formats]
     elif len(formats) == 1 and not Path(args.out).is_dir():
         targets = [Path(args.out)]
     else:
         out = Path(args.out)
+        if out.exists() and not out.is_dir():
+            raise CliError(f"--out {out} is a file; several formats need a folder")
         out.mkdir(parents=True, exist_ok=True)
-        targets = [out / (plan_path.stem + FORMATS[f]) for f in formats]
-    for f, target in zip(formats, targets, strict=True):
-        target.write_text(render(mission, f, **(opts if f == "qgc-plan" else {})), encoding="utf-8")
+        targets = [out / (plan_path.stem + FORMATS[f].extension) for f in formats]
+    for (f, text), target in zip(texts, targets, strict=True):
+        target.write_text(text, encoding="utf-8")
         print(f"wrote {target} ({f})")
-    print(summary)
-    if not rep["legs_clear"]:
-        print("warning: some legs are NOT clear of terrain + clearance (--force)", file=sys.stderr)
+    print(summary(rep))
     return 0

@@ -42,12 +42,9 @@ def add_parser(sub: Any) -> None:
     p.add_argument("--export", default=None, metavar="FORMATS",
                    help="also write mission files: qgc-plan, wpl, geojson, kml (comma-separated) or all; "
                    "analytic scenarios need --origin")
-    p.add_argument("--altitude", choices=("amsl", "relative", "terrain"), default="amsl",
-                   help="altitude reference of exported waypoints (default: amsl)")
-    p.add_argument("--origin", default=None, metavar="LAT,LON,ALT",
-                   help="geographic anchor of an analytic scenario for --export (x east, y north, metres)")
-    p.add_argument("--export-spacing", type=float, default=None, metavar="METRES",
-                   help="waypoint spacing along the path for --export (default: length / 40)")
+    from .export import add_mission_options
+
+    add_mission_options(p, prefix="export-")  # --altitude, --export-spacing, --origin, --end, --cruise-speed
     p.add_argument("--json", action="store_true", help="print the plan JSON to stdout")
     p.add_argument("--quiet", "-q", action="store_true", help="print nothing but errors (and --json)")
     p.set_defaults(run=run)
@@ -72,9 +69,14 @@ def parse_params(items: list[str]) -> dict[str, Any]:
 def run(args: argparse.Namespace) -> int:
     from ..uav.planner import plan
     from ..uav.scenario import load_scenario
+    from .export import mission_kwargs, print_warnings
 
     scenario = load_scenario(args.scenario)
     params = parse_params(args.param)
+    if args.export is not None:  # refuse bad export options before planning
+        from ..uav.export import preflight
+
+        preflight(scenario, args.export, **mission_kwargs(args))
     result = plan(scenario, args.algorithm, seed=args.seed, max_iter=args.iterations, n_control=args.control_points,
                   time_limit=args.time_limit, kind=args.spline, **params)
     doc = result.to_dict()
@@ -90,11 +92,12 @@ def run(args: argparse.Namespace) -> int:
         from ..viz.uav import write_plan_figures
 
         files += write_plan_figures(result, out)
-    if args.export:
+    if args.export is not None:
         from ..uav.export import export_files
 
-        files += export_files(doc, out, args.export, stem="plan", altitude=args.altitude, origin=args.origin,
-                              spacing=args.export_spacing, scenario=scenario)
+        report: dict[str, Any] = {}
+        files += export_files(result, out, args.export, stem="plan", report=report, **mission_kwargs(args))
+        print_warnings(report)
     if args.json:
         json.dump(doc, sys.stdout)
         sys.stdout.write("\n")

@@ -1,0 +1,297 @@
+"""Mission file formats: one registry ``{name: extension, writer, options}`` (see :mod:`pcaoa.uav.export`)."""
+
+from __future__ import annotations
+
+import json
+import math
+import warnings
+import xml.etree.ElementTree as ET
+from collections.abc import Callable
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from .mission import MAV_FRAME, SYNTHETIC_NOTE, ExportError, Mission
+
+__all__ = ["ExportFormat", "FORMATS", "register_format", "render", "parse_formats", "mission_items",
+           "ellipsoidal_heights", "FIRMWARE", "VEHICLE_TYPES", "QGC_ALT_MODE"]
+
+#: QGroundControl's AltitudeMode enum (Mixed 0, Relative 1, Absolute 2, CalcAboveTerrain 3, TerrainFrame 4)
+QGC_ALT_MODE = {"amsl": 2, "relative": 1, "terrain": 4}
+KML_ALT_MODE = {"amsl": "absolute", "relative": "absolute", "terrain": "relativeToGround"}
+#: MAV_CMD values [2]
+MAV_CMD = {"waypoint": 16, "loiter": 17, "rtl": 20, "land": 21, "takeoff": 22, "speed": 178}
+MAV_FRAME_MISSION = 2
+#: MAV_AUTOPILOT values and MAV_TYPE values accepted by name
+FIRMWARE = {"generic": 0, "ardupilot": 3, "px4": 12}
+VEHICLE_TYPES = {"fixed-wing": 1, "quadrotor": 2, "helicopter": 4, "hexarotor": 13, "octorotor": 14, "vtol": 20}
+#: the height datum assumed for AMSL altitudes (SRTM's and most DEMs'): EGM96
+AMSL_CRS = "EPSG:4326+5773"
+
+
+@dataclass(frozen=True)
+class ExportFormat:
+    """A mission file format.
+
+    Attributes
+    ----------
+    name
+        Its name on the command line (``--format``, ``--export``).
+    extension
+        File extension, with the dot.
+    writer
+        ``writer(mission, **options) -> str``.
+    options
+        Names of the writer's own options (``render`` refuses others).
+    description
+        One line for help texts.
+    """
+
+    name: str
+    extension: str
+    writer: Callable[..., str]
+    options: tuple[str, ...] = ()
+    description: str = ""
+
+
+FORMATS: dict[str, ExportFormat] = {}
+
+
+def register_format(fmt: ExportFormat) -> None:
+    """Add a format to :data:`FORMATS` (refuses a second format of the same name)."""
+    if fmt.name in FORMATS:
+        raise ExportError(f"an export format named {fmt.name!r} is already registered")
+    FORMATS[fmt.name] = fmt
+
+
+def parse_formats(formats: str | list[str] | tuple[str, ...]) -> list[str]:
+    """Normalise ``"all"`` / ``"wpl,kml"`` / ``["wpl", "kml"]`` to a list of known format names."""
+    items = formats.split(",") if isinstance(formats, str) else list(formats)
+    names: list[str] = []
+    for f in (str(x).strip() for x in items):
+        if not f:
+            continue
+        for g in (FORMATS if f == "all" else [f]):
+            if g not in FORMATS:
+                raise ExportError(f"format {g!r} unknown: use one of {', '.join(FORMATS)} or all")
+            if g not in names:
+                names.append(g)
+    if not names:
+        raise ExportError(f"no export format given: use one of {', '.join(FORMATS)} or all")
+    return names
+
+
+def render(mission: Mission, fmt: str, **options: Any) -> str:
+    """Write a :class:`Mission` in the format ``fmt`` of :data:`FORMATS` (``options``: the format's own)."""
+    if fmt not in FORMATS:
+        raise ExportError(f"format {fmt!r} unknown: use one of {', '.join(FORMATS)}")
+    spec = FORMATS[fmt]
+    extra = sorted(set(options) - set(spec.options))
+    if extra:
+        raise ExportError(f"option(s) {extra} do not apply to the {fmt} format"
+                          f"{' (it takes ' + ', '.join(spec.options) + ')' if spec.options else ''}")
+    return spec.writer(mission, **options)
+
+
+# ------------------------------------------------------------------ shared items
+
+
+def _r(v: float, nd: int) -> float:
+    return float(round(float(v), nd))
+
+
+def _up(v: float) -> float:
+    """An altitude rounded *up* to the millimetre (rounding never lowers a waypoint)."""
+    return math.ceil(round(float(v) * 1000.0, 6)) / 1000.0
+
+
+def mission_items(m: Mission) -> list[dict[str, Any]]:
+    """The MAVLink items of a mission, in order: take-off, speed, waypoints 1.., end item.
+
+    Each item: ``command``, ``frame``, ``params`` (param1..4, lat, lon, alt; ``None`` where
+    the autopilot should keep its default) and ``nav`` (whether it has a position).
+    """
+    frame = MAV_FRAME[m.altitude]
+    alt = m.alt
+    items = [
+        {"command": MAV_CMD["takeoff"], "frame": frame, "nav": True,
+         "params": [0, 0, 0, None, _r(m.lat[0], 8), _r(m.lon[0], 8), _up(m.takeoff_alt)]},
+        {"command": MAV_CMD["speed"], "frame": MAV_FRAME_MISSION, "nav": False,  # 1 = ground speed, no throttle
+         "params": [1, _r(m.cruise_speed, 3), -1, 0, 0, 0, 0]},
+    ]
+    for i in range(1, m.local.shape[0]):
+        items.append({"command": MAV_CMD["waypoint"], "frame": frame, "nav": True,
+                      "params": [0, 0, 0, None, _r(m.lat[i], 8), _r(m.lon[i], 8), _up(alt[i])]})
+    if m.end == "rtl":
+        items.append({"command": MAV_CMD["rtl"], "frame": MAV_FRAME_MISSION, "nav": False, "params": [0] * 7})
+    elif m.end in ("land", "loiter"):
+        a = float(m.to_mode(m.ground[-1], m.ground[-1])) if m.end == "land" else float(alt[-1])
+        items.append({"command": MAV_CMD[m.end], "frame": frame, "nav": True,
+                      "params": [0, 0, 0, None, _r(m.lat[-1], 8), _r(m.lon[-1], 8), _up(a)]})
+    return items
+
+
+def _notes(m: Mission) -> dict[str, Any]:
+    out: dict[str, Any] = {"generator": "pcaoa", "terrain": "synthetic" if m.synthetic else "dem",
+                           "waypoints": int(m.local.shape[0]), "inserted": m.report.get("inserted", 0),
+                           "min_leg_clearance": m.report.get("min_leg_clearance"), "end": m.end}
+    if m.synthetic:
+        out["warning"] = SYNTHETIC_NOTE
+    return out
+
+
+# ------------------------------------------------------------------ writers
+
+
+def _qgc_plan(m: Mission, *, firmware: str | int = "px4", vehicle: str | int = "quadrotor",
+              hover_speed: float | None = None) -> str:
+    fw = FIRMWARE.get(firmware, firmware) if isinstance(firmware, str) else int(firmware)
+    vt = VEHICLE_TYPES.get(vehicle, vehicle) if isinstance(vehicle, str) else int(vehicle)
+    if not isinstance(fw, int) or not isinstance(vt, int):
+        raise ExportError(f"firmware must be one of {sorted(FIRMWARE)} (or a MAV_AUTOPILOT number) and vehicle one "
+                          f"of {sorted(VEHICLE_TYPES)} (or a MAV_TYPE number)")
+    mode = QGC_ALT_MODE[m.altitude]
+    items = []
+    for i, it in enumerate(mission_items(m)):
+        d: dict[str, Any] = {"autoContinue": True, "command": it["command"], "doJumpId": i + 1,
+                             "frame": it["frame"], "params": it["params"], "type": "SimpleItem"}
+        if it["nav"]:
+            d.update({"AMSLAltAboveTerrain": None, "Altitude": it["params"][6], "AltitudeMode": mode})
+        items.append(dict(sorted(d.items())))
+    fence = {
+        "circles": [{"circle": {"center": [_r(c["center"][0], 8), _r(c["center"][1], 8)], "radius": _r(c["radius"], 3)},
+                     "inclusion": False, "version": 1} for c in m.fence.get("circles", [])],
+        "polygons": ([{"inclusion": True, "polygon": [[_r(a, 8), _r(b, 8)] for a, b in m.fence["polygon"]],
+                       "version": 1}] if m.fence.get("polygon") else []),
+        "version": 2,
+    }
+    doc = {
+        "fileType": "Plan",
+        "geoFence": fence,
+        "groundStation": "QGroundControl",
+        "mission": {
+            "cruiseSpeed": float(m.cruise_speed), "firmwareType": fw, "globalPlanAltitudeMode": mode,
+            "hoverSpeed": float(m.cruise_speed if hover_speed is None else hover_speed), "items": items,
+            "plannedHomePosition": [_r(m.home[0], 8), _r(m.home[1], 8), _r(m.home[2], 3)],  # the ground
+            "vehicleType": vt, "version": 2,
+        },
+        "pcaoa": _notes(m),  # not read by QGroundControl, which ignores keys it does not know
+        "rallyPoints": {"points": [], "version": 2},
+        "version": 1,
+    }
+    return json.dumps(doc, indent=2) + "\n"
+
+
+def _wpl(m: Mission) -> str:
+    def row(i: int, cur: int, it: dict[str, Any]) -> str:
+        p = [0.0 if v is None else float(v) for v in it["params"]]
+        vals = [str(i), str(cur), str(it["frame"]), str(it["command"]), *(f"{v:g}" for v in p[:4]),
+                f"{p[4]:.8f}", f"{p[5]:.8f}", f"{p[6]:.3f}", "1"]
+        return "\t".join(vals)
+
+    home = {"frame": 0, "command": MAV_CMD["waypoint"], "params": [0, 0, 0, 0, m.home[0], m.home[1], m.home[2]]}
+    lines = ["QGC WPL 110", row(0, 1, home)]  # row 0: home (AMSL), as QGroundControl writes it
+    lines += [row(i + 1, 0, it) for i, it in enumerate(mission_items(m))]
+    return "\n".join(lines) + "\n"
+
+
+def ellipsoidal_heights(lon: NDArray[np.float64], lat: NDArray[np.float64], amsl: NDArray[np.float64]
+                        ) -> NDArray[np.float64] | None:
+    """Heights above the WGS 84 ellipsoid of EGM96 (AMSL) heights, or ``None`` if pyproj has no geoid grid.
+
+    Uses PROJ's EGM96 grid (``us_nga_egm96_15.tif``) when it is installed; without it PROJ
+    would only offer a "ballpark" transformation that leaves heights unchanged, which
+    this function refuses to pass off as ellipsoidal.
+    """
+    try:
+        from pyproj.transformer import TransformerGroup
+    except ImportError:
+        return None
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        try:
+            group = TransformerGroup(AMSL_CRS, "EPSG:4979", always_xy=True)
+        except Exception:  # noqa: BLE001 - any PROJ failure means: no usable geoid model
+            return None
+    good = [t for t in group.transformers if "ballpark" not in t.description.lower()]
+    if not group.best_available or not good:
+        return None
+    _, _, h = good[0].transform(np.asarray(lon), np.asarray(lat), np.asarray(amsl))
+    h = np.asarray(h, dtype=float)
+    return h if np.all(np.isfinite(h)) else None
+
+
+def _geojson(m: Mission) -> str:
+    lon, lat, amsl = m.track()
+    ell = ellipsoidal_heights(lon, lat, amsl)
+    if ell is not None:
+        heights, ref = ell, "metres above the WGS 84 ellipsoid (RFC 7946), from AMSL via the EGM96 geoid"
+    else:
+        heights, ref = amsl, ("metres above mean sea level (the DEM's datum, EGM96 for SRTM), NOT above the WGS 84 "
+                              "ellipsoid as RFC 7946 asks: pyproj has no geoid model here (install PROJ's "
+                              "us_nga_egm96_15.tif grid to get ellipsoidal heights)")
+    coords = [[_r(a, 8), _r(b, 8), _up(c)] for a, b, c in zip(lon, lat, heights, strict=True)]
+    mode_alt = m.to_mode(amsl, m.ground)
+    feature = {
+        "type": "Feature",
+        "bbox": [_r(lon.min(), 8), _r(lat.min(), 8), _r(heights.min(), 3),
+                 _r(lon.max(), 8), _r(lat.max(), 8), _r(heights.max(), 3)],
+        "geometry": {"type": "LineString", "coordinates": coords},
+        "properties": {
+            "name": m.name, "altitude_reference": ref, "ellipsoidal": ell is not None,
+            "altitude_mode": m.altitude, "altitudes": [_up(a) for a in mode_alt],
+            "home": [_r(m.home[1], 8), _r(m.home[0], 8), _r(m.home[2], 3)], **_notes(m),
+        },
+    }
+    return json.dumps(feature, indent=2) + "\n"
+
+
+def _kml(m: Mission) -> str:
+    ns = "http://www.opengis.net/kml/2.2"
+    ET.register_namespace("", ns)
+    mode = KML_ALT_MODE[m.altitude]
+    lon, lat, amsl = m.track()
+    alt = amsl if mode == "absolute" else amsl - m.ground
+
+    def q(tag: str) -> str:
+        return f"{{{ns}}}{tag}"
+
+    root = ET.Element(q("kml"))
+    docu = ET.SubElement(root, q("Document"))
+    ET.SubElement(docu, q("name")).text = m.name
+    pm = ET.SubElement(docu, q("Placemark"))
+    ET.SubElement(pm, q("name")).text = f"{m.name} path"
+    note = "altitudes AMSL" if mode == "absolute" else "altitudes above ground"
+    if m.altitude == "relative":
+        note += " (KML has no relative-to-home mode)"
+    text = (f"pcaoa mission: {m.local.shape[0]} waypoints, {note}, min leg clearance "
+            f"{m.report.get('min_leg_clearance', float('nan')):.2f} m, end item {m.end}")
+    if m.synthetic:
+        text += f". WARNING: {SYNTHETIC_NOTE}"
+    ET.SubElement(pm, q("description")).text = text
+    ls = ET.SubElement(pm, q("LineString"))
+    ET.SubElement(ls, q("extrude")).text = "0"
+    ET.SubElement(ls, q("tessellate")).text = "0"
+    ET.SubElement(ls, q("altitudeMode")).text = mode
+    ET.SubElement(ls, q("coordinates")).text = " ".join(
+        f"{lo:.8f},{la:.8f},{_up(a):.3f}" for lo, la, a in zip(lon, lat, alt, strict=True))
+    for label, i in (("start", 0), ("goal", -1)):
+        p = ET.SubElement(docu, q("Placemark"))
+        ET.SubElement(p, q("name")).text = label
+        pt = ET.SubElement(p, q("Point"))
+        ET.SubElement(pt, q("altitudeMode")).text = mode
+        ET.SubElement(pt, q("coordinates")).text = f"{lon[i]:.8f},{lat[i]:.8f},{_up(alt[i]):.3f}"
+    ET.indent(root)
+    return '<?xml version="1.0" encoding="UTF-8"?>\n' + ET.tostring(root, encoding="unicode") + "\n"
+
+
+for _fmt in (
+    ExportFormat("qgc-plan", ".plan", _qgc_plan, ("firmware", "vehicle", "hover_speed"),
+                 "QGroundControl plan (JSON): mission, geofence, rally points"),
+    ExportFormat("wpl", ".waypoints", _wpl, (), "MAVLink QGC WPL 110 plain-text mission"),
+    ExportFormat("geojson", ".geojson", _geojson, (), "RFC 7946 Feature with the flown LineString"),
+    ExportFormat("kml", ".kml", _kml, (), "OGC KML 2.2 LineString"),
+):
+    register_format(_fmt)

@@ -1,0 +1,500 @@
+"""From a plan to a georeferenced, leg-checked mission (SPEC §9.6; see :mod:`pcaoa.uav.export`)."""
+
+from __future__ import annotations
+
+import json
+import math
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from ...errors import PcaoaError
+from ..geo import Georef, enu_georef, parse_origin
+
+if TYPE_CHECKING:
+    from ..planner import Plan
+    from ..scenario import Scenario
+
+__all__ = ["ExportError", "Mission", "build_mission", "preflight", "read_plan", "ALTITUDE_MODES", "END_ITEMS",
+           "MAV_FRAME", "MAX_MISSION_ITEMS", "DEFAULT_LEGS", "SYNTHETIC_NOTE"]
+
+ALTITUDE_MODES = ("amsl", "relative", "terrain")
+#: MAV_FRAME of each altitude mode
+MAV_FRAME = {"amsl": 0, "relative": 3, "terrain": 10}
+#: what the vehicle does after the last waypoint: return to launch, land at the goal, loiter there, nothing
+END_ITEMS = ("rtl", "land", "loiter", "none")
+#: a MAVLink mission holds at most 65,535 items (``MISSION_COUNT.count`` is a uint16)
+MAX_MISSION_ITEMS = 65_535
+#: items besides the waypoints after the start: WPL home row, take-off, speed change, end item
+EXTRA_ITEMS = 4
+DEFAULT_LEGS = 40
+MAX_CHECK_SAMPLES = 2_000_000
+DEFAULT_CRUISE_SPEED = 10.0
+SYNTHETIC_NOTE = ("synthetic terrain: this mission was planned over an analytic (made-up) terrain placed at --origin; "
+                  "its altitudes do not refer to the real ground there")
+_TOL = 1e-9
+
+
+class ExportError(PcaoaError, ValueError):
+    """A plan cannot be exported as asked (no georeference, infeasible, bad option)."""
+
+
+@dataclass
+class Mission:
+    """A georeferenced waypoint list, start to goal, with its take-off and end item.
+
+    Attributes
+    ----------
+    local
+        ``(m, 3)`` waypoints in the scenario frame; ``local[0]`` is the start, ``local[-1]`` the goal.
+    lon, lat
+        Degrees (WGS 84) of ``local``.
+    amsl
+        Altitude above mean sea level (metres) of ``local``.
+    ground
+        Terrain height (AMSL) under each waypoint.
+    home
+        ``(lat, lon, amsl)`` of the ground under the start (the take-off point).
+    altitude
+        The altitude mode (``"amsl"``, ``"relative"``, ``"terrain"``).
+    takeoff_z
+        Local height the take-off climbs to above the start: the first waypoint's
+        (``max(z_start, z_1)``); the leg from there to waypoint 1 is checked like the others.
+    end
+        ``"rtl"``, ``"land"``, ``"loiter"`` or ``"none"``.
+    cruise_speed
+        Speed written into the mission (m/s).
+    fence
+        ``{"polygon": [[lat, lon], ...] (clockwise), "circles": [{"center": [lat, lon], "radius": r}],
+        "skipped": [...]}``: the scenario box as the inclusion polygon and the threat cylinders
+        the mission does not fly over as exclusion circles.
+    synthetic
+        The terrain is analytic (placed at an ``origin``), not real ground.
+    report
+        ``waypoints``, ``inserted``, ``min_leg_clearance``, ``min_leg_margin``,
+        ``check_spacing``, ``lipschitz_certified``, ``spacing``, ``length``, ...
+    """
+
+    local: NDArray[np.float64]
+    lon: NDArray[np.float64]
+    lat: NDArray[np.float64]
+    amsl: NDArray[np.float64]
+    ground: NDArray[np.float64]
+    home: tuple[float, float, float]
+    altitude: str
+    name: str = "pcaoa mission"
+    takeoff_z: float = math.nan
+    end: str = "rtl"
+    cruise_speed: float = DEFAULT_CRUISE_SPEED
+    fence: dict[str, Any] = field(default_factory=dict)
+    synthetic: bool = False
+    geo: Georef | None = None
+    report: dict[str, Any] = field(default_factory=dict)
+
+    def to_mode(self, amsl: Any, ground: Any) -> NDArray[np.float64]:
+        """AMSL altitudes (over ground AMSL ``ground``) in the mission's altitude mode."""
+        a = np.asarray(amsl, dtype=float)
+        if self.altitude == "amsl":
+            return a
+        if self.altitude == "relative":
+            return a - self.home[2]
+        return a - np.asarray(ground, dtype=float)
+
+    @property
+    def alt(self) -> NDArray[np.float64]:
+        """Waypoint altitudes in the mission's altitude mode."""
+        return self.to_mode(self.amsl, self.ground)
+
+    @property
+    def takeoff_amsl(self) -> float:
+        return float(self.takeoff_z + (self.geo.alt0 if self.geo is not None else 0.0))
+
+    @property
+    def takeoff_alt(self) -> float:
+        """The take-off altitude in the mission's altitude mode."""
+        return float(self.to_mode(self.takeoff_amsl, self.ground[0]))
+
+    def track(self) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]:
+        """``lon, lat, amsl`` of the flown polyline: the take-off point, then waypoints 1..m-1."""
+        amsl = np.concatenate([[self.takeoff_amsl], self.amsl[1:]])
+        return self.lon, self.lat, amsl
+
+
+# ------------------------------------------------------------------ inputs
+
+
+def read_plan(path: str | Path) -> dict[str, Any]:
+    """Read a ``plan.json`` written by ``pcaoa plan`` (or :meth:`Plan.to_dict`).
+
+    Raises
+    ------
+    ExportError
+        The file is not JSON or not a plan.
+    """
+    p = Path(path)
+    if p.is_dir():
+        raise ExportError(f"{p} is a directory; give a plan.json written by pcaoa plan")
+    if not p.is_file():
+        raise ExportError(f"{p} does not exist; give a plan.json written by pcaoa plan")
+    try:
+        doc = json.loads(p.read_text(encoding="utf-8"))
+    except (json.JSONDecodeError, UnicodeDecodeError, RecursionError) as exc:
+        raise ExportError(f"{p} is not JSON ({exc}); give a plan.json written by pcaoa plan") from None
+    if not isinstance(doc, dict) or "path" not in doc:
+        raise ExportError(f"{p} is not a plan (no 'path'); give a plan.json written by pcaoa plan")
+    return doc
+
+
+@dataclass
+class _PlanParts:
+    path: NDArray[np.float64]
+    scenario: Any
+    feasible: bool | None
+    check_spacing: float | None
+    name: str
+    why: str
+
+
+def _plan_parts(plan: Plan | Mapping[str, Any], scenario: Scenario | None, base_dir: Path | str | None
+                ) -> _PlanParts:
+    if isinstance(plan, Mapping):
+        if scenario is None:
+            doc = plan.get("scenario_doc")
+            if not isinstance(doc, dict):
+                raise ExportError("the plan has no scenario_doc (the full scenario); export a plan.json written "
+                                  "by pcaoa plan")
+            from ..scenario import scenario_from_dict  # the UAV core (lazy)
+
+            scenario = scenario_from_dict(doc, base_dir)
+        try:
+            path = np.asarray(plan["path"], dtype=float)
+        except (KeyError, TypeError, ValueError):
+            raise ExportError("the plan has no dense path ('path': [[x, y, z], ...])") from None
+        feasible = plan.get("feasible")
+        spacing = (plan.get("problem") or {}).get("certification_spacing")
+        name = str(plan.get("scenario") or getattr(scenario, "name", "pcaoa mission"))
+        why = f"min_clearance {plan.get('min_clearance')}, terms {plan.get('terms')}"
+    else:
+        scenario = plan.scenario if scenario is None else scenario
+        path = np.asarray(plan.path, dtype=float)
+        feasible, spacing = bool(plan.feasible), plan.problem.get("certification_spacing")
+        name, why = str(scenario.name), f"min_clearance {plan.min_clearance}, terms {plan.terms}"
+    if path.ndim != 2 or path.shape[1] != 3 or path.shape[0] < 2 or not np.all(np.isfinite(path)):
+        raise ExportError(f"the plan's path must be finite [[x, y, z], ...] with >= 2 points, got shape {path.shape}")
+    if spacing is not None and not (isinstance(spacing, int | float) and math.isfinite(spacing) and spacing > 0):
+        spacing = None
+    return _PlanParts(path, scenario, None if feasible is None else bool(feasible), spacing, name, why)
+
+
+def _georef(scenario: Any, origin: Any) -> Georef:
+    geo = getattr(scenario, "geo", None)
+    if geo is not None:
+        if origin is not None:
+            raise ExportError("this scenario is already georeferenced (a DEM scenario); drop --origin")
+        if not isinstance(geo, Georef):
+            raise ExportError(f"scenario.geo is a {type(geo).__name__}, not a pcaoa.uav.geo.Georef")
+        return geo
+    if origin is None:
+        raise ExportError(
+            "this analytic scenario has no geographic position: give --origin LAT,LON,ALT "
+            "(local x east and y north of it in metres, AMSL = z + ALT), e.g. --origin 46.5,7.25,1200"
+        )
+    try:
+        return enu_georef(*parse_origin(origin))
+    except PcaoaError as exc:
+        raise ExportError(str(exc)) from None
+
+
+def _positive(value: Any, name: str) -> float:
+    if isinstance(value, bool) or not isinstance(value, int | float) or not (math.isfinite(value) and value > 0):
+        raise ExportError(f"{name} must be a positive finite number, got {value!r}")
+    return float(value)
+
+
+def _spacing_ok(length: float, spacing: float, what: str = "spacing") -> None:
+    """Refuse a spacing whose waypoints would not fit in a MAVLink mission (before allocating them)."""
+    room = MAX_MISSION_ITEMS - EXTRA_ITEMS
+    if length / spacing > room:
+        raise ExportError(
+            f"{what} {spacing:g} would need about {length / spacing:.3g} waypoints for a path of length "
+            f"{length:.6g}; a MAVLink mission holds at most {MAX_MISSION_ITEMS} items: use a spacing of at least "
+            f"{length / room:.3g}"
+        )
+
+
+def preflight(scenario: Scenario, formats: Any = None, *, origin: Any = None, spacing: float | None = None,
+              altitude: str = "amsl", end: str = "rtl", cruise_speed: float | None = None) -> None:
+    """Check export options against a scenario before any planning is done.
+
+    Everything that can be refused without a plan is refused here: unknown or empty
+    formats, an altitude mode or end item that does not exist, ``origin`` missing for an
+    analytic scenario (or given for a georeferenced one), a non-positive cruise speed, and
+    a ``spacing`` so small that even the straight line from start to goal (a lower bound of
+    any path's length) would exceed the mission item limit.
+
+    Raises
+    ------
+    ExportError
+    """
+    if formats is not None:
+        from .formats import parse_formats
+
+        parse_formats(formats)
+    if altitude not in ALTITUDE_MODES:
+        raise ExportError(f"altitude {altitude!r} unknown: use one of {', '.join(ALTITUDE_MODES)}")
+    if end not in END_ITEMS:
+        raise ExportError(f"end item {end!r} unknown: use one of {', '.join(END_ITEMS)}")
+    if cruise_speed is not None:
+        _positive(cruise_speed, "cruise speed")
+    _georef(scenario, origin)
+    if spacing is not None:
+        s = _positive(spacing, "waypoint spacing")
+        _spacing_ok(float(np.linalg.norm(np.asarray(scenario.goal) - np.asarray(scenario.start))), s)
+
+
+# ------------------------------------------------------------------ checks
+
+
+def _band(scenario: Any) -> tuple[float | None, float | None]:
+    return getattr(scenario, "agl_max", None), getattr(scenario, "alt_max", None)
+
+
+def _margins(scenario: Any, pts: NDArray[np.float64]) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """Margin of points (>= 0: clear of terrain + clearance, threats and the altitude band) and height above ground."""
+    ground = np.asarray(scenario.terrain.height(pts[:, 0], pts[:, 1]), dtype=float)
+    above = pts[:, 2] - ground
+    g = above - float(scenario.clearance)
+    for t in getattr(scenario, "threats", ()) or ():
+        d = np.hypot(pts[:, 0] - t.x, pts[:, 1] - t.y) - t.radius
+        g = np.minimum(g, np.maximum(d, pts[:, 2] - t.top))
+    agl_max, alt_max = _band(scenario)
+    if agl_max is not None:
+        g = np.minimum(g, float(agl_max) - above)
+    if alt_max is not None:
+        g = np.minimum(g, float(alt_max) - pts[:, 2])
+    return g, above
+
+
+def _leg_min_margins(scenario: Any, wp: NDArray[np.float64], h: float
+                     ) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]:
+    """Smallest margin on each straight leg (sampled at <= h, end points included), its clearance and largest AGL."""
+    seg = np.linalg.norm(np.diff(wp, axis=0), axis=1)
+    k = np.maximum(np.ceil(seg / h).astype(np.int64), 1)
+    idx = np.repeat(np.arange(seg.size), k + 1)
+    start = np.repeat(np.cumsum(k + 1) - (k + 1), k + 1)
+    frac = (np.arange(idx.size) - start) / np.repeat(k, k + 1)
+    pts = wp[idx] + frac[:, None] * (wp[idx + 1] - wp[idx])
+    g, above = _margins(scenario, pts)
+    offs = np.cumsum(k + 1) - (k + 1)
+    return np.minimum.reduceat(g, offs), np.minimum.reduceat(above, offs), np.maximum.reduceat(above, offs)
+
+
+def _climb_limits(scenario: Any) -> tuple[float | None, float | None]:
+    """Steepest climb and descent angle (degrees) from ``limits`` and ``vehicle`` (the stricter of both)."""
+    lim = getattr(getattr(scenario, "limits", None), "max_climb_deg", None)
+    veh = getattr(scenario, "vehicle", None)
+    up = [v for v in (lim, getattr(veh, "max_climb_deg", None)) if v is not None]
+    down = [v for v in (lim, getattr(veh, "max_descent_deg", None)) if v is not None]
+    return (min(up) if up else None), (min(down) if down else None)
+
+
+def _leg_angles(poly: NDArray[np.float64]) -> NDArray[np.float64]:
+    """Climb angle of each leg in degrees (positive up)."""
+    d = np.diff(poly, axis=0)
+    return np.degrees(np.arctan2(d[:, 2], np.hypot(d[:, 0], d[:, 1])))
+
+
+def _turns(poly: NDArray[np.float64]) -> NDArray[np.float64]:
+    """Horizontal heading change (degrees) at each interior vertex; 0 where a leg has no horizontal extent."""
+    leg = np.diff(poly[:, :2], axis=0)
+    a, b = leg[:-1], leg[1:]
+    cross = a[:, 0] * b[:, 1] - a[:, 1] * b[:, 0]
+    return np.degrees(np.abs(np.arctan2(cross, np.einsum("kc,kc->k", a, b))))
+
+
+def _bad_legs(scenario: Any, poly: NDArray[np.float64], h: float) -> tuple[set[int], dict[str, Any]]:
+    """Legs that are not clear, too steep, or end in a turn sharper than the limit, and the worst values."""
+    leg_g, leg_clear, leg_top = _leg_min_margins(scenario, poly, h)
+    bad = set(np.flatnonzero(leg_g < -_TOL).tolist())
+    ang = _leg_angles(poly)
+    up, down = _climb_limits(scenario)
+    if up is not None:
+        bad |= set(np.flatnonzero(ang > up + 1e-9).tolist())
+    if down is not None:
+        bad |= set(np.flatnonzero(-ang > down + 1e-9).tolist())
+    turn = _turns(poly)[1:] if poly.shape[0] > 2 else np.zeros(0)  # no heading before the take-off point
+    max_turn = getattr(getattr(scenario, "limits", None), "max_turn_deg", None)
+    if max_turn is not None:
+        for v in np.flatnonzero(turn > max_turn + 1e-9) + 2:  # vertex index in poly
+            bad |= {int(v) - 1, int(v)}
+    worst = {"leg_g": leg_g, "min_leg_clearance": float(np.min(leg_clear)), "max_leg_agl": float(np.max(leg_top)),
+             "max_climb_deg": float(max(ang.max(), 0.0)), "max_descent_deg": float(max(-ang.min(), 0.0)),
+             "max_turn_deg": float(turn.max()) if turn.size else 0.0}
+    return bad, worst
+
+
+def _fence(scenario: Any, geo: Georef, poly: NDArray[np.float64]) -> dict[str, Any]:
+    """Inclusion polygon from the box (clockwise: NW, NE, SE, SW), exclusion circles from the threats not flown over."""
+    (x0, x1), (y0, y1) = np.asarray(scenario.bounds, dtype=float)[:2]
+    cx, cy = np.array([x0, x1, x1, x0]), np.array([y1, y1, y0, y0])
+    lon, lat = geo.to_lonlat(cx, cy)
+    out: dict[str, Any] = {"polygon": [[float(a), float(b)] for a, b in zip(lat, lon, strict=True)],
+                           "circles": [], "skipped": []}
+    p, q = poly[:-1, :2], poly[1:, :2]
+    d = q - p
+    dd = np.maximum(np.einsum("kc,kc->k", d, d), 1e-300)
+    for i, t in enumerate(getattr(scenario, "threats", ()) or ()):
+        c = np.array([t.x, t.y])
+        s = np.clip(np.einsum("kc,kc->k", c - p, d) / dd, 0.0, 1.0)
+        near = float(np.min(np.linalg.norm(p + s[:, None] * d - c, axis=1)))
+        if near < t.radius:  # the mission flies over this cylinder (above its top): a 2-D fence would be breached
+            out["skipped"].append({"threat": i, "reason": f"flown over above its top ({near:.1f} from the axis)"})
+            continue
+        tlon, tlat = geo.to_lonlat(t.x, t.y)
+        out["circles"].append({"center": [float(tlat), float(tlon)], "radius": float(t.radius), "threat": i})
+    return out
+
+
+# ------------------------------------------------------------------ building
+
+
+def build_mission(
+    plan: Plan | Mapping[str, Any],
+    *,
+    altitude: str = "amsl",
+    spacing: float | None = None,
+    origin: Any = None,
+    scenario: Scenario | None = None,
+    check_spacing: float | None = None,
+    force: bool = False,
+    base_dir: Path | str | None = None,
+    end: str = "rtl",
+    cruise_speed: float | None = None,
+) -> Mission:
+    """Turn a plan into a georeferenced, leg-checked waypoint list.
+
+    Parameters
+    ----------
+    plan
+        A :class:`~pcaoa.uav.planner.Plan`, or a ``plan.json`` document (:func:`read_plan`;
+        needs ``path``, and ``scenario_doc`` unless ``scenario`` is given).
+    altitude
+        ``"amsl"`` (default), ``"relative"`` (to home) or ``"terrain"`` (above ground).
+    spacing
+        Largest arc distance between waypoints along the path (scenario units;
+        default: path length / 40). Refused, before any waypoint is made, if the
+        mission would exceed :data:`MAX_MISSION_ITEMS`.
+    origin
+        ``(lat, lon, alt)`` or ``"LAT,LON,ALT"`` anchoring an analytic scenario.
+    scenario
+        The scenario (default: the plan's).
+    check_spacing
+        Sample spacing of the leg check (default: the plan's certification spacing, else
+        0.05; coarsened so that at most two million points are checked).
+    force
+        Export even if the plan or a leg is not clear (the report says so).
+    base_dir
+        Folder a relative DEM path in the scenario is resolved against.
+    end
+        The item after the last waypoint: ``"rtl"`` (default), ``"land"`` (at the goal),
+        ``"loiter"`` (unlimited, at the goal) or ``"none"``.
+    cruise_speed
+        Speed written into the mission (default: the scenario vehicle's, else 10 m/s).
+
+    Returns
+    -------
+    Mission
+
+    Raises
+    ------
+    ExportError
+        No georeference for an analytic scenario, an infeasible plan or leg (without
+        ``force``), bad options, too many waypoints.
+    """
+    if altitude not in ALTITUDE_MODES:
+        raise ExportError(f"altitude {altitude!r} unknown: use one of {', '.join(ALTITUDE_MODES)}")
+    if end not in END_ITEMS:
+        raise ExportError(f"end item {end!r} unknown: use one of {', '.join(END_ITEMS)}")
+    parts = _plan_parts(plan, scenario, base_dir)
+    scenario, path = parts.scenario, parts.path
+    geo = _georef(scenario, origin)
+    if cruise_speed is None:
+        cruise_speed = getattr(getattr(scenario, "vehicle", None), "cruise_speed", None) or DEFAULT_CRUISE_SPEED
+    speed = _positive(cruise_speed, "cruise speed")
+    if parts.feasible is False and not force:
+        raise ExportError(f"the plan is not certified feasible ({parts.why}); re-plan, or export anyway with --force")
+    seg = np.linalg.norm(np.diff(path, axis=0), axis=1)
+    s = np.concatenate([[0.0], np.cumsum(seg)])
+    length = float(s[-1])
+    if not length > 0:
+        raise ExportError("the plan's path has zero length")
+    spacing = length / DEFAULT_LEGS if spacing is None else _positive(spacing, "waypoint spacing")
+    _spacing_ok(length, spacing)
+    n = max(1, math.ceil(length / spacing - 1e-9))
+    sw = list(np.linspace(0.0, length, n + 1))  # waypoints: arc positions of a uniform split or dense vertices
+    h = _positive(check_spacing if check_spacing is not None else (parts.check_spacing or 0.05), "check spacing")
+    h = max(h, length / MAX_CHECK_SAMPLES)
+
+    def checked(arcs: list[float]) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+        a = np.asarray(arcs)
+        wp = np.column_stack([np.interp(a, s, path[:, j]) for j in range(3)])
+        poly = wp.copy()
+        poly[0, 2] = max(wp[0, 2], wp[1, 2])  # take off straight up to the first waypoint's height
+        return wp, poly
+
+    inserted = 0
+    stuck: set[int] = set()
+    while True:
+        wp, poly = checked(sw)
+        bad, worst = _bad_legs(scenario, poly, h)
+        todo = sorted(bad - stuck, reverse=True)
+        if not todo:
+            break
+        for k in todo:
+            a, b = sw[k], sw[k + 1]
+            inner = np.flatnonzero((s > a + 1e-12) & (s < b - 1e-12))
+            if inner.size == 0:  # the leg is one dense-path segment: the path itself is at fault
+                stuck.add(k)
+                continue
+            j = inner[np.argmin(np.abs(s[inner] - 0.5 * (a + b)))]
+            sw.insert(k + 1, float(s[j]))
+            inserted += 1
+            stuck = {q + 1 if q > k else q for q in stuck}
+        if len(sw) + EXTRA_ITEMS > MAX_MISSION_ITEMS:
+            raise ExportError(f"more than {MAX_MISSION_ITEMS} mission items would be needed to keep every leg "
+                              "clear; the plan's path is too tight for a waypoint mission")
+    leg_g = worst.pop("leg_g")
+    worst_margin = float(np.min(leg_g))
+    if bad and not force:
+        raise ExportError(
+            f"{len(bad)} leg(s) of the dense path break a limit (worst margin {worst_margin:.3g}: terrain + "
+            f"clearance, threats, altitude band; steepest climb {worst['max_climb_deg']:.3g} deg, descent "
+            f"{worst['max_descent_deg']:.3g} deg, sharpest turn {worst['max_turn_deg']:.3g} deg); the plan's path "
+            "is not feasible at the check spacing; re-plan, or export anyway with --force"
+        )
+    point_g, _ = _margins(scenario, wp)
+    ground_local = np.asarray(scenario.terrain.height(wp[:, 0], wp[:, 1]), dtype=float)
+    lon, lat = geo.to_lonlat(wp[:, 0], wp[:, 1])
+    home = (float(lat[0]), float(lon[0]), float(geo.amsl(ground_local[0])))
+    k_lip = math.sqrt(float(getattr(scenario.terrain, "slope_bound", math.inf)) ** 2 + 1.0)
+    synthetic = getattr(scenario, "geo", None) is None
+    report: dict[str, Any] = {
+        "waypoints": int(wp.shape[0]), "inserted": int(inserted), "spacing": float(spacing),
+        "length": length, "check_spacing": float(h), "min_waypoint_margin": float(point_g.min()),
+        "min_leg_margin": worst_margin, **worst, "takeoff_z": float(poly[0, 2]),
+        "lipschitz_certified": bool(worst_margin >= k_lip * h / 2.0), "legs_clear": not bad,
+        "altitude": altitude, "frame": MAV_FRAME[altitude], "clearance": float(scenario.clearance),
+        "agl_max": _band(scenario)[0], "alt_max": _band(scenario)[1], "end": end, "cruise_speed": speed,
+        "terrain": "synthetic" if synthetic else "dem", "georef": geo.to_dict(),
+        "warnings": [SYNTHETIC_NOTE] if synthetic else [],
+    }
+    fence = _fence(scenario, geo, poly)
+    report["fence"] = {"circles": len(fence["circles"]), "skipped": fence["skipped"]}
+    return Mission(local=wp, lon=np.asarray(lon, float), lat=np.asarray(lat, float), amsl=geo.amsl(wp[:, 2]),
+                   ground=geo.amsl(ground_local), home=home, altitude=altitude, name=parts.name,
+                   takeoff_z=float(poly[0, 2]), end=end, cruise_speed=speed, fence=fence, synthetic=synthetic,
+                   geo=geo, report=report)

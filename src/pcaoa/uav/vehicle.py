@@ -1,0 +1,135 @@
+"""The vehicle: flight limits and the parameters of the flight-time / energy model (SPEC §9.8).
+
+A scenario's ``vehicle`` object (all fields optional)::
+
+    "vehicle": {"cruise_speed": 10, "max_climb_deg": 30, "max_descent_deg": 30,
+                "min_turn_radius": 20, "climb_rate": 5, "descent_rate": 3,
+                "mass": 1.38, "rotor_area": 0.18, "drag_area": 0.03, "efficiency": 0.43}
+
+``cruise_speed``, ``climb_rate`` and ``descent_rate`` are in metres (scenario length
+units) per second, angles in degrees, ``mass`` in kg, areas in m². A limit set to
+``null`` (the default for the angles and the turn radius) is not enforced.
+
+Defaults: a small quadrotor of the 1.4 kg class. The mass, the rate limits and the
+battery behind the efficiency are the published specifications of the DJI Phantom 4
+(take-off weight 1380 g; largest ascent speed 5 m/s and descent speed 3 m/s in its
+positioning mode; 81.3 Wh battery, about 28 min hovering) [1]_. The rotor disk area is
+that of four 9.4-inch (0.239 m) propellers, 4 π (0.1195 m)² = 0.179 m². The efficiency
+``η = 0.43`` is chosen so that the model's hover power (momentum theory, see
+:mod:`pcaoa.uav.flight`) matches that endurance: 81.3 Wh / (28/60 h) ≈ 174 W. The
+drag area ``C_D A = 0.03 m²`` and the cruise speed 10 m/s are assumptions, not
+measurements. Replace every value by your own vehicle's.
+
+References
+----------
+.. [1] DJI, *Phantom 4 User Manual* v1.6, 2017, "Specifications".
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import asdict, dataclass
+from typing import Any
+
+from ..errors import PcaoaError
+
+__all__ = ["Vehicle", "VehicleError", "vehicle_from_dict", "VEHICLE_KEYS", "DEFAULT_VEHICLE"]
+
+
+class VehicleError(PcaoaError, ValueError):
+    """A ``vehicle`` object of a scenario is invalid; the message names the field."""
+
+
+@dataclass(frozen=True)
+class Vehicle:
+    """Flight limits and flight-model parameters (units: m, s, kg, degrees; see the module doc).
+
+    Attributes
+    ----------
+    cruise_speed
+        Speed along the path (m/s).
+    max_climb_deg, max_descent_deg
+        Steepest climb / descent angle of the path (``None``: unlimited).
+    min_turn_radius
+        Smallest horizontal turn radius (``None``: unlimited).
+    climb_rate, descent_rate
+        Largest vertical speeds (m/s): a steep leg is flown slower than ``cruise_speed``.
+    mass
+        Take-off mass (kg).
+    rotor_area
+        Total rotor disk area (m²).
+    drag_area
+        Drag coefficient times frontal area ``C_D A`` (m²).
+    efficiency
+        Electrical-to-thrust power efficiency ``η`` (0, 1].
+    """
+
+    cruise_speed: float = 10.0
+    max_climb_deg: float | None = None
+    max_descent_deg: float | None = None
+    min_turn_radius: float | None = None
+    climb_rate: float = 5.0
+    descent_rate: float = 3.0
+    mass: float = 1.38
+    rotor_area: float = 0.179
+    drag_area: float = 0.03
+    efficiency: float = 0.43
+
+    def to_dict(self) -> dict[str, Any]:
+        return asdict(self)
+
+    @property
+    def limited(self) -> bool:
+        """Whether any path limit (climb, descent, turn radius) is set."""
+        return any(v is not None for v in (self.max_climb_deg, self.max_descent_deg, self.min_turn_radius))
+
+
+DEFAULT_VEHICLE = Vehicle()
+
+#: field -> (lower bound, upper bound, may be null, lower bound allowed); the upper bound is allowed
+_RANGES: dict[str, tuple[float, float, bool, bool]] = {
+    "cruise_speed": (0.0, math.inf, False, False),
+    "max_climb_deg": (0.0, 90.0, True, False),
+    "max_descent_deg": (0.0, 90.0, True, False),
+    "min_turn_radius": (0.0, math.inf, True, False),
+    "climb_rate": (0.0, math.inf, False, False),
+    "descent_rate": (0.0, math.inf, False, False),
+    "mass": (0.0, math.inf, False, False),
+    "rotor_area": (0.0, math.inf, False, False),
+    "drag_area": (0.0, math.inf, False, True),
+    "efficiency": (0.0, 1.0, False, False),
+}
+VEHICLE_KEYS = tuple(_RANGES)
+
+
+def vehicle_from_dict(doc: Any, name: str = "vehicle") -> Vehicle:
+    """Validate a scenario's ``vehicle`` object (missing fields take the defaults).
+
+    Raises
+    ------
+    VehicleError
+        Unknown keys, non-numbers, values out of range (the message names the field).
+    """
+    if doc is None:
+        return DEFAULT_VEHICLE
+    if not isinstance(doc, dict):
+        raise VehicleError(f"scenario field {name!r}: must be an object, got {type(doc).__name__}")
+    unknown = sorted(set(doc) - set(_RANGES))
+    if unknown:
+        raise VehicleError(f"scenario field '{name}.{unknown[0]}': unknown key; allowed keys are "
+                           f"{', '.join(VEHICLE_KEYS)}")
+    vals: dict[str, float | None] = {}
+    for key, v in doc.items():
+        lo, hi, nullable, lo_ok = _RANGES[key]
+        if v is None and nullable:
+            vals[key] = None
+            continue
+        if isinstance(v, bool) or not isinstance(v, int | float) or not math.isfinite(float(v)):
+            raise VehicleError(f"scenario field '{name}.{key}': must be a finite number"
+                               f"{' or null' if nullable else ''}, got {v!r}")
+        fv = float(v)
+        if not (lo < fv or (lo_ok and fv == lo)) or fv > hi:
+            span = f"{'[' if lo_ok else '('}{lo:g}, {'inf)' if hi == math.inf else f'{hi:g}]'}"
+            raise VehicleError(f"scenario field '{name}.{key}': must be in {span}, got {fv:g}")
+        vals[key] = fv
+    return Vehicle(**vals)  # type: ignore[arg-type]
