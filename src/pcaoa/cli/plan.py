@@ -108,11 +108,19 @@ def run(args: argparse.Namespace) -> int:
         print(f"  min clearance  {result.min_clearance:.3f}   (required {scenario.clearance:g})")
         print(f"  FEs            {result.nfev}")
         print(f"  time           {result.time_s:.2f} s")
+        if result.flight is not None:
+            print(f"  flight         {result.flight.summary()}   (cruise speed {_cruise(scenario):g} m/s)")
         if "gap_to_ub" in doc and doc["gap_to_ub"] is not None:
             gap, bound = 100 * doc["gap_to_ub"], 100 * doc["gap_bound"]
             print(f"  gap to ub      {gap:.3f} %   (certified gap <= {bound:.3f} %)")
         print("  files          " + ", ".join(str(f) for f in files))
     return 0
+
+
+def _cruise(scenario: Any) -> float:
+    from ..uav.vehicle import DEFAULT_VEHICLE
+
+    return float((getattr(scenario, "vehicle", None) or DEFAULT_VEHICLE).cruise_speed)
 
 
 def _dist(scenario: Any) -> float:

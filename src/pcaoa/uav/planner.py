@@ -25,6 +25,7 @@ from numpy.typing import NDArray
 from ..errors import ParameterError, RegistryError, UnknownAlgorithmError
 from ..result import History, _jsonable
 from .constraints import Certification, certify
+from .flight import Flight, flight_of
 from .problem import UAVProblem, scale_of
 from .scenario import Scenario, load_scenario
 from .spline import SplineKind, fit_control_points, smooth
@@ -144,6 +145,7 @@ class Plan:
     certification: Certification
     problem: dict[str, Any] = field(default_factory=dict)
     extra: dict[str, Any] = field(default_factory=dict)
+    flight: Flight | None = None  # time and energy at the scenario vehicle's cruise speed (SPEC 9.8)
 
     def to_dict(self) -> dict[str, Any]:
         """JSON-friendly dict: the ``plan.json`` document."""
@@ -166,6 +168,8 @@ class Plan:
             "problem": _jsonable(self.problem),
             "certification": self.certification.to_dict(),
         }
+        if self.flight is not None:
+            d["flight"] = self.flight.to_dict()
         if self.extra:
             d["extra"] = _jsonable({k: (np.asarray(v).tolist() if isinstance(v, np.ndarray) else v)
                                     for k, v in self.extra.items()})
@@ -178,7 +182,8 @@ class Plan:
         """A few human-readable lines."""
         return (f"{self.algorithm} on {self.scenario.name}: length {self.length:.2f}, "
                 f"{'feasible' if self.feasible else 'INFEASIBLE'}, min clearance {self.min_clearance:.3f}, "
-                f"{self.nfev} FEs, {self.time_s:.2f} s")
+                f"{self.nfev} FEs, {self.time_s:.2f} s"
+                + (f"; flight {self.flight.summary()}" if self.flight is not None else ""))
 
 
 def _time_callback(time_limit: float | None) -> Callable[[dict[str, Any]], bool] | None:
@@ -307,5 +312,5 @@ def plan(
         problem={"n_control": n_used, "ds": ds, "kind": kind, "penalty": penalty,
                  "margin": float(problem.cost.margin or 0.0), "weights": dict(problem.cost.w),
                  "certification_spacing": spacing},
-        extra=extra,
+        extra=extra, flight=flight_of(curve, getattr(sc, "vehicle", None)),
     )

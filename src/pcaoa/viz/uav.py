@@ -140,8 +140,11 @@ def plot_topview(scenario: Scenario, paths: Mapping[str, ArrayLike] | ArrayLike,
 
 
 def plot_profile(scenario: Scenario, path_xyz: ArrayLike, path: str | Path, *, title: str | None = None,
-                 figsize: tuple[float, float] = FIGSIZE, dpi: int = DPI) -> Path:
-    """Path altitude and terrain height (plus clearance) against distance flown; PNG."""
+                 figsize: tuple[float, float] = FIGSIZE, dpi: int = DPI, flight: Any = None) -> Path:
+    """Path altitude and terrain height (plus clearance and the altitude band) against distance flown; PNG.
+
+    ``flight`` (a :class:`~pcaoa.uav.flight.Flight`) adds its time and energy to the title.
+    """
     p = np.asarray(path_xyz, dtype=float)
     s = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(p, axis=0), axis=1))])
     ground = np.asarray(scenario.terrain.height(p[:, 0], p[:, 1]), dtype=float)
@@ -151,13 +154,23 @@ def plot_profile(scenario: Scenario, path_xyz: ArrayLike, path: str | Path, *, t
                     label="terrain under the path")
     if scenario.clearance > 0:
         ax.plot(s, ground + scenario.clearance, color="sienna", ls="--", lw=1, label="terrain + clearance")
+    agl_max, alt_max = getattr(scenario, "agl_max", None), getattr(scenario, "alt_max", None)
+    if agl_max is not None:
+        ax.fill_between(s, ground + scenario.clearance, ground + agl_max, color="tab:green", alpha=0.15,
+                        label=f"altitude band [{scenario.clearance:g}, {agl_max:g}] above ground")
+    if alt_max is not None:
+        ax.axhline(alt_max, color="tab:red", ls=":", lw=1, label=f"ceiling {alt_max:g}")
     ax.plot(s, p[:, 2], color="tab:blue", lw=2, label="path altitude")
     ax.set_xlabel("distance along the path")
     ax.set_ylabel("altitude")
     ax.set_xlim(0, s[-1] if s[-1] > 0 else 1)
     ax.legend(loc="best", fontsize=8)
     ax.grid(alpha=0.3)
-    ax.set_title(title or f"altitude profile (min clearance {float(np.min(p[:, 2] - ground)):.3f})")
+    above = p[:, 2] - ground
+    default = f"altitude profile (height above ground {float(above.min()):.3f} to {float(above.max()):.3f})"
+    if flight is not None:
+        default += f"\nflight {flight.summary()}"
+    ax.set_title(title or default, fontsize=10)
     return _save(fig, path, dpi)
 
 
@@ -224,7 +237,7 @@ def write_plan_figures(plan: Plan, out_dir: str | Path, *, dpi: int = DPI) -> li
     return [
         plot_plan_3d(sc, {label: plan.path}, out / "plan.png", title=title, dpi=dpi),
         plot_topview(sc, {label: plan.path}, out / "topview.png", title=title, dpi=dpi),
-        plot_profile(sc, plan.path, out / "profile.png", dpi=dpi),
+        plot_profile(sc, plan.path, out / "profile.png", dpi=dpi, flight=getattr(plan, "flight", None)),
         plot_plan_convergence({label: plan.history}, out / "convergence.png",
                               title=f"{plan.algorithm} on {sc.name}: best cost per iteration", dpi=dpi),
     ]
