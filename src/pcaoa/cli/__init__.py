@@ -18,7 +18,7 @@ __all__ = ["main", "build_parser", "CliError"]
 
 #: sub-command modules, in the order ``pcaoa --help`` lists them (``listing`` holds
 #: ``pcaoa list``: a module named ``list`` would shadow the builtin in this package)
-COMMANDS = ("plan", "optimize", "listing", "scenario", "reference", "bench", "reproduce", "export")
+COMMANDS = ("plan", "optimize", "listing", "scenario", "reference", "bench", "reproduce", "export", "view", "report")
 
 
 class CliError(PcaoaError):

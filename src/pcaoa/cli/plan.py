@@ -18,8 +18,9 @@ def add_parser(sub: Any) -> None:
         "plan",
         help="plan a UAV path over mountain terrain (default: the 'paper' preset with PCAOA)",
         description="Plan a smooth path from start to goal above the terrain with any registered optimizer "
-        "or planner, certify it densely against the exact terrain, and write plan.json, plan.png (3-D), "
-        "topview.png, profile.png and convergence.png. With no arguments: the 'paper' preset, PCAOA, seed 1.",
+        "or planner, certify it densely against the exact terrain, and write plan.json, plan.html (interactive, "
+        "offline), plan.png (3-D), topview.png, profile.png and convergence.png. With no arguments: the 'paper' "
+        "preset, PCAOA, seed 1.",
     )
     p.add_argument("--scenario", "-s", default="paper", help="preset name or scenario JSON file (default: paper)")
     p.add_argument("--algorithm", "-a", default="pcaoa",
@@ -36,7 +37,7 @@ def add_parser(sub: Any) -> None:
                    help="algorithm parameter (VALUE parsed as JSON when it can be), repeatable; "
                    "e.g. -p variant=authors")
     p.add_argument("--out", "-o", default=DEFAULT_OUT, help=f"output directory (default: ./{DEFAULT_OUT})")
-    p.add_argument("--no-plots", action="store_true", help="write plan.json only")
+    p.add_argument("--no-plots", action="store_true", help="write plan.json only (no PNGs, no plan.html)")
     p.add_argument("--reference", action="store_true",
                    help="add the certified reference bounds and the plan's optimality gap (SPEC 9.5; cached)")
     p.add_argument("--export", default=None, metavar="FORMATS",
@@ -90,6 +91,9 @@ def run(args: argparse.Namespace) -> int:
         from ..viz.uav import write_plan_figures
 
         files += write_plan_figures(result, out)
+        from ..viz.plan_html import write_plan_html  # one offline page of everything above (issue 16)
+
+        files.append(write_plan_html(doc, out / "plan.html", scenario=scenario))
     if args.export:
         from ..uav.export import export_files
 

@@ -1,0 +1,29 @@
+"""``pcaoa view``: write the interactive ``plan.html`` of an existing ``plan.json``."""
+
+from __future__ import annotations
+
+import argparse
+from typing import Any
+
+
+def add_parser(sub: Any) -> None:
+    p = sub.add_parser(
+        "view", help="write the interactive plan.html of a plan.json (one offline file)",
+        description="Make plan.html from a plan.json written by pcaoa plan: 3-D terrain with the path, threats and "
+        "altitude band, a top view, the altitude profile, the convergence curve and a summary; fleet plans get a "
+        "time slider. One self-contained file that opens offline. The scenario is rebuilt from plan.json.")
+    p.add_argument("plan", help="the plan.json file")
+    p.add_argument("--out", "-o", default=None, help="output file (default: plan.html beside plan.json)")
+    p.add_argument("--scenario", "-s", default=None,
+                   help="preset name or scenario JSON file, if the one recorded in plan.json cannot be rebuilt")
+    p.add_argument("--quiet", "-q", action="store_true", help="print nothing but errors")
+    p.set_defaults(run=run)
+
+
+def run(args: argparse.Namespace) -> int:
+    from ..viz.plan_html import write_plan_html
+
+    path = write_plan_html(args.plan, args.out, scenario=args.scenario)
+    if not args.quiet:
+        print(path)
+    return 0
