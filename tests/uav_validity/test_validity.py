@@ -186,3 +186,19 @@ def test_presets_straight_line_is_not_proven(preset):
     v = Validity(sc)
     proof = v.prove_polyline(np.vstack([sc.start, sc.goal]))
     assert not proof.proven and proof.reason
+
+
+def test_altitude_band_is_proven_with_the_sign_reversed():
+    from types import SimpleNamespace
+
+    valley = Peak(10.25, 10.0, -6.0, 0.01, 0.01)  # a narrow pit between the samples of a flat leg
+    sc = _scenario(AnalyticTerrain(FLAT, [valley]))
+    band = SimpleNamespace(**{k: getattr(sc, k) for k in ("bounds", "start", "goal", "terrain", "clearance",
+                                                          "threats")}, agl_max=4.0, alt_max=None)
+    v = Validity(band)
+    leg = np.array([[9.0, 10.0, 3.0], [11.0, 10.0, 3.0]])  # 2 above the flat part, 8 above the pit bottom
+    proof = v.prove_polyline(leg, spacing=0.5)
+    assert not proof.proven and proof.lower["agl"] < 0
+    assert v.leg_margins(leg, 0.5).sampled[0] >= 0  # samples 0.5 apart miss the pit
+    high = v.prove_polyline(leg + [0, 0, 1.5], spacing=0.5)  # 4.5 above the flat part: over the band
+    assert high.status == "violated"

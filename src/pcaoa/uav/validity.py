@@ -6,18 +6,20 @@ Everything that decides whether a place or a path is safe goes through :class:`V
 * ``terrain``: ``z - T(x, y) - clearance`` (``z - T`` is reported separately as the clearance);
 * ``threat``: ``min_t max(d_t - r_t, z - top_t)`` over the no-fly cylinders, capped at
   ``threat_cap`` (default 10 × :func:`scale_of`), which keeps it 1-Lipschitz;
-* ``box``: the distance to the nearest face of the box (negative outside).
+* ``box``: the distance to the nearest face of the box (negative outside);
+* ``agl`` and ``alt`` when the scenario has an altitude band (SPEC §9.8): ``agl_max - (z - T)``
+  and ``alt_max - z``.
 
 Proof of a curve
 ----------------
 A curve (a polyline, or the project's spline through a control net) is cut into pieces by
 parameter. On a piece whose arc length is at most ``ℓ`` and whose end margins are ``g0, g1``, a
 margin that is ``K``-Lipschitz in arc length is at least ``(g0 + g1)/2 - K ℓ/2`` everywhere on it.
-For the terrain margin ``K = sqrt(1 + L²)`` (``|dz/ds|`` and the horizontal speed are the parts of
+For the terrain and ``agl`` margins ``K = sqrt(1 + L²)`` (``|dz/ds|`` and the horizontal speed are the parts of
 a unit vector, and ``|dT/ds| <= L ×`` horizontal speed; SPEC §9.7's ``1 + L`` is the looser
 triangle-inequality form), with ``L`` the local slope bound (:mod:`pcaoa.uav.slopes`) over the disc
-around the chord's midpoint of radius ``ℓ/2``, which holds the whole piece. For threats and the
-box ``K = 1``. ``ℓ`` is the segment length for a polyline; for a spline it is the piece's
+around the chord's midpoint of radius ``ℓ/2``, which holds the whole piece. For threats, the
+box and ``alt`` ``K = 1``. ``ℓ`` is the segment length for a polyline; for a spline it is the piece's
 parameter width times ``(|C'(a)| + |C'(b)| + M2 (b - a)) / 2``, with ``M2`` the largest ``|C''|``
 on the piece's knot span (at one of the span's ends, as ``C''`` is linear there).
 
@@ -47,7 +49,7 @@ from .threats import threat_index_of
 if TYPE_CHECKING:
     from .scenario import Scenario
 
-__all__ = ["Validity", "Proof", "validity_of", "scale_of", "FEAS_TOL", "MAX_DEPTH", "MAX_EVALS"]
+__all__ = ["Validity", "Proof", "LegMargins", "validity_of", "scale_of", "FEAS_TOL", "MAX_DEPTH", "MAX_EVALS"]
 
 FloatArray = NDArray[np.float64]
 
@@ -124,6 +126,26 @@ class Proof:
         return min(self.lower.values(), default=math.inf)
 
 
+@dataclass
+class LegMargins:
+    """Margins of the legs of a polyline (one entry per leg).
+
+    Attributes
+    ----------
+    sampled
+        Smallest sampled margin (terrain + clearance, threats, the altitude band; not the box).
+    clearance, top
+        Smallest and largest sampled height above the terrain, ``z - T``.
+    proven
+        Rigorous lower bound of the margin over the whole leg (the box included).
+    """
+
+    sampled: FloatArray
+    clearance: FloatArray
+    top: FloatArray
+    proven: FloatArray
+
+
 class _Segments:
     """Straight segments ``a[i] + t (b[i] - a[i])``, ``t in [0, 1]``."""
 
@@ -192,6 +214,9 @@ class Validity:
         self.threats = threat_index_of(scenario)
         self.threat_cap = 10.0 * self.scale if threat_cap is None else float(threat_cap)
         self.slope = slope_bound_of(scenario.terrain)
+        agl, alt = getattr(scenario, "agl_max", None), getattr(scenario, "alt_max", None)  # SPEC §9.8 band
+        self.agl_max = None if agl is None else float(agl)
+        self.alt_max = None if alt is None else float(alt)
 
     # ------------------------------------------------------------------------------- points
     def height(self, x: ArrayLike, y: ArrayLike) -> FloatArray:
@@ -206,12 +231,19 @@ class Validity:
         out["threat"] = (self.threats.margin(P[:, 0], P[:, 1], P[:, 2], self.threat_cap) - offset
                          if len(self.threats) else np.full(P.shape[0], math.inf))
         out["box"] = np.minimum(P - self.lo, self.hi - P).min(axis=1)
+        if self.agl_max is not None:  # SPEC §9.8: z - T <= agl_max (the terrain margin with the sign reversed)
+            out["agl"] = self.agl_max - above
+        if self.alt_max is not None:
+            out["alt"] = self.alt_max - P[:, 2]
         return out
 
     def margins(self, pts: ArrayLike, *, box: bool = False, offset: float = 0.0) -> FloatArray:
         """Combined margin of points ``(k, 3)``: terrain and threats (and the box if ``box``); ``>= 0`` = valid."""
         m = self.term_margins(pts, offset=offset)
         g = np.minimum(m["terrain"], m["threat"])
+        for k in ("agl", "alt"):
+            if k in m:
+                g = np.minimum(g, m[k])
         return np.minimum(g, m["box"]) if box else g
 
     def points_ok(self, pts: ArrayLike, *, offset: float = 0.0) -> NDArray[np.bool_]:
@@ -276,10 +308,9 @@ class Validity:
         assert p.seg_lower is not None
         return p.seg_lower >= -FEAS_TOL
 
-    def leg_margins(self, wp: ArrayLike, spacing: float) -> tuple[FloatArray, FloatArray, FloatArray]:
-        """Per leg of the polyline ``wp`` ``(m, 3)``: sampled minimum margin (terrain and threats, at
-        spacing ``<= spacing``, ends included), sampled minimum ``z - T``, and the proven lower bound
-        of the margin (continuous)."""
+    def leg_margins(self, wp: ArrayLike, spacing: float) -> LegMargins:
+        """Per leg of the polyline ``wp`` ``(m, 3)``, sampled at spacing ``<= spacing`` (ends included)
+        and proven (continuously); see :class:`LegMargins`."""
         W = np.asarray(wp, dtype=float)
         seg = np.linalg.norm(np.diff(W, axis=0), axis=1)
         k = np.maximum(np.ceil(seg / spacing).astype(np.int64), 1)
@@ -287,12 +318,13 @@ class Validity:
         first = np.repeat(np.cumsum(k + 1) - (k + 1), k + 1)
         frac = (np.arange(idx.size) - first) / np.repeat(k, k + 1)
         pts = W[idx] + frac[:, None] * (W[idx + 1] - W[idx])
-        m = self.term_margins(pts)
-        g = np.minimum(m["terrain"], m["threat"])
+        g = self.margins(pts)
+        above = self.term_margins(pts)["above"]
         offs = np.cumsum(k + 1) - (k + 1)
         proof = self.prove_segments(W[:-1], W[1:], spacing=spacing)
         assert proof.seg_lower is not None
-        return np.minimum.reduceat(g, offs), np.minimum.reduceat(m["above"], offs), proof.seg_lower
+        return LegMargins(sampled=np.minimum.reduceat(g, offs), clearance=np.minimum.reduceat(above, offs),
+                          top=np.maximum.reduceat(above, offs), proven=proof.seg_lower)
 
     # ------------------------------------------------------------------------------ curves
     def prove_polyline(self, path: ArrayLike, *, spacing: float | None = None, offset: float = 0.0,
@@ -327,7 +359,9 @@ class Validity:
     # ------------------------------------------------------------------------------- engine
     def _prove(self, model: Any, seg: NDArray[np.intp], t0: FloatArray, t1: FloatArray, *, n_seg: int,
                offset: float, with_box: bool, max_depth: int, max_evals: int, tightness: float) -> Proof:
-        names = ["terrain"] + (["threat"] if len(self.threats) else []) + (["box"] if with_box else [])
+        names = (["terrain"] + (["threat"] if len(self.threats) else []) + (["box"] if with_box else [])
+                 + (["agl"] if self.agl_max is not None else []) + (["alt"] if self.alt_max is not None else []))
+        slope_terms = [i for i, k in enumerate(names) if k in ("terrain", "agl")]
         T = len(names)
         tol = FEAS_TOL
 
@@ -362,7 +396,7 @@ class Validity:
             K = np.ones((seg.size, T))
             mid = 0.5 * (pa + pb)
             L = self.slope(mid[:, 0], mid[:, 1], 0.5 * ell)
-            K[:, 0] = np.sqrt(1.0 + L * L)
+            K[:, slope_terms] = np.sqrt(1.0 + L * L)[:, None]
             bnd = 0.5 * (ga + gb) - 0.5 * K * ell[:, None]  # SPEC §9.7 tent bound per term
             bad_end = np.any((ga < -tol) | (gb < -tol), axis=1)
             target = np.maximum(-tol, tightness * np.minimum(sampled, 1e300))
