@@ -11,7 +11,7 @@ Usage::
 Every plan goes through :func:`pcaoa.uav.planner.plan`: the same B-spline path model
 (5 interior control points), the same smoothing and the same dense certification
 (spacing 0.05), whatever produced it. OMPL's polylines are fitted to that model
-(:func:`pcaoa.uav.ompl_planners.fit_and_lift`). mealpy's ``OriginalAOA`` and
+(:func:`pcaoa.uav.planners.ompl.fit_and_lift`). mealpy's ``OriginalAOA`` and
 ``OriginalPSO`` minimise the project's own :class:`~pcaoa.uav.problem.UAVProblem` in
 their own virtual environment (``.bench-venv``: mealpy 3.0.3, numpy 1.26), run by
 ``benchmarks/mealpy_uav_child.py``; their best vectors are certified here, like every
@@ -86,7 +86,7 @@ MEALPY = {
 
 NOTES = """How to read these tables:
 
-- **Same model, same check.** OMPL plans polylines; `ompl_planners.fit_and_lift` fits them with the 5 control
+- **Same model, same check.** OMPL plans polylines; `planners.ompl.fit_and_lift` fits them with the 5 control
   points and raises the control points' altitudes by the smallest total lift (a linear programme) that clears the
   ground, then `plan()` certifies the spline like any other plan. OMPL plans with an extra clearance of 1 % of the
   box height (tapering to 0 at the start and goal) so the fitted spline has room; segments are checked at a spacing
@@ -429,7 +429,8 @@ def main(argv: list[str] | None = None) -> int:
     scens = load_scenarios(a.smoke, a.files, a.scenarios)
 
     from pcaoa.uav import planner as P
-    from pcaoa.uav.reference import compute_reference, reference_planner
+    from pcaoa.uav.planners.reference import reference_planner
+    from pcaoa.uav.reference import compute_reference
 
     if "reference" not in P.list_planners():  # registered by uav/reference.py once it does; same function
         P.register_planner("reference", reference_planner, "certified reference ub polyline (SPEC 9.5)", "SPEC 9.5")

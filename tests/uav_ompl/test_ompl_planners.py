@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 
 from pcaoa.errors import BudgetError, MissingDependencyError, ParameterError
-from pcaoa.uav import ompl_planners as om
+from pcaoa.uav.planners import ompl as om
 
 PLANNERS = ["RRTstar", "InformedRRTstar", "BITstar"]
 
@@ -166,7 +166,7 @@ def test_same_seed_same_path_in_process(planner):
 _CHILD = """
 import json, sys
 from pcaoa.uav.scenario import get_preset
-from pcaoa.uav.ompl_planners import solve_ompl
+from pcaoa.uav.planners.ompl import solve_ompl
 s = solve_ompl(get_preset("paper"), sys.argv[1], seed=5, max_iter=150)
 print(json.dumps(s.vertices.tolist()))
 """

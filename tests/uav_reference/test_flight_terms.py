@@ -12,7 +12,7 @@ import pytest
 constraints = pytest.importorskip("pcaoa.uav.constraints")
 scenario_mod = pytest.importorskip("pcaoa.uav.scenario")
 
-from pcaoa.uav.reference_geometry import polyline_certificate  # noqa: E402
+from pcaoa.uav.reference.hull import polyline_certificate  # noqa: E402
 
 FLAT = {"a": 0, "b": 0, "c": 0, "d": 0, "e": 0, "f": 0, "g": 0}  # leaves sin(y): ground within [-1, 1]
 

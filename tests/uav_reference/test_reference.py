@@ -12,10 +12,11 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 import pcaoa
-from pcaoa.uav import reference as refmod
 from pcaoa.uav.reference import attach_reference, compute_reference, scenario_key
-from pcaoa.uav.reference_bound import CutPlane, _sample_values, cut_lower_bound, plane_lower_bound
-from pcaoa.uav.reference_geometry import polyline_certificate, segment_clearance_ok, track_profile_path, upper_hull
+from pcaoa.uav.reference import compute as refmod
+from pcaoa.uav.reference.bound import CutPlane, _sample_values, cut_lower_bound, plane_lower_bound
+from pcaoa.uav.reference.hull import polyline_certificate, track_profile_path, upper_hull
+from pcaoa.uav.validity import validity_of
 
 FAST = {"maxfev": 600, "max_vertices": 5, "n_routes": 2, "n_planes": 40}
 
@@ -200,7 +201,7 @@ def test_segment_check_is_continuous_safe(seed):
     rng = np.random.default_rng(seed)
     p = rng.uniform([0, 0, 0], [40, 40, 40], size=(30, 3))
     q = rng.uniform([0, 0, 0], [40, 40, 40], size=(30, 3))
-    ok = segment_clearance_ok(sc, p, q)
+    ok = validity_of(sc).segments_ok(p, q)
     s = np.linspace(0, 1, 2001)
     pts = p[:, None, :] + s[None, :, None] * (q - p)[:, None, :]
     dense_ok = np.all(pts[..., 2] >= sc.terrain.height(pts[..., 0], pts[..., 1]), axis=1)
@@ -209,14 +210,14 @@ def test_segment_check_is_continuous_safe(seed):
 
 def test_segment_check_cases():
     sc = hill_scenario()
-    assert not segment_clearance_ok(sc, [[2, 2, 2]], [[38, 38, 10]])[0]  # through the hill
-    assert segment_clearance_ok(sc, [[2, 2, 30]], [[38, 38, 30]])[0]  # above it
-    assert not segment_clearance_ok(sc, [[2, 2, 30]], [[38, 38, 41]])[0]  # leaves the box
+    assert not validity_of(sc).segments_ok([[2, 2, 2]], [[38, 38, 10]])[0]  # through the hill
+    assert validity_of(sc).segments_ok([[2, 2, 30]], [[38, 38, 30]])[0]  # above it
+    assert not validity_of(sc).segments_ok([[2, 2, 30]], [[38, 38, 41]])[0]  # leaves the box
     thr = hill_scenario(peaks=(), threats=(Threat(20, 20, 4, 30),))
-    assert not segment_clearance_ok(thr, [[2, 2, 10]], [[38, 38, 10]])[0]
-    assert segment_clearance_ok(thr, [[2, 2, 31]], [[38, 38, 31]])[0]  # over the top
-    assert segment_clearance_ok(thr, [[2, 30, 10]], [[38, 30, 10]])[0]  # beside it
-    assert not segment_clearance_ok(thr, [[20, 20, 5]], [[20, 20, 25]])[0]  # vertical, inside
+    assert not validity_of(thr).segments_ok([[2, 2, 10]], [[38, 38, 10]])[0]
+    assert validity_of(thr).segments_ok([[2, 2, 31]], [[38, 38, 31]])[0]  # over the top
+    assert validity_of(thr).segments_ok([[2, 30, 10]], [[38, 30, 10]])[0]  # beside it
+    assert not validity_of(thr).segments_ok([[20, 20, 5]], [[20, 20, 25]])[0]  # vertical, inside
 
 
 @settings(max_examples=50, deadline=None)
@@ -254,7 +255,7 @@ def test_certificate_reports_flight_angles():
 @given(t1=st.floats(0.1, 0.45), t2=st.floats(0.55, 0.9), th1=st.floats(-0.5, 0.5), th2=st.floats(-0.5, 0.5),
        seed=st.integers(0, 10), analytic=st.booleans())
 def test_pair_lower_bound_is_below_the_sampled_pair_minimum(t1, t2, th1, th2, seed, analytic):
-    from pcaoa.uav.reference_bound import _plane, pair_lower_bound, pair_min_estimate, planes_ordered
+    from pcaoa.uav.reference.bound import _plane, pair_lower_bound, pair_min_estimate, planes_ordered
 
     sc = random_analytic_scenario(seed) if analytic else random_scenario(seed)
     p1, p2 = _plane(sc, t1, th1), _plane(sc, t2, th2)
@@ -268,7 +269,7 @@ def test_pair_lower_bound_is_below_the_sampled_pair_minimum(t1, t2, th1, th2, se
 
 
 def test_planes_ordered():
-    from pcaoa.uav.reference_bound import _plane, planes_ordered
+    from pcaoa.uav.reference.bound import _plane, planes_ordered
 
     sc = hill_scenario()
     assert planes_ordered(sc, _plane(sc, 0.2, 0.0), _plane(sc, 0.6, 0.0))
@@ -280,7 +281,7 @@ def test_planes_ordered():
 @given(seed=st.integers(0, 10_000), radius=st.floats(0.01, 20.0))
 def test_local_slope_bound_of_the_analytic_terrain(seed, radius):
     terrain_mod = pytest.importorskip("pcaoa.uav.terrain")
-    from pcaoa.uav.reference_geometry import local_slope_bound
+    from pcaoa.uav.slopes import local_slope_bound
 
     rng = np.random.default_rng(seed)
     peaks = [terrain_mod.Peak(*rng.uniform(0, 100, 2), float(rng.uniform(-50, 100)), *rng.uniform(2, 12, 2))

@@ -2,17 +2,16 @@
 
 Every optimizer name of :func:`pcaoa.list_optimizers` is a planner through
 :func:`pcaoa.minimize` on a :class:`~pcaoa.uav.problem.UAVProblem`. Other planners
-(``"aca"``, ``"reference"``, the OMPL ones) register a function with
-:func:`register_planner`; their modules are imported on first use, and a module that
-is not installed is skipped.
+(``"aca"``, ``"reference"``, the OMPL ones, ``"corridor"``) register a function with
+:func:`register_planner` (:mod:`pcaoa.uav.planners.registry`, re-exported here).
 
 Whatever produced them, the control points are smoothed and scored by the same cost,
-and the result is certified densely against the exact terrain.
+and the curve is proven valid (:mod:`pcaoa.uav.validity`, SPEC §9.7), lifted first if its
+proof needs it (:mod:`pcaoa.uav.lift`).
 """
 
 from __future__ import annotations
 
-import importlib
 import json
 import time
 from collections.abc import Callable, Mapping
@@ -22,11 +21,21 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from ..errors import ParameterError, RegistryError, UnknownAlgorithmError
+from ..errors import ParameterError, UnknownAlgorithmError
 from ..result import History, _jsonable
 from .constraints import Certification
 from .flight import Flight, flight_of
 from .lift import lift_to_proof
+from .planners.registry import (
+    PLANNER_MODULES,
+    PlannerOutput,
+    check_planner_params,
+    describe_planners,
+    get_planner,
+    planner_names,
+    planner_spec,
+    register_planner,
+)
 from .problem import UAVProblem
 from .scenario import Scenario, load_scenario
 from .spline import SplineKind, fit_control_points, smooth
@@ -35,95 +44,11 @@ from .validity import scale_of
 __all__ = ["Plan", "PlannerOutput", "plan", "register_planner", "list_planners", "get_planner", "describe_planners",
            "scale_of", "PLANNER_MODULES"]
 
-#: modules that register planners when imported (missing ones are skipped)
-PLANNER_MODULES = ("aco", "reference", "ompl_planners")
-
-
-@dataclass
-class PlannerOutput:
-    """What a planner function returns.
-
-    Attributes
-    ----------
-    control_points
-        ``(n, 3)`` interior control points, or ``None`` if the planner returns a polyline.
-    path
-        Dense polyline ``(m, 3)`` from start to goal, if the planner has one.
-    nfev
-        Evaluations (or collision checks) the planner spent.
-    history
-        :class:`pcaoa.History` or ``None``.
-    params
-        Parameters and diagnostics to record in the plan.
-    """
-
-    control_points: NDArray[np.float64] | None
-    path: NDArray[np.float64] | None = None
-    nfev: int = 0
-    history: Any = None
-    params: dict[str, Any] = field(default_factory=dict)
-
-
-PlannerFn = Callable[..., PlannerOutput]
-_PLANNERS: dict[str, tuple[PlannerFn, str, str]] = {}
-_loaded = False
-
-
-def register_planner(name: str, fn: PlannerFn, description: str, reference: str) -> None:
-    """Register a planner function.
-
-    ``fn(scenario, *, n_control, rng, max_iter, time_limit, **params) -> PlannerOutput``.
-
-    Raises
-    ------
-    RegistryError
-        If another function is already registered under ``name``.
-    """
-    if not isinstance(name, str) or not name:
-        raise RegistryError("a planner needs a non-empty name")
-    old = _PLANNERS.get(name)
-    if old is not None:
-        same = (getattr(old[0], "__module__", None), getattr(old[0], "__qualname__", None)) == (
-            getattr(fn, "__module__", None), getattr(fn, "__qualname__", None))
-        if not same:
-            raise RegistryError(f"a planner named {name!r} is already registered")
-    _PLANNERS[name] = (fn, str(description), str(reference))
-
-
-def _ensure_loaded() -> None:
-    global _loaded
-    if _loaded:
-        return
-    _loaded = True
-    for mod in PLANNER_MODULES:
-        full = f"{__package__}.{mod}"
-        try:
-            importlib.import_module(full)
-        except ModuleNotFoundError as exc:
-            if exc.name != full:
-                raise
-
-
-def get_planner(name: str) -> PlannerFn:
-    """The planner function registered under ``name`` (not the optimizers)."""
-    _ensure_loaded()
-    if name not in _PLANNERS:
-        raise UnknownAlgorithmError(f"no planner named {name!r}; planners: {', '.join(list_planners())}")
-    return _PLANNERS[name][0]
-
-
 def list_planners() -> list[str]:
     """Every name :func:`plan` accepts: registered optimizers and planners, sorted."""
     from ..registry import list_optimizers
 
-    _ensure_loaded()
-    return sorted({*list_optimizers(), *_PLANNERS})
-
-
-def describe_planners() -> list[dict[str, str]]:
-    """Name, description and reference of each non-optimizer planner."""
-    _ensure_loaded()
-    return [{"name": k, "description": v[1], "reference": v[2]} for k, v in sorted(_PLANNERS.items())]
+    return sorted({*list_optimizers(), *planner_names()})
 
 
 @dataclass
@@ -266,15 +191,15 @@ def plan(
     spacing = 0.05 * scale if spacing is None else float(spacing)
     problem = UAVProblem(sc, n_control, ds, kind=kind, penalty=penalty, margin=margin, weights=weights)
     t0 = time.perf_counter()
-    _ensure_loaded()
     extra: dict[str, Any] = {}
-    if algorithm in _PLANNERS:
+    if algorithm in planner_names():
         if max_evals is not None:
             raise ParameterError(f"max_evals applies to optimizers; planner {algorithm!r} takes max_iter / "
                                  "time_limit")
         ss = np.random.SeedSequence(seed)
         rec_seed = int(ss.entropy) if isinstance(ss.entropy, int) else None
-        fn = _PLANNERS[algorithm][0]
+        fn = planner_spec(algorithm).fn
+        params = check_planner_params(algorithm, params)
         out = fn(sc, n_control=n_control, rng=np.random.default_rng(ss), max_iter=max_iter, time_limit=time_limit,
                  **params)
         if out.control_points is None:

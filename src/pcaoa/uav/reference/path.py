@@ -9,19 +9,23 @@
    ground track ("over everything") as one more start.
 2. Each route is shortcut greedily with continuous-safe segment checks.
 3. For a fixed ground track, the shortest path above the floor is the upper convex hull of the
-   floor profile (:func:`~pcaoa.uav.reference_geometry.track_profile_path`); the track's vertices
+   floor profile (:func:`~pcaoa.uav.reference.hull.track_profile_path`); the track's vertices
    are optimised (scipy Nelder-Mead, then more vertices), and the best route is kept.
 """
 
 from __future__ import annotations
 
 import math
-from typing import Any
+from typing import TYPE_CHECKING
 
 import numpy as np
 from numpy.typing import NDArray
 
-from .reference_geometry import floor, segment_clearance_ok, track_profile_path
+from ..validity import validity_of
+from .hull import track_profile_path
+
+if TYPE_CHECKING:
+    from ..scenario import Scenario
 
 __all__ = ["lattice_routes", "shortcut", "refine_track"]
 
@@ -44,7 +48,8 @@ def _signature(xy: FloatArray, n: int = 32) -> FloatArray:
     return np.column_stack([np.interp(t, s, xy[:, 0]), np.interp(t, s, xy[:, 1])])
 
 
-def lattice_routes(scenario: Any, *, spacing: float = 2.0, z_spacing: float | None = None, margin: float | None = None,
+def lattice_routes(scenario: Scenario, *, spacing: float = 2.0, z_spacing: float | None = None,
+                   margin: float | None = None,
                    n_routes: int = 4, cuts: tuple[float, ...] = (0.5, 0.25, 0.75)) -> list[FloatArray]:
     """Shortest lattice paths of distinct routes from ``S`` to ``G`` (best first).
 
@@ -81,7 +86,7 @@ def lattice_routes(scenario: Any, *, spacing: float = 2.0, z_spacing: float | No
     nx, ny, nz = xs.size, ys.size, zs.size
     xh = np.linspace(xs[0], xs[-1], 2 * nx - 1)
     yh = np.linspace(ys[0], ys[-1], 2 * ny - 1)
-    fh = floor(scenario, xh[:, None], yh[None, :], threat_pad=0.5 * spacing)  # half-grid floor
+    fh = validity_of(scenario).floor(xh[:, None], yh[None, :], threat_pad=0.5 * spacing)  # half-grid floor
     f = fh[::2, ::2]
     free = zs[None, None, :] >= f[:, :, None] + m
     ids = np.arange(nx * ny * nz).reshape(nx, ny, nz)
@@ -108,14 +113,14 @@ def lattice_routes(scenario: Any, *, spacing: float = 2.0, z_spacing: float | No
         for radius in (1.8, 3.0, 5.0):
             near = np.flatnonzero(free_flat & (np.linalg.norm(coords - pt, axis=1) <= radius * spacing))
             if near.size:
-                okn = segment_clearance_ok(scenario, np.repeat(pt[None], near.size, 0), coords[near])
+                okn = validity_of(scenario).segments_ok(np.repeat(pt[None], near.size, 0), coords[near])
                 near = near[okn]
             if near.size:
                 break
         rows.append(np.full(near.size, pid))
         cols.append(near)
         wts.append(np.linalg.norm(coords[near] - pt, axis=1))
-    if segment_clearance_ok(scenario, S[None], G[None])[0]:
+    if validity_of(scenario).segments_ok(S[None], G[None])[0]:
         rows.append(np.array([s_id]))
         cols.append(np.array([g_id]))
         wts.append(np.array([float(np.linalg.norm(G - S))]))
@@ -181,27 +186,27 @@ def lattice_routes(scenario: Any, *, spacing: float = 2.0, z_spacing: float | No
     return routes
 
 
-def shortcut(scenario: Any, path: FloatArray, *, margin: float = 0.0) -> FloatArray:
+def shortcut(scenario: Scenario, path: FloatArray, *, margin: float = 0.0) -> FloatArray:
     """Greedy shortcutting: from each kept vertex jump to the farthest vertex it sees safely."""
     path = np.asarray(path, dtype=float)
     out = [path[0]]
     i, n = 0, len(path)
     while i < n - 1:
         cand = np.arange(i + 1, n)
-        ok = segment_clearance_ok(scenario, np.repeat(path[i][None], cand.size, 0), path[cand], margin=margin)
+        ok = validity_of(scenario).segments_ok(np.repeat(path[i][None], cand.size, 0), path[cand], margin=margin)
         j = int(cand[ok].max()) if np.any(ok) else i + 1
         out.append(path[j])
         i = j
     return np.asarray(out)
 
 
-def _track_length(scenario: Any, inner: FloatArray, step: float) -> float:
+def _track_length(scenario: Scenario, inner: FloatArray, step: float) -> float:
     S, G = np.asarray(scenario.start, dtype=float), np.asarray(scenario.goal, dtype=float)
     track = np.vstack([S[:2], inner.reshape(-1, 2), G[:2]])
     return min(track_profile_path(scenario, track, step=step)[0], 1e300)  # finite for Nelder-Mead
 
 
-def refine_track(scenario: Any, inner_xy: FloatArray, *, step: float = 0.25, max_vertices: int = 12,
+def refine_track(scenario: Scenario, inner_xy: FloatArray, *, step: float = 0.25, max_vertices: int = 12,
                  maxfev: int = 3000) -> tuple[float, FloatArray]:
     """Optimise the interior ground-track vertices of a route for the hull length.
 

@@ -1,7 +1,6 @@
-"""Geometry kernels of the reference computation: altitude hulls over a ground track.
+"""Geometry of the reference computation: altitude hulls over a ground track, the polyline report.
 
-Floors, safe segments and certificates are the validity model's (:mod:`pcaoa.uav.validity`); the
-names here are kept for the reference modules and their tests. The *floor* of a scenario is
+Floors, safe segments and proofs are the validity model's (:mod:`pcaoa.uav.validity`). The *floor* of a scenario is
 ``F(x, y) = T(x, y) + clearance``, raised to a threat's ``top`` inside its disc (a threat is a
 vertical cylinder from ``-inf`` to ``top``; no point may be strictly inside).
 """
@@ -14,45 +13,19 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 from numpy.typing import NDArray
 
-from .constraints import resample
-from .slopes import local_slope_bound
-from .threats import threat_index_of
-from .validity import MAX_DEPTH, validity_of
+from ..constraints import resample
+from ..validity import validity_of
 
 if TYPE_CHECKING:
-    from .scenario import Scenario
+    from ..scenario import Scenario
 
 __all__ = [
-    "local_slope_bound",
-    "threat_array",
-    "floor",
-    "segment_clearance_ok",
     "polyline_certificate",
     "upper_hull",
     "track_profile_path",
 ]
 
 FloatArray = NDArray[np.float64]
-
-
-def threat_array(scenario: Scenario) -> FloatArray:
-    """The scenario's threats as an ``(m, 4)`` array of ``x, y, radius, top``."""
-    return threat_index_of(scenario).array
-
-
-def floor(scenario: Scenario, x: Any, y: Any, *, threat_pad: float = 0.0) -> FloatArray:
-    """Lowest allowed altitude at ``(x, y)`` (:meth:`pcaoa.uav.validity.Validity.floor`)."""
-    return validity_of(scenario).floor(x, y, threat_pad=threat_pad)
-
-
-def segment_clearance_ok(scenario: Scenario, p: Any, q: Any, *, margin: float = 0.0,
-                         max_depth: int = MAX_DEPTH) -> NDArray[np.bool_]:
-    """Continuous-safe test of straight segments ``p[k] -> q[k]`` against terrain, box and threats.
-
-    :meth:`pcaoa.uav.validity.Validity.segments_ok`: a segment passes when *every* point on it is
-    inside the box, at least ``clearance + margin`` above the terrain and outside every threat.
-    """
-    return validity_of(scenario).segments_ok(p, q, margin=margin, max_depth=max_depth)
 
 
 def polyline_certificate(scenario: Scenario, path: Any, *, spacing: float = 0.05) -> dict[str, Any]:
@@ -153,7 +126,7 @@ def track_profile_path(scenario: Scenario, track_xy: FloatArray, *, step: float 
     xy = np.vstack([track[rep] + frac[:, None] * seg[rep], track[-1:]])
     sig = np.concatenate([cum[rep] + frac * seg_len[rep], [cum[-1]]])
     pad = step if threat_pad is None else threat_pad
-    f = floor(scenario, xy[:, 0], xy[:, 1], threat_pad=pad) + lift
+    f = validity_of(scenario).floor(xy[:, 0], xy[:, 1], threat_pad=pad) + lift
     zmax = float(np.asarray(scenario.bounds, dtype=float)[2, 1])
     if np.any(f[1:-1] > zmax):
         return math.inf, np.vstack([start, goal])

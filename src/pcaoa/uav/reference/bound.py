@@ -17,12 +17,16 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 from numpy.typing import NDArray
 
-from .reference_geometry import floor, local_slope_bound, threat_array
+from ..threats import threat_index_of
+from ..validity import validity_of
+
+if TYPE_CHECKING:
+    from ..scenario import Scenario
 
 __all__ = ["CutPlane", "cut_lower_bound", "plane_min_estimate", "plane_lower_bound"]
 
@@ -61,7 +65,7 @@ def _best_z(a: FloatArray, b: FloatArray, sz: float, gz: float, zfloor: FloatArr
     return np.hypot(a, z - sz) + np.hypot(b, z - gz)
 
 
-def plane_min_estimate(scenario: Any, plane: CutPlane, spacing: float = 0.25) -> float:
+def plane_min_estimate(scenario: Scenario, plane: CutPlane, spacing: float = 0.25) -> float:
     """Sampled (not certified) minimum of ``|S - p| + |p - G|`` over the plane's feasible points."""
     b = np.asarray(scenario.bounds, dtype=float)
     c, v = np.asarray(plane.point, dtype=float), np.asarray(plane.direction, dtype=float)
@@ -73,23 +77,23 @@ def plane_min_estimate(scenario: Any, plane: CutPlane, spacing: float = 0.25) ->
     return float(_sample_values(scenario, c, v, s).min())
 
 
-def _sample_values(scenario: Any, c: FloatArray, v: FloatArray, s: FloatArray) -> FloatArray:
+def _sample_values(scenario: Scenario, c: FloatArray, v: FloatArray, s: FloatArray) -> FloatArray:
     S, G = np.asarray(scenario.start, dtype=float), np.asarray(scenario.goal, dtype=float)
     zmax = float(np.asarray(scenario.bounds, dtype=float)[2, 1])
     xy = c + s[:, None] * v
-    f = floor(scenario, xy[:, 0], xy[:, 1])
+    f = validity_of(scenario).floor(xy[:, 0], xy[:, 1])
     a = np.hypot(xy[:, 0] - S[0], xy[:, 1] - S[1])
     bb = np.hypot(xy[:, 0] - G[0], xy[:, 1] - G[1])
     val = _best_z(a, bb, S[2], G[2], f)
     return np.where(f > zmax, np.inf, val)
 
 
-def _piece_floor_lb(scenario: Any, c: FloatArray, v: FloatArray, centres: FloatArray, w: float,
+def _piece_floor_lb(scenario: Scenario, c: FloatArray, v: FloatArray, centres: FloatArray, w: float,
                     thr: FloatArray) -> FloatArray:
     """A lower bound of the floor over each piece ``c + s v``, ``|s - centre| <= w``."""
     xy = c + centres[:, None] * v
     t_floor = np.asarray(scenario.terrain.height(xy[:, 0], xy[:, 1]), dtype=float) + float(scenario.clearance)
-    L = local_slope_bound(scenario.terrain, xy[:, 0], xy[:, 1], w)
+    L = validity_of(scenario).slope_bound(xy[:, 0], xy[:, 1], w)
     lb_floor = t_floor - L * w  # the floor anywhere on the piece is above this
     if len(thr):  # a threat raises the floor only where the whole piece is inside its (convex) disc
         e0, e1 = c + (centres - w)[:, None] * v, c + (centres + w)[:, None] * v
@@ -107,7 +111,7 @@ def _dist_to_piece(p: FloatArray, c: FloatArray, v: FloatArray, s_lo: FloatArray
     return np.hypot(q[:, 0] - p[0], q[:, 1] - p[1])
 
 
-def plane_lower_bound(scenario: Any, plane: CutPlane, *, h0: float = 0.1, tol: float = 1e-7,
+def plane_lower_bound(scenario: Scenario, plane: CutPlane, *, h0: float = 0.1, tol: float = 1e-7,
                       max_levels: int = 14, split: int = 4) -> tuple[float, float]:
     """Certified lower bound (and best sampled value) of the plane minimum.
 
@@ -136,7 +140,7 @@ def plane_lower_bound(scenario: Any, plane: CutPlane, *, h0: float = 0.1, tol: f
     s0, s1 = _line_box(c, v, b[:2, 0], b[:2, 1])
     if s1 <= s0:
         return math.inf, math.inf
-    thr = threat_array(scenario)
+    thr = threat_index_of(scenario).array
     n = max(1, int(math.ceil((s1 - s0) / h0)))
     w = 0.5 * (s1 - s0) / n
     centres = s0 + (2 * np.arange(n) + 1) * w
@@ -169,7 +173,7 @@ def plane_lower_bound(scenario: Any, plane: CutPlane, *, h0: float = 0.1, tol: f
     return float(lower), float(upper)
 
 
-def _plane(scenario: Any, t: float, theta: float) -> CutPlane:
+def _plane(scenario: Scenario, t: float, theta: float) -> CutPlane:
     S, G = np.asarray(scenario.start, dtype=float), np.asarray(scenario.goal, dtype=float)
     d = G[:2] - S[:2]
     u = d / np.hypot(*d)
@@ -180,7 +184,7 @@ def _plane(scenario: Any, t: float, theta: float) -> CutPlane:
     return CutPlane((float(c[0]), float(c[1])), (float(v[0]), float(v[1])))
 
 
-def cut_lower_bound(scenario: Any, *, n_t: int = 120, n_theta: int = 13, max_theta: float = 1.2,
+def cut_lower_bound(scenario: Scenario, *, n_t: int = 120, n_theta: int = 13, max_theta: float = 1.2,
                     n_refine: int = 4, n_certify: int = 3, two_planes: bool = True,
                     n_certify_pairs: int = 1, scale: float = 1.0) -> tuple[float, dict[str, Any]]:
     """``LB1``: the best certified cut bound over vertical planes separating ``S`` and ``G``.
@@ -258,7 +262,7 @@ def cut_lower_bound(scenario: Any, *, n_t: int = 120, n_theta: int = 13, max_the
     return float(max(lb1, lb0)), info
 
 
-def _pair_search(scenario: Any, grid: FloatArray, ts: FloatArray, thetas: FloatArray, *, n_certify: int,
+def _pair_search(scenario: Scenario, grid: FloatArray, ts: FloatArray, thetas: FloatArray, *, n_certify: int,
                  floor_value: float = -math.inf,
                  scale: float = 1.0) -> tuple[float, tuple[CutPlane, CutPlane], float, int]:
     """Best certified two-plane bound: coarse grid over ordered pairs, Nelder-Mead, certification."""
@@ -350,7 +354,7 @@ def _two_val(a1: FloatArray, d12: FloatArray, b2: FloatArray, sz: float, gz: flo
     return np.where(np.isfinite(m1) & np.isfinite(m2), best, np.inf)
 
 
-def planes_ordered(scenario: Any, first: CutPlane, second: CutPlane) -> bool:
+def planes_ordered(scenario: Scenario, first: CutPlane, second: CutPlane) -> bool:
     """True when, inside the box, ``second``'s ground line lies strictly on ``G``'s side of ``first``'s.
 
     Then every path from ``S`` to ``G`` crosses ``first`` before it first reaches ``second``.
@@ -371,17 +375,17 @@ def planes_ordered(scenario: Any, first: CutPlane, second: CutPlane) -> bool:
     return all(e * sg > 0 for e in ends)
 
 
-def _line_samples(scenario: Any, plane: CutPlane, h: float) -> tuple[FloatArray, FloatArray, FloatArray]:
+def _line_samples(scenario: Scenario, plane: CutPlane, h: float) -> tuple[FloatArray, FloatArray, FloatArray]:
     b = np.asarray(scenario.bounds, dtype=float)
     c, v = np.asarray(plane.point, dtype=float), np.asarray(plane.direction, dtype=float)
     s0, s1 = _line_box(c, v, b[:2, 0], b[:2, 1])
     n = max(1, int(math.ceil((s1 - s0) / h)))
     s = s0 + (np.arange(n) + 0.5) * (s1 - s0) / n
     xy = c + s[:, None] * v
-    return s, xy, floor(scenario, xy[:, 0], xy[:, 1])
+    return s, xy, validity_of(scenario).floor(xy[:, 0], xy[:, 1])
 
 
-def pair_min_estimate(scenario: Any, first: CutPlane, second: CutPlane, spacing: float = 1.0) -> float:
+def pair_min_estimate(scenario: Scenario, first: CutPlane, second: CutPlane, spacing: float = 1.0) -> float:
     """Sampled (not certified) minimum of ``|S p1| + |p1 p2| + |p2 G|`` over feasible crossing points."""
     S, G = np.asarray(scenario.start, dtype=float), np.asarray(scenario.goal, dtype=float)
     zmax = float(np.asarray(scenario.bounds, dtype=float)[2, 1])
@@ -395,7 +399,7 @@ def pair_min_estimate(scenario: Any, first: CutPlane, second: CutPlane, spacing:
     return float(_two_val(a1, d12, b2, S[2], G[2], f1[:, None], f2[None, :]).min())
 
 
-def pair_lower_bound(scenario: Any, first: CutPlane, second: CutPlane, *, h0: float = 0.5, tol: float = 1e-6,
+def pair_lower_bound(scenario: Scenario, first: CutPlane, second: CutPlane, *, h0: float = 0.5, tol: float = 1e-6,
                      max_levels: int = 24, max_pairs: int = 600_000) -> tuple[float, float]:
     """Certified lower bound (and sampled upper value) of the two-plane minimum.
 
@@ -413,7 +417,7 @@ def pair_lower_bound(scenario: Any, first: CutPlane, second: CutPlane, *, h0: fl
     b = np.asarray(scenario.bounds, dtype=float)
     S, G = np.asarray(scenario.start, dtype=float), np.asarray(scenario.goal, dtype=float)
     zmax = float(b[2, 1])
-    thr = threat_array(scenario)
+    thr = threat_index_of(scenario).array
     c1, v1 = np.asarray(first.point, dtype=float), np.asarray(first.direction, dtype=float)
     c2, v2 = np.asarray(second.point, dtype=float), np.asarray(second.direction, dtype=float)
     r1, r2 = _line_box(c1, v1, b[:2, 0], b[:2, 1]), _line_box(c2, v2, b[:2, 0], b[:2, 1])
@@ -427,8 +431,8 @@ def pair_lower_bound(scenario: Any, first: CutPlane, second: CutPlane, *, h0: fl
         u1, inv1 = np.unique(s1, return_inverse=True)
         u2, inv2 = np.unique(s2, return_inverse=True)
         p1, p2 = c1 + u1[:, None] * v1, c2 + u2[:, None] * v2
-        f1 = floor(scenario, p1[:, 0], p1[:, 1])
-        f2 = floor(scenario, p2[:, 0], p2[:, 1])
+        f1 = validity_of(scenario).floor(p1[:, 0], p1[:, 1])
+        f2 = validity_of(scenario).floor(p2[:, 0], p2[:, 1])
         m1 = _piece_floor_lb(scenario, c1, v1, u1, w1, thr)
         m2 = _piece_floor_lb(scenario, c2, v2, u2, w2, thr)
         f1, f2 = np.where(f1 > zmax, np.inf, f1), np.where(f2 > zmax, np.inf, f2)

@@ -25,13 +25,14 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from ..errors import BudgetError, ParameterError
-from ..result import History
-from .planner import PlannerOutput, register_planner
-from .problem import UAVProblem
-from .scenario import Scenario
+from ...errors import BudgetError
+from ...optimizers.params import Choice, Float, Int, Param
+from ...result import History
+from ..problem import UAVProblem
+from ..scenario import Scenario
+from .registry import PlannerOutput, check_planner_params, register_planner
 
-__all__ = ["layer_nodes", "aca_planner", "ACA_DEFAULTS"]
+__all__ = ["layer_nodes", "aca_planner", "ACA_DEFAULTS", "ACA_PARAMS"]
 
 ACA_DEFAULTS: dict[str, Any] = {"ants": 40, "alpha": 10.0, "beta": 1.0, "rho": 0.1, "q": 1.0,
                                 "lateral": 15, "vertical": 10, "default_iter": 100}
@@ -113,18 +114,10 @@ def aca_planner(scenario: Scenario, *, n_control: int = 5, rng: Any = None, max_
     **cost_options
         ``kind``, ``penalty``, ``margin``, ``weights`` of :class:`UAVProblem`.
     """
-    for name, val, low in (("ants", ants, 1), ("lateral", lateral, 1), ("vertical", vertical, 1)):
-        if isinstance(val, bool) or not isinstance(val, (int, np.integer)) or val < low:
-            raise ParameterError(f"aca: {name} must be an integer >= {low}, got {val!r}")
-    if not 0 < rho < 1:
-        raise ParameterError(f"aca: rho must be in (0, 1), got {rho!r}")
-    for name, val in (("alpha", alpha), ("beta", beta), ("q", q)):
-        if not (isinstance(val, (int, float)) and val >= 0):
-            raise ParameterError(f"aca: {name} must be a number >= 0, got {val!r}")
-    unknown = set(cost_options) - {"kind", "penalty", "margin", "weights"}
-    if unknown:
-        raise ParameterError(f"aca: unknown parameter(s) {', '.join(sorted(unknown))}; valid: ants, alpha, beta, "
-                             "rho, q, lateral, vertical, ds, kind, penalty, margin, weights")
+    checked = check_planner_params("aca", {"ants": ants, "alpha": alpha, "beta": beta, "rho": rho, "q": q,
+                                           "lateral": lateral, "vertical": vertical, **cost_options})
+    ants, alpha, beta, rho, q = (checked[k] for k in ("ants", "alpha", "beta", "rho", "q"))
+    lateral, vertical = checked["lateral"], checked["vertical"]
     T = ACA_DEFAULTS["default_iter"] if max_iter is None else max_iter
     if isinstance(T, bool) or not isinstance(T, (int, np.integer)) or T < 1:
         raise BudgetError(f"max_iter must be a positive integer, got {max_iter!r}")
@@ -178,5 +171,21 @@ def aca_planner(scenario: Scenario, *, n_control: int = 5, rng: Any = None, max_
     return PlannerOutput(control_points=best_ctrl, path=None, nfev=nfev, history=history, params=params)
 
 
+#: parameters of the ``aca`` planner (Table 2 defaults) and the cost options it passes to :class:`UAVProblem`
+ACA_PARAMS: dict[str, Param] = {
+    "ants": Int(40, "colony size", low=1),
+    "alpha": Float(10.0, "pheromone exponent", low=0.0),
+    "beta": Float(1.0, "heuristic (1 / distance) exponent", low=0.0),
+    "rho": Float(0.1, "evaporation rate", low=0.0, high=1.0, low_open=True, high_open=True),
+    "q": Float(1.0, "pheromone deposit Q (each ant deposits Q / cost)", low=0.0),
+    "lateral": Int(15, "lateral node positions per layer", low=1),
+    "vertical": Int(10, "altitudes per lateral position", low=1),
+    "ds": Param(None, "cost sample spacing (default 0.5 x scenario scale)"),
+    "kind": Choice("bspline", "spline kind", choices=("bspline", "interp")),
+    "penalty": Float(1e3, "violation multiplier of the cost", low=0.0),
+    "margin": Param(None, "extra clearance demanded by the cost"),
+    "weights": Param(None, "per-term weights of the cost"),
+}
+
 register_planner("aca", aca_planner, "ant colony on a layered graph of nodes above the terrain (Table 2 parameters)",
-                 "Dorigo et al., IEEE Trans. SMC-B (1996); Wang et al. (2023) Table 2")
+                 "Dorigo et al., IEEE Trans. SMC-B (1996); Wang et al. (2023) Table 2", ACA_PARAMS)

@@ -63,11 +63,13 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 from numpy.typing import NDArray
 
-from ..errors import BudgetError, MissingDependencyError, ParameterError
-from .validity import scale_of, validity_of
+from ...errors import BudgetError, MissingDependencyError, ParameterError
+from ...optimizers.params import Bool, Float, Int, Param
+from ..validity import scale_of, validity_of
+from .registry import PlannerOutput, register_planner
 
 if TYPE_CHECKING:
-    from .scenario import Scenario
+    from ..scenario import Scenario
 
 __all__ = ["OMPL_PLANNERS", "OmplSolution", "ompl_available", "solve_ompl", "fit_and_lift", "ompl_planner"]
 
@@ -84,8 +86,6 @@ OMPL_PLANNERS: dict[str, tuple[str, str, str]] = {
         "Gammell et al. 2015, ICRA, doi:10.1109/ICRA.2015.7139620; OMPL (Sucan et al. 2012)"),
 }
 
-#: parameters accepted by every OMPL planner, with their defaults (None: derived from the scenario)
-_COMMON = {"extra_clearance": None, "check_spacing": None, "simplify": True, "densify": 0.5, "lift": True}
 #: planner-specific parameters -> OMPL setter
 _SPECIFIC: dict[str, dict[str, str]] = {
     "RRTstar": {"range": "setRange", "goal_bias": "setGoalBias", "rewire_factor": "setRewireFactor"},
@@ -223,35 +223,46 @@ def _seed_from(rng: Any) -> int:
     return int(g.integers(1, 2**31 - 1))
 
 
+_POSITIVE = {"low": 0.0, "low_open": True}
+#: parameter specs: those of every OMPL planner, then each class's own (the setter is in _SPECIFIC)
+_COMMON_PARAMS: dict[str, Param] = {
+    "extra_clearance": Param(None, "clearance planned for on top of the scenario's (default 1 % of the box height)"),
+    "check_spacing": Param(None, "initial piece length of the motion proof (default 50 x extra_clearance)"),
+    "simplify": Bool(True, "shorten the solution with OMPL's PathSimplifier"),
+    "densify": Float(0.5, "output spacing of the polyline", **_POSITIVE),
+    "lift": Bool(True, "fit the polyline with the spline model and lift it until proven"),
+}
+_OWN_PARAMS: dict[str, Param] = {
+    "range": Float(None, "longest motion added to the tree (OMPL's default if None)", **_POSITIVE),
+    "goal_bias": Float(None, "probability of sampling the goal", low=0.0, high=1.0),
+    "rewire_factor": Float(None, "rewiring radius factor", **_POSITIVE),
+    "samples_per_batch": Int(None, "samples per batch", low=1),
+}
+_OPTIONAL_POSITIVE = ("extra_clearance", "check_spacing")
+
+
+def ompl_params(cls_name: str) -> dict[str, Param]:
+    """The parameter specs of one OMPL planner class."""
+    return {**_COMMON_PARAMS, **{k: _OWN_PARAMS[k] for k in _SPECIFIC[cls_name]}}
+
+
 def _check_params(cls_name: str, params: dict[str, Any]) -> dict[str, Any]:
-    allowed = set(_COMMON) | set(_SPECIFIC[cls_name])
-    unknown = sorted(set(params) - allowed)
+    specs = ompl_params(cls_name)
+    unknown = sorted(set(params) - set(specs))
     if unknown:
-        raise ParameterError(f"unknown parameter(s) {unknown} for OMPL {cls_name}; allowed: {sorted(allowed)}")
-    out = dict(_COMMON)
-    out.update(params)
-    for k in ("extra_clearance", "check_spacing", "densify", "range", "goal_bias", "rewire_factor"):
-        v = out.get(k)
+        raise ParameterError(f"unknown parameter(s) {unknown} for OMPL {cls_name}; allowed: {sorted(specs)}")
+    out = {k: p.default for k, p in _COMMON_PARAMS.items()}
+    for k, v in params.items():
         if v is None:
-            continue
-        if isinstance(v, bool) or not isinstance(v, (int, float, np.integer, np.floating)) or not math.isfinite(v):
-            raise ParameterError(f"parameter {k!r} must be a finite number, got {v!r}")
-        if k == "goal_bias" and not 0.0 <= v <= 1.0:
-            raise ParameterError(f"parameter 'goal_bias' must be in [0, 1], got {v}")
-        if k != "goal_bias" and v <= 0:
-            raise ParameterError(f"parameter {k!r} must be > 0, got {v}")
-        out[k] = float(v)
-    if "samples_per_batch" in out:
-        v = out["samples_per_batch"]
-        if isinstance(v, bool) or not isinstance(v, (int, np.integer)) or v < 1:
-            raise ParameterError(f"parameter 'samples_per_batch' must be an integer >= 1, got {v!r}")
-        out["samples_per_batch"] = int(v)
-    out["simplify"] = bool(out["simplify"])
-    out["lift"] = bool(out["lift"])
+            out[k] = None
+        elif k in _OPTIONAL_POSITIVE:
+            out[k] = Float(None, low=0.0, low_open=True).check(k, v)
+        else:
+            out[k] = specs[k].check(k, v)
     return out
 
 
-def solve_ompl(scenario: Any, planner: str = "InformedRRTstar", *, seed: int = 1, time_limit: float | None = None,
+def solve_ompl(scenario: Scenario, planner: str = "InformedRRTstar", *, seed: int = 1, time_limit: float | None = None,
                max_iter: int | None = None, **params: Any) -> OmplSolution:
     """Solve one scenario with one OMPL planner.
 
@@ -386,14 +397,14 @@ def solve_ompl(scenario: Any, planner: str = "InformedRRTstar", *, seed: int = 1
 
 def _plan_feasible(scenario: Scenario, ctrl: NDArray[np.float64]) -> bool:
     """The check :func:`pcaoa.uav.planner.plan` applies: the curve and its ``ds`` polyline, proven."""
-    from .lift import prove_curve
+    from ..lift import prove_curve
 
     scale = scale_of(scenario)
     cert, poly, _ = prove_curve(scenario, ctrl, kind="bspline", ds=0.5 * scale, spacing=0.05 * scale)
     return bool(cert.feasible and poly.feasible)
 
 
-def fit_and_lift(scenario: Any, path: NDArray[np.float64], n_control: int, *, tol: float = 0.01,
+def fit_and_lift(scenario: Scenario, path: NDArray[np.float64], n_control: int, *, tol: float = 0.01,
                  ds: float = 0.02, attempts: int = 4) -> tuple[NDArray[np.float64], bool]:
     """Control points of the B-spline model following ``path``, lifted until the curve clears the ground.
 
@@ -432,7 +443,7 @@ def fit_and_lift(scenario: Any, path: NDArray[np.float64], n_control: int, *, to
     """
     from scipy.optimize import linprog
 
-    from .spline import basis_at, control_net, fit_control_points, sample_count
+    from ..spline import basis_at, control_net, fit_control_points, sample_count
 
     b = np.asarray(scenario.bounds, dtype=float)
     S, G = np.asarray(scenario.start, dtype=float), np.asarray(scenario.goal, dtype=float)
@@ -470,10 +481,8 @@ def ompl_planner(name: str) -> Any:
     """The planner function registered under ``name`` (see :data:`OMPL_PLANNERS`)."""
     cls_name = OMPL_PLANNERS[name][0]
 
-    def fn(scenario: Any, *, n_control: int = 5, rng: Any = None, max_iter: int | None = None,
+    def fn(scenario: Scenario, *, n_control: int = 5, rng: Any = None, max_iter: int | None = None,
            time_limit: float | None = None, **params: Any) -> Any:
-        from .planner import PlannerOutput
-
         sol = solve_ompl(scenario, cls_name, seed=_seed_from(rng), time_limit=time_limit, max_iter=max_iter,
                          **params)
         info = {"ompl_planner": cls_name, "ompl_seed": sol.seed, "exact": sol.exact, "iterations": sol.iterations,
@@ -493,14 +502,5 @@ def ompl_planner(name: str) -> Any:
     return fn
 
 
-def _register() -> None:
-    from .planner import register_planner
-
-    for name, (_, desc, ref) in OMPL_PLANNERS.items():
-        register_planner(name, ompl_planner(name), desc, ref)
-
-
-try:  # planner.py imports this module lazily; register when it is there
-    _register()
-except ImportError:  # pragma: no cover - planner.py not importable (partial install)
-    pass
+for _name, (_cls, _desc, _ref) in OMPL_PLANNERS.items():
+    register_planner(_name, ompl_planner(_name), _desc, _ref, ompl_params(_cls))

@@ -1,0 +1,164 @@
+"""The ``reference`` planner: the reference's certified ``ub`` path fitted by the spline model (SPEC §9.5).
+
+The ``ub`` polyline of :func:`pcaoa.uav.reference.compute_reference` is fitted by the project's
+B-spline with ``n_control`` control points, lifted until the curve is proven
+(:func:`pcaoa.uav.lift.prove_curve`), and polished by Nelder-Mead on the plan's own cost.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from pathlib import Path
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from ...optimizers.params import Bool, Float, Int, Param
+from ..lift import prove_curve
+from ..problem import UAVProblem
+from ..reference.compute import compute_reference
+from ..spline import fit_control_points, smooth
+from ..validity import scale_of
+from .registry import PlannerOutput, register_planner
+
+if TYPE_CHECKING:
+    from ..scenario import Scenario
+
+__all__ = ["reference_planner", "fit_reference_spline", "REFERENCE_PARAMS"]
+
+FloatArray = NDArray[np.float64]
+
+
+def _spline_check(scenario: Scenario, ctrl: FloatArray, ds: float, spacing: float) -> tuple[bool, float, float]:
+    """``(feasible, length, min clearance)`` of a control net as :func:`pcaoa.uav.planner.plan` proves it."""
+    c1, c2, _ = prove_curve(scenario, ctrl, kind="bspline", ds=ds, spacing=spacing)
+    curve = smooth(ctrl, scenario.start, scenario.goal, ds=spacing)
+    length = float(np.linalg.norm(np.diff(curve, axis=0), axis=1).sum())
+    return bool(c1.feasible and c2.feasible), length, float(min(c1.min_clearance, c2.min_clearance))
+
+
+def _lift_until_feasible(scenario: Scenario, ctrl: FloatArray, ds: float, spacing: float,
+                         lifts: tuple[float, ...]) -> tuple[FloatArray, float, float] | None:
+    """Raise every control point by the smallest of ``lifts`` that makes the spline certified."""
+    zmax = float(np.asarray(scenario.bounds, dtype=float)[2, 1])
+    for lift in lifts:
+        c = ctrl.copy()
+        c[:, 2] = np.minimum(c[:, 2] + lift, zmax)
+        ok, length, _ = _spline_check(scenario, c, ds, spacing)
+        if ok:
+            return c, length, lift
+    return None
+
+
+def fit_reference_spline(scenario: Scenario, path: FloatArray, n_control: int, *, restarts: int = 6,
+                         maxfev: int = 2000, time_limit: float | None = None) -> tuple[FloatArray, dict[str, Any]]:
+    """Control points of the path model that follow the reference path and are certified feasible.
+
+    1. Least-squares fit of the ``n_control`` interior control points to the polyline
+       (:func:`pcaoa.uav.spline.fit_control_points`). A few control points cannot follow a path
+       that hugs the terrain, so the fit usually dips into it.
+    2. Feasible fallback: the fit with every control point raised by the smallest lift in
+       ``0.25, 0.5, 1, 2, ...`` that passes the plan's certification (curve at spacing 0.05 and
+       output polyline at ``ds``).
+    3. Polish: Nelder-Mead (with ``restarts`` restarts of ``maxfev`` evaluations) on the plan's own
+       cost (:class:`pcaoa.uav.problem.UAVProblem`) from the least-squares fit; the result, raised by
+       the smallest lift in ``0, 0.01, 0.03, ...`` that certifies it, replaces the fallback if shorter.
+
+    The result is thus the best spline of the model found near the reference path, certified exactly as
+    every other plan is.
+
+    Returns
+    -------
+    ctrl : ndarray (n_control, 3)
+    info : dict
+        ``fit_length`` (feasible fallback), ``lift``, ``polished_length``, ``nfev``.
+    """
+    from scipy.optimize import minimize as sp_minimize
+
+    t0 = time.perf_counter()
+    scale = scale_of(scenario)
+    ds, spacing = 0.5 * scale, 0.05 * scale
+    fit = fit_control_points(path, n_control, scenario.start, scenario.goal, bounds=scenario.bounds)
+    lifts = tuple(0.25 * scale * 2.0 ** k for k in range(10))
+    base = _lift_until_feasible(scenario, fit, ds, spacing, (0.0, *lifts))
+    info: dict[str, Any] = {"n_control": int(n_control), "nfev": 0}
+    best: tuple[FloatArray, float] | None = None
+    if base is not None:
+        best = (base[0], base[1])
+        info.update({"fit_length": base[1], "fit_lift": base[2]})
+    problem = UAVProblem(scenario, n_control, ds)
+    b = np.tile(np.asarray(scenario.bounds, dtype=float), (n_control, 1))
+
+    def cost(x: FloatArray) -> float:
+        return float(problem(np.clip(x, b[:, 0], b[:, 1])[None])[0])
+
+    x = fit.ravel()
+    for _ in range(max(0, int(restarts))):
+        if time_limit is not None and time.perf_counter() - t0 >= time_limit:
+            break
+        res = sp_minimize(cost, x, method="Nelder-Mead",
+                          options={"maxfev": int(maxfev), "adaptive": True, "xatol": 1e-7, "fatol": 1e-10})
+        info["nfev"] += int(res.nfev)
+        x = np.clip(res.x, b[:, 0], b[:, 1])
+    if info["nfev"]:
+        polished = _lift_until_feasible(scenario, x.reshape(n_control, 3), ds, spacing,
+                                        (0.0, *(0.01 * scale * 3.0 ** k for k in range(8))))
+        if polished is not None:
+            info.update({"polished_length": polished[1], "polish_lift": polished[2]})
+            if best is None or polished[1] < best[1]:
+                best = (polished[0], polished[1])
+    if best is None:  # nothing certified: return the highest lift (the plan will say infeasible)
+        c = fit.copy()
+        c[:, 2] = np.minimum(c[:, 2] + lifts[-1], float(np.asarray(scenario.bounds)[2, 1]))
+        best = (c, math.inf)
+    info["length"] = best[1]
+    info["time_s"] = time.perf_counter() - t0
+    return best[0], info
+
+
+def reference_planner(scenario: Scenario, *, n_control: int = 5, rng: Any = None, max_iter: int | None = None,
+                      time_limit: float | None = None, cache_dir: str | Path | None = None,
+                      use_cache: bool = True, polish_restarts: int = 6, polish_fev: int = 2000,
+                      **params: Any) -> PlannerOutput:
+    """The ``reference`` planner: the certified ``ub`` path, fitted by the spline model and polished.
+
+    ``max_iter`` (if given) overrides ``polish_restarts``, the number of Nelder-Mead restarts (of
+    ``polish_fev`` evaluations each) of the polish; ``time_limit`` bounds the polish; other ``params``
+    (``lattice_spacing``, ``maxfev``, ``max_vertices``, ``n_routes``, ...) go to
+    :func:`compute_reference`. The ``ub`` polyline itself is returned as ``path`` (kept by the plan
+    as ``extra.polyline``). ``rng`` is unused: the computation is deterministic.
+    """
+    ref = compute_reference(scenario, cache_dir=cache_dir, use_cache=use_cache, **params)
+    restarts = polish_restarts if max_iter is None else int(max_iter)
+    ctrl, info = fit_reference_spline(scenario, ref.path, n_control, restarts=restarts, maxfev=polish_fev,
+                                      time_limit=time_limit)
+    return PlannerOutput(control_points=ctrl, path=np.asarray(ref.path, dtype=float), nfev=int(info["nfev"]),
+                         params={"lb0": ref.lb0, "lb1": ref.lb1, "ub": ref.ub, "reference_cached": ref.cached,
+                                 "polish_restarts": restarts, "polish_fev": polish_fev, "fit": info})
+
+
+#: parameters of the ``reference`` planner (the polish, the cache, and :func:`compute_reference`'s options)
+REFERENCE_PARAMS: dict[str, Param] = {
+    "polish_restarts": Int(6, "Nelder-Mead restarts of the polish (max_iter overrides it)", low=0),
+    "polish_fev": Int(2000, "evaluations per polish restart", low=1),
+    "cache_dir": Param(None, "reference cache directory (default: $PCAOA_CACHE_DIR or ~/.cache/pcaoa)"),
+    "use_cache": Bool(True, "read and write the reference cache"),
+    "lattice_spacing": Float(2.0, "lattice spacing of the initial routes (preset units)", low=0.0, low_open=True),
+    "opt_step": Float(0.25, "floor sampling while refining the ground track", low=0.0, low_open=True),
+    "final_step": Float(0.02, "floor sampling of the final path", low=0.0, low_open=True),
+    "max_vertices": Int(11, "largest number of interior ground-track vertices", low=1),
+    "maxfev": Int(3000, "Nelder-Mead budget per ground-track round", low=1),
+    "n_routes": Int(3, "distinct lattice routes refined", low=1),
+    "n_planes": Int(120, "cut-plane positions of the lower bound's coarse search", low=1),
+    "two_planes": Bool(True, "strengthen the lower bound with ordered pairs of planes"),
+}
+
+register_planner(
+    "reference", reference_planner,
+    "certified near-optimal path (lattice, shortcut, convex-hull altitude profile), fitted by the spline "
+    "model and polished; also gives the lower bound lb1",
+    "this project, SPEC 9.5 (cut lower bound and hull-profile refinement)",
+    REFERENCE_PARAMS,
+)
