@@ -1,0 +1,235 @@
+"""Plan a fleet: single plans, deconfliction, proofs, the fleet ``plan.json`` (SPEC §9.9).
+
+:func:`plan_fleet` plans every vehicle alone with :func:`pcaoa.uav.planner.plan` (a black box),
+flies each path at cruise speed from its earliest departure, resolves the conflicts by local
+changes (:mod:`~pcaoa.uav.fleet.deconflict`), then proves
+
+* every vehicle's own feasibility on the path it actually flies (the changed polyline),
+  :func:`~pcaoa.uav.fleet.own_proof.prove_path`, and
+* the separation of every pair (:func:`~pcaoa.uav.fleet.separation.prove_separation`).
+
+The plan is ``feasible`` only if all of these hold.
+"""
+
+from __future__ import annotations
+
+import json
+import time
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from ...result import _jsonable
+from ..planner import plan
+from .deconflict import DeconflictionLimits, DeconflictionResult, deconflict
+from .own_proof import OwnProof, prove_path
+from .scenario import FleetScenario, load_fleet
+from .separation import SeparationProof, prove_separation
+from .trajectory import Trajectory
+
+__all__ = ["FleetPlan", "VehiclePlan", "plan_fleet", "limits_of", "DEFAULT_ALGORITHM", "DEFAULT_PARAMS"]
+
+#: single-vehicle planner used for each vehicle, and its default parameters
+DEFAULT_ALGORITHM = "reference"
+DEFAULT_PARAMS: dict[str, dict[str, Any]] = {"reference": {"max_iter": 1, "polish_fev": 500}}
+
+
+@dataclass
+class VehiclePlan:
+    """One vehicle of a :class:`FleetPlan`."""
+
+    id: str
+    trajectory: Trajectory
+    single_length: float
+    lb1: float | None
+    own: OwnProof
+    moves: list[str]
+
+    @property
+    def proven(self) -> bool:
+        """The vehicle's own path is proven feasible (:func:`~pcaoa.uav.fleet.own_proof.prove_path`)."""
+        return self.own.proven
+
+    def to_dict(self) -> dict[str, Any]:
+        tr = self.trajectory
+        return {
+            "id": self.id, "feasible": self.proven, "proof": self.own.to_dict(),
+            "length": tr.length, "single_length": self.single_length, "lb1": self.lb1,
+            "flight_time_s": tr.flight_time, "delay_s": tr.delay, "departure_s": tr.t_dep, "arrival_s": tr.t_arr,
+            "cruise_speed": tr.cruise_speed, "slow_segments": tr.slow_segments(), "moves": list(self.moves),
+            "clearance_lower_bound": self.own.clearance_lower_bound, "min_clearance": self.own.min_clearance,
+            "trajectory": np.round(tr.samples(), 9).tolist(),
+        }
+
+
+@dataclass
+class FleetPlan:
+    """A deconflicted, proven fleet plan. ``to_dict()`` is the fleet ``plan.json``."""
+
+    fleet: FleetScenario
+    algorithm: str
+    method: str
+    seed: int | None
+    vehicles: list[VehiclePlan]
+    proof: SeparationProof
+    deconfliction: DeconflictionResult
+    limits: DeconflictionLimits
+    longest_single_flight_s: float
+    scheduled_makespan_s: float
+    timings: dict[str, float] = field(default_factory=dict)
+
+    @property
+    def feasible(self) -> bool:
+        return self.proof.proven and all(v.proven for v in self.vehicles)
+
+    @property
+    def total_length(self) -> float:
+        return float(sum(v.trajectory.length for v in self.vehicles))
+
+    @property
+    def lower_bound_total(self) -> float | None:
+        lbs = [v.lb1 for v in self.vehicles]
+        return None if any(lb is None for lb in lbs) else float(sum(lbs))  # type: ignore[misc]
+
+    @property
+    def makespan_s(self) -> float:
+        trs = [v.trajectory for v in self.vehicles]
+        return max(t.t_arr for t in trs) - min(t.t_dep for t in trs)
+
+    def reason(self) -> str | None:
+        """Why the plan is not feasible (naming the vehicles), or ``None``."""
+        parts = []
+        for p in self.proof.failures():
+            if p.violated:
+                parts.append(f"vehicles {p.a!r} and {p.b!r} come within {p.min_sampled:.4g} of each other at "
+                             f"t = {p.t_min:.3f} s (separation {self.proof.separation:g}) and no allowed change "
+                             f"(limits {self.limits.to_dict()}) resolves it")
+            else:
+                parts.append(f"the separation of vehicles {p.a!r} and {p.b!r} is not proven (bound "
+                             f"{p.lower_bound:.4g} < {self.proof.separation:g})")
+        for v in self.vehicles:
+            if not v.proven:
+                parts.append(f"vehicle {v.id!r}: its own path is not proven feasible ({v.own.reason})")
+        return "; ".join(parts) or None
+
+    def to_dict(self) -> dict[str, Any]:
+        lbt = self.lower_bound_total
+        ms = self.proof.min_separation
+        return _jsonable({
+            "scenario": self.fleet.name, "scenario_doc": self.fleet.to_dict(), "kind": "fleet",
+            "algorithm": self.algorithm, "method": self.method, "seed": self.seed,
+            "feasible": self.feasible, "reason": self.reason(),
+            "separation": self.fleet.separation, "min_separation": float(ms) if np.isfinite(ms) else None,
+            "separation_proven": self.proof.proven,
+            "total_length": self.total_length, "lower_bound_total": lbt,
+            "gap_to_lower_bound": None if not lbt else self.total_length / lbt - 1,
+            "makespan_s": self.makespan_s, "longest_single_flight_s": self.longest_single_flight_s,
+            "scheduled_makespan_s": self.scheduled_makespan_s,
+            "total_delay_s": float(sum(v.trajectory.delay for v in self.vehicles)),
+            "total_flight_time_s": float(sum(v.trajectory.flight_time for v in self.vehicles)),
+            "limits": self.limits.to_dict(), "timings": dict(self.timings),
+            "conflicts_left": [{"a": self.vehicles[c.a].id, "b": self.vehicles[c.b].id, "t0": c.t0, "t1": c.t1,
+                                "d_min": c.d_min} for c in self.deconfliction.conflicts_left],
+            "fleet": [v.to_dict() for v in self.vehicles],
+            "pairs": [p.to_dict() for p in self.proof.pairs],
+        })
+
+    def to_json(self, **kw: Any) -> str:
+        return json.dumps(self.to_dict(), **kw)
+
+    def summary(self) -> str:
+        lbt = self.lower_bound_total
+        gap = f", {100 * (self.total_length / lbt - 1):.2f} % above lower_bound_total {lbt:.2f}" if lbt else ""
+        return (f"{len(self.vehicles)} vehicles, {self.method}: {'FEASIBLE' if self.feasible else 'INFEASIBLE'}, "
+                f"min separation {self.proof.min_separation:.4g} (required {self.fleet.separation:g}), total length "
+                f"{self.total_length:.2f}{gap}, makespan {self.makespan_s:.2f} s (longest single flight "
+                f"{self.longest_single_flight_s:.2f} s)")
+
+
+def limits_of(fleet: FleetScenario) -> DeconflictionLimits:
+    """The deconfliction limits of a fleet document's optional ``deconfliction`` object."""
+    from ..scenario import ScenarioError
+
+    obj = fleet.doc.get("deconfliction", {})
+    allowed = ("min_speed_ratio", "max_offset", "max_delay_s", "lateral")
+    if not isinstance(obj, dict) or set(obj) - set(allowed):
+        raise ScenarioError(f"scenario field 'deconfliction': must be an object with keys among {', '.join(allowed)}")
+    try:
+        return DeconflictionLimits(**obj)
+    except (TypeError, ValueError) as exc:
+        raise ScenarioError(f"scenario field 'deconfliction': {exc}") from None
+
+
+def plan_fleet(
+    fleet: FleetScenario | str,
+    algorithm: str = DEFAULT_ALGORITHM,
+    *,
+    method: str = "negotiate",
+    seed: int | None = 1,
+    limits: DeconflictionLimits | None = None,
+    reference: bool = True,
+    **params: Any,
+) -> FleetPlan:
+    """Plan, deconflict and prove a fleet.
+
+    Parameters
+    ----------
+    fleet
+        A :class:`FleetScenario`, a fleet preset name or a fleet JSON file.
+    algorithm
+        Single-vehicle planner for each vehicle (any name of :func:`pcaoa.uav.planner.list_planners`).
+    method
+        Deconfliction: ``"negotiate"`` (default), ``"prioritized"`` or ``"none"``.
+    seed
+        Seed of the single plans (vehicle ``k`` gets ``seed + k``) and of the deconfliction.
+    limits
+        Deconfliction limits (default: the document's ``deconfliction`` object).
+    reference
+        Compute each vehicle's ``lb1`` (:func:`pcaoa.uav.reference.compute_reference`, cached on disk)
+        for ``lower_bound_total``.
+    **params
+        Passed to :func:`pcaoa.uav.planner.plan` (default for ``reference``: ``max_iter=1``).
+    """
+    fl = load_fleet(fleet)
+    lim = limits if limits is not None else limits_of(fl)
+    kw = {**DEFAULT_PARAMS.get(algorithm, {}), **params}
+    t0 = time.perf_counter()
+    singles = []
+    for k, v in enumerate(fl.vehicles):
+        singles.append(plan(v.scenario, algorithm, seed=None if seed is None else seed + k, **kw))
+    t_plan = time.perf_counter() - t0
+    base = [Trajectory.at_cruise(v.id, p.path, v.cruise_speed, v.departure_s) for v, p in zip(fl.vehicles, singles,
+                                                                                            strict=True)]
+    cache: dict[tuple[int, bytes], OwnProof] = {}
+
+    def cert(i: int, tr: Trajectory) -> OwnProof:
+        key = (i, tr.path.tobytes())
+        if key not in cache:
+            cache[key] = prove_path(fl.vehicles[i].scenario, tr.path)
+        return cache[key]
+
+    t1 = time.perf_counter()
+    dec = deconflict(base, fl.separation, method=method, limits=lim, rng=seed,
+                     feasible=lambda i, tr: cert(i, tr).proven)
+    t_dec = time.perf_counter() - t1
+    t2 = time.perf_counter()
+    proof = prove_separation(dec.trajectories, fl.separation)
+    certs = [cert(i, tr) for i, tr in enumerate(dec.trajectories)]
+    t_proof = time.perf_counter() - t2
+    t3 = time.perf_counter()
+    lbs: list[float | None] = [None] * len(fl.vehicles)
+    if reference:
+        from ..reference import compute_reference
+
+        lbs = [float(compute_reference(v.scenario).lb1) for v in fl.vehicles]
+    t_ref = time.perf_counter() - t3
+    vehicles = []
+    for i, (v, tr) in enumerate(zip(fl.vehicles, dec.trajectories, strict=True)):
+        vehicles.append(VehiclePlan(v.id, tr, base[i].length, lbs[i], certs[i],
+                                    [m["move"] for m in dec.moves if m["vehicle"] == v.id]))
+    return FleetPlan(fleet=fl, algorithm=algorithm, method=method, seed=seed, vehicles=vehicles, proof=proof,
+                     deconfliction=dec, limits=lim, longest_single_flight_s=max(t.flight_time for t in base),
+                     scheduled_makespan_s=max(t.t_arr for t in base) - min(t.t_dep for t in base),
+                     timings={"single_plans_s": t_plan, "deconfliction_s": t_dec, "proofs_s": t_proof,
+                              "reference_s": t_ref, "total_s": time.perf_counter() - t0})

@@ -1,0 +1,245 @@
+"""Fleet scenarios: one shared world, several vehicles, a separation (SPEC §9.9).
+
+A fleet document is a single-vehicle scenario document (SPEC §9.2) without the top-level
+``start`` / ``goal`` and with two more keys::
+
+    {"version": 1, "name": "crossing", "bounds": ..., "terrain": ..., "clearance": 0,
+     "separation": 3.0,
+     "fleet": [{"id": "e1", "start": [8, 22, 30], "goal": [84, 76, 30],
+                "departure_s": 0.0, "cruise_speed": 10.0}, ...]}
+
+Each vehicle's ``start`` / ``goal`` is read exactly as a single scenario's (a list ``[x, y, z]``,
+or in a geographic scenario the same ``lat``/``lon`` objects): the shared part of the document is
+validated by :func:`pcaoa.uav.scenario.scenario_from_dict` once per vehicle, with that vehicle's
+endpoints, so a start inside the terrain or a threat fails with the single reader's message,
+re-labelled with the vehicle's field (``fleet[3].start[2]: ...``). On top of that: 2 to 20
+vehicles, ids unique non-empty strings, ``separation > 0``, two starts (and two goals) at least
+``separation`` apart, ``departure_s >= 0``, ``cruise_speed > 0``.
+"""
+
+from __future__ import annotations
+
+import copy
+import json
+import math
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from ..scenario import Scenario, ScenarioError, scenario_from_dict
+
+__all__ = ["Vehicle", "FleetScenario", "fleet_from_dict", "load_fleet", "is_fleet_doc", "fleet_doc_of",
+           "DEFAULT_CRUISE_SPEED", "MIN_VEHICLES", "MAX_VEHICLES"]
+
+#: cruise speed (scenario units per second) of a vehicle that gives none and whose scenario has none
+DEFAULT_CRUISE_SPEED = 10.0
+MIN_VEHICLES, MAX_VEHICLES = 2, 20
+_FLEET_KEYS = ("fleet", "separation")
+_VEHICLE_KEYS = ("id", "start", "goal", "departure_s", "cruise_speed")
+
+
+@dataclass(frozen=True)
+class Vehicle:
+    """One vehicle of a fleet.
+
+    Attributes
+    ----------
+    id
+        Unique name (used in file names: ``plan-<id>.plan``).
+    scenario
+        The shared world with this vehicle's start and goal (a single :class:`Scenario`).
+    departure_s
+        Earliest departure time (seconds).
+    cruise_speed
+        Largest speed along the path (scenario units per second).
+    """
+
+    id: str
+    scenario: Scenario
+    departure_s: float
+    cruise_speed: float
+
+    @property
+    def start(self) -> NDArray[np.float64]:
+        return np.asarray(self.scenario.start, dtype=float)
+
+    @property
+    def goal(self) -> NDArray[np.float64]:
+        return np.asarray(self.scenario.goal, dtype=float)
+
+
+@dataclass(frozen=True)
+class FleetScenario:
+    """A fleet planning task: vehicles sharing one world, kept ``separation`` apart."""
+
+    name: str
+    vehicles: tuple[Vehicle, ...]
+    separation: float
+    doc: dict[str, Any]
+
+    @property
+    def world(self) -> Scenario:
+        """The shared world (the first vehicle's scenario: terrain, box, threats, clearance)."""
+        return self.vehicles[0].scenario
+
+    def to_dict(self) -> dict[str, Any]:
+        """The fleet document as loaded (a deep copy)."""
+        return copy.deepcopy(self.doc)
+
+    def vehicle(self, vid: str) -> Vehicle:
+        for v in self.vehicles:
+            if v.id == vid:
+                return v
+        raise KeyError(vid)
+
+
+def _fail(field_name: str, message: str) -> ScenarioError:
+    return ScenarioError(f"scenario field {field_name!r}: {message}")
+
+
+def _number(value: Any, name: str) -> float:
+    if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(float(value)):
+        raise _fail(name, f"must be a finite number, got {value!r}")
+    return float(value)
+
+
+def is_fleet_doc(doc: Any) -> bool:
+    """Whether a JSON document is a fleet scenario (it has a ``fleet`` key)."""
+    return isinstance(doc, dict) and "fleet" in doc
+
+
+def _relabel(exc: ScenarioError, prefix: str) -> ScenarioError:
+    msg = str(exc)
+    for key in ("start", "goal"):
+        msg = msg.replace(f"scenario field '{key}", f"scenario field '{prefix}.{key}")
+    return ScenarioError(msg)
+
+
+def fleet_from_dict(doc: Any, base_dir: Path | str | None = None) -> FleetScenario:
+    """Validate a fleet document and build the :class:`FleetScenario`.
+
+    Parameters
+    ----------
+    doc
+        The JSON document (see the module docstring).
+    base_dir
+        Directory relative paths (a DEM file) are resolved against.
+
+    Raises
+    ------
+    ScenarioError
+        Naming the offending field (``fleet[i].start``, ``separation``, ...) and the fix.
+    """
+    if not isinstance(doc, dict):
+        raise ScenarioError(f"a scenario must be a JSON object, got {type(doc).__name__}")
+    if "fleet" not in doc:
+        raise _fail("fleet", "is required in a fleet scenario (a list of vehicles)")
+    for key in ("start", "goal"):
+        if key in doc:
+            raise _fail(key, f"a fleet scenario gives each vehicle's {key} in fleet[i].{key}; remove the "
+                             f"top-level {key}")
+    if "separation" not in doc:
+        raise _fail("separation", "is required in a fleet scenario (smallest 3-D distance between vehicles)")
+    separation = _number(doc["separation"], "separation")
+    if separation <= 0:
+        raise _fail("separation", f"must be > 0, got {separation:g}")
+    fleet = doc["fleet"]
+    if not isinstance(fleet, list):
+        raise _fail("fleet", f"must be a list of vehicle objects, got {type(fleet).__name__}")
+    if not MIN_VEHICLES <= len(fleet) <= MAX_VEHICLES:
+        raise _fail("fleet", f"must have {MIN_VEHICLES} to {MAX_VEHICLES} vehicles, got {len(fleet)}")
+    shared = {k: copy.deepcopy(v) for k, v in doc.items() if k not in _FLEET_KEYS}
+    vehicles: list[Vehicle] = []
+    seen: dict[str, int] = {}
+    for i, item in enumerate(fleet):
+        name = f"fleet[{i}]"
+        if not isinstance(item, dict):
+            raise _fail(name, f"must be an object with {', '.join(_VEHICLE_KEYS)}, got {type(item).__name__}")
+        unknown = sorted(set(item) - set(_VEHICLE_KEYS))
+        if unknown:
+            raise _fail(f"{name}.{unknown[0]}", f"unknown key; allowed keys are {', '.join(_VEHICLE_KEYS)}")
+        for key in ("id", "start", "goal"):
+            if key not in item:
+                raise _fail(f"{name}.{key}", "is required")
+        vid = item["id"]
+        if not isinstance(vid, str) or not vid or any(c in vid for c in '/\\:*?"<>| '):
+            raise _fail(f"{name}.id", f"must be a non-empty string without spaces or path characters, got {vid!r}")
+        if vid in seen:
+            raise _fail(f"{name}.id", f"duplicate id {vid!r} (also fleet[{seen[vid]}].id); ids must be unique")
+        seen[vid] = i
+        dep = _number(item.get("departure_s", 0.0), f"{name}.departure_s")
+        if dep < 0:
+            raise _fail(f"{name}.departure_s", f"must be >= 0 seconds, got {dep:g}")
+        one = dict(shared, start=item["start"], goal=item["goal"])
+        one["name"] = f"{doc.get('name', 'fleet')}-{vid}"
+        try:
+            sc = scenario_from_dict(one, base_dir)
+        except ScenarioError as exc:
+            raise _relabel(exc, name) from None
+        if "cruise_speed" in item:
+            speed = _number(item["cruise_speed"], f"{name}.cruise_speed")
+        else:
+            speed = float(getattr(getattr(sc, "vehicle", None), "cruise_speed", None) or DEFAULT_CRUISE_SPEED)
+        if speed <= 0:
+            raise _fail(f"{name}.cruise_speed", f"must be > 0, got {speed:g}")
+        if float(np.linalg.norm(sc.goal - sc.start)) < separation:
+            raise _fail(f"{name}.goal", f"is only {float(np.linalg.norm(sc.goal - sc.start)):.4g} from the "
+                                       "vehicle's start; a flight must be longer than the separation")
+        vehicles.append(Vehicle(id=vid, scenario=sc, departure_s=dep, cruise_speed=speed))
+    for key in ("start", "goal"):
+        pts = np.array([getattr(v, key) for v in vehicles])
+        d = np.linalg.norm(pts[:, None, :] - pts[None, :, :], axis=2)
+        d[np.tril_indices(len(vehicles))] = np.inf
+        i, j = np.unravel_index(int(np.argmin(d)), d.shape)
+        if d[i, j] < separation:
+            raise _fail(f"fleet[{j}].{key}", f"is {d[i, j]:.4g} from fleet[{i}].{key} (vehicles "
+                                           f"{vehicles[i].id!r} and {vehicles[j].id!r}), closer than the separation "
+                                           f"{separation:g}; move one of them")
+    name = doc.get("name", "fleet")
+    return FleetScenario(name=str(name), vehicles=tuple(vehicles), separation=separation, doc=copy.deepcopy(doc))
+
+
+def fleet_doc_of(name_or_path: str | Path) -> tuple[dict[str, Any], Path] | None:
+    """The fleet document of a fleet preset name or fleet JSON file, or ``None`` if it is not a fleet."""
+    from .presets import fleet_preset_doc, fleet_preset_names
+
+    text = str(name_or_path)
+    if text in fleet_preset_names():
+        return fleet_preset_doc(text), Path(".")
+    path = Path(text)
+    if path.is_file() and path.suffix == ".json":
+        try:
+            doc = json.loads(path.read_text(encoding="utf-8"))
+        except (json.JSONDecodeError, UnicodeDecodeError):
+            return None  # the single reader reports it
+        if is_fleet_doc(doc):
+            return doc, path.parent
+    return None
+
+
+def load_fleet(name_or_path: str | Path | FleetScenario) -> FleetScenario:
+    """A fleet preset by name or a fleet JSON file by path.
+
+    Raises
+    ------
+    ScenarioError
+        If it is neither, or the document is invalid.
+    """
+    if isinstance(name_or_path, FleetScenario):
+        return name_or_path
+    found = fleet_doc_of(name_or_path)
+    if found is None:
+        from .presets import fleet_preset_names
+
+        raise ScenarioError(f"{str(name_or_path)!r} is not a fleet scenario: give a JSON file with a 'fleet' list "
+                            f"or a fleet preset ({', '.join(fleet_preset_names())})")
+    doc, base = found
+    try:
+        return fleet_from_dict(doc, base)
+    except ScenarioError as exc:
+        if Path(str(name_or_path)).is_file():
+            raise ScenarioError(f"{name_or_path}: {exc}") from None
+        raise

@@ -1,0 +1,257 @@
+"""Proof of separation between flying vehicles, and conflict detection (SPEC §9.9).
+
+Two vehicles ``a``, ``b`` with speeds bounded by ``v_a``, ``v_b`` have a 3-D distance ``d(t)`` with
+``|d'(t)| <= v_a + v_b = V``. On a time interval ``[t0, t1]`` with end distances ``d0``, ``d1``,
+``d(t) >= max(d0 - V (t - t0), d1 - V (t1 - t))``, so
+
+    min d  >=  (d0 + d1) / 2 - V (t1 - t0) / 2.
+
+:func:`prove_pair` subdivides the common airborne interval (``max(dep) .. min(arr)``; outside it
+one of the two is on the ground and does not count, SPEC §9.9) until every piece's bound is at
+least the separation (proven), a sampled distance is below it (violated, with the instant), or a
+work limit is hit (unproven). Pieces keep being split near the pair's closest approach until the
+bound is within ``tol`` of the smallest sampled distance (capped at ``2 x separation``: a pair far
+apart is reported with a bound of at least that), so ``min_separation`` is a tight proven bound.
+The bound uses nothing but the positions at the sampled instants and the speed bounds: it holds
+for any motion of the vehicles with those speeds between the samples.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from .trajectory import Trajectory
+
+__all__ = ["PairProof", "SeparationProof", "prove_pair", "prove_separation", "closest_pair_series",
+           "Conflict", "find_conflicts", "grid_step"]
+
+FloatArray = NDArray[np.float64]
+
+
+@dataclass(frozen=True)
+class PairProof:
+    """Outcome of the separation proof for one pair.
+
+    Attributes
+    ----------
+    a, b
+        Vehicle ids.
+    proven
+        ``lower_bound >= separation`` was proven over the whole common airborne interval.
+    lower_bound
+        Proven lower bound of their distance while both are airborne (``inf`` if never both).
+    min_sampled
+        Smallest distance at a sampled instant (an upper bound of the true minimum).
+    t_min
+        The instant of ``min_sampled``.
+    violated
+        A sampled distance is below the separation (then ``proven`` is false for sure).
+    n_eval
+        Instants evaluated.
+    """
+
+    a: str
+    b: str
+    proven: bool
+    lower_bound: float
+    min_sampled: float
+    t_min: float | None
+    violated: bool
+    n_eval: int
+
+    def to_dict(self) -> dict[str, Any]:
+        inf = not np.isfinite(self.lower_bound)
+        return {"a": self.a, "b": self.b, "proven": self.proven,
+                "lower_bound": None if inf else float(self.lower_bound),
+                "min_sampled": None if not np.isfinite(self.min_sampled) else float(self.min_sampled),
+                "t_min": self.t_min, "violated": self.violated, "n_eval": self.n_eval}
+
+
+@dataclass(frozen=True)
+class SeparationProof:
+    """The proof for every pair of a fleet."""
+
+    separation: float
+    pairs: tuple[PairProof, ...]
+
+    @property
+    def proven(self) -> bool:
+        return all(p.proven for p in self.pairs)
+
+    @property
+    def min_separation(self) -> float:
+        """Smallest proven pairwise bound (``inf`` if no two vehicles are ever airborne together)."""
+        return min((p.lower_bound for p in self.pairs), default=float("inf"))
+
+    @property
+    def closest(self) -> PairProof | None:
+        return min(self.pairs, key=lambda p: p.lower_bound, default=None)
+
+    def failures(self) -> list[PairProof]:
+        return [p for p in self.pairs if not p.proven]
+
+    def to_dict(self) -> dict[str, Any]:
+        ms = self.min_separation
+        return {"separation": self.separation, "proven": self.proven,
+                "min_separation": float(ms) if np.isfinite(ms) else None,
+                "pairs": [p.to_dict() for p in self.pairs]}
+
+
+def _dist(a: Trajectory, b: Trajectory, t: FloatArray) -> FloatArray:
+    return np.linalg.norm(a.position(t) - b.position(t), axis=1)
+
+
+def prove_pair(a: Trajectory, b: Trajectory, separation: float, *, tol: float | None = None,
+               max_eval: int = 200_000, min_width: float = 1e-9) -> PairProof:
+    """Prove ``dist(a(t), b(t)) >= separation`` while both are airborne (see the module docstring).
+
+    Parameters
+    ----------
+    a, b
+        The trajectories (speed bound: each one's largest segment speed).
+    separation
+        Required distance.
+    tol
+        Tightness of the reported bound near the closest approach (default ``1e-3 x separation``).
+    max_eval, min_width
+        Work limits: at most ``max_eval`` instants; pieces narrower than ``min_width`` seconds are not split.
+    """
+    tol = 1e-3 * separation if tol is None else float(tol)
+    t0, t1 = max(a.t_dep, b.t_dep), min(a.t_arr, b.t_arr)
+    if t0 > t1:
+        return PairProof(a.id, b.id, True, float("inf"), float("inf"), None, False, 0)
+    V = a.max_speed + b.max_speed
+    if t1 - t0 <= 0:
+        d = float(_dist(a, b, np.array([t0]))[0])
+        return PairProof(a.id, b.id, d >= separation, d, d, t0, d < separation, 1)
+    n0 = int(min(max_eval // 4, max(2, np.ceil((t1 - t0) * V / separation))))
+    ts = np.linspace(t0, t1, n0 + 1)
+    ds = _dist(a, b, ts)
+    n_eval = ts.size
+    best = float(ds.min())
+    t_best = float(ts[int(ds.argmin())])
+    if best < separation:
+        return PairProof(a.id, b.id, False, best, best, t_best, True, n_eval)
+    lo, hi, dlo, dhi = ts[:-1], ts[1:], ds[:-1], ds[1:]
+    leaves: list[float] = []
+    while lo.size:
+        lb = 0.5 * (dlo + dhi) - 0.5 * V * (hi - lo)
+        target = min(best - tol, 2.0 * separation)
+        done = (lb >= target) | (hi - lo <= min_width) | (n_eval + 2 * lo.size > max_eval)
+        if done.any():
+            leaves.append(float(lb[done].min()))
+        keep = ~done
+        lo, hi, dlo, dhi = lo[keep], hi[keep], dlo[keep], dhi[keep]
+        if not lo.size:
+            break
+        mid = 0.5 * (lo + hi)
+        dm = _dist(a, b, mid)
+        n_eval += mid.size
+        k = int(dm.argmin())
+        if dm[k] < best:
+            best, t_best = float(dm[k]), float(mid[k])
+        if best < separation:
+            return PairProof(a.id, b.id, False, best, best, t_best, True, n_eval)
+        lo, hi, dlo, dhi = np.concatenate([lo, mid]), np.concatenate([mid, hi]), np.concatenate([dlo, dm]), \
+            np.concatenate([dm, dhi])
+    bound = min(min(leaves, default=best), best)
+    return PairProof(a.id, b.id, bool(bound >= separation), float(bound), best, t_best, False, n_eval)
+
+
+def prove_separation(trajectories: Sequence[Trajectory], separation: float, **kw: Any) -> SeparationProof:
+    """:func:`prove_pair` for every pair."""
+    trs = list(trajectories)
+    pairs = [prove_pair(trs[i], trs[j], separation, **kw) for i in range(len(trs)) for j in range(i + 1, len(trs))]
+    return SeparationProof(float(separation), tuple(pairs))
+
+
+def closest_pair_series(trajectories: Sequence[Trajectory], n: int = 2000
+                        ) -> tuple[FloatArray, FloatArray, list[tuple[str, str] | None]]:
+    """Times, the distance of the closest airborne pair at each, and that pair (``inf`` / ``None`` if < 2 fly)."""
+    trs = list(trajectories)
+    t = np.linspace(min(tr.t_dep for tr in trs), max(tr.t_arr for tr in trs), n)
+    P = np.stack([tr.position(t) for tr in trs])  # (N, n, 3)
+    up = np.stack([(t >= tr.t_dep) & (t <= tr.t_arr) for tr in trs])
+    best = np.full(n, np.inf)
+    who: list[tuple[str, str] | None] = [None] * n
+    arg = np.full(n, -1)
+    pair_ids = []
+    for i in range(len(trs)):
+        for j in range(i + 1, len(trs)):
+            d = np.linalg.norm(P[i] - P[j], axis=1)
+            d[~(up[i] & up[j])] = np.inf
+            better = d < best
+            best[better] = d[better]
+            arg[better] = len(pair_ids)
+            pair_ids.append((trs[i].id, trs[j].id))
+    for k in np.flatnonzero(arg >= 0):
+        who[k] = pair_ids[arg[k]]
+    return t, best, who
+
+
+@dataclass(frozen=True)
+class Conflict:
+    """Two vehicles closer than the detection threshold over ``[t0, t1]`` (closest ``d_min`` at ``t_min``)."""
+
+    a: int
+    b: int
+    t0: float
+    t1: float
+    t_min: float
+    d_min: float
+
+
+def grid_step(trajectories: Sequence[Trajectory], separation: float, margin: float) -> float:
+    """Time step at which samples ``>= (1 + margin) separation`` prove ``>= separation`` for every pair."""
+    v = max(tr.cruise_speed for tr in trajectories)
+    return margin * separation / v  # V dt / 2 <= margin * separation with V <= 2 v
+
+
+def find_conflicts(trajectories: Sequence[Trajectory], separation: float, *, margin: float = 0.05,
+                   only: int | None = None, dt: float | None = None) -> list[Conflict]:
+    """Runs of instants (on a grid of step :func:`grid_step`) where two airborne vehicles are closer than
+    ``(1 + margin) x separation``. With ``only=i``, just the pairs involving vehicle ``i``.
+
+    No conflict found means the separation is proven (the grid is fine enough for the Lipschitz bound).
+    """
+    trs = list(trajectories)
+    dt = grid_step(trs, separation, margin) if dt is None else dt
+    lo, hi = min(tr.t_dep for tr in trs), max(tr.t_arr for tr in trs)
+    t = np.linspace(lo, hi, int(np.ceil((hi - lo) / dt)) + 2)
+    thr = (1 + margin) * separation
+    idx = range(len(trs)) if only is None else [only]
+    P: dict[int, FloatArray] = {}
+    up: dict[int, NDArray[np.bool_]] = {}
+
+    def get(i: int) -> tuple[FloatArray, NDArray[np.bool_]]:
+        if i not in P:
+            P[i] = trs[i].position(t)
+            up[i] = (t >= trs[i].t_dep) & (t <= trs[i].t_arr)
+        return P[i], up[i]
+
+    out: list[Conflict] = []
+    for i in idx:
+        pi, ui = get(i)
+        for j in range(len(trs)):
+            if j == i or (only is None and j < i):
+                continue
+            pj, uj = get(j)
+            both = ui & uj
+            if not both.any():
+                continue
+            d = np.linalg.norm(pi - pj, axis=1)
+            bad = both & (d < thr)
+            if not bad.any():
+                continue
+            k = np.flatnonzero(bad)
+            splits = np.flatnonzero(np.diff(k) > 1)
+            for run in np.split(k, splits + 1):
+                m = run[int(d[run].argmin())]
+                a, b = (i, j) if i < j else (j, i)
+                out.append(Conflict(a, b, float(t[run[0]]), float(t[run[-1]]), float(t[m]), float(d[m])))
+    return sorted(out, key=lambda c: c.t0)
