@@ -22,8 +22,8 @@ def add_parser(sub: Any) -> None:
         "topview.png, profile.png and convergence.png. With no arguments: the 'paper' preset, PCAOA, seed 1.",
     )
     p.add_argument("--scenario", "-s", default="paper", help="preset name or scenario JSON file (default: paper)")
-    p.add_argument("--algorithm", "-a", default="pcaoa",
-                   help="optimizer or planner name (pcaoa list shows them; default: pcaoa)")
+    p.add_argument("--algorithm", "-a", default=None,
+                   help="optimizer or planner name (pcaoa list shows them; default: pcaoa, for a fleet: reference)")
     p.add_argument("--seed", type=nonnegative_int, default=1, help="random seed (default: 1)")
     p.add_argument("--iterations", "-n", type=positive_int, default=None,
                    help="iterations (default: the algorithm's own, 500 for the AOA family)")
@@ -48,6 +48,8 @@ def add_parser(sub: Any) -> None:
                    help="geographic anchor of an analytic scenario for --export (x east, y north, metres)")
     p.add_argument("--export-spacing", type=float, default=None, metavar="METRES",
                    help="waypoint spacing along the path for --export (default: length / 40)")
+    p.add_argument("--deconfliction", choices=("negotiate", "prioritized", "none"), default="negotiate",
+                   help="fleet scenarios only: how conflicts between vehicles are resolved (default: negotiate)")
     p.add_argument("--json", action="store_true", help="print the plan JSON to stdout")
     p.add_argument("--quiet", "-q", action="store_true", help="print nothing but errors (and --json)")
     p.set_defaults(run=run)
@@ -70,13 +72,19 @@ def parse_params(items: list[str]) -> dict[str, Any]:
 
 
 def run(args: argparse.Namespace) -> int:
+    from ..uav.fleet.scenario import fleet_doc_of
     from ..uav.planner import plan
     from ..uav.scenario import load_scenario
 
+    fleet = fleet_doc_of(args.scenario)
+    if fleet is not None:
+        from . import fleet as fleet_cli
+
+        return fleet_cli.run(args, *fleet)
     scenario = load_scenario(args.scenario)
     params = parse_params(args.param)
-    result = plan(scenario, args.algorithm, seed=args.seed, max_iter=args.iterations, n_control=args.control_points,
-                  time_limit=args.time_limit, kind=args.spline, **params)
+    result = plan(scenario, args.algorithm or "pcaoa", seed=args.seed, max_iter=args.iterations,
+                  n_control=args.control_points, time_limit=args.time_limit, kind=args.spline, **params)
     doc = result.to_dict()
     if args.reference:
         from ..uav.reference import attach_reference, compute_reference

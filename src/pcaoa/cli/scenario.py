@@ -24,15 +24,23 @@ def add_parser(sub: Any) -> None:
 
 
 def run_list(args: argparse.Namespace) -> int:
+    from ..uav.fleet.presets import FLEET_PRESETS
     from ..uav.presets import PRESETS
 
     for name, doc in PRESETS.items():
         print(f"{name:8s} {len(doc['terrain']['peaks']):3d} peaks  {doc.get('description', '')}")
+    for name, doc in FLEET_PRESETS.items():
+        print(f"{name:11s} fleet of {len(doc['fleet'])}  {doc.get('description', '')}")
     return 0
 
 
 def run_show(args: argparse.Namespace) -> int:
+    from ..uav.fleet.scenario import fleet_doc_of, fleet_from_dict
     from ..uav.scenario import load_scenario
 
+    fleet = fleet_doc_of(args.name)
+    if fleet is not None:
+        print(json.dumps(fleet_from_dict(*fleet).to_dict(), indent=2))
+        return 0
     print(json.dumps(load_scenario(args.name).to_dict(), indent=2))
     return 0
