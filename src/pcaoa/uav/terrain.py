@@ -182,6 +182,41 @@ class AnalyticTerrain:
 
     __call__ = height
 
+    def height_and_gradient(self, x: ArrayLike, y: ArrayLike
+                            ) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]:
+        """``T``, ``∂T/∂x`` and ``∂T/∂y`` at ``(x, y)`` in one pass (1-D inputs of equal length).
+
+        The base model's derivatives are those of Eq. (1) (``∂r/∂x = x / r``, taken as 0 at
+        ``r = 0``); a peak ``H exp(-(u² + v²))`` has ``∂/∂x = -2 u / sx`` times its value.
+        With ``combine="max"`` the gradient is that of the largest term.
+        """
+        x = np.asarray(x, dtype=float).ravel()
+        y = np.asarray(y, dtype=float).ravel()
+        a, b, c, d, e, f, g = (self.base[k] for k in BASE_KEYS)
+        r = np.hypot(x, y)
+        radial = c * d * np.cos(d * r) - e * f * np.sin(f * r)
+        with np.errstate(invalid="ignore", divide="ignore"):
+            rx = np.where(r > 0, x / r, 0.0)
+            ry = np.where(r > 0, y / r, 0.0)
+        base = a * np.sin(x) + np.sin(b + y) + c * np.sin(d * r) + e * np.cos(f * r) + g * np.cos(y)  # Eq. (1)
+        bx = a * np.cos(x) + radial * rx
+        by = np.cos(b + y) - g * np.sin(y) + radial * ry
+        if not self.peaks:
+            return base, bx, by
+        u = (x[:, None] - self._px) * self._ix
+        v = (y[:, None] - self._py) * self._iy
+        pv = self._h * np.exp(-(u * u) - (v * v))  # Eq. (2), one term per peak
+        px = -2.0 * u * self._ix * pv
+        py = -2.0 * v * self._iy * pv
+        if self.combine == "sum":
+            return base + pv.sum(axis=1), bx + px.sum(axis=1), by + py.sum(axis=1)
+        k = np.argmax(pv, axis=1)
+        top = pv[np.arange(x.size), k]
+        use_base = base >= top
+        rows = np.arange(x.size)
+        return (np.where(use_base, base, top), np.where(use_base, bx, px[rows, k]),
+                np.where(use_base, by, py[rows, k]))
+
     def height_fast(self, x: ArrayLike, y: ArrayLike) -> NDArray[np.float64]:
         """:meth:`height` computed faster, to about 1e-4 absolute.
 

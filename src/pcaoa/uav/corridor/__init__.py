@@ -1,0 +1,27 @@
+"""The ``corridor`` planner: global corridors, adaptive B-spline, local polish, proof (issue 12).
+
+Modules: :mod:`~.search` (global stage: coarse-to-fine lattice corridors, shortcut),
+:mod:`~.band` (corridors pulled taut), :mod:`~.fit` (adaptive number of control
+points, lift), :mod:`~.polish` (trust-region polish with any registered optimizer),
+:mod:`~.planner` (the planner function, registered as ``corridor``).
+"""
+
+from __future__ import annotations
+
+from .planner import CORRIDOR_PARAMS, DEFAULT_REFINE, auto_control_points, corridor_planner, prove
+
+__all__ = ["corridor_planner", "auto_control_points", "prove", "CORRIDOR_PARAMS", "DEFAULT_REFINE"]
+
+
+def _register() -> None:
+    from ..planner import register_planner
+
+    register_planner(
+        "corridor", corridor_planner,
+        "default planner: distinct lattice corridors pulled taut, a B-spline with as many control points as the "
+        "corridor needs, lifted, polished by an optimizer in a trust region (-p refine=NAME), then checked",
+        "this project, issue 12 (lattice search of SPEC 9.5, spline model of SPEC 9.3)",
+    )
+
+
+_register()

@@ -1,0 +1,166 @@
+"""Corridor tightening: an elastic band pulled taut over the floor (coarse to fine).
+
+A corridor polyline from the lattice is only as good as the lattice: its vertices sit on
+grid nodes. This pulls it taut in continuous space, keeping its route (homotopy class):
+the polyline is resampled at spacing ``h``; every interior vertex moves halfway toward the
+midpoint of its two neighbours (a Jacobi step of the discrete Laplacian, which shortens
+the polyline), then is projected back onto the allowed set, ``z >= T(x, y) + clearance +
+margin`` by Newton steps along the gradient of ``z - T(x, y)`` (so a vertex on a steep
+flank moves sideways, one on a ridge moves up), outside every threat cylinder (pushed to
+the nearer of its rim or its top) and inside the box. The spacing is halved level by level
+(a diffusion over ``N`` vertices needs ~``N²`` steps; each level starts near its optimum).
+The result touches the floor (plus ``margin``) where the shortest path does and is straight
+in between, to within the spacing.
+
+The vertices are feasible; the pieces between them may cut the floor by the terrain's
+curvature times ``h² / 8`` (hence the margin). The spline fit that follows is checked and
+lifted on its own (:mod:`pcaoa.uav.corridor.fit`).
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from ..reference_geometry import threat_array
+
+__all__ = ["tighten", "resample_arclength", "polyline_length"]
+
+FloatArray = NDArray[np.float64]
+
+
+def polyline_length(path: FloatArray) -> float:
+    """Sum of the segment lengths of ``(m, 3)`` points (Eq. 3)."""
+    return float(np.linalg.norm(np.diff(np.asarray(path, dtype=float), axis=0), axis=1).sum())
+
+
+def resample_arclength(path: FloatArray, h: float) -> FloatArray:
+    """The polyline resampled at equal arc spacing ``<= h`` (end points kept)."""
+    P = np.asarray(path, dtype=float)
+    seg = np.linalg.norm(np.diff(P, axis=0), axis=1)
+    s = np.concatenate([[0.0], np.cumsum(seg)])
+    if s[-1] <= 0:
+        return P[[0, -1]].copy()
+    n = max(2, int(np.ceil(s[-1] / h)) + 1)
+    t = np.linspace(0.0, s[-1], n)
+    return np.column_stack([np.interp(t, s, P[:, j]) for j in range(3)])
+
+
+def _height_grad(terrain: Any, x: FloatArray, y: FloatArray, eps: float
+                 ) -> tuple[FloatArray, FloatArray, FloatArray]:
+    """Terrain height and gradient: analytic when the terrain has it, else central differences."""
+    fn = getattr(terrain, "height_and_gradient", None)
+    if callable(fn):
+        return fn(x, y)  # type: ignore[no-any-return]
+    h = np.asarray(terrain.height(x, y), dtype=float)
+    tx = (terrain.height(x + eps, y) - terrain.height(x - eps, y)) / (2 * eps)
+    ty = (terrain.height(x, y + eps) - terrain.height(x, y - eps)) / (2 * eps)
+    return h, np.asarray(tx, dtype=float), np.asarray(ty, dtype=float)
+
+
+def _project(scenario: Any, Q: FloatArray, margin: float, thr: FloatArray, lo: FloatArray, hi: FloatArray,
+             eps: float, newton: int = 3, threat_margin: float | None = None) -> FloatArray:
+    """Move points ``Q`` (k, 3) onto the allowed set (in place, returned)."""
+    terrain = scenario.terrain
+    need = float(scenario.clearance) + margin
+    idx = np.arange(Q.shape[0])
+    for _ in range(newton):
+        h, tx, ty = _height_grad(terrain, Q[idx, 0], Q[idx, 1], eps)
+        g = Q[idx, 2] - h - need
+        low = g < 0
+        if not np.any(low):
+            break
+        idx, g, tx, ty = idx[low], g[low], tx[low], ty[low]
+        step = -g / (1.0 + tx * tx + ty * ty)  # Newton step on g(p) = z - T(x, y) - need along grad g
+        Q[idx, 0] -= step * tx
+        Q[idx, 1] -= step * ty
+        Q[idx, 2] += step
+        np.clip(Q, lo, hi, out=Q)
+    margin = margin if threat_margin is None else threat_margin
+    for cx, cy, r, top in thr:
+        dx, dy = Q[:, 0] - cx, Q[:, 1] - cy
+        rho = np.hypot(dx, dy)
+        inside = (rho < r + margin) & (Q[:, 2] < top + margin)
+        if not np.any(inside):
+            continue
+        out_h = r + margin - rho[inside]
+        out_v = top + margin - Q[inside, 2]
+        up = (out_v < out_h) & (top + margin <= hi[2])
+        idx = np.flatnonzero(inside)
+        Q[idx[up], 2] = top + margin
+        side = idx[~up]
+        safe = np.maximum(rho[side], 1e-12)
+        scale = (r + margin) / safe
+        Q[side, 0] = cx + dx[side] * scale
+        Q[side, 1] = cy + dy[side] * scale
+    np.clip(Q, lo, hi, out=Q)
+    return Q
+
+
+def tighten(scenario: Any, path: FloatArray, *, margin: float = 0.05, levels: tuple[float, ...] = (4.0, 2.0),
+            iterations: int = 150, tol: float = 1e-4, scale: float = 1.0, momentum: float = 0.85,
+            threat_margin: float | None = None) -> tuple[FloatArray, dict[str, Any]]:
+    """Pull a corridor polyline taut above the floor, keeping its route.
+
+    Parameters
+    ----------
+    scenario
+        The scenario (terrain, clearance, box, threats).
+    path
+        ``(m, 3)`` polyline from start to goal (e.g. a shortcut lattice route).
+    margin
+        Extra height kept above ``terrain + clearance`` at the vertices.
+    levels
+        Vertex spacings, coarse to fine (times ``scale``).
+    iterations
+        Largest number of relaxation steps per level.
+    tol
+        A level ends when no vertex moves more than ``tol * scale`` in a step.
+    scale
+        Length scale of the scenario (1 for the 100 x 100 presets).
+    momentum
+        Heavy-ball factor: each step adds this fraction of the previous step (a plain Jacobi
+        relaxation over ``N`` vertices needs ``~N²`` steps, with momentum ``~N``).
+    threat_margin
+        Distance kept from the threat cylinders (default ``margin``): room for the spline fit,
+        which a vertical lift cannot give when the path passes beside a cylinder.
+
+    Returns
+    -------
+    path : ndarray (k, 3)
+        The tightened polyline (its vertices inside the allowed set).
+    info : dict
+        ``length_in``, ``length`` and the relaxation steps per level (``steps``).
+    """
+    P = np.asarray(path, dtype=float)
+    b = np.asarray(scenario.bounds, dtype=float)
+    lo, hi = b[:, 0].copy(), b[:, 1].copy()
+    thr = threat_array(scenario)
+    eps = 1e-4 * scale
+    steps: list[int] = []
+    length0 = polyline_length(P)
+    for h in levels:
+        P = resample_arclength(P, h * scale)
+        if P.shape[0] <= 2:
+            steps.append(0)
+            continue
+        n_done = 0
+        velocity = np.zeros((P.shape[0] - 2, 3))
+        for it in range(iterations):
+            inner = P[1:-1]
+            old = inner.copy()
+            inner += 0.5 * (0.5 * (P[:-2] + P[2:]) - inner) + momentum * velocity  # toward the neighbours' midpoint
+            _project(scenario, inner, margin, thr, lo, hi, eps, threat_margin=threat_margin)
+            velocity = inner - old
+            n_done = it + 1
+            if float(np.max(np.abs(velocity))) < tol * scale:
+                break
+            if it % 40 == 39:  # keep the vertices evenly spread along the arc
+                P = resample_arclength(P, h * scale)
+                if P.shape[0] <= 2:
+                    break
+                velocity = np.zeros((P.shape[0] - 2, 3))
+        steps.append(n_done)
+    return P, {"length_in": length0, "length": polyline_length(P), "steps": steps}

@@ -1,0 +1,117 @@
+"""Path model of a corridor: a B-spline with as many control points as the corridor needs.
+
+:func:`fit_adaptive` fits the project's clamped cubic B-spline
+(:func:`pcaoa.uav.spline.fit_control_points`) to a corridor polyline with ``n = 4, 6, 9,
+13, ...`` interior control points until the fitted curve stays within ``tol`` of the
+corridor (the distance between the curve and the corridor at the fit's arc-length
+parameters), capped at ``max_control``. :func:`lift_control_points` then raises the
+control points' altitudes by the smallest total lift (a linear programme) that puts every
+curve sample at least ``clearance + tol`` above the terrain and above every threat it flies
+over: a lift ``δ >= 0`` of the control points raises sample ``k`` by ``B(u_k) · δ`` (the
+basis is non-negative) and leaves the ground track unchanged.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from ..spline import basis_at, control_net, fit_control_points, sample_count
+
+__all__ = ["fit_adaptive", "lift_control_points", "fit_deviation", "CONTROL_LADDER"]
+
+FloatArray = NDArray[np.float64]
+
+#: numbers of interior control points tried by :func:`fit_adaptive`, in order
+CONTROL_LADDER = (4, 6, 9, 13, 18, 24, 32, 40, 50, 64)
+
+
+def fit_deviation(path: FloatArray, ctrl: FloatArray, start: FloatArray, goal: FloatArray,
+                  n_check: int = 400) -> float:
+    """Largest distance between the curve of ``ctrl`` and ``path`` at equal arc-length parameters."""
+    P = np.asarray(path, dtype=float)
+    seg = np.linalg.norm(np.diff(P, axis=0), axis=1)
+    s = np.concatenate([[0.0], np.cumsum(seg)])
+    u = np.linspace(0.0, 1.0, n_check)
+    target = np.column_stack([np.interp(u * s[-1], s, P[:, j]) for j in range(3)])
+    curve = basis_at(u, ctrl.shape[0]) @ control_net(ctrl, start, goal)
+    return float(np.max(np.linalg.norm(curve - target, axis=1)))
+
+
+def fit_adaptive(scenario: Any, path: FloatArray, *, tol: float, max_control: int = 40,
+                 n_control: int | None = None) -> tuple[FloatArray, dict[str, Any]]:
+    """Fit the corridor with the fewest control points of :data:`CONTROL_LADDER` within ``tol``.
+
+    Parameters
+    ----------
+    scenario
+        Supplies start, goal and the box (control points are clipped to it).
+    path
+        Corridor polyline ``(m, 3)``.
+    tol
+        Largest allowed deviation of the fitted curve from the corridor.
+    max_control
+        Cap on the number of interior control points.
+    n_control
+        A fixed number instead (no search).
+
+    Returns
+    -------
+    ctrl : ndarray (n, 3)
+    info : dict
+        ``n_control``, ``deviation`` and the ladder ``tried``.
+    """
+    S, G = np.asarray(scenario.start, dtype=float), np.asarray(scenario.goal, dtype=float)
+    b = np.asarray(scenario.bounds, dtype=float)
+    ladder = [n_control] if n_control is not None else [n for n in CONTROL_LADDER if n < max_control] + [max_control]
+    tried: list[tuple[int, float]] = []
+    ctrl = np.empty((0, 3))
+    for n in ladder:
+        ctrl = fit_control_points(path, int(n), S, G, bounds=b)
+        dev = fit_deviation(path, ctrl, S, G)
+        tried.append((int(n), dev))
+        if dev <= tol:
+            break
+    return ctrl, {"n_control": int(ctrl.shape[0]), "deviation": tried[-1][1], "tried": tried}
+
+
+def lift_control_points(scenario: Any, ctrl: FloatArray, *, tol: float, ds: float) -> FloatArray | None:
+    """The control points with the smallest total altitude lift that clears the samples.
+
+    Samples of the curve at arc spacing ``<= ds`` must be at least ``clearance + tol`` above
+    the terrain, and ``tol`` above the top of any threat whose disc (widened by ``tol``) they
+    are over. Returns ``ctrl`` itself when no sample needs lifting, ``None`` when no lift
+    inside the box clears them (e.g. a horizontal pass through a threat that reaches above
+    the box).
+    """
+    from scipy.optimize import linprog
+
+    ctrl = np.asarray(ctrl, dtype=float)
+    n = ctrl.shape[0]
+    S, G = np.asarray(scenario.start, dtype=float), np.asarray(scenario.goal, dtype=float)
+    net = control_net(ctrl, S, G)
+    u = np.linspace(0.0, 1.0, sample_count(net, ds))
+    B = basis_at(u, n)
+    X = B @ net
+    need = np.asarray(scenario.terrain.height(X[:, 0], X[:, 1]), dtype=float) + float(scenario.clearance) + tol
+    for th in tuple(getattr(scenario, "threats", ()) or ()):  # flying over a cylinder clears it
+        over = np.hypot(X[:, 0] - th.x, X[:, 1] - th.y) < th.radius + tol
+        need = np.where(over, np.maximum(need, th.top + tol), need)
+    deficit = need - X[:, 2]
+    rows = deficit > 0
+    if not np.any(rows):
+        return ctrl
+    zmax = float(np.asarray(scenario.bounds, dtype=float)[2, 1])
+    room = np.maximum(zmax - ctrl[:, 2], 0.0)
+    if np.any(deficit[rows] > B[rows][:, 1:-1] @ room + 1e-12):
+        return None  # even the largest lift leaves some sample low
+    res = linprog(np.ones(n), A_ub=-B[rows][:, 1:-1], b_ub=-deficit[rows],
+                  bounds=list(zip(np.zeros(n), room, strict=True)), method="highs")
+    if res.status != 0:
+        return None
+    out = ctrl.copy()
+    out[:, 2] = np.minimum(out[:, 2] + np.asarray(res.x), zmax)
+    return out
+

@@ -1,0 +1,243 @@
+"""The ``corridor`` planner: global corridors, adaptive spline, local polish, proof.
+
+Stages (each one's time and length are recorded in the plan's ``params["stages"]``):
+
+1. **global**: distinct corridors from the coarse-to-fine lattice, shortcut and pulled taut
+   (:func:`~.search.find_corridors`);
+2. **fit**: each corridor fitted by the B-spline with as many control points as it needs to
+   stay within ``fit_tol`` (:func:`~.fit.fit_adaptive`), then lifted to clear the terrain
+   (:func:`~.fit.lift_control_points`);
+3. **polish**: the best fitted corridors' control points polished by the optimizer
+   ``refine`` in a trust region (:func:`~.polish.polish`), and lifted again;
+4. **proof**: every candidate is checked (:func:`prove`); the shortest one that passes is
+   returned; one that fails is lifted by twice the margin and checked again.
+
+When the lattice finds no route, the cut lower bound ``lb1`` of SPEC §9.5 decides: ``lb1 =
+inf`` proves that no feasible path exists, and the plan says so (``params["reason"]``).
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from ...errors import ParameterError
+from ..constraints import certify
+from ..problem import scale_of
+from ..reference_geometry import segment_clearance_ok
+from ..spline import smooth
+from .band import polyline_length
+from .fit import fit_adaptive, lift_control_points
+from .polish import check_refine, polish
+from .search import find_corridors
+
+__all__ = ["corridor_planner", "prove", "auto_control_points", "DEFAULT_REFINE", "CORRIDOR_PARAMS"]
+
+FloatArray = NDArray[np.float64]
+
+#: the default polish optimizer (chosen by measurement, BENCHMARKS.md; core install: numpy + scipy)
+DEFAULT_REFINE = "de"
+
+#: the corridor planner's parameters and their defaults (``-p KEY=VALUE``)
+CORRIDOR_PARAMS: dict[str, Any] = {
+    "refine": DEFAULT_REFINE,      # polish optimizer, or "none"
+    "refine_evals": 800,           # polish budget (objective evaluations) per polished corridor
+    "refine_params": None,         # dict of optimizer parameters
+    "refine_radius": 0.5,          # trust-region half-width (times the scale)
+    "refine_corridors": 1,         # how many of the best fitted corridors are polished
+    "fit_tol": 0.15,               # largest deviation of the fitted curve from its corridor (times the scale)
+    "max_control": 40,             # cap on the number of control points
+    "margin": 0.02,                # clearance kept above the terrain by the lift (times the scale)
+    "routes": 3,                   # lattice routes considered
+    "corridors": 2,                # corridors fitted
+}
+
+
+def prove(scenario: Any, ctrl: FloatArray, *, spacing: float, ds: float) -> tuple[bool, float, dict[str, Any]]:
+    """Check a control net as the plan will: the curve and its ``ds`` polyline, densely and continuously.
+
+    The curve sampled at ``spacing`` and the polyline of its samples at ``ds`` are both
+    certified (:func:`pcaoa.uav.constraints.certify`), and every segment of the dense curve
+    polyline passes the continuous-safe segment test
+    (:func:`pcaoa.uav.reference_geometry.segment_clearance_ok`, local slope bounds).
+
+    Returns
+    -------
+    ok : bool
+    length : float
+        Length of the dense curve (Eq. 3).
+    info : dict
+        ``min_clearance`` and ``continuous`` (the segment test's verdict).
+    """
+    S, G = scenario.start, scenario.goal
+    curve = smooth(ctrl, S, G, ds=spacing)
+    poly = smooth(ctrl, S, G, ds=ds)
+    c1 = certify(scenario, curve, spacing, control_points=ctrl)
+    c2 = certify(scenario, poly, spacing, control_points=ctrl)
+    length = polyline_length(curve)
+    ok = bool(c1.feasible and c2.feasible)
+    cont = False
+    if ok:
+        cont = bool(np.all(segment_clearance_ok(scenario, curve[:-1], curve[1:])))
+        ok = cont
+    return ok, length, {"min_clearance": float(min(c1.min_clearance, c2.min_clearance)), "continuous": cont}
+
+
+def _options(params: dict[str, Any]) -> dict[str, Any]:
+    unknown = sorted(set(params) - set(CORRIDOR_PARAMS))
+    if unknown:
+        raise ParameterError(f"unknown corridor parameter(s) {unknown}; allowed: {', '.join(CORRIDOR_PARAMS)}")
+    p = {**CORRIDOR_PARAMS, **params}
+    if not isinstance(p["refine"], str):
+        raise ParameterError(f"refine must be an optimizer name or 'none', got {p['refine']!r}")
+    check_refine(p["refine"])
+    for k in ("refine_evals", "refine_corridors", "max_control", "routes", "corridors"):
+        v = p[k]
+        if isinstance(v, bool) or not isinstance(v, (int, np.integer)) or v < (0 if k == "refine_corridors" else 1):
+            raise ParameterError(f"corridor parameter {k!r} must be a positive integer, got {v!r}")
+    for k in ("refine_radius", "fit_tol", "margin"):
+        v = p[k]
+        if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v) or v <= 0:
+            raise ParameterError(f"corridor parameter {k!r} must be a number > 0, got {v!r}")
+    if p["refine_params"] is not None and not isinstance(p["refine_params"], dict):
+        raise ParameterError(f"refine_params must be a JSON object of optimizer parameters, got {p['refine_params']!r}")
+    return p
+
+
+def _infeasible(scenario: Any, scale: float, stages: dict[str, Any], t0: float) -> tuple[str, float]:
+    """Why no corridor exists: the cut lower bound ``lb1`` (SPEC §9.5) decides."""
+    from ..reference_bound import cut_lower_bound
+
+    t = time.perf_counter()
+    lb1, _ = cut_lower_bound(scenario, n_t=40, n_theta=13, two_planes=False, scale=scale)
+    stages["lower_bound"] = {"time_s": time.perf_counter() - t, "lb1": lb1}
+    if math.isinf(lb1):
+        return ("lb1 = inf: some vertical plane between start and goal has no feasible point (the terrain or a "
+                "threat there is above the box top), so no feasible path exists"), lb1
+    return (f"no corridor found on the finest lattice, but lb1 = {lb1:.6g} is finite: a path may exist through a "
+            "passage narrower than the lattice spacing"), lb1
+
+
+def corridor_planner(scenario: Any, *, n_control: int | str | None = None, rng: Any = None,
+                     max_iter: int | None = None, time_limit: float | None = None, **params: Any) -> Any:
+    """The ``corridor`` planner (see the module docstring).
+
+    Parameters
+    ----------
+    scenario
+        The scenario.
+    n_control
+        ``None`` or ``"auto"``: as many control points as each corridor needs (capped by
+        ``max_control``); an integer: exactly that many.
+    rng
+        Generator of the polish.
+    max_iter
+        Iterations of the polish (default: its evaluation budget decides).
+    time_limit
+        Seconds for the polish of each corridor.
+    **params
+        See :data:`CORRIDOR_PARAMS`.
+
+    Returns
+    -------
+    pcaoa.uav.planner.PlannerOutput
+    """
+    from ..planner import PlannerOutput
+
+    p = _options(params)
+    fixed_n = None if n_control in (None, "auto") else int(n_control)  # type: ignore[arg-type]
+    t0 = time.perf_counter()
+    scale = scale_of(scenario)
+    spacing, ds = 0.05 * scale, 0.5 * scale
+    margin = float(p["margin"]) * scale
+    stages: dict[str, Any] = {}
+    corridors, ginfo = find_corridors(scenario, scale=scale, n_routes=int(p["routes"]),
+                                      max_corridors=int(p["corridors"]), margin=margin,
+                                      threat_margin=margin + 1.5 * float(p["fit_tol"]) * scale)
+    stages["global"] = {"time_s": time.perf_counter() - t0, **ginfo,
+                        "lengths": [c.length for c in corridors]}
+    out_params: dict[str, Any] = {k: v for k, v in p.items()}
+    out_params["n_control"] = "auto" if fixed_n is None else fixed_n
+    if not corridors:
+        reason, lb1 = _infeasible(scenario, scale, stages, t0)
+        S, G = np.asarray(scenario.start, dtype=float), np.asarray(scenario.goal, dtype=float)
+        n = fixed_n or 5
+        ctrl = S + np.linspace(0.0, 1.0, n + 2)[1:-1, None] * (G - S)
+        out_params.update(stages=stages, reason=reason, lb1=lb1, time_s=time.perf_counter() - t0)
+        return PlannerOutput(control_points=ctrl, path=None, nfev=0, params=out_params)
+    # ---- fit: adaptive control points, lifted
+    t1 = time.perf_counter()
+    fitted: list[tuple[float, FloatArray, int, dict[str, Any]]] = []
+    for k, c in enumerate(corridors):
+        ctrl, finfo = fit_adaptive(scenario, c.path, tol=float(p["fit_tol"]) * scale,
+                                   max_control=int(p["max_control"]), n_control=fixed_n)
+        lifted = lift_control_points(scenario, ctrl, tol=margin, ds=spacing)
+        if lifted is None:
+            finfo["lift"] = "failed"
+            continue
+        length = polyline_length(smooth(lifted, scenario.start, scenario.goal, ds=spacing))
+        finfo["length"] = length
+        fitted.append((length, lifted, k, finfo))
+    fitted.sort(key=lambda r: r[0])
+    stages["fit"] = {"time_s": time.perf_counter() - t1, "corridors": [f[3] for f in fitted]}
+    # ---- polish the best ones
+    t2 = time.perf_counter()
+    cands: list[tuple[str, FloatArray, int]] = [(f"fit{f[2]}", f[1], f[2]) for f in fitted]
+    nfev = 0
+    pol: list[dict[str, Any]] = []
+    if p["refine"] != "none":
+        for length, ctrl, k, _ in fitted[:int(p["refine_corridors"])]:
+            best, pinfo = polish(scenario, ctrl, refine=p["refine"], radius=float(p["refine_radius"]) * scale,
+                                 ds=0.25 * scale, margin=margin, max_evals=int(p["refine_evals"]),
+                                 time_limit=time_limit, rng=rng, params=p["refine_params"], max_iter=max_iter)
+            nfev += pinfo["nfev"]
+            if pinfo["improved"]:
+                lifted = lift_control_points(scenario, best, tol=margin, ds=spacing)
+                if lifted is not None:
+                    pinfo["length"] = polyline_length(smooth(lifted, scenario.start, scenario.goal, ds=spacing))
+                    cands.insert(0, (f"polish{k}", lifted, k))
+            pol.append(pinfo)
+    stages["polish"] = {"time_s": time.perf_counter() - t2, "runs": pol}
+    # ---- proof: the shortest candidate that passes
+    t3 = time.perf_counter()
+    checked: list[dict[str, Any]] = []
+    best_out: tuple[float, FloatArray, str, int] | None = None
+    for label, ctrl, k in cands:
+        c = ctrl
+        for attempt in range(4):
+            ok, length, cinfo = prove(scenario, c, spacing=spacing, ds=ds)
+            checked.append({"candidate": label, "attempt": attempt, "proven": ok, "length": length, **cinfo})
+            if ok:
+                if best_out is None or length < best_out[0]:
+                    best_out = (length, c, label, k)
+                break
+            lifted = lift_control_points(scenario, ctrl, tol=margin * 2.0 ** (attempt + 1), ds=spacing)
+            if lifted is None:
+                break
+            c = lifted
+    stages["proof"] = {"time_s": time.perf_counter() - t3, "checked": checked}
+    if best_out is None:
+        ctrl = cands[0][1] if cands else fit_adaptive(scenario, corridors[0].path, tol=1.0, n_control=fixed_n)[0]
+        out_params.update(stages=stages, reason="no candidate passed the proof", time_s=time.perf_counter() - t0)
+        return PlannerOutput(control_points=ctrl, path=corridors[0].path, nfev=nfev, params=out_params)
+    length, ctrl, label, k = best_out
+    out_params.update(stages=stages, chosen=label, length=length, n_control_used=int(ctrl.shape[0]),
+                      time_s=time.perf_counter() - t0)
+    return PlannerOutput(control_points=ctrl, path=corridors[k].path, nfev=nfev, params=out_params)
+
+
+def auto_control_points(scenario: Any, *, max_control: int = 40) -> int:
+    """The number of control points ``n_control="auto"`` gives an optimizer: as the best corridor needs."""
+    scale = scale_of(scenario)
+    margin = float(CORRIDOR_PARAMS["margin"]) * scale
+    corridors, _ = find_corridors(scenario, scale=scale, max_corridors=1, margin=margin,
+                                  threat_margin=margin + 1.5 * float(CORRIDOR_PARAMS["fit_tol"]) * scale)
+    if not corridors:
+        return 5
+    _, info = fit_adaptive(scenario, corridors[0].path, tol=float(CORRIDOR_PARAMS["fit_tol"]) * scale,
+                           max_control=max_control)
+    return int(info["n_control"])
