@@ -61,14 +61,22 @@ def _height_grad(terrain: Any, x: FloatArray, y: FloatArray, eps: float
 
 
 def _project(scenario: Any, Q: FloatArray, margin: float, thr: FloatArray, lo: FloatArray, hi: FloatArray,
-             eps: float, newton: int = 3, threat_margin: float | None = None) -> FloatArray:
-    """Move points ``Q`` (k, 3) onto the allowed set (in place, returned)."""
+             eps: float, newton: int = 3, threat_margin: float | None = None,
+             normal_margin: float = 0.0) -> FloatArray:
+    """Move points ``Q`` (k, 3) onto the allowed set (in place, returned).
+
+    A point must be ``margin + normal_margin · sqrt(1 + |∇T|²)`` above ``terrain + clearance``:
+    ``normal_margin`` is (to first order) a distance from the terrain along its normal, so a
+    curve that strays that far from the point in any direction stays above the terrain.
+    """
     terrain = scenario.terrain
     need = float(scenario.clearance) + margin
     idx = np.arange(Q.shape[0])
     for _ in range(newton):
         h, tx, ty = _height_grad(terrain, Q[idx, 0], Q[idx, 1], eps)
         g = Q[idx, 2] - h - need
+        if normal_margin > 0:
+            g = g - normal_margin * np.sqrt(1.0 + tx * tx + ty * ty)
         low = g < 0
         if not np.any(low):
             break
@@ -101,7 +109,7 @@ def _project(scenario: Any, Q: FloatArray, margin: float, thr: FloatArray, lo: F
 
 def tighten(scenario: Any, path: FloatArray, *, margin: float = 0.05, levels: tuple[float, ...] = (4.0, 2.0),
             iterations: int = 150, tol: float = 1e-4, scale: float = 1.0, momentum: float = 0.85,
-            threat_margin: float | None = None) -> tuple[FloatArray, dict[str, Any]]:
+            threat_margin: float | None = None, normal_margin: float = 0.0) -> tuple[FloatArray, dict[str, Any]]:
     """Pull a corridor polyline taut above the floor, keeping its route.
 
     Parameters
@@ -126,6 +134,9 @@ def tighten(scenario: Any, path: FloatArray, *, margin: float = 0.05, levels: tu
     threat_margin
         Distance kept from the threat cylinders (default ``margin``): room for the spline fit,
         which a vertical lift cannot give when the path passes beside a cylinder.
+    normal_margin
+        Distance kept from the terrain along its normal (on a steep flank the vertical margin
+        grows as ``sqrt(1 + |∇T|²)``): room for the spline fit's sideways error.
 
     Returns
     -------
@@ -152,7 +163,8 @@ def tighten(scenario: Any, path: FloatArray, *, margin: float = 0.05, levels: tu
             inner = P[1:-1]
             old = inner.copy()
             inner += 0.5 * (0.5 * (P[:-2] + P[2:]) - inner) + momentum * velocity  # toward the neighbours' midpoint
-            _project(scenario, inner, margin, thr, lo, hi, eps, threat_margin=threat_margin)
+            _project(scenario, inner, margin, thr, lo, hi, eps, threat_margin=threat_margin,
+                     normal_margin=normal_margin)
             velocity = inner - old
             n_done = it + 1
             if float(np.max(np.abs(velocity))) < tol * scale:

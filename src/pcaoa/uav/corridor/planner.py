@@ -50,10 +50,11 @@ CORRIDOR_PARAMS: dict[str, Any] = {
     "refine_radius": 0.5,          # trust-region half-width (times the scale)
     "refine_corridors": 1,         # how many of the best fitted corridors are polished
     "fit_tol": 0.15,               # largest deviation of the fitted curve from its corridor (times the scale)
+    "normal_margin": 1.0,          # distance the corridor keeps from the terrain along its normal, x fit_tol
     "max_control": 40,             # cap on the number of control points
     "margin": 0.02,                # clearance kept above the terrain by the lift (times the scale)
     "routes": 3,                   # lattice routes considered
-    "corridors": 2,                # corridors fitted
+    "corridors": 3,                # corridors fitted
 }
 
 
@@ -99,7 +100,7 @@ def _options(params: dict[str, Any]) -> dict[str, Any]:
         v = p[k]
         if isinstance(v, bool) or not isinstance(v, (int, np.integer)) or v < (0 if k == "refine_corridors" else 1):
             raise ParameterError(f"corridor parameter {k!r} must be a positive integer, got {v!r}")
-    for k in ("refine_radius", "fit_tol", "margin"):
+    for k in ("refine_radius", "fit_tol", "margin", "normal_margin"):
         v = p[k]
         if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v) or v <= 0:
             raise ParameterError(f"corridor parameter {k!r} must be a number > 0, got {v!r}")
@@ -157,7 +158,8 @@ def corridor_planner(scenario: Any, *, n_control: int | str | None = None, rng: 
     stages: dict[str, Any] = {}
     corridors, ginfo = find_corridors(scenario, scale=scale, n_routes=int(p["routes"]),
                                       max_corridors=int(p["corridors"]), margin=margin,
-                                      threat_margin=margin + 1.5 * float(p["fit_tol"]) * scale)
+                                      threat_margin=margin + 1.5 * float(p["fit_tol"]) * scale,
+                                      normal_margin=float(p["normal_margin"]) * float(p["fit_tol"]) * scale)
     stages["global"] = {"time_s": time.perf_counter() - t0, **ginfo,
                         "lengths": [c.length for c in corridors]}
     out_params: dict[str, Any] = {k: v for k, v in p.items()}

@@ -1,9 +1,10 @@
 """Global stage: distinct corridors from a coarse-to-fine lattice search, shortcut and pulled taut.
 
-1. The reference's lattice Dijkstra (:func:`pcaoa.uav.reference_path.lattice_routes`) on a
-   coarse lattice (spacing 4, in units of the 100 x 100 presets) gives the shortest lattice
-   paths of distinct routes (over, left of, right of the main obstacles); if it finds no
-   route, the lattice is refined (spacing 2) before giving up.
+1. The reference's lattice Dijkstra (:func:`pcaoa.uav.reference_path.lattice_routes`) on two
+   coarse lattices (spacings 4 and 3, vertical 4, in units of the 100 x 100 presets; a
+   different lattice sees different gaps) gives the shortest lattice paths of distinct routes
+   (over, left of, right of the main obstacles); if neither finds a route, a fine lattice
+   (spacing 2) is tried before giving up.
 2. Each route is shortcut with the continuous segment check
    (:func:`pcaoa.uav.reference_path.shortcut`).
 3. Each shortcut route (and the direct ground track, over everything, as the reference
@@ -25,12 +26,14 @@ from ..reference_geometry import track_profile_path
 from ..reference_path import lattice_routes, shortcut
 from .band import polyline_length, tighten
 
-__all__ = ["Corridor", "find_corridors", "LATTICE_SPACINGS"]
+__all__ = ["Corridor", "find_corridors", "LATTICES", "FALLBACK_LATTICE"]
 
 FloatArray = NDArray[np.float64]
 
-#: lattice spacings tried, coarse to fine (times the scenario's scale)
-LATTICE_SPACINGS = (4.0, 2.0)
+#: lattices whose routes are pooled: (horizontal, vertical) spacing, times the scenario's scale
+LATTICES = ((4.0, 4.0), (3.0, 4.0))
+#: the finer lattice tried when the pooled ones find no route
+FALLBACK_LATTICE = (2.0, 2.0)
 
 
 @dataclass
@@ -65,7 +68,8 @@ def _signature(path: FloatArray, n: int = 24) -> FloatArray:
 
 def find_corridors(scenario: Any, *, scale: float = 1.0, n_routes: int = 3, keep: float = 0.03,
                    max_corridors: int = 2, margin: float = 0.05,
-                   threat_margin: float | None = None) -> tuple[list[Corridor], dict[str, Any]]:
+                   threat_margin: float | None = None,
+                   normal_margin: float = 0.0) -> tuple[list[Corridor], dict[str, Any]]:
     """The best few distinct corridors from start to goal, shortest first.
 
     Parameters
@@ -84,6 +88,8 @@ def find_corridors(scenario: Any, *, scale: float = 1.0, n_routes: int = 3, keep
         Height kept above the floor by the tightened polylines.
     threat_margin
         Distance they keep from threat cylinders (default ``margin``).
+    normal_margin
+        Distance they keep from the terrain along its normal (see :func:`~.band.tighten`).
 
     Returns
     -------
@@ -96,11 +102,13 @@ def find_corridors(scenario: Any, *, scale: float = 1.0, n_routes: int = 3, keep
     info: dict[str, Any] = {}
     t0 = time.perf_counter()
     routes: list[FloatArray] = []
-    for sp in LATTICE_SPACINGS:
-        routes = lattice_routes(scenario, spacing=sp * scale, n_routes=n_routes)
-        info["lattice_spacing"] = sp * scale
-        if routes:
-            break
+    for sp, hz in LATTICES:
+        routes += lattice_routes(scenario, spacing=sp * scale, z_spacing=hz * scale, n_routes=n_routes)
+    info["lattice"] = [list(LATTICES)]
+    if not routes:
+        sp, hz = FALLBACK_LATTICE
+        routes = lattice_routes(scenario, spacing=sp * scale, z_spacing=hz * scale, n_routes=n_routes)
+        info["lattice"].append(FALLBACK_LATTICE)
     info["lattice_s"] = time.perf_counter() - t0
     info["n_routes"] = len(routes)
     t1 = time.perf_counter()
@@ -114,9 +122,14 @@ def find_corridors(scenario: Any, *, scale: float = 1.0, n_routes: int = 3, keep
     info["shortcut_s"] = time.perf_counter() - t1
     t2 = time.perf_counter()
     coarse: list[tuple[float, int, FloatArray]] = []
+    seen: list[FloatArray] = []
     for k, c in enumerate(cut):
-        P, _ = tighten(scenario, c, margin=margin, levels=(4.0,), iterations=100, scale=scale,
-                       threat_margin=threat_margin)
+        sig = _signature(c)
+        if any(np.max(np.linalg.norm(sig - o, axis=1)) < 1.0 * scale for o in seen):
+            continue  # the same shortcut route from another lattice
+        seen.append(sig)
+        P, _ = tighten(scenario, c, margin=margin, levels=(4.0,), iterations=60, scale=scale,
+                       threat_margin=threat_margin, normal_margin=normal_margin)
         coarse.append((polyline_length(P), k, P))
     coarse.sort(key=lambda r: r[0])
     chosen: list[tuple[float, int, FloatArray]] = []
@@ -134,7 +147,7 @@ def find_corridors(scenario: Any, *, scale: float = 1.0, n_routes: int = 3, keep
     out: list[Corridor] = []
     for _, k, P in chosen:
         fine, tinfo = tighten(scenario, P, margin=margin, levels=(2.0,), iterations=100, scale=scale,
-                              threat_margin=threat_margin)
+                              threat_margin=threat_margin, normal_margin=normal_margin)
         out.append(Corridor(path=fine, lattice_length=polyline_length(routes[k]),
                             shortcut_length=polyline_length(cut[k]), length=polyline_length(fine), route=k,
                             info={"tighten_steps": tinfo["steps"]}))
