@@ -93,17 +93,18 @@ def test_interrupt_kill_and_resume_equals_uninterrupted(tmp_path):
 def test_bench_writes_reports_and_plots(tmp_path, capsys):
     pytest.importorskip("matplotlib")
     out = tmp_path / "b"
-    argv = ["bench", "--algorithms", "pcaoa,aoa", "--functions", "F1-F2", "--dims", "4", "--runs", "2",
+    argv = ["bench", "--algorithms", "pcaoa,aoa,pso", "--functions", "F1-F2", "--dims", "4", "--runs", "2",
             "--iterations", "10", "--transform", "none,bias", "--workers", "1", "--out", str(out)]
     assert main(argv) == 0
     printed = capsys.readouterr().out
     for name in ("runs.csv", "summary.csv", "report.md", "convergence_none_iterations.png",
-                 "convergence_bias_fes.png"):
+                 "convergence_bias_fes.png", "cd_none.png"):
         assert (out / name).exists() and name in printed
     report = (out / "report.md").read_text()
     assert "Mean rank (Friedman)" in report and "pcaoa vs aoa" in report and "Transform `bias`" in report
+    assert "Friedman test over 2 problems and 3 algorithms" in report and "(cd_none.png)" in report
     lines = (out / "runs.csv").read_text().splitlines()
-    assert len(lines) == 1 + 2 * 2 * 2 * 2
+    assert len(lines) == 1 + 3 * 2 * 2 * 2
 
 
 def test_equal_fe_protocol(tmp_path):

@@ -120,3 +120,20 @@ def test_bias_table_and_md():
 def test_small_helpers():
     assert fmt(None) == "—" and fmt(0.0) == "0" and fmt(0.6354, "t") == "0.635" and fmt(1.234, "r") == "1.23"
     assert sorted(["F10", "F2", "F6_yao", "F6", "F1"], key=function_order) == ["F1", "F2", "F6", "F6_yao", "F10"]
+
+
+def test_friedman_md_reports_p_posthoc_and_groups(rows):
+    from scipy.stats import friedmanchisquare
+
+    from pcaoa.experiments.report import friedman_md
+
+    cells = summarize_rows(rows)
+    rep = friedman_md(cells, ["a", "b", "c"], control="b")
+    # Ave: F1 a 2, b 2, c 11; F10 a 6, b 2, c 4 -> ranks (1.5, 1.5, 3), (3, 1, 2)
+    assert rep.mean_ranks == {"a": 2.25, "b": 1.25, "c": 2.5}
+    expected = friedmanchisquare([1.5, 3.0], [1.5, 1.0], [3.0, 2.0]).pvalue
+    assert rep.p == pytest.approx(expected) and rep.n == 2
+    assert f"p = {expected:.3g}" in rep.markdown and "Nemenyi critical difference" in rep.markdown
+    assert "| b | 1.25 | control |" in rep.markdown
+    assert rep.groups == [("b", "a", "c")]  # two problems cannot separate anything
+    assert friedman_md(cells, ["a", "b"]) is None

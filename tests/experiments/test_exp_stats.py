@@ -116,3 +116,62 @@ def test_bias_indicator_by_hand():
     assert r == pytest.approx({"F1": 2e6, "F5": 1.0, "F9": 1.0})
     assert bias_indicator(r) == pytest.approx((2e6) ** (1 / 3))
     assert np.isnan(bias_indicator({}))
+
+
+# ------------------------------------------------------------ Friedman and post-hoc
+def test_friedman_test_by_hand_and_against_scipy():
+    from scipy.stats import friedmanchisquare
+
+    from pcaoa.experiments.stats import friedman_test
+
+    # n = 4 problems, k = 3: ranks sum to 4, 9, 11; chi2 = 12/(n k (k+1)) Σ R_j² − 3 n (k+1) = 6.5
+    S = np.array([[1.0, 2.0, 3.0], [1.0, 2.0, 3.0], [1.0, 3.0, 2.0], [1.0, 2.0, 3.0]])
+    r = friedman_test(S)
+    assert r.statistic == pytest.approx(12 / (4 * 3 * 4) * (4**2 + 9**2 + 11**2) - 3 * 4 * 4)
+    assert r.p == pytest.approx(np.exp(-6.5 / 2))  # chi-squared with 2 df: p = exp(-x/2)
+    rng = np.random.default_rng(3)
+    X = rng.normal(size=(12, 5))
+    assert friedman_test(X).p == pytest.approx(friedmanchisquare(*X.T).pvalue)
+    assert friedman_test(np.ones((4, 3))).p == 1.0
+    with pytest.raises(ParameterError):
+        friedman_test(S[:, :2])
+
+
+def test_nemenyi_critical_difference_matches_demsar_table():
+    from pcaoa.experiments.stats import nemenyi_cd
+
+    # Demšar (2006), Table 5: q_0.05 for k = 2..6, and q_0.10 for k = 4; CD = q sqrt(k(k+1)/(6N))
+    for k, q in ((2, 1.960), (3, 2.343), (4, 2.569), (5, 2.728), (6, 2.850)):
+        assert nemenyi_cd(k, 6) == pytest.approx(q * np.sqrt(k * (k + 1) / 36), abs=2e-3)
+    assert nemenyi_cd(4, 14, alpha=0.10) == pytest.approx(2.291 * np.sqrt(20 / 84), abs=2e-3)
+
+
+def test_nemenyi_pvalues_agree_with_the_critical_difference():
+    from pcaoa.experiments.stats import nemenyi_cd, nemenyi_pvalues
+
+    cd = nemenyi_cd(4, 10)
+    ranks = np.array([1.0, 1.0 + cd - 1e-6, 1.0 + cd + 1e-6, 4.0])
+    p = nemenyi_pvalues(ranks, 10)
+    assert p[0, 1] > 0.05 > p[0, 2] and p[0, 0] == 1.0 and np.allclose(p, p.T)
+    assert p[1, 2] == pytest.approx(1.0, abs=1e-3) or p[1, 2] > 0.9
+
+
+def test_control_holm_by_hand():
+    from scipy.stats import norm
+
+    from pcaoa.experiments.stats import control_holm
+
+    se = np.sqrt(3 * 4 / (6 * 8))  # k = 3, n = 8
+    out = control_holm([1.2, 2.3, 2.5], 8, control=0)
+    p1, p2 = 2 * norm.sf(1.1 / se), 2 * norm.sf(1.3 / se)
+    assert [o[0] for o in out] == [1, 2]
+    assert out[0][1] == pytest.approx(p1) and out[1][1] == pytest.approx(p2)
+    assert out[1][2] == pytest.approx(min(1, 2 * p2)) and out[0][2] == pytest.approx(max(2 * p2, p1))
+
+
+def test_cd_groups_are_maximal_runs_within_cd():
+    from pcaoa.experiments.stats import cd_groups
+
+    assert cd_groups({"a": 1.0, "b": 1.5, "c": 2.2, "d": 3.9}, 1.1) == [("a", "b"), ("b", "c")]
+    assert cd_groups({"a": 1.0, "b": 2.0, "c": 3.0}, 0.5) == []
+    assert cd_groups({"a": 1.0, "b": 2.0, "c": 3.0}, 5.0) == [("a", "b", "c")]

@@ -158,6 +158,7 @@ def run(args: argparse.Namespace) -> int:
         write_runs_csv,
         write_summary_csv,
     )
+    from ..experiments.reproduce import friedman_section
     from ..experiments.runner import build_grid, parse_algorithms
     from ..experiments.store import ResultStore
 
@@ -184,6 +185,11 @@ def run(args: argparse.Namespace) -> int:
     for t in args.transform:
         parts += [f"## Transform `{t}`", "", paper_layout_md(cells, labels, transform=t,
                                                              fields=("ave", "std", "time", "nfev")), ""]
+        text, files = friedman_section(cells, labels, None if args.no_plots else out / f"cd_{t}.png",
+                                       transform=t, control=control, title=f"transform {t}:", quiet=args.quiet)
+        if text:
+            parts += [text, ""]
+        written += files
         if len(labels) > 1:
             parts += [f"Wilcoxon signed-rank, {control} vs each rival (paired by seed keys, Holm, α = 0.05):", "",
                       wilcoxon_md(rows, control, labels, transform=t), ""]

@@ -27,8 +27,13 @@ from .stats import (
     MARK_WORSE,
     bias_indicator,
     bias_ratios,
+    cd_groups,
+    control_holm,
     final_ranks,
     friedman_ranks,
+    friedman_test,
+    nemenyi_cd,
+    nemenyi_pvalues,
     summarize,
     wilcoxon_holm,
 )
@@ -37,6 +42,7 @@ from .store import COLUMN_NAMES
 __all__ = [
     "Cell", "summarize_rows", "function_order", "write_runs_csv", "write_summary_csv", "paper_layout_md",
     "wilcoxon_md", "side_by_side_md", "convergence_curves", "bias_table", "bias_md", "errors_md", "fmt", "mean_ranks",
+    "FriedmanReport", "friedman_md",
 ]
 
 Row = Mapping[str, Any]
@@ -179,21 +185,18 @@ def paper_layout_md(
     rank (ranking the algorithms by Ave within each function, ties averaged), and the
     overall rank.
     """
-    labels = [lb for lb in labels if any(c.label == lb for c in cells.values())]
-    pairs = _fd_pairs(cells, labels, transform, protocol, functions)
+    labels, pairs, ave = _ave_matrix(cells, labels, functions, transform, protocol)
     if not labels or not pairs:
         return "_no runs_\n"
     dims = {d for _, d in pairs}
     names = {fn for fn, _ in pairs}
     show_dim = len(dims) > 1 and len(names) < len(pairs)
-    ave = np.full((len(pairs), len(labels)), np.nan)
     grid: dict[tuple[int, int], Cell] = {}
     for i, (fn, d) in enumerate(pairs):
         for j, lb in enumerate(labels):
             c = _cell(cells, lb, fn, d, transform, protocol)
             if c is not None:
                 grid[i, j] = c
-                ave[i, j] = c.f["mean"]
     ranks, mean_ranks = friedman_ranks(ave)
     overall = final_ranks(mean_ranks)
     names_of = {"ave": "Ave", "std": "Std", "time": "Time (s)", "rank": "Rank", "median": "Median",
@@ -228,6 +231,20 @@ def paper_layout_md(
     return _md_table(header, body) + "\n"
 
 
+def _ave_matrix(cells: Mapping[CellKey, Cell], labels: Sequence[str], functions: Sequence[str] | None,
+                transform: str, protocol: str | None) -> tuple[list[str], list[tuple[str, int]], np.ndarray]:
+    """Labels that have runs, the (function, dim) rows, and the table of mean f (NaN where missing)."""
+    labels = [lb for lb in labels if any(c.label == lb for c in cells.values())]
+    pairs = _fd_pairs(cells, labels, transform, protocol, functions)
+    ave = np.full((len(pairs), len(labels)), np.nan)
+    for i, (fn, d) in enumerate(pairs):
+        for j, lb in enumerate(labels):
+            c = _cell(cells, lb, fn, d, transform, protocol)
+            if c is not None:
+                ave[i, j] = c.f["mean"]
+    return labels, pairs, ave
+
+
 def mean_ranks(
     cells: Mapping[CellKey, Cell],
     labels: Sequence[str],
@@ -237,18 +254,73 @@ def mean_ranks(
     protocol: str | None = None,
 ) -> dict[str, float]:
     """Friedman mean rank of each label over the functions (ranked by Ave; missing cells rank last)."""
-    labels = [lb for lb in labels if any(c.label == lb for c in cells.values())]
-    pairs = _fd_pairs(cells, labels, transform, protocol, functions)
+    labels, pairs, ave = _ave_matrix(cells, labels, functions, transform, protocol)
     if not labels or not pairs:
         return {}
-    ave = np.full((len(pairs), len(labels)), np.nan)
-    for i, (fn, d) in enumerate(pairs):
-        for j, lb in enumerate(labels):
-            c = _cell(cells, lb, fn, d, transform, protocol)
-            if c is not None:
-                ave[i, j] = c.f["mean"]
     _, mr = friedman_ranks(ave)
     return {lb: float(v) for lb, v in zip(labels, mr, strict=True)}
+
+
+@dataclass
+class FriedmanReport:
+    """Friedman's test over functions with its post-hoc tests, ready to print or draw."""
+
+    markdown: str
+    mean_ranks: dict[str, float]
+    cd: float
+    groups: list[tuple[str, ...]]
+    p: float
+    n: int
+
+
+def friedman_md(
+    cells: Mapping[CellKey, Cell],
+    labels: Sequence[str],
+    *,
+    functions: Sequence[str] | None = None,
+    transform: str = "none",
+    protocol: str | None = None,
+    control: str | None = None,
+    alpha: float = 0.05,
+) -> FriedmanReport | None:
+    """Friedman's test on the Ave table, Nemenyi's critical difference and Holm's test against ``control``.
+
+    The problems (blocks) are the (function, dimension) rows; algorithms are ranked
+    by Ave within each row (ties averaged, missing cells last). Reported: the
+    chi-squared statistic and its p-value, Nemenyi's CD at ``alpha`` with the groups
+    of algorithms it cannot tell apart (the bars of the CD diagram), and, against
+    the control, the Friedman z-test with Holm's correction. ``None`` with fewer
+    than 3 algorithms or 2 problems.
+    """
+    labels, pairs, ave = _ave_matrix(cells, labels, functions, transform, protocol)
+    if len(labels) < 3 or len(pairs) < 2:
+        return None
+    res = friedman_test(ave)
+    ranks = dict(zip(labels, res.mean_ranks, strict=True))
+    cd = nemenyi_cd(res.k, res.n, alpha)
+    groups = cd_groups(ranks, cd)
+    verdict = "the algorithms differ" if res.p < alpha else "no significant difference between the algorithms"
+    lines = [f"Friedman test over {res.n} problems and {res.k} algorithms: χ² = {res.statistic:.2f}, "
+             f"df = {res.k - 1}, p = {res.p:.3g} ({verdict} at α = {alpha:g}). Nemenyi critical difference "
+             f"CD = {cd:.2f} mean ranks at α = {alpha:g}.", ""]
+    ctrl = control if control in labels else labels[0]
+    c = labels.index(ctrl)
+    holm_of = {labels[i]: (p, pa) for i, p, pa in control_holm(res.mean_ranks, res.n, c)}
+    pn = nemenyi_pvalues(res.mean_ranks, res.n)
+    body = []
+    for j, lb in sorted(enumerate(labels), key=lambda t: res.mean_ranks[t[0]]):
+        if lb == ctrl:
+            body.append([lb, fmt(ranks[lb], "r"), "control", "—"])
+            continue
+        p, pa = holm_of[lb]
+        better = ranks[ctrl] < ranks[lb]
+        mark = (MARK_BETTER if better else MARK_WORSE) if pa < alpha else MARK_SAME
+        body.append([lb, fmt(ranks[lb], "r"), f"{mark} (p_Holm = {pa:.2g})", f"{pn[c, j]:.2g}"])
+    lines.append(_md_table(["algorithm", "mean rank", f"vs {ctrl} (Friedman z, Holm)", f"Nemenyi p vs {ctrl}"],
+                           body))
+    lines += ["", "Groups that Nemenyi's test cannot separate (mean ranks within CD): "
+              + ("; ".join("{" + ", ".join(g) + "}" for g in groups) if groups else "none") + ".", ""]
+    return FriedmanReport("\n".join(lines), ranks, cd, groups, res.p, res.n)
 
 
 def _by_seed(rows: Iterable[Row], label: str, fn: str, dim: int, transform: str,

@@ -25,6 +25,7 @@ from .report import (
     bias_table,
     convergence_curves,
     errors_md,
+    friedman_md,
     mean_ranks,
     paper_layout_md,
     side_by_side_md,
@@ -37,7 +38,8 @@ from .runner import AlgorithmSpec, build_grid
 from .stats import BIAS_FUNCTIONS
 from .store import ResultStore
 
-__all__ = ["Target", "TARGETS", "UAV_TARGETS", "ALL_TARGETS", "reproduce", "available_specs", "command_line"]
+__all__ = ["Target", "TARGETS", "UAV_TARGETS", "ALL_TARGETS", "reproduce", "available_specs", "command_line",
+           "friedman_section"]
 
 _F = [f"F{i}" for i in range(1, 24)]
 
@@ -239,7 +241,9 @@ def reproduce(
     if target.figures:
         written += _figures(out, target, rows, sets, quiet)
     if target.tables:
-        written.append(_table_report(out, target, rows, cells, specs, sets, header))
+        diagrams: list[Path] = []
+        written.append(_table_report(out, target, rows, cells, specs, sets, header, diagrams))
+        written += diagrams
     return written
 
 
@@ -264,13 +268,19 @@ def _header(target: Target, runs: int, iterations: int | None, seed: int, comman
 
 
 def _table_report(out: Path, target: Target, rows: list[dict[str, Any]], cells: Any,
-                  specs: Sequence[AlgorithmSpec], sets: Sequence[tuple[str, list[str]]], header: str) -> Path:
+                  specs: Sequence[AlgorithmSpec], sets: Sequence[tuple[str, list[str]]], header: str,
+                  extra_files: list[Path]) -> Path:
     parts = [header]
     for v, labels in sets:
         parts.append(f"## Reproduced, `{v}` variant of the AOA family\n")
         parts.append(paper_layout_md(cells, labels, functions=target.functions, fields=target.fields))
-        if target.control in {s.name for s in specs}:
-            ctrl = next(lb for lb in labels if lb.split("[")[0] == target.control)
+        ctrl = next((lb for lb in labels if lb.split("[")[0] == target.control), None)
+        text, files = friedman_section(cells, labels, out / f"{target.name}_{v}_cd.png", functions=target.functions,
+                                       control=ctrl, title=f"{target.title} ({v}):")
+        if text:
+            parts += ["", text]
+        extra_files += files
+        if ctrl is not None:
             parts.append(f"\nWilcoxon signed-rank test of {ctrl} against each rival (runs paired by seed "
                          "keys, Holm-corrected, α = 0.05): `+` control better, `=` no significant "
                          "difference, `−` control worse.\n")
@@ -304,6 +314,30 @@ def _table_report(out: Path, target: Target, rows: list[dict[str, Any]], cells: 
     path = out / f"{target.name}.md"
     path.write_text("\n".join(parts) + "\n", encoding="utf-8")
     return path
+
+
+def friedman_section(cells: Any, labels: Sequence[str], png: Path | None, *, functions: Sequence[str] | None = None,
+                     transform: str = "none", control: str | None = None, title: str = "",
+                     quiet: bool = False) -> tuple[str, list[Path]]:
+    """Friedman's test, its post-hoc tests and (with ``png``) the CD diagram of one table.
+
+    Returns the Markdown (empty with fewer than 3 algorithms or 2 functions) and the
+    files written.
+    """
+    rep = friedman_md(cells, labels, functions=functions, transform=transform, control=control)
+    if rep is None:
+        return "", []
+    text, files = rep.markdown, []
+    if png is not None:
+        try:
+            from ..viz.cd import plot_cd_diagram
+
+            files.append(plot_cd_diagram(rep.mean_ranks, rep.cd, rep.groups, png,
+                                         title=f"{title} Friedman p = {rep.p:.2g}, Nemenyi CD at α = 0.05".strip()))
+            text += f"\n![critical-difference diagram]({png.name})\n"
+        except MissingDependencyError as exc:
+            _note(f"no CD diagram: {exc}", quiet)
+    return text, files
 
 
 def _figures(out: Path, target: Target, rows: list[dict[str, Any]], sets: Sequence[tuple[str, list[str]]],

@@ -1,8 +1,10 @@
 """Statistics of experiments (SPEC §7.3, §8).
 
-Per-cell summaries, Friedman average ranks (ties share the average rank), the
-Wilcoxon signed-rank test of a control algorithm against each rival with Holm's
-step-down correction, and Kudela's centre-bias indicator.
+Per-cell summaries, Friedman average ranks (ties share the average rank) and
+Friedman's test with its post-hoc tests (Nemenyi's critical difference for all
+pairs, Holm-corrected z-tests against a control), the Wilcoxon signed-rank test of
+a control algorithm against each rival with Holm's step-down correction, and
+Kudela's centre-bias indicator.
 """
 
 from __future__ import annotations
@@ -18,7 +20,8 @@ from ..errors import ParameterError
 __all__ = [
     "MARK_BETTER", "MARK_SAME", "MARK_WORSE", "ERROR_FLOOR", "summarize", "friedman_ranks",
     "final_ranks", "holm", "WilcoxonResult", "wilcoxon_holm", "bias_ratios", "bias_indicator",
-    "BIAS_FUNCTIONS",
+    "BIAS_FUNCTIONS", "FriedmanResult", "friedman_test", "nemenyi_cd", "nemenyi_pvalues", "control_holm",
+    "cd_groups",
 ]
 
 #: control significantly better / no significant difference / significantly worse
@@ -239,3 +242,137 @@ def bias_indicator(ratios: Mapping[str, float]) -> float:
     if v.size == 0:
         return float("nan")
     return float(np.exp(np.mean(np.log(v))))
+
+
+# ------------------------------------------------------------ Friedman and post-hoc
+@dataclass(frozen=True)
+class FriedmanResult:
+    """Friedman's test over ``n`` problems (blocks) and ``k`` algorithms."""
+
+    statistic: float  # chi-squared statistic (ties corrected, as scipy computes it)
+    p: float
+    n: int
+    k: int
+    mean_ranks: tuple[float, ...]
+
+
+def friedman_test(scores: ArrayLike) -> FriedmanResult:
+    """Friedman's rank test of ``k >= 3`` algorithms on ``n >= 2`` problems (lower is better).
+
+    Parameters
+    ----------
+    scores
+        Array of shape ``(n_problems, n_algorithms)``; NaN ranks last within its row.
+
+    Returns
+    -------
+    FriedmanResult
+        ``statistic`` is ``scipy.stats.friedmanchisquare``'s chi-squared (with its tie
+        correction) computed from the same within-row ranks as :func:`friedman_ranks`.
+
+    Raises
+    ------
+    ParameterError
+        With fewer than 3 algorithms or 2 problems.
+
+    References
+    ----------
+    .. [1] J. Demšar, "Statistical comparisons of classifiers over multiple data sets",
+       J. Mach. Learn. Res. 7 (2006) 1–30.
+
+    Examples
+    --------
+    >>> r = friedman_test([[1, 2, 3], [1, 2, 3], [1, 3, 2], [1, 2, 3]])
+    >>> round(r.statistic, 4), round(r.p, 4), r.mean_ranks
+    (6.5, 0.0388, (1.0, 2.25, 2.75))
+    """
+    from scipy.stats import friedmanchisquare
+
+    ranks, mean = friedman_ranks(scores)
+    n, k = ranks.shape
+    if k < 3 or n < 2:
+        raise ParameterError(f"Friedman's test needs >= 3 algorithms on >= 2 problems, got {k} on {n}")
+    if np.all(ranks == ranks[:, :1]):  # every row a full tie: no evidence of any difference
+        return FriedmanResult(0.0, 1.0, n, k, tuple(float(v) for v in mean))
+    res = friedmanchisquare(*ranks.T)
+    return FriedmanResult(float(res.statistic), float(res.pvalue), n, k, tuple(float(v) for v in mean))
+
+
+def nemenyi_cd(k: int, n: int, alpha: float = 0.05) -> float:
+    """Nemenyi's critical difference of mean ranks: ``q_α √(k(k+1) / (6n))``.
+
+    ``q_α`` is the studentized range quantile (infinite degrees of freedom) over √2,
+    Demšar's Table 5 (``q_0.05`` = 1.960, 2.343, 2.569, 2.728 for k = 2 ... 5).
+
+    Examples
+    --------
+    >>> round(nemenyi_cd(4, 14), 3)  # Demšar's example: 4 classifiers on 14 data sets
+    1.254
+    """
+    from scipy.stats import studentized_range
+
+    if not 0.0 < alpha < 1.0:
+        raise ParameterError(f"alpha must be in (0, 1), got {alpha}")
+    if k < 2 or n < 1:
+        raise ParameterError(f"the critical difference needs k >= 2 algorithms and n >= 1 problems, got {k}, {n}")
+    q = float(studentized_range.ppf(1.0 - alpha, k, np.inf)) / np.sqrt(2.0)
+    return float(q * np.sqrt(k * (k + 1) / (6.0 * n)))
+
+
+def nemenyi_pvalues(mean_ranks: ArrayLike, n: int) -> NDArray[np.float64]:
+    """All-pairs Nemenyi p-values, shape ``(k, k)`` (1 on the diagonal).
+
+    ``p_ij = P(Q > |R_i − R_j| √2 / √(k(k+1) / (6n)))`` with ``Q`` the studentized
+    range of ``k`` means (infinite degrees of freedom): ``p_ij < α`` exactly when
+    ``|R_i − R_j| >`` :func:`nemenyi_cd`.
+    """
+    from scipy.stats import studentized_range
+
+    r = np.asarray(mean_ranks, dtype=float).ravel()
+    k = r.size
+    se = np.sqrt(k * (k + 1) / (6.0 * n))
+    q = np.abs(r[:, None] - r[None, :]) * np.sqrt(2.0) / se
+    p = np.asarray(studentized_range.sf(q, k, np.inf), dtype=float)
+    p[np.eye(k, dtype=bool)] = 1.0
+    return np.clip(p, 0.0, 1.0)
+
+
+def control_holm(mean_ranks: ArrayLike, n: int, control: int = 0) -> list[tuple[int, float, float]]:
+    """Friedman post-hoc against a control: ``(rival index, p, Holm-adjusted p)`` per rival.
+
+    ``z = (R_i − R_c) / √(k(k+1) / (6n))``, two-sided normal p-values, Holm's
+    step-down correction over the ``k − 1`` rivals (Demšar 2006, §3.2.2).
+    """
+    from scipy.stats import norm
+
+    r = np.asarray(mean_ranks, dtype=float).ravel()
+    k = r.size
+    se = np.sqrt(k * (k + 1) / (6.0 * n))
+    rivals = [i for i in range(k) if i != control]
+    p = np.array([2.0 * float(norm.sf(abs(r[i] - r[control]) / se)) for i in rivals])
+    adj = holm(p)
+    return [(i, float(pi), float(ai)) for i, pi, ai in zip(rivals, p, adj, strict=True)]
+
+
+def cd_groups(mean_ranks: Mapping[str, float], cd: float) -> list[tuple[str, ...]]:
+    """Groups of algorithms not significantly different under Nemenyi (the diagram's bars).
+
+    Sorted by mean rank, each maximal run of algorithms whose mean ranks span less
+    than ``cd``; runs of one algorithm and runs inside another are left out.
+
+    Examples
+    --------
+    >>> cd_groups({"a": 1.0, "b": 1.5, "c": 2.2, "d": 3.9}, 1.1)
+    [('a', 'b'), ('b', 'c')]
+    """
+    items = sorted(mean_ranks.items(), key=lambda kv: (kv[1], kv[0]))
+    out: list[tuple[str, ...]] = []
+    last_end = -1
+    for i in range(len(items)):
+        j = i
+        while j + 1 < len(items) and items[j + 1][1] - items[i][1] < cd:
+            j += 1
+        if j > i and j > last_end:
+            out.append(tuple(name for name, _ in items[i:j + 1]))
+            last_end = j
+    return out
