@@ -5,7 +5,7 @@ from __future__ import annotations
 import pytest
 
 from pcaoa.cli import main
-from pcaoa.errors import MissingDependencyError, ParameterError
+from pcaoa.errors import ParameterError
 from pcaoa.experiments.paper import agreement, paper_table, paper_tables, paper_value
 from pcaoa.experiments.reproduce import TARGETS, available_specs, reproduce
 from pcaoa.experiments.store import ResultStore
@@ -111,7 +111,7 @@ def test_reproduce_errors(tmp_path, capsys):
     assert len(capsys.readouterr().err.strip().splitlines()) == 1
 
 
-def test_uav_targets_dispatch_or_fail_clearly(tmp_path, monkeypatch):
+def test_uav_targets_dispatch_with_the_executor_options(tmp_path, monkeypatch):
     import sys
     import types
 
@@ -125,11 +125,8 @@ def test_uav_targets_dispatch_or_fail_clearly(tmp_path, monkeypatch):
     assert reproduce("table6", tmp_path, quiet=True) == [tmp_path / "x.md"]
     assert calls[0][0] == "table6" and calls[0][2]["runs"] is None and calls[0][1] == tmp_path
     reproduce("fig7", tmp_path, runs=3, variant="paper", quiet=True)
-    assert calls[1][2] == {"runs": 3, "seed": 0, "variant": "paper", "quiet": True}
-    monkeypatch.setitem(sys.modules, "pcaoa.uav.reproduce", None)
-    monkeypatch.delattr(uav, "reproduce", raising=False)
-    with pytest.raises(MissingDependencyError, match="UAV planner"):
-        reproduce("fig6", tmp_path, quiet=True)
+    assert calls[1][2] == {"runs": 3, "seed": 0, "variant": "paper", "quiet": True, "workers": None,
+                           "dask_scheduler": None}
 
 
 def test_targets_have_the_paper_settings():

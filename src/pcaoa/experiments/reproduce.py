@@ -196,7 +196,7 @@ def reproduce(
         raise ParameterError(f"--runs must be a positive integer, got {runs}")
     if name in UAV_TARGETS:
         return _uav(name, out_dir, runs=None if runs is None else int(runs), seed=seed, variant=variant,
-                    quiet=quiet)
+                    quiet=quiet, workers=workers, dask_scheduler=dask_scheduler)
     runs = 30 if runs is None else int(runs)
     if name not in TARGETS:
         raise ParameterError(f"unknown target {name!r}; choose one of: {', '.join(ALL_TARGETS)}")
@@ -377,14 +377,11 @@ def _bias_report(out: Path, target: Target, rows: list[dict[str, Any]], labels: 
 
 
 def _uav(name: str, out_dir: str | Path | None, *, runs: int | None, seed: int, variant: str,
-         quiet: bool) -> list[Path]:
-    try:
-        from ..uav import reproduce as uav_reproduce
-    except ImportError as exc:
-        raise MissingDependencyError(f"'{name}' needs the UAV planner (pcaoa.uav.reproduce), which cannot be "
-                                     f"imported here: {exc}") from None
+         quiet: bool, workers: int | None = None, dask_scheduler: str | None = None) -> list[Path]:
+    from ..uav import reproduce as uav_reproduce
     out = Path(out_dir) if out_dir is not None else Path("results") / "uav"  # the UAV targets share their runs
-    return list(uav_reproduce.run(name, out, runs=runs, seed=seed, variant=variant, quiet=quiet))
+    return list(uav_reproduce.run(name, out, runs=runs, seed=seed, variant=variant, quiet=quiet, workers=workers,
+                                  dask_scheduler=dask_scheduler))
 
 
 def command_line(argv: Sequence[str]) -> str:

@@ -1,10 +1,15 @@
 """The paper's path-planning experiments: Table 6 and Figures 6-8 (SPEC §10).
 
-``pcaoa reproduce table6|fig6|fig7|fig8`` calls :func:`run`. Every algorithm plans on
-the same seeds (run ``r`` uses seed ``1000 * seed + r``), with 500 iterations (the
-paper's protocol; population / virtual population 40; ACA: 40 ants). Runs are stored
-in ``OUT/uav_runs.json`` as they finish, so a second call with the same output folder
-reuses them.
+``pcaoa reproduce table6|fig6|fig7|fig8`` calls :func:`run`. The runs go through the
+same pipeline as every other experiment (:mod:`pcaoa.experiments`): one
+:class:`~pcaoa.experiments.runner.RunSpec` per (algorithm, scenario, run), stored as it
+finishes in ``OUT/runs.sqlite`` (a second call with the same folder reuses every stored
+run), computed inline or by ``workers`` processes / a Dask cluster, with identical
+results at any worker count. Run ``r`` on scenario ``s`` draws its seed from
+``SeedSequence(seed, spawn_key=seed_keys(s, d, "none", r))``: every algorithm plans on
+the same seeds. The paper's protocol: 500 iterations, population / virtual population
+40; ACA: 40 ants. The published Table 6 numbers are read from
+``data/paper_tables.json``.
 
 Caveats printed with the results: the paper's terrain constants are unknown (our
 ``paper`` preset is SPEC §9.1's reading, not the paper's map), and the paper's times
@@ -17,28 +22,54 @@ import csv
 import json
 import sys
 import time
+from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
-from ..errors import ParameterError
+from ..errors import ParameterError, PcaoaError
+from ..experiments.executors import run_experiment
+from ..experiments.paper import paper_table
+from ..experiments.runner import (
+    AlgorithmSpec,
+    Budget,
+    ExperimentError,
+    ProblemFactory,
+    RunSpec,
+    make_budget,
+    run_row,
+    run_seed,
+)
+from ..experiments.store import ResultStore
 from .planner import list_planners, plan
 from .scenario import get_preset, list_presets
 
-__all__ = ["run", "PAPER_TABLE6", "TARGETS", "ITERATIONS"]
+__all__ = ["run", "TARGETS", "ITERATIONS", "N_CONTROL", "TABLE6_ROWS", "FIG8_ROWS", "ALL_VARIANTS", "paper_table6",
+           "execute_plan", "plan_specs", "certified_reference"]
 
-#: Table 6 of the seed paper: mean length and mean time (s) over 10 runs
-PAPER_TABLE6: dict[str, dict[str, float]] = {
-    "pcaoa": {"length": 162.14, "time": 15.3},
-    "aoa": {"length": 176.44, "time": 43.92},
-    "pso": {"length": 167.63, "time": 37.25},
-    "aca": {"length": 200.2, "time": 146.66},
-}
 TARGETS = ("table6", "fig6", "fig7", "fig8")
+#: the paper's iterations
 ITERATIONS = 500
-TABLE6_ALGOS = ("pcaoa", "aoa", "pso", "aca")
-FIG8_ALGOS = ("pcaoa", "aoa")
+#: interior control points of every plan (d = 3 n for the optimizers)
+N_CONTROL = 5
+#: the variant entry that stands for the variant(s) chosen with ``variant=``
+ALL_VARIANTS = "*"
+#: the rows of Table 6 (and the lines of Fig. 6-7), in order: ``(algorithm, variant)``;
+#: ``"*"`` = the chosen variant(s) of an algorithm that has variants, ``""`` = none
+TABLE6_ROWS: tuple[tuple[str, str], ...] = (
+    ("pcaoa", ALL_VARIANTS), ("aoa", ALL_VARIANTS), ("pso", ""), ("aca", ""),
+    ("pcaoa", "elitist"),  # beyond the paper (SPEC §5.5)
+)
+#: the cells of Fig. 8 (PCAOA vs AOA on the four presets)
+FIG8_ROWS: tuple[tuple[str, str], ...] = (("pcaoa", ALL_VARIANTS), ("aoa", ALL_VARIANTS))
+
+Reference = Callable[[str], Any]
+
+
+def paper_table6() -> dict[str, dict[str, float]]:
+    """Table 6 of the seed paper, from ``data/paper_tables.json``: ``{algorithm: {"length", "time"}}``."""
+    return {a: {k: float(v) for k, v in cell.items()} for a, cell in paper_table("table6")["algorithms"].items()}
 
 
 def _variants(variant: str | None) -> list[str]:
@@ -49,83 +80,98 @@ def _variants(variant: str | None) -> list[str]:
     return [variant]
 
 
-def _has_variant(algo: str) -> bool:
+def _variants_of(algo: str) -> tuple[str, ...]:
     from ..registry import get_optimizer
 
     try:
-        return "variant" in get_optimizer(algo).params
-    except Exception:  # a planner, not an optimizer
-        return False
+        spec = get_optimizer(algo).params.get("variant")
+    except PcaoaError:  # a planner, not an optimizer
+        return ()
+    return tuple(c for c in getattr(spec, "choices", ()) if isinstance(c, str))
 
 
-def _cells(algos: tuple[str, ...], variants: list[str]) -> tuple[list[tuple[str, str]], list[str]]:
-    """(algorithm, variant) cells that exist here, and notes on the missing ones."""
+def _cells(rows: Sequence[tuple[str, str]], variants: list[str]) -> tuple[list[AlgorithmSpec], list[str]]:
+    """The algorithms of the declared rows that exist here, and notes on the missing ones."""
     known = set(list_planners())
-    cells, notes = [], []
-    for a in algos:
-        if a not in known:
-            notes.append(f"`{a}` is not registered in this installation; its row is left out.")
+    cells: list[AlgorithmSpec] = []
+    notes: list[str] = []
+    for algo, var in rows:
+        if algo not in known:
+            notes.append(f"`{algo}` is not registered in this installation; its row is left out.")
             continue
-        if _has_variant(a):
-            cells += [(a, v) for v in variants]
+        have = _variants_of(algo)
+        if var == ALL_VARIANTS:
+            wanted = [v for v in variants if v in have] if have else [""]
+        elif var and var not in have:
+            notes.append(f"`{algo}` has no variant `{var}` in this installation; its row is left out.")
+            continue
         else:
-            cells.append((a, "-"))
+            wanted = [var]
+        cells += [AlgorithmSpec(algo, v) for v in wanted if AlgorithmSpec(algo, v) not in cells]
     return cells, notes
 
 
-class _Store:
-    """Run results in ``uav_runs.json``, written after every run."""
-
-    def __init__(self, path: Path) -> None:
-        self.path = path
-        self.data: dict[str, Any] = {}
-        if path.is_file():
-            try:
-                self.data = json.loads(path.read_text(encoding="utf-8"))
-            except json.JSONDecodeError:
-                self.data = {}
-
-    def get(self, key: str) -> dict[str, Any] | None:
-        return self.data.get(key)
-
-    def put(self, key: str, value: dict[str, Any]) -> None:
-        self.data[key] = value
-        tmp = self.path.with_suffix(".tmp")
-        tmp.write_text(json.dumps(self.data), encoding="utf-8")
-        tmp.replace(self.path)
+def plan_specs(scenario: str, cells: Sequence[AlgorithmSpec], runs: int, seed: int, *, iterations: int = ITERATIONS,
+               max_evals: int | None = None) -> list[RunSpec]:
+    """The runs of ``cells`` on ``scenario``: ``iterations`` each, or ``max_evals`` FEs (optimizers only)."""
+    dim = 3 * N_CONTROL
+    budget = (make_budget("paper", dim, iterations=iterations) if max_evals is None
+              else Budget("equal-fe", None, int(max_evals)))
+    return [RunSpec(a, scenario, dim, "none", r, budget, int(seed)) for a in cells for r in range(int(runs))]
 
 
-def _runs(store: _Store, scenario: str, cells: list[tuple[str, str]], runs: int, seed: int, quiet: bool,
-          keep_path_runs: int = 1, max_evals: int | None = None) -> dict[tuple[str, str], list[dict[str, Any]]]:
-    out: dict[tuple[str, str], list[dict[str, Any]]] = {}
-    total, done = len(cells) * runs, 0
-    budget = f"{ITERATIONS}" if max_evals is None else f"fe{max_evals}"
-    for algo, var in cells:
-        rows = []
-        for r in range(runs):
-            s = 1000 * seed + r
-            key = f"{scenario}|{algo}|{var}|{s}|{budget}"
-            row = store.get(key)
-            if row is None:
-                params = {} if var == "-" else {"variant": var}
-                if max_evals is None:
-                    p = plan(scenario, algo, seed=s, max_iter=ITERATIONS, **params)
-                else:
-                    p = plan(scenario, algo, seed=s, max_evals=max_evals, **params)
-                row = {"scenario": scenario, "algorithm": algo, "variant": var, "run": r, "seed": s,
-                       "length": p.length, "feasible": p.feasible, "min_clearance": p.min_clearance,
-                       "cost": p.cost, "time_s": p.time_s, "nfev": p.nfev,
-                       "history": p.history.to_dict() if p.history is not None else None,
-                       "path": p.path.tolist() if r < keep_path_runs else None}
-                store.put(key, row)
-            done += 1
-            if not quiet:
-                print(f"[{done}/{total}] {scenario} {algo} ({var}) run {r}: length {row['length']:.2f}, "
-                      f"{'feasible' if row['feasible'] else 'infeasible'}, {row['time_s']:.1f} s",
-                      file=sys.stderr, flush=True)
-            rows.append(row)
-        out[(algo, var)] = rows
-    return out
+def execute_plan(spec: RunSpec, factory: ProblemFactory | None = None) -> dict[str, Any]:
+    """Plan one run of ``spec`` (its ``function`` is the scenario) and return its store row.
+
+    The seed is the first 64-bit word of the run's ``SeedSequence``; ``extra`` holds
+    the plan's length, feasibility, minimum clearance and (run 0 only) its path.
+    """
+    from ..experiments.runner import _thin
+
+    a = spec.algorithm
+    s = int(run_seed(spec).generate_state(1, np.uint64)[0])
+    params = dict(a.params) | ({"variant": a.variant} if a.variant else {})
+    try:
+        p = plan(spec.function, a.name, seed=s, max_iter=spec.budget.max_iter, max_evals=spec.budget.max_evals,
+                 n_control=N_CONTROL, **params)
+    except PcaoaError as exc:
+        raise ExperimentError(f"{a.label} on {spec.function} (run {spec.run}): {exc}") from exc
+    hist = p.history.to_dict() if p.history is not None else {"nit": [], "nfev": [], "best": []}
+    return run_row(
+        spec,
+        params=json.dumps(p.params, sort_keys=True, default=str),
+        x=json.dumps(np.asarray(p.control_points, dtype=float).ravel().tolist()),
+        f=float(p.cost), f_star=None, error=None, nfev=int(p.nfev), nit=len(hist["nit"]),
+        time_s=float(p.time_s), message=str(p.extra.get("message", "")), history=json.dumps(_thin(hist)),
+        extra={"seed": s, "length": float(p.length), "feasible": bool(p.feasible),
+               "min_clearance": float(p.min_clearance),
+               "path": np.asarray(p.path, dtype=float).tolist() if spec.run == 0 else None},
+    )
+
+
+class _Runner:
+    """Runs cells on a scenario through the store; returns the rows the tables read."""
+
+    def __init__(self, store: ResultStore, seed: int, iterations: int, workers: int | None, dask: str | None,
+                 quiet: bool) -> None:
+        self.store, self.seed, self.iterations = store, seed, iterations
+        self.workers, self.dask, self.quiet = workers, dask, quiet
+
+    def __call__(self, scenario: str, cells: Sequence[AlgorithmSpec], runs: int,
+                 max_evals: int | None = None) -> dict[tuple[str, str], list[dict[str, Any]]]:
+        specs = plan_specs(scenario, cells, runs, self.seed, iterations=self.iterations, max_evals=max_evals)
+        run_experiment(specs, self.store, workers=self.workers, dask_scheduler=self.dask, quiet=self.quiet,
+                       label=f"{scenario}", execute=execute_plan)
+        stored = {r["run_key"]: r for r in self.store.iter_rows(function=scenario)}
+        out: dict[tuple[str, str], list[dict[str, Any]]] = {}
+        for spec in specs:
+            r = stored[spec.key]
+            extra = json.loads(r["extra"])
+            out.setdefault((spec.algorithm.name, spec.algorithm.variant or "-"), []).append({
+                "run": r["run"], "seed": extra["seed"], "length": extra["length"], "feasible": extra["feasible"],
+                "min_clearance": extra["min_clearance"], "cost": r["f"], "time_s": r["time_s"], "nfev": r["nfev"],
+                "history": json.loads(r["history"]), "path": extra["path"]})
+        return out
 
 
 def _stats(rows: list[dict[str, Any]]) -> dict[str, float]:
@@ -148,7 +194,7 @@ def _label(algo: str, var: str) -> str:
     return algo if var == "-" else f"{algo} ({var})"
 
 
-def _reference(scenario: str) -> Any:
+def certified_reference(scenario: str) -> Any:
     """The scenario's certified reference (SPEC §9.5; cached after the first call)."""
     from .reference import compute_reference
 
@@ -159,17 +205,19 @@ def _fmt(v: float, nd: int = 2) -> str:
     return "—" if v is None or not np.isfinite(v) else f"{v:.{nd}f}"
 
 
-def _table6(out: Path, store: _Store, runs: int, seed: int, variants: list[str], quiet: bool) -> list[Path]:
-    cells, notes = _cells(TABLE6_ALGOS, variants)
-    res = _runs(store, "paper", cells, runs, seed, quiet)
+def _table6(out: Path, runner: _Runner, runs: int, variants: list[str], reference: Reference,
+            rows_declared: Sequence[tuple[str, str]]) -> list[Path]:
+    cells, notes = _cells(rows_declared, variants)
+    res = runner("paper", cells, runs)
     # beyond the paper: PCAOA given the FE budget the population algorithms used (500 x 40 + 40)
     pop_fes = [int(np.mean([r["nfev"] for r in rs])) for (a, v), rs in res.items() if a == "aoa"]
     equal: dict[tuple[str, str], list[dict[str, Any]]] = {}
     if pop_fes and ("pcaoa", "paper") in res:
-        equal = _runs(store, "paper", [("pcaoa", "paper")], runs, seed, quiet, max_evals=pop_fes[0])
+        equal = runner("paper", [AlgorithmSpec("pcaoa", "paper")], runs, max_evals=pop_fes[0])
     from .reference import gap_table
 
-    ref = _reference("paper")
+    ref = reference("paper")
+    published = paper_table6()
     ub = float(ref.ub) if np.isfinite(ref.ub) else None
     header = ["algorithm", "variant", "runs", "mean_length", "std_length", "best_length", "feasible_rate",
               "mean_time_s", "mean_nfev", "paper_length", "paper_time_s", "mean_length_feasible",
@@ -178,7 +226,7 @@ def _table6(out: Path, store: _Store, runs: int, seed: int, variants: list[str],
     for label, group in (("", res), (", equal FEs", equal)):
         for (algo, var), rs in group.items():
             st = _stats(rs)
-            pp = PAPER_TABLE6.get(algo, {}) if not label else {}
+            pp = published.get(algo, {}) if not label and var in ("-", "paper", "authors") else {}
             # the gap of a run is (L - ub) / ub over its feasible runs only (infeasible lengths are not paths)
             gaps = gap_table({"x": [r["length"] if r["feasible"] else None for r in rs]}, ref)["x"]
             rows.append([algo, f"{var}{label}", st["runs"], st["mean_length"], st["std_length"], st["best_length"],
@@ -192,8 +240,9 @@ def _table6(out: Path, store: _Store, runs: int, seed: int, variants: list[str],
     lines = [
         "# Table 6 — path length and running time on the `paper` preset",
         "",
-        f"{runs} runs per row, {ITERATIONS} iterations, 5 control points, seeds 1000·{seed} + r (paired across "
-        "rows). Lengths are of the certified smoothed path; *feasible* = the dense check (spacing 0.05) passed.",
+        f"{runs} runs per row, {runner.iterations} iterations, {N_CONTROL} control points, run r seeded by "
+        f"SeedSequence({runner.seed}, spawn key of (preset, r)) (paired across rows). Lengths are of the "
+        "certified smoothed path; *feasible* = the dense check (spacing 0.05) passed.",
         "",
         "| algorithm | variant | mean length | std | best | feasible | mean length (feasible runs) "
         "| mean gap to ub | mean time (s) | mean FEs | paper length | paper time (s) |",
@@ -210,6 +259,8 @@ def _table6(out: Path, store: _Store, runs: int, seed: int, variants: list[str],
               "- Paper times are MATLAB on the authors' machine; ours are wall-clock seconds of one Python process, "
               "certification included.",
               "- The AOA-family `authors` rows run the faithful ports of the authors' public MATLAB (SPEC §5.4).",
+              "- The `elitist` row (not in the paper) is PCAOA with the elitist probability-vector update of "
+              "SPEC §5.5.",
               "- At equal iterations PCAOA spends about a third of the FEs of the population algorithms; the "
               "`equal FEs` row (not in the paper) gives it their budget, with its schedules stretched to it."]
     if ub is not None:
@@ -221,14 +272,14 @@ def _table6(out: Path, store: _Store, runs: int, seed: int, variants: list[str],
     return [md, csv_path]
 
 
-def _fig6_7(name: str, out: Path, store: _Store, runs: int, seed: int, variants: list[str], quiet: bool
-            ) -> list[Path]:
+def _fig6_7(name: str, out: Path, runner: _Runner, runs: int, variants: list[str],
+            rows_declared: Sequence[tuple[str, str]]) -> list[Path]:
     from ..viz.uav import plot_paths, plot_plan_convergence
 
-    cells, notes = _cells(TABLE6_ALGOS, variants)
+    cells, notes = _cells(rows_declared, variants)
     sc = get_preset("paper")
     if name == "fig6":
-        res = _runs(store, "paper", cells, 1, seed, quiet)
+        res = runner("paper", cells, 1)
         paths = {_label(a, v): np.asarray(rs[0]["path"]) for (a, v), rs in res.items()}
         f3 = plot_paths([sc], [paths], out / "fig6.png", titles=["paths on the paper preset (run 0)"], view="3d",
                         ncols=1)
@@ -240,7 +291,7 @@ def _fig6_7(name: str, out: Path, store: _Store, runs: int, seed: int, variants:
             for (a, v), rs in res.items()) + "\n" + "".join(f"- {n}\n" for n in notes) +
             "\n![3-D](fig6.png)\n![top](fig6_top.png)\n", encoding="utf-8")
         return [md, f3, f2]
-    res = _runs(store, "paper", cells, runs, seed, quiet)
+    res = runner("paper", cells, runs)
     curves = {}
     for (a, v), rs in res.items():
         hs = [r["history"] for r in rs if r["history"]]
@@ -261,18 +312,19 @@ def _fig6_7(name: str, out: Path, store: _Store, runs: int, seed: int, variants:
     return [md, f1, f2]
 
 
-def _fig8(out: Path, store: _Store, runs: int, seed: int, variants: list[str], quiet: bool) -> list[Path]:
+def _fig8(out: Path, runner: _Runner, runs: int, variants: list[str],
+          rows_declared: Sequence[tuple[str, str]]) -> list[Path]:
     from ..viz.uav import plot_paths
 
-    cells, notes = _cells(FIG8_ALGOS, variants)
+    cells, notes = _cells(rows_declared, variants)
     presets = list_presets()
     lines = ["# Fig. 8 — PCAOA vs AOA on the four presets", "",
-             f"{runs} runs per cell, {ITERATIONS} iterations; the figure shows run 0.", "",
+             f"{runs} runs per cell, {runner.iterations} iterations; the figure shows run 0.", "",
              "| preset | algorithm | mean length | feasible | best |", "|---|---|---:|---:|---:|"]
     files: list[Path] = []
     by_variant: dict[str, list[dict[str, Any]]] = {}
     for name in presets:
-        res = _runs(store, name, cells, runs, seed, quiet)
+        res = runner(name, cells, runs)
         for (a, v), rs in res.items():
             st = _stats(rs)
             lines.append(f"| {name} | {_label(a, v)} | {_fmt(st['mean_length'])} | {100 * st['feasible_rate']:.0f} % "
@@ -291,7 +343,20 @@ def _fig8(out: Path, store: _Store, runs: int, seed: int, variants: list[str], q
     return [md, *files]
 
 
-def run(name: str, out_dir: Path, *, runs: int | None, seed: int, variant: str | None, quiet: bool) -> list[Path]:
+def run(
+    name: str,
+    out_dir: Path,
+    *,
+    runs: int | None,
+    seed: int,
+    variant: str | None,
+    quiet: bool,
+    workers: int | None = None,
+    dask_scheduler: str | None = None,
+    iterations: int = ITERATIONS,
+    reference: Reference | None = None,
+    rows: Sequence[tuple[str, str]] | None = None,
+) -> list[Path]:
     """Reproduce one UAV target of the paper.
 
     Parameters
@@ -299,15 +364,27 @@ def run(name: str, out_dir: Path, *, runs: int | None, seed: int, variant: str |
     name
         ``"table6"``, ``"fig6"``, ``"fig7"`` or ``"fig8"``.
     out_dir
-        Folder for the Markdown, CSV and PNG files (and the ``uav_runs.json`` cache).
+        Folder for the Markdown, CSV and PNG files (and the ``runs.sqlite`` store).
     runs
         Runs per cell (default 10, the paper's); ``fig6`` plots run 0 only.
     seed
         Master seed.
     variant
-        ``"paper"``, ``"authors"``, or ``None`` / ``"both"`` for both AOA-family variants.
+        ``"paper"``, ``"authors"``, or ``None`` / ``"both"`` for both AOA-family variants
+        (the entries ``"*"`` of ``rows``).
     quiet
-        No progress lines on stderr.
+        No progress line and no timing on stderr.
+    workers, dask_scheduler
+        Executors (see :func:`~pcaoa.experiments.executors.run_experiment`); the results
+        do not depend on them.
+    iterations
+        Iterations per run (default 500, the paper's).
+    reference
+        ``reference(preset) -> object with lb1, ub`` for the gap columns of Table 6
+        (default :func:`certified_reference`, about 10 s the first time).
+    rows
+        ``(algorithm, variant)`` rows (default :data:`TABLE6_ROWS`, or :data:`FIG8_ROWS`
+        for ``fig8``).
 
     Returns
     -------
@@ -319,17 +396,20 @@ def run(name: str, out_dir: Path, *, runs: int | None, seed: int, variant: str |
     runs = 10 if runs is None else int(runs)
     if runs < 1:
         raise ParameterError(f"runs must be >= 1, got {runs}")
+    if int(iterations) < 1:
+        raise ParameterError(f"iterations must be >= 1, got {iterations}")
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
-    store = _Store(out / "uav_runs.json")
     variants = _variants(variant)
     t0 = time.perf_counter()
-    if name == "table6":
-        files = _table6(out, store, runs, seed, variants, quiet)
-    elif name in ("fig6", "fig7"):
-        files = _fig6_7(name, out, store, runs, seed, variants, quiet)
-    else:
-        files = _fig8(out, store, runs, seed, variants, quiet)
+    with ResultStore(out / "runs.sqlite") as store:
+        runner = _Runner(store, int(seed), int(iterations), workers, dask_scheduler, quiet)
+        if name == "table6":
+            files = _table6(out, runner, runs, variants, reference or certified_reference, rows or TABLE6_ROWS)
+        elif name in ("fig6", "fig7"):
+            files = _fig6_7(name, out, runner, runs, variants, rows or TABLE6_ROWS)
+        else:
+            files = _fig8(out, runner, runs, variants, rows or FIG8_ROWS)
     if not quiet:
         print(f"{name}: {time.perf_counter() - t0:.1f} s", file=sys.stderr)
     return files
