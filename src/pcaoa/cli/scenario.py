@@ -30,6 +30,10 @@ def add_parser(sub: Any) -> None:
     rnd.add_argument("--size", type=float, default=100.0, help="box side, x, y, z in [0, SIZE] (default: 100)")
     rnd.add_argument("--wall", action="store_true",
                      help="add a ridge above the box top between start and goal (no feasible path)")
+    rnd.add_argument("--fleet", type=positive_int, default=None, metavar="N",
+                     help="a fleet scenario of N vehicles (2-20) with random starts and goals in that world "
+                     "(SPEC 9.9); plan it with 'pcaoa plan --scenario FILE'")
+    rnd.add_argument("--separation", type=float, default=3.0, help="with --fleet: required separation (default: 3)")
     rnd.set_defaults(run=run_random)
     p.set_defaults(run=run_list)
 
@@ -62,5 +66,9 @@ def run_random(args: argparse.Namespace) -> int:
 
     doc = random_scenario(args.seed, peaks=args.peaks, clearance=args.clearance, threats=args.threats,
                           size=args.size, wall=args.wall)
+    if args.fleet is not None:
+        from ..uav.fleet.presets import random_fleet_scenario
+
+        doc = random_fleet_scenario(args.seed, args.fleet, world=doc, separation=args.separation)
     print(json.dumps(doc, indent=2))
     return 0

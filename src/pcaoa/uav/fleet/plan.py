@@ -28,7 +28,7 @@ from .scenario import FleetScenario, load_fleet
 from .separation import SeparationProof, prove_separation
 from .trajectory import Trajectory
 
-__all__ = ["FleetPlan", "VehiclePlan", "plan_fleet", "limits_of", "DEFAULT_ALGORITHM", "DEFAULT_PARAMS"]
+__all__ = ["FleetPlan", "VehiclePlan", "plan_fleet", "DEFAULT_ALGORITHM", "DEFAULT_PARAMS"]
 
 #: single-vehicle planner used for each vehicle, and its default parameters
 DEFAULT_ALGORITHM = "reference"
@@ -102,9 +102,10 @@ class FleetPlan:
         parts = []
         for p in self.proof.failures():
             if p.violated:
+                why = ("no deconfliction was asked for (method 'none')" if self.method == "none" else
+                       f"no allowed change (limits {self.limits.to_dict()}) resolves it")
                 parts.append(f"vehicles {p.a!r} and {p.b!r} come within {p.min_sampled:.4g} of each other at "
-                             f"t = {p.t_min:.3f} s (separation {self.proof.separation:g}) and no allowed change "
-                             f"(limits {self.limits.to_dict()}) resolves it")
+                             f"t = {p.t_min:.3f} s (separation {self.proof.separation:g}) and {why}")
             else:
                 parts.append(f"the separation of vehicles {p.a!r} and {p.b!r} is not proven (bound "
                              f"{p.lower_bound:.4g} < {self.proof.separation:g})")
@@ -147,20 +148,6 @@ class FleetPlan:
                 f"{self.longest_single_flight_s:.2f} s)")
 
 
-def limits_of(fleet: FleetScenario) -> DeconflictionLimits:
-    """The deconfliction limits of a fleet document's optional ``deconfliction`` object."""
-    from ..scenario import ScenarioError
-
-    obj = fleet.doc.get("deconfliction", {})
-    allowed = ("min_speed_ratio", "max_offset", "max_delay_s", "lateral")
-    if not isinstance(obj, dict) or set(obj) - set(allowed):
-        raise ScenarioError(f"scenario field 'deconfliction': must be an object with keys among {', '.join(allowed)}")
-    try:
-        return DeconflictionLimits(**obj)
-    except (TypeError, ValueError) as exc:
-        raise ScenarioError(f"scenario field 'deconfliction': {exc}") from None
-
-
 def plan_fleet(
     fleet: FleetScenario | str,
     algorithm: str = DEFAULT_ALGORITHM,
@@ -192,7 +179,7 @@ def plan_fleet(
         Passed to :func:`pcaoa.uav.planner.plan` (default for ``reference``: ``max_iter=1``).
     """
     fl = load_fleet(fleet)
-    lim = limits if limits is not None else limits_of(fl)
+    lim = limits if limits is not None else fl.limits
     kw = {**DEFAULT_PARAMS.get(algorithm, {}), **params}
     t0 = time.perf_counter()
     singles = []

@@ -14,7 +14,9 @@ validated by :func:`pcaoa.uav.scenario.scenario_from_dict` once per vehicle, wit
 endpoints, so a start inside the terrain or a threat fails with the single reader's message,
 re-labelled with the vehicle's field (``fleet[3].start[2]: ...``). On top of that: 2 to 20
 vehicles, ids unique non-empty strings, ``separation > 0``, two starts (and two goals) at least
-``separation`` apart, ``departure_s >= 0``, ``cruise_speed > 0``.
+``separation`` apart, ``departure_s >= 0``, ``cruise_speed > 0``. An optional ``deconfliction``
+object sets the limits of :class:`~pcaoa.uav.fleet.deconflict.DeconflictionLimits`
+(``min_speed_ratio``, ``max_offset``, ``max_delay_s``, ``lateral``).
 """
 
 from __future__ import annotations
@@ -22,14 +24,16 @@ from __future__ import annotations
 import copy
 import json
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
 
+from ...errors import ParameterError
 from ..scenario import Scenario, ScenarioError, scenario_from_dict
+from .deconflict import DeconflictionLimits
 
 __all__ = ["Vehicle", "FleetScenario", "fleet_from_dict", "load_fleet", "is_fleet_doc", "fleet_doc_of",
            "DEFAULT_CRUISE_SPEED", "MIN_VEHICLES", "MAX_VEHICLES"]
@@ -37,7 +41,8 @@ __all__ = ["Vehicle", "FleetScenario", "fleet_from_dict", "load_fleet", "is_flee
 #: cruise speed (scenario units per second) of a vehicle that gives none and whose scenario has none
 DEFAULT_CRUISE_SPEED = 10.0
 MIN_VEHICLES, MAX_VEHICLES = 2, 20
-_FLEET_KEYS = ("fleet", "separation")
+_FLEET_KEYS = ("fleet", "separation", "deconfliction")
+_LIMIT_KEYS = ("min_speed_ratio", "max_offset", "max_delay_s", "lateral")
 _VEHICLE_KEYS = ("id", "start", "goal", "departure_s", "cruise_speed")
 
 
@@ -79,6 +84,7 @@ class FleetScenario:
     vehicles: tuple[Vehicle, ...]
     separation: float
     doc: dict[str, Any]
+    limits: DeconflictionLimits = field(default_factory=DeconflictionLimits)
 
     @property
     def world(self) -> Scenario:
@@ -116,6 +122,16 @@ def _relabel(exc: ScenarioError, prefix: str) -> ScenarioError:
     for key in ("start", "goal"):
         msg = msg.replace(f"scenario field '{key}", f"scenario field '{prefix}.{key}")
     return ScenarioError(msg)
+
+
+def _check_threats(sc: Scenario, name: str) -> None:
+    for key in ("start", "goal"):
+        p = np.asarray(getattr(sc, key), dtype=float)
+        for k, t in enumerate(sc.threats):
+            d = float(np.hypot(p[0] - t.x, p[1] - t.y))
+            if d < t.radius and p[2] < t.top:
+                raise _fail(f"{name}.{key}", f"{p.tolist()} is inside threats[{k}] (horizontal distance {d:.4g} < "
+                                             f"radius {t.radius:g}, z below its top {t.top:g}); move it out")
 
 
 def fleet_from_dict(doc: Any, base_dir: Path | str | None = None) -> FleetScenario:
@@ -179,6 +195,7 @@ def fleet_from_dict(doc: Any, base_dir: Path | str | None = None) -> FleetScenar
             sc = scenario_from_dict(one, base_dir)
         except ScenarioError as exc:
             raise _relabel(exc, name) from None
+        _check_threats(sc, name)
         if "cruise_speed" in item:
             speed = _number(item["cruise_speed"], f"{name}.cruise_speed")
         else:
@@ -199,7 +216,28 @@ def fleet_from_dict(doc: Any, base_dir: Path | str | None = None) -> FleetScenar
                                            f"{vehicles[i].id!r} and {vehicles[j].id!r}), closer than the separation "
                                            f"{separation:g}; move one of them")
     name = doc.get("name", "fleet")
-    return FleetScenario(name=str(name), vehicles=tuple(vehicles), separation=separation, doc=copy.deepcopy(doc))
+    return FleetScenario(name=str(name), vehicles=tuple(vehicles), separation=separation, doc=copy.deepcopy(doc),
+                         limits=_limits(doc.get("deconfliction", {})))
+
+
+def _limits(obj: Any) -> DeconflictionLimits:
+    if not isinstance(obj, dict):
+        raise _fail("deconfliction", f"must be an object with keys among {', '.join(_LIMIT_KEYS)}")
+    unknown = sorted(set(obj) - set(_LIMIT_KEYS))
+    if unknown:
+        raise _fail(f"deconfliction.{unknown[0]}", f"unknown key; allowed keys are {', '.join(_LIMIT_KEYS)}")
+    vals: dict[str, Any] = {}
+    for k, v in obj.items():
+        if k == "lateral":
+            if not isinstance(v, bool):
+                raise _fail("deconfliction.lateral", f"must be true or false, got {v!r}")
+            vals[k] = v
+        else:
+            vals[k] = None if v is None and k != "min_speed_ratio" else _number(v, f"deconfliction.{k}")
+    try:
+        return DeconflictionLimits(**vals)
+    except ParameterError as exc:
+        raise _fail("deconfliction", str(exc)) from None
 
 
 def fleet_doc_of(name_or_path: str | Path) -> tuple[dict[str, Any], Path] | None:

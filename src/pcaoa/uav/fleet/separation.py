@@ -44,7 +44,8 @@ class PairProof:
     proven
         ``lower_bound >= separation`` was proven over the whole common airborne interval.
     lower_bound
-        Proven lower bound of their distance while both are airborne (``inf`` if never both).
+        Proven lower bound of their distance while both are airborne (``inf`` if never both; when
+        ``violated``, the bound at the moment the violation was found, possibly 0).
     min_sampled
         Smallest distance at a sampled instant (an upper bound of the true minimum).
     t_min
@@ -135,10 +136,16 @@ def prove_pair(a: Trajectory, b: Trajectory, separation: float, *, tol: float | 
     n_eval = ts.size
     best = float(ds.min())
     t_best = float(ts[int(ds.argmin())])
-    if best < separation:
-        return PairProof(a.id, b.id, False, best, best, t_best, True, n_eval)
     lo, hi, dlo, dhi = ts[:-1], ts[1:], ds[:-1], ds[1:]
+
+    def violated() -> PairProof:  # still a valid lower bound: the Lipschitz bound of the current pieces
+        lb = float(np.min(0.5 * (dlo + dhi) - 0.5 * V * (hi - lo), initial=best))
+        return PairProof(a.id, b.id, False, max(0.0, min(lb, *leaves)) if leaves else max(0.0, lb), best, t_best,
+                         True, n_eval)
+
     leaves: list[float] = []
+    if best < separation:
+        return violated()
     while lo.size:
         lb = 0.5 * (dlo + dhi) - 0.5 * V * (hi - lo)
         target = min(best - tol, 2.0 * separation)
@@ -155,10 +162,10 @@ def prove_pair(a: Trajectory, b: Trajectory, separation: float, *, tol: float | 
         k = int(dm.argmin())
         if dm[k] < best:
             best, t_best = float(dm[k]), float(mid[k])
-        if best < separation:
-            return PairProof(a.id, b.id, False, best, best, t_best, True, n_eval)
         lo, hi, dlo, dhi = np.concatenate([lo, mid]), np.concatenate([mid, hi]), np.concatenate([dlo, dm]), \
             np.concatenate([dm, dhi])
+        if best < separation:
+            return violated()
     bound = min(min(leaves, default=best), best)
     return PairProof(a.id, b.id, bool(bound >= separation), float(bound), best, t_best, False, n_eval)
 
