@@ -39,13 +39,13 @@ def run(args: argparse.Namespace, doc: dict[str, Any], base_dir: Path) -> int:
         files += write_fleet_figures(fp, out)
     if args.export:
         from ..uav.export import export_files
+        from .export import mission_kwargs
 
         for v, vd in zip(fp.vehicles, d["fleet"], strict=True):
             sc = fleet.vehicle(v.id).scenario
             one = {"scenario": sc.name, "scenario_doc": sc.to_dict(), "path": v.trajectory.path.tolist(),
                    "feasible": v.proven, "length": vd["length"]}
-            files += export_files(one, out, args.export, stem=f"plan-{v.id}", altitude=args.altitude,
-                                  origin=args.origin, spacing=args.export_spacing, scenario=sc)
+            files += export_files(one, out, args.export, stem=f"plan-{v.id}", scenario=sc, **mission_kwargs(args))
     if args.json:
         json.dump(d, sys.stdout)
         sys.stdout.write("\n")

@@ -18,8 +18,9 @@ def add_parser(sub: Any) -> None:
         "plan",
         help="plan a UAV path over mountain terrain (default: the 'paper' preset with PCAOA)",
         description="Plan a smooth path from start to goal above the terrain with any registered optimizer "
-        "or planner, certify it densely against the exact terrain, and write plan.json, plan.png (3-D), "
-        "topview.png, profile.png and convergence.png. With no arguments: the 'paper' preset, PCAOA, seed 1.",
+        "or planner, certify it densely against the exact terrain, and write plan.json, plan.html (interactive, "
+        "offline), plan.png (3-D), topview.png, profile.png and convergence.png. With no arguments: the 'paper' "
+        "preset, PCAOA, seed 1.",
     )
     p.add_argument("--scenario", "-s", default="paper", help="preset name or scenario JSON file (default: paper)")
     p.add_argument("--algorithm", "-a", default=None,
@@ -36,18 +37,15 @@ def add_parser(sub: Any) -> None:
                    help="algorithm parameter (VALUE parsed as JSON when it can be), repeatable; "
                    "e.g. -p variant=authors")
     p.add_argument("--out", "-o", default=DEFAULT_OUT, help=f"output directory (default: ./{DEFAULT_OUT})")
-    p.add_argument("--no-plots", action="store_true", help="write plan.json only")
+    p.add_argument("--no-plots", action="store_true", help="write plan.json only (no PNGs, no plan.html)")
     p.add_argument("--reference", action="store_true",
                    help="add the certified reference bounds and the plan's optimality gap (SPEC 9.5; cached)")
     p.add_argument("--export", default=None, metavar="FORMATS",
                    help="also write mission files: qgc-plan, wpl, geojson, kml (comma-separated) or all; "
                    "analytic scenarios need --origin")
-    p.add_argument("--altitude", choices=("amsl", "relative", "terrain"), default="amsl",
-                   help="altitude reference of exported waypoints (default: amsl)")
-    p.add_argument("--origin", default=None, metavar="LAT,LON,ALT",
-                   help="geographic anchor of an analytic scenario for --export (x east, y north, metres)")
-    p.add_argument("--export-spacing", type=float, default=None, metavar="METRES",
-                   help="waypoint spacing along the path for --export (default: length / 40)")
+    from .export import add_mission_options
+
+    add_mission_options(p, prefix="export-")  # --altitude, --export-spacing, --origin, --end, --cruise-speed
     p.add_argument("--deconfliction", choices=("negotiate", "prioritized", "none"), default="negotiate",
                    help="fleet scenarios only: how conflicts between vehicles are resolved (default: negotiate)")
     p.add_argument("--json", action="store_true", help="print the plan JSON to stdout")
@@ -75,6 +73,7 @@ def run(args: argparse.Namespace) -> int:
     from ..uav.fleet.scenario import fleet_doc_of
     from ..uav.planner import plan
     from ..uav.scenario import load_scenario
+    from .export import mission_kwargs, print_warnings
 
     fleet = fleet_doc_of(args.scenario)
     if fleet is not None:
@@ -83,8 +82,12 @@ def run(args: argparse.Namespace) -> int:
         return fleet_cli.run(args, *fleet)
     scenario = load_scenario(args.scenario)
     params = parse_params(args.param)
-    result = plan(scenario, args.algorithm or "pcaoa", seed=args.seed, max_iter=args.iterations,
-                  n_control=args.control_points, time_limit=args.time_limit, kind=args.spline, **params)
+    if args.export is not None:  # refuse bad export options before planning
+        from ..uav.export import preflight
+
+        preflight(scenario, args.export, **mission_kwargs(args))
+    result = plan(scenario, args.algorithm or "pcaoa", seed=args.seed, max_iter=args.iterations, n_control=args.control_points,
+                  time_limit=args.time_limit, kind=args.spline, **params)
     doc = result.to_dict()
     if args.reference:
         from ..uav.reference import attach_reference, compute_reference
@@ -98,11 +101,15 @@ def run(args: argparse.Namespace) -> int:
         from ..viz.uav import write_plan_figures
 
         files += write_plan_figures(result, out)
-    if args.export:
+        from ..viz.plan_html import write_plan_html  # one offline page of everything above (issue 16)
+
+        files.append(write_plan_html(doc, out / "plan.html", scenario=scenario))
+    if args.export is not None:
         from ..uav.export import export_files
 
-        files += export_files(doc, out, args.export, stem="plan", altitude=args.altitude, origin=args.origin,
-                              spacing=args.export_spacing, scenario=scenario)
+        report: dict[str, Any] = {}
+        files += export_files(result, out, args.export, stem="plan", report=report, **mission_kwargs(args))
+        print_warnings(report)
     if args.json:
         json.dump(doc, sys.stdout)
         sys.stdout.write("\n")
@@ -113,11 +120,19 @@ def run(args: argparse.Namespace) -> int:
         print(f"  min clearance  {result.min_clearance:.3f}   (required {scenario.clearance:g})")
         print(f"  FEs            {result.nfev}")
         print(f"  time           {result.time_s:.2f} s")
+        if result.flight is not None:
+            print(f"  flight         {result.flight.summary()}   (cruise speed {_cruise(scenario):g} m/s)")
         if "gap_to_ub" in doc and doc["gap_to_ub"] is not None:
             gap, bound = 100 * doc["gap_to_ub"], 100 * doc["gap_bound"]
             print(f"  gap to ub      {gap:.3f} %   (certified gap <= {bound:.3f} %)")
         print("  files          " + ", ".join(str(f) for f in files))
     return 0
+
+
+def _cruise(scenario: Any) -> float:
+    from ..uav.vehicle import DEFAULT_VEHICLE
+
+    return float((getattr(scenario, "vehicle", None) or DEFAULT_VEHICLE).cruise_speed)
 
 
 def _dist(scenario: Any) -> float:
