@@ -24,7 +24,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from ..reference_geometry import threat_array
+from ..threats import threat_index_of
 
 __all__ = ["tighten", "resample_arclength", "polyline_length"]
 
@@ -148,7 +148,7 @@ def tighten(scenario: Any, path: FloatArray, *, margin: float = 0.05, levels: tu
     P = np.asarray(path, dtype=float)
     b = np.asarray(scenario.bounds, dtype=float)
     lo, hi = b[:, 0].copy(), b[:, 1].copy()
-    thr = threat_array(scenario)
+    thr = threat_index_of(scenario).array
     eps = 1e-4 * scale
     steps: list[int] = []
     length0 = polyline_length(P)

@@ -28,8 +28,8 @@ from numpy.typing import NDArray
 from ...errors import ParameterError
 from ..constraints import certify
 from ..problem import scale_of
-from ..reference_geometry import segment_clearance_ok
 from ..spline import smooth
+from ..validity import validity_of
 from .band import polyline_length
 from .fit import fit_adaptive, lift_control_points
 from .polish import check_refine, polish
@@ -64,7 +64,7 @@ def prove(scenario: Any, ctrl: FloatArray, *, spacing: float, ds: float) -> tupl
     The curve sampled at ``spacing`` and the polyline of its samples at ``ds`` are both
     certified (:func:`pcaoa.uav.constraints.certify`), and every segment of the dense curve
     polyline passes the continuous-safe segment test
-    (:func:`pcaoa.uav.reference_geometry.segment_clearance_ok`, local slope bounds).
+    (:func:`pcaoa.uav.validity.Validity.segments_ok`, local slope bounds).
 
     Returns
     -------
@@ -83,7 +83,7 @@ def prove(scenario: Any, ctrl: FloatArray, *, spacing: float, ds: float) -> tupl
     ok = bool(c1.feasible and c2.feasible)
     cont = False
     if ok:
-        cont = bool(np.all(segment_clearance_ok(scenario, curve[:-1], curve[1:])))
+        cont = bool(np.all(validity_of(scenario).segments_ok(curve[:-1], curve[1:])))
         ok = cont
     return ok, length, {"min_clearance": float(min(c1.min_clearance, c2.min_clearance)), "continuous": cont}
 
@@ -111,7 +111,7 @@ def _options(params: dict[str, Any]) -> dict[str, Any]:
 
 def _infeasible(scenario: Any, scale: float, stages: dict[str, Any], t0: float) -> tuple[str, float]:
     """Why no corridor exists: the cut lower bound ``lb1`` (SPEC §9.5) decides."""
-    from ..reference_bound import cut_lower_bound
+    from ..reference.bound import cut_lower_bound
 
     t = time.perf_counter()
     lb1, _ = cut_lower_bound(scenario, n_t=40, n_theta=13, two_planes=False, scale=scale)

@@ -1,12 +1,12 @@
 """Global stage: distinct corridors from a coarse-to-fine lattice search, shortcut and pulled taut.
 
-1. The reference's lattice Dijkstra (:func:`pcaoa.uav.reference_path.lattice_routes`) on two
+1. The reference's lattice Dijkstra (:func:`pcaoa.uav.reference.path.lattice_routes`) on two
    coarse lattices (spacings 4 and 3, vertical 4, in units of the 100 x 100 presets; a
    different lattice sees different gaps) gives the shortest lattice paths of distinct routes
    (over, left of, right of the main obstacles); if neither finds a route, a fine lattice
    (spacing 2) is tried before giving up.
 2. Each route is shortcut with the continuous segment check
-   (:func:`pcaoa.uav.reference_path.shortcut`).
+   (:func:`pcaoa.uav.reference.path.shortcut`).
 3. Each shortcut route (and the direct ground track, over everything, as the reference
    adds it) is pulled taut at vertex spacing 4 (:func:`~.band.tighten`); routes that end
    up the same are merged, routes clearly longer than the best are dropped, and the rest
@@ -22,8 +22,8 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from ..reference_geometry import track_profile_path
-from ..reference_path import lattice_routes, shortcut
+from ..reference.hull import track_profile_path
+from ..reference.path import lattice_routes, shortcut
 from .band import polyline_length, tighten
 
 __all__ = ["Corridor", "find_corridors", "LATTICES", "FALLBACK_LATTICE"]

@@ -3,7 +3,7 @@
 On a straight piece of length ``ℓ`` with end margins ``g0, g1``, a margin that is ``K``-Lipschitz
 along the piece is at least ``(g0 + g1)/2 - K ℓ/2`` on it. Terrain margin ``z - T(x, y) - clearance``:
 ``K = sqrt(1 + L²)`` with ``L`` the local slope bound of the terrain over the disc of radius ``ℓ/2``
-around the piece's midpoint (:func:`pcaoa.uav.reference_geometry.local_slope_bound`), which holds the
+around the piece's midpoint (:func:`pcaoa.uav.slopes.local_slope_bound`), which holds the
 piece's ground track. Threat margin ``max(d - r, z - top)`` (``d`` the horizontal distance to the
 axis): ``K = 1``. The box holds exactly when every vertex is inside (the box is convex). Pieces are
 bisected until every bound is ``>= -tol`` (proven), a sampled margin is ``< -tol`` (violated) or a
@@ -18,7 +18,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from ..reference_geometry import local_slope_bound
+from ..slopes import local_slope_bound
 
 __all__ = ["OwnProof", "prove_path"]
 
