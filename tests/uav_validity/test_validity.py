@@ -125,6 +125,8 @@ def test_segment_proofs_are_below_the_true_minimum(seed):
     for i in range(6):
         true = v.margins(a[i] + t * (b[i] - a[i]), box=True).min()
         assert proof.seg_lower[i] <= true + 1e-9
+        if v.segment_ok(a[i], b[i]):  # the one-segment fast path is sound too
+            assert true >= -1e-9
     ok = v.segments_ok(a, b)
     assert np.array_equal(ok, proof.seg_lower >= -1e-9) or np.all(ok <= (proof.seg_lower >= -1e-9))
 

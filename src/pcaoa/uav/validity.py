@@ -308,6 +308,40 @@ class Validity:
         assert p.seg_lower is not None
         return p.seg_lower >= -FEAS_TOL
 
+    def segment_ok(self, a: ArrayLike, b: ArrayLike, *, margin: float = 0.0, max_depth: int = 24) -> bool:
+        """Is the one segment ``a -> b`` proven valid (``margin`` beyond the clearance and the threats)?
+
+        The fast path of :meth:`segments_ok` for callers that check one motion at a time (OMPL's
+        motion validator): the combined margin ``min(terrain, threat)`` is ``sqrt(1 + L²)``-Lipschitz
+        (the larger of the two constants), so one bound per piece suffices; the box holds when both
+        ends are inside. ``False`` when violated or unproven.
+        """
+        A, B = np.asarray(a, dtype=float).reshape(3), np.asarray(b, dtype=float).reshape(3)
+        if np.any(A < self.lo - FEAS_TOL) or np.any(A > self.hi + FEAS_TOL) or np.any(B < self.lo - FEAS_TOL) \
+                or np.any(B > self.hi + FEAS_TOL):
+            return False
+        D = B - A
+        length = float(np.sqrt(D @ D))
+        g = self.margins(np.vstack([A, B]), offset=margin)
+        if g.min() < -FEAS_TOL:
+            return False
+        t0, t1, g0, g1 = np.zeros(1), np.ones(1), g[:1], g[1:]
+        for _ in range(max_depth + 1):
+            tm = 0.5 * (t0 + t1)
+            mid = A + tm[:, None] * D
+            ell = (t1 - t0) * length
+            L = self.slope(mid[:, 0], mid[:, 1], 0.5 * ell)
+            open_ = 0.5 * (g0 + g1) - 0.5 * np.sqrt(1.0 + L * L) * ell < -FEAS_TOL  # SPEC §9.7 tent bound
+            if not open_.any():
+                return True
+            t0, t1, tm, g0, g1, mid = t0[open_], t1[open_], tm[open_], g0[open_], g1[open_], mid[open_]
+            gm = self.margins(mid, offset=margin)
+            if gm.min() < -FEAS_TOL:
+                return False
+            t0, t1 = np.concatenate([t0, tm]), np.concatenate([tm, t1])
+            g0, g1 = np.concatenate([g0, gm]), np.concatenate([gm, g1])
+        return False
+
     def leg_margins(self, wp: ArrayLike, spacing: float) -> LegMargins:
         """Per leg of the polyline ``wp`` ``(m, 3)``, sampled at spacing ``<= spacing`` (ends included)
         and proven (continuously); see :class:`LegMargins`."""

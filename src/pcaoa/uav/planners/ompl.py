@@ -171,8 +171,9 @@ class _Validity:
         self.margin = margin
         self.taper = 10.0 * margin
         self.ends = np.vstack([np.asarray(scenario.start, dtype=float), np.asarray(scenario.goal, dtype=float)])
-        # initial piece length of the motion proof (the proof then bisects where it must)
-        self.h = 50.0 * margin if check_spacing is None else float(check_spacing)
+        # the resolution OMPL's own interpolation helpers use (the motion validator proves, it does not sample)
+        L = float(scenario.terrain.slope_bound)
+        self.h = margin / math.hypot(1.0, L) if check_spacing is None else float(check_spacing)
         self.state_checks = 0
         self.motion_checks = 0
 
@@ -204,9 +205,7 @@ class _Validity:
         """Segment ``a -> b`` is proven to keep half its smallest tapered margin everywhere."""
         self.motion_checks += 1
         m = 0.5 * float(self._tapered(np.array(self._end_distance(a, b))))
-        proof = self.validity.prove_segments(a[None], b[None], spacing=self.h, offset=m, tightness=0.0,
-                                             max_depth=24)
-        return proof.proven
+        return self.validity.segment_ok(a, b, margin=m)
 
 
 def _densify(V: NDArray[np.float64], spacing: float) -> NDArray[np.float64]:
@@ -227,7 +226,7 @@ _POSITIVE = {"low": 0.0, "low_open": True}
 #: parameter specs: those of every OMPL planner, then each class's own (the setter is in _SPECIFIC)
 _COMMON_PARAMS: dict[str, Param] = {
     "extra_clearance": Param(None, "clearance planned for on top of the scenario's (default 1 % of the box height)"),
-    "check_spacing": Param(None, "initial piece length of the motion proof (default 50 x extra_clearance)"),
+    "check_spacing": Param(None, "state-checking resolution of OMPL's helpers (default extra_clearance / hypot(1, L))"),
     "simplify": Bool(True, "shorten the solution with OMPL's PathSimplifier"),
     "densify": Float(0.5, "output spacing of the polyline", **_POSITIVE),
     "lift": Bool(True, "fit the polyline with the spline model and lift it until proven"),
@@ -281,8 +280,8 @@ def solve_ompl(scenario: Scenario, planner: str = "InformedRRTstar", *, seed: in
         Stop after this many planner iterations (reproducible budget).
     **params
         ``extra_clearance`` (clearance planned for on top of the scenario's, tapering to 0 near
-        the start and goal; default 1 % of the box height), ``check_spacing`` (initial piece
-        length of the motion proof, which bisects further where it must; default ``50 * extra_clearance``), ``lift``
+        the start and goal; default 1 % of the box height), ``check_spacing`` (the
+        state-checking resolution OMPL's own helpers use; default ``extra_clearance / sqrt(1 + L**2)``), ``lift``
         (fit and lift onto the spline model, default True; planner functions only),
         ``simplify`` (default True), ``densify`` (output spacing, default 0.5) and the
         planner's own ``range``, ``goal_bias``, ``rewire_factor`` (RRT*, Informed RRT*)
