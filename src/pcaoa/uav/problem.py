@@ -96,9 +96,9 @@ class UAVProblem(Problem):
         return self.cost.details(arr)
 
     def certify(self, x: ArrayLike, spacing: float = 0.05) -> Certification:
-        """Dense certification of the curve of ``x`` (sampled at ``<= spacing``)."""
+        """Proof of the curve of ``x`` itself (SPEC §9.7; initial samples at ``<= spacing``)."""
         ctrl = self.control_points(x)
-        return certify(self.scenario, self.path(x, ds=spacing), spacing, control_points=ctrl)
+        return certify(self.scenario, self.path(x, ds=spacing), spacing, control_points=ctrl, kind=self.kind)
 
     def __repr__(self) -> str:
         return f"UAVProblem(scenario={self.scenario.name!r}, n_control={self.n_control}, ds={self.ds})"
