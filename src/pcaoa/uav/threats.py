@@ -11,12 +11,15 @@ threats made one evaluation cost 0.13 s).
 from __future__ import annotations
 
 from collections.abc import Iterable
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 from numpy.typing import NDArray
 
 from ._cache import cached_on
+
+if TYPE_CHECKING:
+    from .scenario import Scenario
 
 __all__ = ["ThreatIndex", "DENSE_MAX", "threat_index_of"]
 
@@ -114,7 +117,7 @@ class ThreatIndex:
         return self._top[idx].max(axis=1).reshape(shape)
 
 
-def threat_index_of(scenario: Any) -> ThreatIndex:
+def threat_index_of(scenario: Scenario) -> ThreatIndex:
     """The (cached) :class:`ThreatIndex` of a scenario's threats."""
     threats = tuple(getattr(scenario, "threats", ()) or ())
     pair = cached_on(scenario, "_pcaoa_threat_index", lambda: (threats, ThreatIndex(threats)),

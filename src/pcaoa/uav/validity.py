@@ -304,7 +304,8 @@ class Validity:
         A = np.atleast_2d(np.asarray(a, dtype=float))
         if A.shape[0] == 0:
             return np.zeros(0, dtype=bool)
-        p = self.prove_segments(A, b, offset=margin, max_depth=max_depth)
+        # a decision, not a report: start from coarse pieces (2 x scale), the bisection refines where needed
+        p = self.prove_segments(A, b, spacing=2.0 * self.scale, offset=margin, max_depth=max_depth)
         assert p.seg_lower is not None
         return p.seg_lower >= -FEAS_TOL
 
