@@ -187,3 +187,25 @@ def test_unpicklable_factory_is_refused_for_workers(tmp_path):
         with pytest.raises(ParameterError, match="module-level"):
             run_experiment(grid, st, workers=2, factory=local, quiet=True)
         assert run_experiment(grid, st, workers=1, factory=local, quiet=True) == 2
+
+
+def test_version_1_store_is_upgraded_in_place_and_keeps_its_runs(tmp_path, reference):
+    from pcaoa.experiments.store import RUN_COLUMNS
+
+    path = tmp_path / "v1.sqlite"
+    con = sqlite3.connect(path)
+    v1 = [(n, t) for n, t in RUN_COLUMNS if n != "extra"]
+    with con:
+        con.execute("CREATE TABLE meta (key TEXT PRIMARY KEY, value TEXT NOT NULL)")
+        con.execute("INSERT INTO meta VALUES ('schema_version', '1')")
+        con.execute(f"CREATE TABLE runs ({', '.join(f'{n} {t}' for n, t in v1)})")
+        row = {**reference[0], "time_s": 0.1, "finished_at": 0.0}  # the fixture leaves timings out
+        con.execute(f"INSERT INTO runs VALUES ({', '.join('?' * len(v1))})", tuple(row[n] for n, _ in v1))
+    con.close()
+    with ResultStore(path) as st:
+        assert st.schema_version == 2 and len(st) == 1
+        (got,) = st.rows()
+        assert got["extra"] == "{}" and got["f"] == row["f"] and got["run_key"] == row["run_key"]
+        # a row may omit extra
+        st.add({**{k: v for k, v in reference[1].items() if k != "extra"}, "time_s": 0.1, "finished_at": 0.0})
+        assert len(st) == 2
