@@ -140,15 +140,16 @@ def test_iohprofiler_files_have_the_analyzer_layout(tmp_path):
 def test_cli_suite_bbob(tmp_path, capsys):
     from pcaoa.cli import main
 
-    args = ["bench", "--suite", "bbob", "--algorithms", "pcaoa,de", "--functions", "F1,F6", "--dims", "2",
+    args = ["bench", "--suite", "bbob", "--algorithms", "pcaoa,de,pso", "--functions", "F1,F6", "--dims", "2",
             "--instances", "1,2", "--evals-per-dim", "50", "--workers", "1", "--out", str(tmp_path), "--quiet"]
     assert main(args) == 0
     md = (tmp_path / "report.md").read_text()
     assert "ERT / D to f − f* ≤ 1e-08, 2-D" in md and "| f6 |" in md
-    assert (tmp_path / "ecdf.png").stat().st_size > 0
+    assert (tmp_path / "ecdf.png").stat().st_size > 0 and (tmp_path / "cd_2d.png").stat().st_size > 0
+    assert "Friedman test over 2 problems and 3 algorithms" in md
     assert (tmp_path / "iohprofiler" / "de" / "IOHprofiler_f6_AttractiveSector.json").is_file()
     with ResultStore(tmp_path / "runs.sqlite") as st:
-        assert len(st) == 8
+        assert len(st) == 12
     assert main(args) == 0  # resumes: nothing new to run
     assert main(["bench", "--suite", "bbob", "--functions", "F25", "--out", str(tmp_path)]) == 2
     assert "F1 ... F24" in capsys.readouterr().err

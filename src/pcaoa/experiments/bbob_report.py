@@ -33,11 +33,11 @@ import numpy as np
 from numpy.typing import NDArray
 
 from .bbob import bbob_fid, instance_of
-from .report import _md_table, fmt
+from .report import FriedmanReport, _md_table, fmt, friedman_scores_md
 
 __all__ = [
     "TARGETS", "ERT_TARGETS", "runtimes", "ert", "ert_table", "ert_md", "ecdf_curves", "ecdf_auc",
-    "write_iohprofiler", "budget_grid",
+    "write_iohprofiler", "budget_grid", "friedman_by_function", "write_bbob_report",
 ]
 
 Row = Mapping[str, Any]
@@ -198,6 +198,25 @@ def ecdf_curves(
     return out
 
 
+def friedman_by_function(rows: Sequence[Row], labels: Sequence[str], dim: int, *,
+                         control: str | None = None) -> FriedmanReport | None:
+    """Friedman's test and post-hoc tests over the functions at ``dim``, scored by ECDF area.
+
+    Each function's score of an algorithm is the area under its runtime ECDF (over
+    the 51 targets and the runs of that function; higher is better).
+    """
+    at = [r for r in rows if int(r["dim"]) == dim]
+    fns = sorted({r["function"] for r in at}, key=bbob_fid)
+    labels = [lb for lb in labels if any(r["label"] == lb for r in at)]
+    scores = np.full((len(fns), len(labels)), np.nan)
+    for i, fn in enumerate(fns):
+        curves = ecdf_curves(at, labels, [dim], functions=[fn]).get(dim, {})
+        for j, lb in enumerate(labels):
+            if lb in curves:
+                scores[i, j] = -ecdf_auc(curves[lb])
+    return friedman_scores_md(labels, scores, control=control)
+
+
 def ecdf_auc(curve: Mapping[str, NDArray[np.float64]]) -> float:
     """Area under an ECDF on the log10-budget axis, normalised to [0, 1] (higher is better)."""
     x = np.log10(np.asarray(curve["budget"], dtype=float))
@@ -344,6 +363,20 @@ def write_bbob_report(
         except MissingDependencyError as exc:
             notes.append(f"no ECDF plot: {exc}")
     for d in dims:
+        rep = friedman_by_function(rows, labels, d)
+        if rep is not None:
+            parts += [f"## Friedman test over the functions, {d}-D (score: ECDF area per function)", "",
+                      rep.markdown]
+            if plots:
+                try:
+                    from ..viz.cd import plot_cd_diagram
+
+                    files.append(plot_cd_diagram(rep.mean_ranks, rep.cd, rep.groups, out / f"cd_{d}d.png",
+                                                 title=f"BBOB {d}-D, ECDF area per function: Friedman p = "
+                                                 f"{rep.p:.2g}"))
+                    parts += [f"![critical-difference diagram, {d}-D](cd_{d}d.png)", ""]
+                except MissingDependencyError as exc:
+                    notes.append(f"no CD diagram: {exc}")
         for t in targets:
             parts += [f"## ERT / D to f − f* ≤ {t:g}, {d}-D", "",
                       "ERT (Σ FEs of all runs until success or budget / successes) divided by D, with "

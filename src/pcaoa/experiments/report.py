@@ -42,7 +42,7 @@ from .store import COLUMN_NAMES
 __all__ = [
     "Cell", "summarize_rows", "function_order", "write_runs_csv", "write_summary_csv", "paper_layout_md",
     "wilcoxon_md", "side_by_side_md", "convergence_curves", "bias_table", "bias_md", "errors_md", "fmt", "mean_ranks",
-    "FriedmanReport", "friedman_md",
+    "FriedmanReport", "friedman_md", "friedman_scores_md",
 ]
 
 Row = Mapping[str, Any]
@@ -293,9 +293,16 @@ def friedman_md(
     than 3 algorithms or 2 problems.
     """
     labels, pairs, ave = _ave_matrix(cells, labels, functions, transform, protocol)
-    if len(labels) < 3 or len(pairs) < 2:
+    return friedman_scores_md(labels, ave, control=control, alpha=alpha)
+
+
+def friedman_scores_md(labels: Sequence[str], scores: np.ndarray, *, control: str | None = None,
+                       alpha: float = 0.05) -> FriedmanReport | None:
+    """:func:`friedman_md` on any ``(problems, algorithms)`` score table (lower is better)."""
+    labels = list(labels)
+    if len(labels) < 3 or scores.shape[0] < 2:
         return None
-    res = friedman_test(ave)
+    res = friedman_test(scores)
     ranks = dict(zip(labels, res.mean_ranks, strict=True))
     cd = nemenyi_cd(res.k, res.n, alpha)
     groups = cd_groups(ranks, cd)
