@@ -154,3 +154,4 @@ def test_cli_suite_bbob(tmp_path, capsys):
     assert main(["bench", "--suite", "bbob", "--functions", "F25", "--out", str(tmp_path)]) == 2
     assert "F1 ... F24" in capsys.readouterr().err
     assert main(["bench", "--suite", "bbob", "--transform", "shifted", "--out", str(tmp_path)]) == 2
+    assert main(["bench", "--suite", "bbob", "--algorithms", "de", "--control", "pso", "--out", str(tmp_path)]) == 2

@@ -111,6 +111,9 @@ def _run_bbob(args: argparse.Namespace) -> int:
             raise ParameterError(f"--suite bbob functions are F1 ... F24, got {name!r}")
         fids.append(int(name[1:]))
     specs = parse_algorithms(args.algorithms or list_optimizers(), args.variant)
+    labels = [s.label for s in specs]
+    if args.control is not None and args.control not in labels:
+        raise ParameterError(f"--control {args.control!r} is not one of the algorithms run: {', '.join(labels)}")
     evals = args.evals_per_dim or DEFAULT_EVALS_PER_DIM
     grid = bbob_grid(specs, fids=fids, dims=args.dims or BBOB_DIMS, instances=args.instances or BBOB_INSTANCES,
                      repetitions=args.runs or 1, evals_per_dim=evals, master=args.seed)
@@ -122,14 +125,13 @@ def _run_bbob(args: argparse.Namespace) -> int:
         keys = {s.key for s in grid}
         rows = [r for r in store.rows() if r["run_key"] in keys]
     elapsed = time.perf_counter() - t0
-    labels = [s.label for s in specs]
     header = ["# pcaoa bench --suite bbob", "", f"Command: `{_command()}`", "",
               f"BBOB noiseless f{', f'.join(map(str, fids))} (IOHexperimenter), dimensions "
               f"{', '.join(map(str, sorted({s.dim for s in grid})))}, instances "
               f"{', '.join(map(str, args.instances or BBOB_INSTANCES))} ({args.runs or 1} run each), "
               f"budget {evals}·D FEs, master seed {args.seed}; {len(rows)} runs, {n} computed by this call "
               f"in {elapsed:.0f} s.", ""]
-    files, notes = write_bbob_report(rows, labels, out, header=header, plots=not args.no_plots)
+    files, notes = write_bbob_report(rows, labels, out, header=header, plots=not args.no_plots, control=args.control)
     for note in notes:
         print(f"pcaoa bench: {note}", file=sys.stderr)
     if not args.quiet:

@@ -303,6 +303,7 @@ def write_bbob_report(
     targets: Sequence[float] = (1e1, 1e-1, 1e-8),
     plots: bool = True,
     iohprofiler: bool = True,
+    control: str | None = None,
 ) -> tuple[list[Path], list[str]]:
     """Write ``ert.csv``, ``ecdf.csv``, ``report.md``, ``ecdf.png`` and ``iohprofiler/`` for BBOB rows.
 
@@ -363,7 +364,7 @@ def write_bbob_report(
         except MissingDependencyError as exc:
             notes.append(f"no ECDF plot: {exc}")
     for d in dims:
-        rep = friedman_by_function(rows, labels, d)
+        rep = friedman_by_function(rows, labels, d, control=control)
         if rep is not None:
             parts += [f"## Friedman test over the functions, {d}-D (score: ECDF area per function)", "",
                       rep.markdown]
