@@ -54,13 +54,15 @@ def test_an_impossible_fleet_is_infeasible_and_names_the_pair() -> None:
     assert all(v.proven for v in fp.vehicles)  # each one alone is fine
 
 
-def test_merging_traffic_is_resolved_by_time_not_length() -> None:
+@pytest.mark.parametrize("method", ["prioritized", "negotiate"])
+def test_crossing_traffic_is_resolved_within_the_budgets(method: str) -> None:
     v = [{"id": "a", "start": [2, 10, 10], "goal": [38, 30, 10]},
-         {"id": "b", "start": [2, 30, 10], "goal": [38, 10, 10]}]  # crossing X at the same instant
-    fp = plan_fleet(fleet_from_dict(flat_fleet(v)), method="prioritized")
-    assert fp.feasible
-    assert fp.total_length <= fp.lower_bound_total * 1.001  # slowed down, not detoured
-    assert any(m.startswith("slow") for vp in fp.vehicles for m in vp.moves)
+         {"id": "b", "start": [2, 30, 10], "goal": [38, 10, 10]},  # an X: both at its centre at once
+         {"id": "c", "start": [2, 20, 10], "goal": [38, 20.5, 10], "departure_s": 0.3}]  # and one through it
+    fp = plan_fleet(fleet_from_dict(flat_fleet(v)), method=method)
+    assert fp.feasible and fp.proof.min_separation >= 2.0
+    assert fp.total_length <= fp.lower_bound_total * 1.03
+    assert fp.makespan_s <= 1.25 * fp.longest_single_flight_s + 0.3
 
 
 def test_same_seed_same_fleet_plan() -> None:

@@ -86,8 +86,8 @@ def run(args: argparse.Namespace) -> int:
         from ..uav.export import preflight
 
         preflight(scenario, args.export, **mission_kwargs(args))
-    result = plan(scenario, args.algorithm or "pcaoa", seed=args.seed, max_iter=args.iterations, n_control=args.control_points,
-                  time_limit=args.time_limit, kind=args.spline, **params)
+    result = plan(scenario, args.algorithm or "pcaoa", seed=args.seed, max_iter=args.iterations,
+                  n_control=args.control_points, time_limit=args.time_limit, kind=args.spline, **params)
     doc = result.to_dict()
     if args.reference:
         from ..uav.reference import attach_reference, compute_reference

@@ -6,19 +6,22 @@ vehicles closer than ``(1 + margin) x separation`` on the proof grid of
 never by re-planning from scratch; the candidate moves, cheapest kind first:
 
 * ``slow``: fly the part before the conflict slower, so the vehicle arrives there later
-  (speed never below ``min_speed_ratio x cruise_speed``);
+  (by 1/4, 1/2, 1 or 2 conflict durations; speed never below ``min_speed_ratio x cruise_speed``);
 * ``climb`` / ``descend``: a smooth vertical bump of ``±1.25`` or ``2.5 x separation`` over the
   conflict's arc window (raised-cosine ramps of ``4 x separation``);
 * ``left`` / ``right``: the same bump sideways;
 * ``delay``: a later departure (last resort: weighted more than any other time, and limited by
   ``max_delay_s``).
 
-Geometric moves are kept only if the vehicle's changed path still passes the scenario's
-certification (:func:`pcaoa.uav.constraints.certify`). A move is scored by the conflicts it leaves
-(total conflicting time, dominant) and then by its cost: the added length, plus
-``0.1 x cruise_speed`` per second of later arrival, plus ``2 x cruise_speed`` per second beyond the
-makespan budget (``1.25 x`` the longest single flight after the first departure), plus
-``0.5 x cruise_speed`` per second of departure delay.
+Geometric moves are kept only if the vehicle's changed path is still proven feasible (the
+``feasible`` callback; :func:`~pcaoa.uav.fleet.own_proof.prove_path` in :func:`plan_fleet`). A
+move search combines up to ``depth`` moves (beam search, ``beam`` partial combinations per level,
+each level attacking the earliest conflict left) and returns the cheapest conflict-free
+combination, else the one leaving the least conflicting time. The cost, with ``v`` the cruise
+speed: the added length, plus ``0.2 v`` per second of later arrival, ``0.5 v`` per second by which
+the arrival extends the scheduled makespan, ``4 v`` per second beyond the makespan budget
+(``1.25 x`` the longest single flight after the first departure, SPEC §9.9), and ``0.5 v`` per
+second of departure delay.
 
 Two methods:
 
@@ -104,8 +107,11 @@ class _Ctx:
     limits: DeconflictionLimits
     feasible: Callable[[int, Trajectory], bool]
     budget_end: float  # makespan budget: first departure + 1.25 x longest single flight
+    plan_end: float  # last arrival of the single plans as scheduled
     dt: float
     base: list[Trajectory]
+    depth: int = 3
+    beam: int = 3
 
 
 def _measure(trs: Sequence[Trajectory], i: int, ctx: _Ctx) -> tuple[float, list[Conflict]]:
@@ -115,9 +121,10 @@ def _measure(trs: Sequence[Trajectory], i: int, ctx: _Ctx) -> tuple[float, list[
 
 def _cost(tr: Trajectory, base: Trajectory, ctx: _Ctx) -> float:
     v = tr.cruise_speed
-    over = max(0.0, tr.t_arr - ctx.budget_end)
-    return ((tr.length - base.length) + 0.1 * v * max(0.0, tr.t_arr - base.t_arr) + 2.0 * v * over
-            + 0.5 * v * tr.delay)
+    later = max(0.0, tr.t_arr - base.t_arr)
+    longer = max(0.0, tr.t_arr - ctx.plan_end)  # extends the makespan
+    over = max(0.0, tr.t_arr - ctx.budget_end)  # beyond the budget
+    return (tr.length - base.length) + v * (0.2 * later + 0.5 * longer + 4.0 * over + 0.5 * tr.delay)
 
 
 def _candidates(i: int, tr: Trajectory, c: Conflict, ctx: _Ctx) -> list[tuple[str, Trajectory]]:
@@ -130,7 +137,7 @@ def _candidates(i: int, tr: Trajectory, c: Conflict, ctx: _Ctx) -> list[tuple[st
     k = int(np.searchsorted(arc, max(0.0, s_a - sep)))
     if k > 0 and lim.min_speed_ratio < 1:
         t_before = float(tr.times[k] - tr.t_dep)
-        for mult in (0.5, 1.0, 2.0):
+        for mult in (0.25, 0.5, 1.0, 2.0):
             f = t_before / (t_before + mult * duration)
             if f >= lim.min_speed_ratio - 1e-12:
                 out.append((f"slow x{f:.3f}", tr.with_slowdown(0, k, f, lim.min_speed_ratio * tr.cruise_speed)))
@@ -155,17 +162,38 @@ def _candidates(i: int, tr: Trajectory, c: Conflict, ctx: _Ctx) -> list[tuple[st
 
 def _best_move(i: int, trs: list[Trajectory], c: Conflict, ctx: _Ctx, gi: int | None = None
                ) -> tuple[float, float, str, Trajectory] | None:
-    """Best candidate move of ``trs[i]`` (vehicle ``gi`` of the fleet, default ``i``) against ``trs``."""
+    """Best combination of up to ``ctx.depth`` moves of ``trs[i]`` (vehicle ``gi``, default ``i``) against ``trs``.
+
+    A beam search: each level applies every candidate move for the earliest conflict left to the
+    ``ctx.beam`` combinations with the fewest conflicts; the cheapest conflict-free combination
+    wins, else the one with the fewest conflicts. Returns ``(conflict time left, cost, names, trajectory)``.
+    """
     gi = i if gi is None else gi
-    best: tuple[float, float, str, Trajectory] | None = None
-    for name, cand in _candidates(gi, trs[i], c, ctx):
-        trial = list(trs)
-        trial[i] = cand
-        bad, _ = _measure(trial, i, ctx)
-        key = (bad, _cost(cand, ctx.base[gi], ctx))
-        if best is None or key < best[:2]:
-            best = (key[0], key[1], name, cand)
-    return best
+    base = ctx.base[gi]
+    free: tuple[float, float, str, Trajectory] | None = None
+    anyk: tuple[float, float, str, Trajectory] | None = None
+    frontier: list[tuple[float, float, str, Trajectory, Conflict]] = [(math.inf, 0.0, "", trs[i], c)]
+    view = list(trs)
+    for _ in range(ctx.depth):
+        children: list[tuple[float, float, str, Trajectory, Conflict]] = []
+        for _, _, names, tr, conflict in frontier:
+            for name, cand in _candidates(gi, tr, conflict, ctx):
+                view[i] = cand
+                bad, cs = _measure(view, i, ctx)
+                cost = _cost(cand, base, ctx)
+                label = f"{names} + {name}" if names else name
+                if anyk is None or (bad, cost) < anyk[:2]:
+                    anyk = (bad, cost, label, cand)
+                if not cs:
+                    if free is None or cost < free[1]:
+                        free = (0.0, cost, label, cand)
+                elif free is None or cost < free[1]:
+                    children.append((bad, cost, label, cand, cs[0]))
+        children.sort(key=lambda ch: (ch[0], ch[1]))
+        frontier = children[:ctx.beam]
+        if not frontier:
+            break
+    return free or anyk
 
 
 def _prioritized(ctx: _Ctx, rng: np.random.Generator, max_orders: int, max_steps: int) -> DeconflictionResult:
@@ -251,6 +279,8 @@ def deconflict(
     max_orders: int = 8,
     max_steps: int = 40,
     max_rounds: int = 200,
+    depth: int = 3,
+    beam: int = 3,
 ) -> DeconflictionResult:
     """Resolve the conflicts between single-vehicle trajectories by local changes.
 
@@ -272,7 +302,9 @@ def deconflict(
     rng
         Seed or generator (tie-breaking, random orders).
     max_orders, max_steps, max_rounds
-        Orders tried and moves per vehicle (``prioritized``); rounds (``negotiate``).
+        Orders tried and move searches per vehicle (``prioritized``); rounds (``negotiate``).
+    depth, beam
+        Each move search combines up to ``depth`` moves, keeping ``beam`` partial combinations per level.
     """
     if method not in METHODS:
         raise ParameterError(f"unknown deconfliction method {method!r}; methods are {', '.join(METHODS)}")
@@ -281,7 +313,8 @@ def deconflict(
     gen = np.random.default_rng(rng)
     longest = max(t.flight_time for t in base)
     ctx = _Ctx(float(separation), float(margin), limits, feasible or (lambda i, t: True),
-               min(t.t_dep for t in base) + 1.25 * longest, grid_step(base, separation, margin), base)
+               min(t.t_dep for t in base) + 1.25 * longest, max(t.t_arr for t in base),
+               grid_step(base, separation, margin), base, depth, beam)
     if method == "none":
         return DeconflictionResult(base, "none", find_conflicts(base, separation, margin=margin, dt=ctx.dt))
     if method == "prioritized":

@@ -15,13 +15,14 @@ from __future__ import annotations
 
 import json
 import time
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
 
 from ...result import _jsonable
-from ..planner import plan
+from ..planner import Plan, plan
 from .deconflict import DeconflictionLimits, DeconflictionResult, deconflict
 from .own_proof import OwnProof, prove_path
 from .scenario import FleetScenario, load_fleet
@@ -78,6 +79,7 @@ class FleetPlan:
     longest_single_flight_s: float
     scheduled_makespan_s: float
     timings: dict[str, float] = field(default_factory=dict)
+    singles: list[Plan] = field(default_factory=list)
 
     @property
     def feasible(self) -> bool:
@@ -156,6 +158,8 @@ def plan_fleet(
     seed: int | None = 1,
     limits: DeconflictionLimits | None = None,
     reference: bool = True,
+    singles: Sequence[Plan] | None = None,
+    options: Mapping[str, Any] | None = None,
     **params: Any,
 ) -> FleetPlan:
     """Plan, deconflict and prove a fleet.
@@ -175,16 +179,24 @@ def plan_fleet(
     reference
         Compute each vehicle's ``lb1`` (:func:`pcaoa.uav.reference.compute_reference`, cached on disk)
         for ``lower_bound_total``.
+    singles
+        The vehicles' single plans if already made (e.g. ``FleetPlan.singles`` of another method's run);
+        their time is then not counted.
+    options
+        More keyword arguments of :func:`~pcaoa.uav.fleet.deconflict.deconflict` (``depth``, ``beam``,
+        ``max_rounds``, ...).
     **params
-        Passed to :func:`pcaoa.uav.planner.plan` (default for ``reference``: ``max_iter=1``).
+        Passed to :func:`pcaoa.uav.planner.plan` (default for ``reference``: one polish restart of 500
+        evaluations).
     """
     fl = load_fleet(fleet)
     lim = limits if limits is not None else fl.limits
     kw = {**DEFAULT_PARAMS.get(algorithm, {}), **params}
     t0 = time.perf_counter()
-    singles = []
-    for k, v in enumerate(fl.vehicles):
-        singles.append(plan(v.scenario, algorithm, seed=None if seed is None else seed + k, **kw))
+    if singles is None:
+        singles = [plan(v.scenario, algorithm, seed=None if seed is None else seed + k, **kw)
+                   for k, v in enumerate(fl.vehicles)]
+    singles = list(singles)
     t_plan = time.perf_counter() - t0
     base = [Trajectory.at_cruise(v.id, p.path, v.cruise_speed, v.departure_s) for v, p in zip(fl.vehicles, singles,
                                                                                             strict=True)]
@@ -198,7 +210,7 @@ def plan_fleet(
 
     t1 = time.perf_counter()
     dec = deconflict(base, fl.separation, method=method, limits=lim, rng=seed,
-                     feasible=lambda i, tr: cert(i, tr).proven)
+                     feasible=lambda i, tr: cert(i, tr).proven, **dict(options or {}))
     t_dec = time.perf_counter() - t1
     t2 = time.perf_counter()
     proof = prove_separation(dec.trajectories, fl.separation)
@@ -219,4 +231,4 @@ def plan_fleet(
                      deconfliction=dec, limits=lim, longest_single_flight_s=max(t.flight_time for t in base),
                      scheduled_makespan_s=max(t.t_arr for t in base) - min(t.t_dep for t in base),
                      timings={"single_plans_s": t_plan, "deconfliction_s": t_dec, "proofs_s": t_proof,
-                              "reference_s": t_ref, "total_s": time.perf_counter() - t0})
+                              "reference_s": t_ref, "total_s": time.perf_counter() - t0}, singles=singles)

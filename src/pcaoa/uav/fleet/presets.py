@@ -2,14 +2,15 @@
 
 ``crossing`` (8 vehicles) and ``crossing-4`` / ``crossing-16``: the ``pass`` preset's wall (above
 the box top everywhere but one gap near (24.5, 75.5)), half of the vehicles flying from the
-south-west side (slots on the segment (0, 45)-(30, 15)) to the north-east side (slots on
-(45, 100)-(75, 80)), the other half the opposite way. Every path must use the one gap, so
-opposing and merging traffic meet there: without deconfliction the conflict cannot be avoided.
-Starts and goals interleave along each side, eastbound lanes cross each other (slot ``i`` to slot
-``k - 1 - i``), and slot altitudes alternate 30 / 34 (at least 6 above the ground) so that 16
-vehicles keep their endpoints ``separation`` (2.5) apart. Departures are timed so that, at cruise
-speed on straight lines, every vehicle would reach the gap (28.5, 71.5, 33) at the same
-instant: the worst case for the gap.
+south-west side to the north-east side, the other half the opposite way. Every path must use the
+one gap, so opposing and merging traffic meet there: without deconfliction the conflict cannot be
+avoided. The endpoints sit on two arcs of radius 42 around the point where the single shortest
+paths cross the wall, (28.5, 71.5): the south-west arc from 235 to 292 degrees, the north-east
+arc from -12 to 40 degrees. All vehicles leave at t = 0 at the same cruise speed, so they would
+all reach the gap at about the same instant. Starts and goals interleave along each arc, the
+lanes of one direction cross each other (slot ``i`` to slot ``k - 1 - i``), and slot altitudes
+alternate 30 / 34 (at least 6 above the ground) so that 16 vehicles keep their endpoints
+``separation`` (2.5) apart.
 """
 
 from __future__ import annotations
@@ -25,16 +26,17 @@ from ..scenario import scenario_from_dict
 
 __all__ = ["crossing_doc", "fleet_preset_doc", "fleet_preset_names", "FLEET_PRESETS", "random_fleet_scenario"]
 
-_SW = (np.array([0.0, 45.0]), np.array([30.0, 15.0]))
-_NE = (np.array([45.0, 100.0]), np.array([75.0, 80.0]))
-_GAP = (28.5, 71.5, 33.0)  # where the single shortest paths cross the wall
+_GAP = np.array([28.5, 71.5])  # where the single shortest paths cross the wall
+_RADIUS = 42.0
+_SW = (235.0, 292.0)  # degrees, arc of the south-west endpoints around _GAP
+_NE = (40.0, -12.0)
 
 
-def _slots(seg: tuple[np.ndarray, np.ndarray], n: int, terrain: Any) -> list[list[float]]:
-    a, b = seg
+def _slots(arc: tuple[float, float], n: int, terrain: Any) -> list[list[float]]:
     out = []
-    for i, t in enumerate(np.linspace(0.0, 1.0, n)):
-        x, y = (round(float(v), 3) for v in a + t * (b - a))
+    for i, deg in enumerate(np.linspace(arc[0], arc[1], n)):
+        th = np.radians(deg)
+        x, y = (round(float(v), 3) for v in _GAP + _RADIUS * np.array([np.cos(th), np.sin(th)]))
         z = 30.0 if i % 2 == 0 else 34.0
         z = max(z, float(np.ceil(float(terrain.height(x, y)) + 6.0)))  # 6 above the ground at least
         out.append([x, y, z])
@@ -60,11 +62,6 @@ def crossing_doc(n: int = 8, *, separation: float = 2.5, cruise_speed: float = 1
                       "cruise_speed": cruise_speed})
     for key in ("start", "goal"):
         doc.pop(key)
-    # departures timed so that every vehicle reaches the gap at the same instant at cruise speed
-    gap = np.array(_GAP)
-    reach = [float(np.linalg.norm(np.array(v["start"]) - gap)) / cruise_speed for v in fleet]
-    for v, r in zip(fleet, reach, strict=True):
-        v["departure_s"] = round(max(reach) - r, 3)
     doc["name"] = "crossing" if n == 8 else f"crossing-{n}"
     doc["description"] = (f"{n} vehicles crossing the 'pass' wall through its one gap in opposite directions "
                           f"({n_east} north-east-bound, {n_west} south-west-bound), separation {separation:g}")
