@@ -8,10 +8,15 @@ never by re-planning from scratch; the candidate moves, cheapest kind first:
 * ``slow``: fly the part before the conflict slower, so the vehicle arrives there later
   (by 1/4, 1/2, 1 or 2 conflict durations; speed never below ``min_speed_ratio x cruise_speed``);
 * ``climb`` / ``descend``: a smooth vertical bump of ``±1.25`` or ``2.5 x separation`` over the
-  conflict's arc window (raised-cosine ramps of ``4 x separation``);
+  conflict's arc window (raised-cosine ramps of ``8 x separation``);
 * ``left`` / ``right``: the same bump sideways;
 * ``delay``: a later departure (last resort: weighted more than any other time, and limited by
-  ``max_delay_s``).
+  ``max_delay_s``);
+* ``path reset`` / ``speed reset``: undo earlier changes (back to the single plan's path, or to
+  cruise speed), so a vehicle can shed a detour once its conflict is gone.
+
+Shifts accumulate, but no vertex ends up more than ``max_offset`` away from the single plan,
+vertically or horizontally.
 
 Geometric moves are kept only if the vehicle's changed path is still proven feasible (the
 ``feasible`` callback; :func:`~pcaoa.uav.fleet.own_proof.prove_path` in :func:`plan_fleet`). A
@@ -32,7 +37,10 @@ Two methods:
     The joint repair after the paper's parallel-compact idea: every vehicle is a module, the
     conflict list is the communication; in each round every vehicle in conflict proposes its best
     move against all others' current trajectories, and the proposals are accepted in order of
-    benefit, one vehicle per conflicting pair, until no conflict is left.
+    cost per second of conflict removed (cheapest first; ordering by the conflict removed alone
+    gave 6.4 % instead of 6.2 % above the lower bound and a 1.7x instead of 1.18x makespan on
+    ``crossing-16``), one vehicle per conflicting pair, each re-checked against the moves accepted before it
+    in the round, until no conflict is left.
 """
 
 from __future__ import annotations
@@ -51,6 +59,8 @@ from .trajectory import Trajectory
 __all__ = ["DeconflictionLimits", "DeconflictionResult", "deconflict", "METHODS"]
 
 METHODS = ("prioritized", "negotiate", "none")
+#: ramp length of the vertical and lateral shifts, in separations
+RAMP = 8.0
 
 
 @dataclass(frozen=True)
@@ -142,7 +152,8 @@ def _candidates(i: int, tr: Trajectory, c: Conflict, ctx: _Ctx) -> list[tuple[st
             if f >= lim.min_speed_ratio - 1e-12:
                 out.append((f"slow x{f:.3f}", tr.with_slowdown(0, k, f, lim.min_speed_ratio * tr.cruise_speed)))
     max_off = 2.5 * sep if lim.max_offset is None else lim.max_offset
-    ramp = 4.0 * sep
+    ramp = RAMP * sep
+    base = ctx.base[i]
     for h in (1.25 * sep, 2.5 * sep):
         if h > max_off + 1e-12:
             continue
@@ -151,8 +162,18 @@ def _candidates(i: int, tr: Trajectory, c: Conflict, ctx: _Ctx) -> list[tuple[st
             kinds += [("left", h, True), ("right", -h, True)]
         for name, hh, lat in kinds:
             cand = tr.with_offset(s_a - sep, s_b + sep, hh, ramp, lateral=lat)
-            if ctx.feasible(i, cand):
+            moved = cand.path - base.path
+            too_far = (np.abs(moved[:, 2]).max() > max_off * (1 + 1e-9)
+                       or np.hypot(moved[:, 0], moved[:, 1]).max() > max_off * (1 + 1e-9))
+            if not too_far and ctx.feasible(i, cand):
                 out.append((f"{name} {abs(hh):.3g}", cand))
+    if tr is not base:  # undo: back to the single plan's path, or to cruise speed
+        if not np.array_equal(tr.path, base.path):
+            out.append(("path reset", Trajectory(tr.id, base.path, tr.speeds, tr.t_dep, tr.cruise_speed,
+                                                 tr.departure_s)))
+        if (tr.speeds < tr.cruise_speed).any():
+            out.append(("speed reset", Trajectory(tr.id, tr.path, np.full_like(tr.speeds, tr.cruise_speed), tr.t_dep,
+                                                  tr.cruise_speed, tr.departure_s)))
     for mult in (1.0, 2.0):
         d = mult * duration
         if lim.max_delay_s is None or tr.delay + d <= lim.max_delay_s + 1e-12:
@@ -252,7 +273,8 @@ def _negotiate(ctx: _Ctx, rng: np.random.Generator, max_rounds: int) -> Deconfli
             bad, _ = _measure(trs, i, ctx)
             mv = _best_move(i, trs, c, ctx)
             if mv is not None and mv[0] < bad - 1e-12:
-                proposals.append((-(bad - mv[0]), mv[1], float(rng.random()), i, mv))
+                gain = bad - mv[0]
+                proposals.append((mv[1] / gain, mv[1], float(rng.random()), i, mv))  # cheapest per second removed
         if not proposals:
             break
         proposals.sort(key=lambda p: p[:3])
@@ -260,6 +282,13 @@ def _negotiate(ctx: _Ctx, rng: np.random.Generator, max_rounds: int) -> Deconfli
         for _, _, _, i, mv in proposals:
             if partners[i] & moved:
                 continue
+            if moved:  # re-validate against the moves accepted so far in this round
+                now, _ = _measure(trs, i, ctx)
+                trial = list(trs)
+                trial[i] = mv[3]
+                after, _ = _measure(trial, i, ctx)
+                if after >= now - 1e-12:
+                    continue
             trs[i] = mv[3]
             moved.add(i)
             moves.append({"vehicle": trs[i].id, "move": mv[2], "round": rounds})
@@ -279,7 +308,7 @@ def deconflict(
     max_orders: int = 8,
     max_steps: int = 40,
     max_rounds: int = 200,
-    depth: int = 3,
+    depth: int = 2,
     beam: int = 3,
 ) -> DeconflictionResult:
     """Resolve the conflicts between single-vehicle trajectories by local changes.
