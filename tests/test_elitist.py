@@ -9,7 +9,7 @@ import pcaoa
 from pcaoa.errors import ParameterError
 from pcaoa.experiments.runner import benchmark_problem
 from pcaoa.optimizers.caoa import elitist_pair
-from pcaoa.optimizers.pcaoa import merge_modules
+from pcaoa.optimizers.compact import merge_pools
 
 
 def test_elitist_pair_keeps_the_elite_on_ties_and_takes_strictly_better():
@@ -33,11 +33,14 @@ def test_elitist_pair_on_one_vector():
 def test_rebuild_best_centres_on_the_best_kept_individual():
     U = np.array([[0.5, 0.5], [-0.5, 0.1], [0.2, -0.2], [0.9, 0.9]])
     f = np.array([3.0, 1.0, 2.0, 10.0])
-    m_mean, s_mean, i = merge_modules(U, f, 1e-3, "mean")
-    m_best, s_best, j = merge_modules(U, f, 1e-3, "best")
-    assert i == j == 1
-    np.testing.assert_array_equal(m_best, U[1])
-    np.testing.assert_allclose(m_mean, U[[1, 2, 0]].mean(axis=0))  # kept: f < mean(f) = 4
+    m_mean, s_mean, u, fu = merge_pools(U[None], f[None], 1e-3, "mean")
+    m_best, s_best, _, _ = merge_pools(U[None], f[None], 1e-3, "best")
+    np.testing.assert_array_equal(u[0], U[1])
+    assert fu[0] == 1.0
+    np.testing.assert_array_equal(m_best[0], U[1])
+    kept = U[[1, 2, 0]]  # f < mean(f) = 4, in order of f
+    np.testing.assert_array_equal(m_mean[0], kept.mean(axis=0))  # the same floating-point values
+    np.testing.assert_array_equal(s_mean[0], np.maximum(kept.std(axis=0), 1e-3))
     np.testing.assert_array_equal(s_mean, s_best)  # only the centre changes
 
 

@@ -82,22 +82,22 @@ class Evaluator:
             return np.full(n, np.inf)
         vals = self.problem.evaluate(X if k == n else X[:k], self.rng)
         self.nfev += k
-        nan = np.isnan(vals)
-        if nan.any():
+        i = int(vals.argmin())  # the first NaN if there is one (argmin propagates NaN)
+        if np.isnan(vals[i]):
             if self.nan_policy == "raise":
-                i = int(np.flatnonzero(nan)[0])
+                i = int(np.flatnonzero(np.isnan(vals))[0])
                 raise ObjectiveError(
                     f"{self.problem.name}: the objective returned NaN for candidate "
                     f"{X[i].tolist()!r}; fix the objective or pass nan_policy='inf' to "
                     "treat NaN as +inf"
                 )
-            vals = np.where(nan, np.inf, vals)
+            vals = np.where(np.isnan(vals), np.inf, vals)
+            i = int(vals.argmin())
         if k == n:
             y = vals.copy()  # never hand an objective's own buffer to an optimizer
         else:  # the budget cut this batch: the rows not evaluated are +inf
             y = np.full(n, np.inf)
             y[:k] = vals
-        i = int(np.argmin(vals))
         if vals[i] < self.best_f:
             self.best_f = float(vals[i])
             self.best_x = X[i].copy()

@@ -8,17 +8,12 @@ import numpy as np
 
 from ..registry import register
 from .aoa import AOA_PARAMS, check_moa, resolve_phase_rule
-from .base import Choice, Float, Int, Optimizer, Param, Step
-from .compact import init_pv, sample_pv, to_box, to_unit, update_pv
+from .base import Optimizer, Step
+from .compact import COMPACT_PARAMS, init_pv, sample_pv, to_box, to_unit, update_pv
 from .operators import aoa_move, moa, mop
+from .params import Choice, Param
 
 __all__ = ["CAOA", "COMPACT_PARAMS", "COMPACT_VARIANT", "elitist_pair"]
-
-#: parameters of the compact machinery (SPEC §3)
-COMPACT_PARAMS: dict[str, Param] = {
-    "n_p": Int(40, "virtual population size of the PV update", low=2),
-    "lam": Float(10.0, "initial standard deviation of the PV (lambda)", low=0.0, low_open=True),
-}
 
 #: the ``variant`` of CAOA and PCAOA: the AOA family's two plus ``elitist`` (SPEC §5.5)
 COMPACT_VARIANT = Choice("paper", "'paper' follows the text; 'authors' ports the public code; "

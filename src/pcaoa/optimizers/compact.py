@@ -5,6 +5,12 @@ A *perturbation vector* ``PV = (m, s)`` describes, per coordinate, a Gaussian
 vectorised: ``m`` and ``s`` may have any leading shape (e.g. ``(G, d)`` for ``G``
 modules) and broadcast against the uniform draws.
 
+:class:`ParallelCompact` is the base of the parallel compact optimizers (PCAOA,
+PCSCA): ``G`` modules held as one ``(G, d)`` array of means, one of standard
+deviations and one of elites, so that a step of every module is a handful of
+NumPy calls; :func:`merge_pools` rebuilds many modules from pooled individuals at
+once (SPEC §5.3).
+
 References
 ----------
 .. [1] C. Mininno, F. Neri, F. Cupertino, D. Naso, "Compact differential evolution",
@@ -13,15 +19,35 @@ References
 
 from __future__ import annotations
 
+from typing import Any, ClassVar
+
 import numpy as np
 from numpy.typing import NDArray
 from scipy.special import erf, erfinv
 
-__all__ = ["init_pv", "sample_pv", "to_box", "to_unit", "update_pv"]
+from .base import Optimizer, Step
+from .params import Float, Int, Param
 
-_SQRT2 = np.sqrt(2.0)
-_LO = np.nextafter(-1.0, 0.0)
-_HI = np.nextafter(1.0, 0.0)
+__all__ = ["COMPACT_PARAMS", "ParallelCompact", "init_pv", "merge_pools", "sample_pv", "to_box", "to_unit",
+           "update_pv"]
+
+#: parameters of the compact machinery (SPEC §3)
+COMPACT_PARAMS: dict[str, Param] = {
+    "n_p": Int(40, "virtual population size of the PV update", low=2),
+    "lam": Float(10.0, "initial standard deviation of the PV (lambda)", low=0.0, low_open=True),
+}
+#: parameters of a parallel compact optimizer's module layout
+PARALLEL_PARAMS: dict[str, Param] = {
+    "modules": Int(4, "number of compact modules G", low=2),
+    "t_c": Int(10, "communication period (iterations)", low=1),
+}
+
+# 0-d arrays, not Python floats: a ufunc takes them as fast as an array of its own shape
+# (about 0.15 us less per call on 4 x 30 arrays), with the same values
+_SQRT2 = np.array(np.sqrt(2.0))
+_LO = np.array(np.nextafter(-1.0, 0.0))
+_HI = np.array(np.nextafter(1.0, 0.0))
+_ONE, _MINUS_ONE = np.array(1.0), np.array(-1.0)
 
 
 def init_pv(shape: tuple[int, ...], lam: float = 10.0) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
@@ -52,11 +78,11 @@ def sample_pv(m: NDArray[np.float64], s: NDArray[np.float64], r: NDArray[np.floa
     never produces ``inf``, and the sample is clipped to ``[-1, 1]``.
     """
     k = _SQRT2 * s
-    e_hi = erf((m + 1.0) / k)
-    e_lo = erf((m - 1.0) / k)
+    e_hi = erf((m + _ONE) / k)
+    e_lo = erf((m - _ONE) / k)
     u = r * (e_hi - e_lo) - e_hi  # Eq. (14): -erf((m+1)/k) - r erf((m-1)/k) + r erf((m+1)/k)
     u = np.minimum(np.maximum(u, _LO), _HI)
-    return np.minimum(np.maximum(m + k * erfinv(u), -1.0), 1.0)  # Eq. (14)
+    return np.minimum(np.maximum(m + k * erfinv(u), _MINUS_ONE), _ONE)  # Eq. (14)
 
 
 def to_box(y: NDArray[np.float64], lower: NDArray[np.float64], upper: NDArray[np.float64]) -> NDArray[np.float64]:
@@ -74,11 +100,12 @@ def update_pv(
     s: NDArray[np.float64],
     winner: NDArray[np.float64],
     loser: NDArray[np.float64],
-    n_p: float,
+    n_p: float | NDArray[np.float64],
 ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
     """Move the PV toward the winner and away from the loser.
 
-    ``winner`` and ``loser`` are in ``[-1, 1]`` space. A coordinate whose new mean
+    ``winner`` and ``loser`` are in ``[-1, 1]`` space; ``n_p`` is a number or a 0-d
+    array (the faster operand in a loop). A coordinate whose new mean
     would leave ``[-1, 1]`` keeps its mean; a coordinate whose variance change is at
     least as large as the variance itself keeps its variance (so ``s² > 0`` always).
 
@@ -88,8 +115,121 @@ def update_pv(
         New arrays (the inputs are not modified).
     """
     m_new = m + (winner - loser) / n_p  # Eq. (12)
-    m_new = np.where(np.abs(m_new) > 1.0, m, m_new)
+    m_new = np.where(np.abs(m_new) > _ONE, m, m_new)
     s2 = s * s
     delta = m * m - m_new * m_new + (winner * winner - loser * loser) / n_p  # Eq. (13)
     s2_new = np.where(np.abs(delta) >= s2, s2, s2 + delta)
     return m_new, np.sqrt(s2_new)
+
+
+def merge_pools(
+    U: NDArray[np.float64], F: NDArray[np.float64], s_min: float, rebuild: str = "mean"
+) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]:
+    """Build one module from each pool of individuals, all pools at once (SPEC §5.3).
+
+    Parameters
+    ----------
+    U
+        Pools of individuals in ``[-1, 1]`` space, shape ``(B, k, d)``.
+    F
+        Their objective values, shape ``(B, k)`` (``+inf`` marks individuals that
+        were not evaluated).
+    s_min
+        Floor of the new standard deviations.
+    rebuild
+        ``"mean"``: a new mean is the kept individuals' mean (SPEC §5.3);
+        ``"best"``: it is the best kept individual (SPEC §5.5 option).
+
+    Returns
+    -------
+    m, s, u_best, f_best
+        Shapes ``(B, d)``, ``(B, d)``, ``(B, d)``, ``(B,)``. The kept individuals of a
+        pool are those strictly better than the mean of its finite values (at
+        least the two best); ``m``/``s`` are their mean (or best) and standard
+        deviation (floored at ``s_min``); ``u_best``/``f_best`` the pool's best.
+
+    Notes
+    -----
+    The pools are sorted by value (stable) and the kept ones form a prefix; their
+    sums run in that order, so every module gets exactly the floating-point values
+    that a per-pool ``kept.mean(axis=0)`` / ``kept.std(axis=0)`` gives.
+    """
+    B, k, _ = U.shape
+    rows = np.arange(B)[:, None]
+    order = F.argsort(axis=1, kind="stable")
+    Fs, Us = F[rows, order], U[rows, order]
+    if np.isfinite(F).all():
+        mean_f = F.sum(axis=1) / k  # the values of F.mean(axis=1), without its Python wrapper
+    else:  # rare (a budget cut the pool, or inf values): the mean of each pool's finite values
+        finite = np.isfinite(F)
+        mean_f = np.array([F[b][finite[b]].mean() if finite[b].any() else np.inf for b in range(B)])
+    n_keep = np.maximum((Fs < mean_f[:, None]).sum(axis=1), 2)
+    keep = (np.arange(k)[None, :] < n_keep[:, None])[:, :, None]
+    n = n_keep[:, None]
+    mean = np.where(keep, Us, 0.0).sum(axis=1) / n
+    dev = np.where(keep, Us - mean[:, None, :], 0.0)
+    s = np.maximum(np.sqrt((dev * dev).sum(axis=1) / n), s_min)
+    m = mean if rebuild == "mean" else Us[:, 0, :].copy()
+    return m, s, Us[:, 0, :], Fs[:, 0]
+
+
+class ParallelCompact(Optimizer):
+    """Base of the parallel compact optimizers: ``G`` compact modules in lock-step.
+
+    State: ``m``, ``s`` (the modules' PVs) and ``elite`` as ``(G, d)`` arrays,
+    ``elite_f`` as ``(G,)``, and the global best ``best_x``, ``best_f``. The elites
+    start as one evaluated PV sample per module (``G`` FEs). Subclasses declare
+    :data:`PARALLEL_PARAMS` and :data:`COMPACT_PARAMS` among their ``params`` and
+    write ``_iterate``.
+    """
+
+    params: ClassVar[dict[str, Param]] = {**PARALLEL_PARAMS, **COMPACT_PARAMS}
+
+    @classmethod
+    def initial_evals(cls, dim: int, p: dict[str, Any]) -> int:
+        return int(p["modules"])
+
+    def _setup(self) -> None:
+        self.G = int(self.p["modules"])
+        self.m, self.s = init_pv((self.G, self.dim), self.p["lam"])  # Eq. (9)
+        self._half, self._mid = (self.upper - self.lower) / 2.0, (self.upper + self.lower) / 2.0
+        # the same vectors repeated to the modules' (G, d) shape: ufuncs on equal shapes skip
+        # broadcasting, about half the cost of a call on 4 x 30 arrays
+        self._shape = (self.G, self.dim)
+        self._full = {k: np.tile(v, (self.G, 1)) for k, v in
+                      (("lower", self.lower), ("upper", self.upper), ("half", self._half), ("mid", self._mid))}
+        self.best_x: NDArray[np.float64] | None = None
+        self.best_f = np.inf
+
+    def _box(self, U: NDArray[np.float64]) -> NDArray[np.float64]:
+        """Eq. (15) with the cached half-width and centre (the values of :func:`to_box`)."""
+        if U.shape == self._shape:
+            return U * self._full["half"] + self._full["mid"]  # Eq. (15)
+        return U * self._half + self._mid  # Eq. (15)
+
+    def _unit(self, X: NDArray[np.float64]) -> NDArray[np.float64]:
+        """Inverse of Eq. (15) (the values of :func:`to_unit`)."""
+        if X.shape == self._shape:
+            return (X - self._full["mid"]) / self._full["half"]
+        return (X - self._mid) / self._half
+
+    def clip(self, X: NDArray[np.float64]) -> NDArray[np.float64]:
+        """:meth:`Optimizer.clip`, with the bounds of the modules' shape at hand."""
+        if X.shape == self._shape:
+            return np.minimum(np.maximum(X, self._full["lower"]), self._full["upper"])
+        return super().clip(X)
+
+    def _samples(self, m: NDArray[np.float64], s: NDArray[np.float64], k: int) -> NDArray[np.float64]:
+        """``k`` unit-space samples of every PV in ``m, s`` (shape ``(len(m), k, d)``)."""
+        r = self.rng.random((m.shape[0], k, self.dim))
+        return sample_pv(m[:, None, :], s[:, None, :], r)  # Eq. (14)
+
+    def _initialize(self) -> Step:
+        self.elite = self._box(sample_pv(self.m, self.s, self.rng.random((self.G, self.dim))))  # Eq. (14)-(15)
+        self.elite_f = np.asarray((yield self.elite), dtype=float).copy()
+        self._update_global()
+
+    def _update_global(self) -> None:
+        g = int(self.elite_f.argmin())
+        if self.best_x is None or self.elite_f[g] < self.best_f:
+            self.best_x, self.best_f = self.elite[g].copy(), float(self.elite_f[g])

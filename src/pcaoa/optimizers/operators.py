@@ -17,6 +17,7 @@ __all__ = ["moa", "mop", "aoa_move", "PHASE_RULES"]
 
 PHASE_RULES = ("paper", "reference-code")
 EPS = float(np.finfo(float).eps)
+_HALF = np.array(0.5)  # a 0-d array: the faster operand of a comparison, same value
 
 
 def moa(t: int | NDArray[np.float64], T: int, moa_min: float = 0.2, moa_max: float = 1.0) -> Any:
@@ -41,6 +42,7 @@ def aoa_move(
     *,
     mu: float = 0.499,
     phase_rule: str = "paper",
+    step: NDArray[np.float64] | None = None,
 ) -> NDArray[np.float64]:
     """New positions from the four arithmetic operators applied to ``best``.
 
@@ -63,16 +65,20 @@ def aoa_move(
     phase_rule
         ``"paper"``: exploration when ``r1 > MOA`` (the AOA paper's equations).
         ``"reference-code"``: exploration when ``r1 < MOA`` (the published MATLAB).
+    step
+        ``(ub - lb) * mu + lb`` if the caller has it already (a loop that calls this
+        every iteration keeps it); computed from ``lower``, ``upper``, ``mu`` if None.
 
     Returns
     -------
     ndarray
         Unclipped new positions.
     """
-    s = (upper - lower) * mu + lower
+    s = (upper - lower) * mu + lower if step is None else step
     explore = (r1 > moa_t) if phase_rule == "paper" else (r1 < moa_t)
+    ms = mop_t * s
     div = best / (mop_t + EPS) * s  # Eq. (6), division
     mul = best * mop_t * s  # Eq. (6), multiplication
-    sub = best - mop_t * s  # Eq. (7), subtraction
-    add = best + mop_t * s  # Eq. (7), addition
-    return np.where(explore, np.where(r2 > 0.5, div, mul), np.where(r3 > 0.5, sub, add))
+    sub = best - ms  # Eq. (7), subtraction
+    add = best + ms  # Eq. (7), addition
+    return np.where(explore, np.where(r2 > _HALF, div, mul), np.where(r3 > _HALF, sub, add))

@@ -10,52 +10,17 @@ from numpy.typing import NDArray
 from ..errors import ParameterError
 from ..registry import register
 from .aoa import AOA_PARAMS, check_moa, resolve_phase_rule
-from .base import Choice, Float, Int, Optimizer, Param, Step
-from .caoa import COMPACT_PARAMS, COMPACT_VARIANT, elitist_pair
-from .compact import init_pv, sample_pv, update_pv
+from .base import Step
+from .caoa import COMPACT_VARIANT, elitist_pair
+from .compact import COMPACT_PARAMS, PARALLEL_PARAMS, ParallelCompact, merge_pools, sample_pv, update_pv
 from .operators import aoa_move, moa, mop
+from .params import Choice, Float, Param
 
-__all__ = ["PCAOA", "merge_modules"]
-
-
-def merge_modules(
-    U: NDArray[np.float64], f: NDArray[np.float64], s_min: float, rebuild: str = "mean"
-) -> tuple[NDArray[np.float64], NDArray[np.float64], int]:
-    """Build a module from pooled individuals (SPEC §5.3).
-
-    Parameters
-    ----------
-    U
-        Individuals in ``[-1, 1]`` space, shape ``(k, d)``.
-    f
-        Their objective values (``+inf`` marks individuals that were not evaluated).
-    s_min
-        Floor of the new standard deviation.
-    rebuild
-        ``"mean"`` (SPEC §5.3): the new mean is the kept individuals' mean;
-        ``"best"`` (SPEC §5.5 option): it is the best kept individual.
-
-    Returns
-    -------
-    m, s, best
-        Mean (or best, see ``rebuild``) and standard deviation of the kept
-        individuals (those strictly better than the mean fitness of the pool, at
-        least the two best), and the index of the best individual in ``U``.
-    """
-    order = np.argsort(f, kind="stable")
-    finite = np.isfinite(f)
-    mean_f = float(np.mean(f[finite])) if finite.any() else np.inf
-    keep = order[f[order] < mean_f]
-    if keep.size < 2:
-        keep = order[:2]
-    kept = U[keep]
-    m = kept.mean(axis=0) if rebuild == "mean" else U[order[0]].copy()
-    s = np.maximum(kept.std(axis=0), s_min)
-    return m, s, int(order[0])
+__all__ = ["PCAOA"]
 
 
 @register
-class PCAOA(Optimizer):
+class PCAOA(ParallelCompact):
     """Parallel compact Arithmetic Optimization Algorithm.
 
     ``modules`` compact AOA modules (each a PV and an elite, SPEC §4) advance in
@@ -116,8 +81,7 @@ class PCAOA(Optimizer):
     description: ClassVar[str] = "parallel compact AOA: 4 compact modules with communication strategies"
     reference: ClassVar[str] = "Wang et al., Neural Comput. Appl. (2023), Algorithm 2"
     params: ClassVar[dict[str, Param]] = {
-        "modules": Int(4, "number of compact modules G", low=2),
-        "t_c": Int(10, "communication period (iterations)", low=1),
+        **PARALLEL_PARAMS,
         **COMPACT_PARAMS,
         "s_min": Float(1e-3, "floor of a rebuilt module's standard deviation", low=0.0, low_open=True),
         **AOA_PARAMS,
@@ -140,10 +104,6 @@ class PCAOA(Optimizer):
             )
 
     @classmethod
-    def initial_evals(cls, dim: int, p: dict[str, Any]) -> int:
-        return int(p["modules"])
-
-    @classmethod
     def evals_per_iteration(cls, dim: int, p: dict[str, Any]) -> float:
         G, K = p["modules"], p["n_p"] // p["modules"] - 1
         return 2 * G + G * K / p["t_c"] + 2 * K / (2 * p["t_c"])
@@ -154,40 +114,24 @@ class PCAOA(Optimizer):
 
     # ---------------------------------------------------------------- state
     def _setup(self) -> None:
-        G = self.p["modules"]
-        self.K = self.p["n_p"] // G - 1
-        self.m, self.s = init_pv((G, self.dim), self.p["lam"])  # Eq. (9)
-        self._half, self._mid = (self.upper - self.lower) / 2.0, (self.upper + self.lower) / 2.0
-
-    def _samples(self, m: NDArray[np.float64], s: NDArray[np.float64], k: int) -> NDArray[np.float64]:
-        """``k`` unit-space samples of every PV in ``m, s`` (shape ``(G, k, d)``)."""
-        r = self.rng.random((m.shape[0], k, self.dim))
-        return sample_pv(m[:, None, :], s[:, None, :], r)  # Eq. (14)
-
-    def _box(self, U: NDArray[np.float64]) -> NDArray[np.float64]:
-        return U * self._half + self._mid  # Eq. (15), as compact.to_box with cached half-width and centre
-
-    def _unit(self, X: NDArray[np.float64]) -> NDArray[np.float64]:
-        return (X - self._mid) / self._half  # inverse of Eq. (15), as compact.to_unit
-
-    def _initialize(self) -> Step:
-        self.elite = self._box(self._samples(self.m, self.s, 1)[:, 0, :])
-        self.elite_f = np.asarray((yield self.elite), dtype=float).copy()
-        self._update_global()
-
-    def _update_global(self) -> None:
-        g = int(np.argmin(self.elite_f))
-        if not hasattr(self, "best_f") or self.elite_f[g] < self.best_f:
-            self.best_x, self.best_f = self.elite[g].copy(), float(self.elite_f[g])
+        super()._setup()
+        p, T = self.p, self.max_iter
+        self.K = p["n_p"] // self.G - 1
+        # kept for the loop: the operators' step (ub - lb) * mu + lb and the schedules of t = 1..T
+        self._step = np.tile((self.upper - self.lower) * p["mu"] + self.lower, (self.G, 1))
+        self._n_p = np.array(float(p["n_p"]))
+        t = np.arange(1, T + 1)
+        self._moa = moa(t, T, p["moa_min"], p["moa_max"])  # Eq. (5), as moa(t) element by element
+        self._mop = mop(t, T, p["alpha"])  # Eq. (8)
 
     # ------------------------------------------------------------ iteration
     def _iterate(self, t: int) -> Step:
-        p, T, G = self.p, self.max_iter, self.p["modules"]
-        # 1. one CAOA step per module, all modules in one batch
-        x1 = self._box(self._samples(self.m, self.s, 1)[:, 0, :])
-        r1, r2, r3 = self.rng.random((3, G, self.dim))
-        x2 = self.clip(aoa_move(self.elite, self.lower, self.upper, moa(t, T, p["moa_min"], p["moa_max"]),
-                                mop(t, T, p["alpha"]), r1, r2, r3, mu=p["mu"], phase_rule=self.phase_rule))
+        p, G = self.p, self.G
+        # 1. one CAOA step per module, all modules in one batch: the PV samples' draws, then r1, r2, r3
+        R = self.rng.random((4, G, self.dim))
+        x1 = self._box(sample_pv(self.m, self.s, R[0]))  # Eq. (14)-(15)
+        x2 = self.clip(aoa_move(self.elite, self.lower, self.upper, self._moa[t - 1, ...], self._mop[t - 1, ...],
+                                R[1], R[2], R[3], phase_rule=self.phase_rule, step=self._step))  # Eq. (6)-(7)
         f = yield np.concatenate([x1, x2])
         f1, f2 = f[:G], f[G:]
         first = (f1 <= f2)[:, None]
@@ -195,10 +139,10 @@ class PCAOA(Optimizer):
         f_win = np.minimum(f1, f2)
         if p["variant"] == "elitist":  # SPEC §5.5: the PV learns from (better of the two, elite)
             win, lose, f_win = elitist_pair(win, lose, f_win, self.elite, self.elite_f)
-        self.m, self.s = update_pv(self.m, self.s, self._unit(win), self._unit(lose), p["n_p"])  # Eq. (12)-(13)
+        self.m, self.s = update_pv(self.m, self.s, self._unit(win), self._unit(lose), self._n_p)  # Eq. (12)-(13)
         improved = f_win < self.elite_f
-        self.elite[improved] = win[improved]
-        self.elite_f[improved] = f_win[improved]
+        self.elite = np.where(improved[:, None], win, self.elite)
+        self.elite_f = np.where(improved, f_win, self.elite_f)
         # 2. global best
         self._update_global()
         # 3. communication strategy
@@ -211,10 +155,10 @@ class PCAOA(Optimizer):
             self._update_global()
             worst = int(np.argmax(self.elite_f))
             if self.elite_f[worst] > self.best_f:
-                self.elite[worst], self.elite_f[worst] = self.best_x.copy(), self.best_f
+                self.elite[worst], self.elite_f[worst] = self.best_x, self.best_f
 
     def _pool(self, modules: NDArray[np.intp]) -> Step:
-        """Evaluate ``K`` fresh samples of each listed module; return (U, f) pools."""
+        """Evaluate ``K`` fresh samples of each listed module; return (U, F) pools of shape (len, K+1, d)."""
         S = self._samples(self.m[modules], self.s[modules], self.K)  # (len, K, d)
         fs = yield self._box(S).reshape(-1, self.dim)
         fs = np.asarray(fs).reshape(len(modules), self.K)
@@ -223,28 +167,24 @@ class PCAOA(Optimizer):
         return U, F  # type: ignore[return-value]
 
     def _communicate(self) -> Step:
-        G = self.p["modules"]
+        G = self.G
         U, F = yield from self._pool(np.arange(G))
-        new = []
-        for a in range(G):
-            b = int(self.rng.integers(G - 1))
-            b += b >= a  # a random module other than a
-            pu = np.concatenate([U[a], U[b]])
-            pf = np.concatenate([F[a], F[b]])
-            m, s, i = merge_modules(pu, pf, self.p["s_min"], self.p["rebuild"])
-            new.append((m, s, pu[i], pf[i]))
-        for a, (m, s, u, fu) in enumerate(new):
-            self.m[a], self.s[a] = m, s
-            self.elite[a], self.elite_f[a] = self._box(u), fu
+        b = self.rng.integers(G - 1, size=G)  # the same draws as G scalar integers(G - 1) calls
+        b += b >= np.arange(G)  # for each module a, a random module other than a
+        # every module is rebuilt from the event's snapshot: pools (a, b_a) side by side
+        m, s, u, fu = merge_pools(np.concatenate([U, U[b]], axis=1), np.concatenate([F, F[b]], axis=1),
+                                  self.p["s_min"], self.p["rebuild"])
+        self.m, self.s = m, s
+        self.elite, self.elite_f = self._box(u), fu.copy()
 
     def _reinforce(self, t: int) -> Step:
-        pair = self.rng.choice(self.p["modules"], size=2, replace=False)
+        pair = self.rng.choice(self.G, size=2, replace=False)
         U, F = yield from self._pool(pair)
-        m, s, i = merge_modules(U.reshape(-1, self.dim), F.reshape(-1), self.p["s_min"], self.p["rebuild"])
+        m, s, u, fu = merge_pools(U.reshape(1, -1, self.dim), F.reshape(1, -1), self.p["s_min"], self.p["rebuild"])
         pert = 0.1 * (1.0 - t / self.max_iter)
-        m = np.clip(m + self.rng.normal(0.0, 1.0, self.dim) * pert, -1.0, 1.0)
-        s = np.maximum(s, pert)
+        m = np.clip(m[0] + self.rng.normal(0.0, 1.0, self.dim) * pert, -1.0, 1.0)
+        s = np.maximum(s[0], pert)
         worse = int(pair[np.argmax(self.elite_f[pair])])
         self.m[worse], self.s[worse] = m, s
-        self.elite[worse] = self._box(U.reshape(-1, self.dim)[i])
-        self.elite_f[worse] = F.reshape(-1)[i]
+        self.elite[worse] = self._box(u[0])
+        self.elite_f[worse] = fu[0]

@@ -22,16 +22,16 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ..registry import register
-from .base import Float, Int, Optimizer, Param, Step
-from .caoa import COMPACT_PARAMS
-from .compact import init_pv, sample_pv, to_box, to_unit, update_pv
+from .base import Step
+from .compact import COMPACT_PARAMS, PARALLEL_PARAMS, ParallelCompact, sample_pv, update_pv
+from .params import Float, Param
 from .sca import sca_move, sca_r1
 
 __all__ = ["PCSCA"]
 
 
 @register
-class PCSCA(Optimizer):
+class PCSCA(ParallelCompact):
     """Parallel compact Sine Cosine Algorithm.
 
     ``modules`` compact modules, each a perturbation vector (PV) and an elite,
@@ -87,38 +87,19 @@ class PCSCA(Optimizer):
     description: ClassVar[str] = "parallel compact SCA: 4 compact modules, copy / crossover communication"
     reference: ClassVar[str] = "Zhang et al., Telecommun. Syst. 78 (2021) 213-223"
     params: ClassVar[dict[str, Param]] = {
-        "modules": Int(4, "number of compact modules", low=2),
-        "t_c": Int(10, "communication period (iterations)", low=1),
+        **PARALLEL_PARAMS,
         "p_copy": Float(0.5, "probability that a meeting copies the better elite", low=0.0, high=1.0),
         "a": Float(2.0, "initial amplitude of SCA's r1", low=0.0, low_open=True),
         **COMPACT_PARAMS,
     }
 
     @classmethod
-    def initial_evals(cls, dim: int, p: dict[str, Any]) -> int:
-        return int(p["modules"])
-
-    @classmethod
     def evals_per_iteration(cls, dim: int, p: dict[str, Any]) -> float:
         G = p["modules"]
         return 2.0 * G + G * (1.0 - p["p_copy"]) / p["t_c"]
 
-    def _setup(self) -> None:
-        self.m, self.s = init_pv((self.p["modules"], self.dim), self.p["lam"])  # Eq. (9)
-
     def _sample(self) -> NDArray[np.float64]:
-        r = self.rng.random(self.m.shape)
-        return to_box(sample_pv(self.m, self.s, r), self.lower, self.upper)  # Eq. (14), (15)
-
-    def _initialize(self) -> Step:
-        self.elite = self._sample()
-        self.elite_f = np.asarray((yield self.elite), dtype=float).copy()
-        self._update_global()
-
-    def _update_global(self) -> None:
-        g = int(np.argmin(self.elite_f))
-        if not hasattr(self, "best_f") or self.elite_f[g] < self.best_f:
-            self.best_x, self.best_f = self.elite[g].copy(), float(self.elite_f[g])
+        return self._box(sample_pv(self.m, self.s, self.rng.random(self.m.shape)))  # Eq. (14), (15)
 
     def _iterate(self, t: int) -> Step:
         p, G = self.p, self.p["modules"]
@@ -129,8 +110,7 @@ class PCSCA(Optimizer):
         second = (f2 < f1)[:, None]
         win, lose = np.where(second, x2, x1), np.where(second, x1, x2)
         f_win = np.minimum(f1, f2)
-        self.m, self.s = update_pv(self.m, self.s, to_unit(win, self.lower, self.upper),
-                                   to_unit(lose, self.lower, self.upper), p["n_p"])  # Eq. (12)-(13)
+        self.m, self.s = update_pv(self.m, self.s, self._unit(win), self._unit(lose), p["n_p"])  # Eq. (12)-(13)
         improved = f_win < self.elite_f
         self.elite[improved] = win[improved]
         self.elite_f[improved] = f_win[improved]
