@@ -18,12 +18,14 @@ from pathlib import Path
 from typing import Any
 
 from ..errors import MissingDependencyError, ParameterError
+from .executors import run_experiment
 from .paper import paper_table
 from .report import (
     bias_md,
     bias_table,
     convergence_curves,
     errors_md,
+    friedman_md,
     mean_ranks,
     paper_layout_md,
     side_by_side_md,
@@ -32,11 +34,12 @@ from .report import (
     write_runs_csv,
     write_summary_csv,
 )
-from .runner import AlgorithmSpec, build_grid, run_experiment
+from .runner import AlgorithmSpec, build_grid
 from .stats import BIAS_FUNCTIONS
 from .store import ResultStore
 
-__all__ = ["Target", "TARGETS", "UAV_TARGETS", "ALL_TARGETS", "reproduce", "available_specs", "command_line"]
+__all__ = ["Target", "TARGETS", "UAV_TARGETS", "ALL_TARGETS", "reproduce", "available_specs", "command_line",
+           "friedman_section"]
 
 _F = [f"F{i}" for i in range(1, 24)]
 
@@ -173,7 +176,7 @@ def reproduce(
     seed
         Master seed.
     workers, dask_scheduler
-        Executors (see :func:`~pcaoa.experiments.runner.run_experiment`).
+        Executors (see :func:`~pcaoa.experiments.executors.run_experiment`).
     iterations
         Override the paper's 500 iterations (for quick checks only; the reports say so).
     algorithms
@@ -193,7 +196,7 @@ def reproduce(
         raise ParameterError(f"--runs must be a positive integer, got {runs}")
     if name in UAV_TARGETS:
         return _uav(name, out_dir, runs=None if runs is None else int(runs), seed=seed, variant=variant,
-                    quiet=quiet)
+                    quiet=quiet, workers=workers, dask_scheduler=dask_scheduler)
     runs = 30 if runs is None else int(runs)
     if name not in TARGETS:
         raise ParameterError(f"unknown target {name!r}; choose one of: {', '.join(ALL_TARGETS)}")
@@ -238,7 +241,9 @@ def reproduce(
     if target.figures:
         written += _figures(out, target, rows, sets, quiet)
     if target.tables:
-        written.append(_table_report(out, target, rows, cells, specs, sets, header))
+        diagrams: list[Path] = []
+        written.append(_table_report(out, target, rows, cells, specs, sets, header, diagrams))
+        written += diagrams
     return written
 
 
@@ -263,13 +268,19 @@ def _header(target: Target, runs: int, iterations: int | None, seed: int, comman
 
 
 def _table_report(out: Path, target: Target, rows: list[dict[str, Any]], cells: Any,
-                  specs: Sequence[AlgorithmSpec], sets: Sequence[tuple[str, list[str]]], header: str) -> Path:
+                  specs: Sequence[AlgorithmSpec], sets: Sequence[tuple[str, list[str]]], header: str,
+                  extra_files: list[Path]) -> Path:
     parts = [header]
     for v, labels in sets:
         parts.append(f"## Reproduced, `{v}` variant of the AOA family\n")
         parts.append(paper_layout_md(cells, labels, functions=target.functions, fields=target.fields))
-        if target.control in {s.name for s in specs}:
-            ctrl = next(lb for lb in labels if lb.split("[")[0] == target.control)
+        ctrl = next((lb for lb in labels if lb.split("[")[0] == target.control), None)
+        text, files = friedman_section(cells, labels, out / f"{target.name}_{v}_cd.png", functions=target.functions,
+                                       control=ctrl, title=f"{target.title} ({v}):")
+        if text:
+            parts += ["", text]
+        extra_files += files
+        if ctrl is not None:
             parts.append(f"\nWilcoxon signed-rank test of {ctrl} against each rival (runs paired by seed "
                          "keys, Holm-corrected, α = 0.05): `+` control better, `=` no significant "
                          "difference, `−` control worse.\n")
@@ -303,6 +314,30 @@ def _table_report(out: Path, target: Target, rows: list[dict[str, Any]], cells: 
     path = out / f"{target.name}.md"
     path.write_text("\n".join(parts) + "\n", encoding="utf-8")
     return path
+
+
+def friedman_section(cells: Any, labels: Sequence[str], png: Path | None, *, functions: Sequence[str] | None = None,
+                     transform: str = "none", control: str | None = None, title: str = "",
+                     quiet: bool = False) -> tuple[str, list[Path]]:
+    """Friedman's test, its post-hoc tests and (with ``png``) the CD diagram of one table.
+
+    Returns the Markdown (empty with fewer than 3 algorithms or 2 functions) and the
+    files written.
+    """
+    rep = friedman_md(cells, labels, functions=functions, transform=transform, control=control)
+    if rep is None:
+        return "", []
+    text, files = rep.markdown, []
+    if png is not None:
+        try:
+            from ..viz.cd import plot_cd_diagram
+
+            files.append(plot_cd_diagram(rep.mean_ranks, rep.cd, rep.groups, png,
+                                         title=f"{title} Friedman p = {rep.p:.2g}, Nemenyi CD at α = 0.05".strip()))
+            text += f"\n![critical-difference diagram]({png.name})\n"
+        except MissingDependencyError as exc:
+            _note(f"no CD diagram: {exc}", quiet)
+    return text, files
 
 
 def _figures(out: Path, target: Target, rows: list[dict[str, Any]], sets: Sequence[tuple[str, list[str]]],
@@ -342,14 +377,11 @@ def _bias_report(out: Path, target: Target, rows: list[dict[str, Any]], labels: 
 
 
 def _uav(name: str, out_dir: str | Path | None, *, runs: int | None, seed: int, variant: str,
-         quiet: bool) -> list[Path]:
-    try:
-        from ..uav import reproduce as uav_reproduce
-    except ImportError as exc:
-        raise MissingDependencyError(f"'{name}' needs the UAV planner (pcaoa.uav.reproduce), which cannot be "
-                                     f"imported here: {exc}") from None
+         quiet: bool, workers: int | None = None, dask_scheduler: str | None = None) -> list[Path]:
+    from ..uav import reproduce as uav_reproduce
     out = Path(out_dir) if out_dir is not None else Path("results") / "uav"  # the UAV targets share their runs
-    return list(uav_reproduce.run(name, out, runs=runs, seed=seed, variant=variant, quiet=quiet))
+    return list(uav_reproduce.run(name, out, runs=runs, seed=seed, variant=variant, quiet=quiet, workers=workers,
+                                  dask_scheduler=dask_scheduler))
 
 
 def command_line(argv: Sequence[str]) -> str:
