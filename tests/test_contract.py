@@ -14,6 +14,7 @@ from _support import shifted_sphere_problem
 
 import pcaoa
 from pcaoa.errors import MissingDependencyError
+from pcaoa.optimizers.base import AskTellError
 
 
 def _cases() -> list[tuple[str, str | None]]:
@@ -146,3 +147,86 @@ def test_centre_biased_does_not_beat_random_search_on_shifted_sphere(name, varia
     assert ours >= rnd, (
         f"{name}/{variant} now beats random search ({ours:.4g} < {rnd:.4g}): move it out of CENTRE_BIASED"
     )
+
+
+# ------------------------------------------------------- termination, x0, ask/tell (issue 11 item 7)
+@pytest.mark.parametrize("name, variant", CASES, ids=IDS)
+def test_status_codes_and_success(name, variant):
+    _get(name)
+    p = shifted_sphere_problem(3)
+    a = pcaoa.minimize(p, algorithm=name, max_iter=4, rng=0, **_params(variant))
+    assert (a.status, a.message, a.success) == (pcaoa.result.STATUS_ITERATIONS, "max_iter reached", True)
+    b = pcaoa.minimize(p, algorithm=name, max_iter=10_000, max_evals=150, rng=0, **_params(variant))
+    assert (b.status, b.message, b.success) == (pcaoa.result.STATUS_BUDGET, "max_evals reached", True)
+    assert a.to_dict()["status"] == 0 and b.to_dict()["success"] is True
+
+
+@pytest.mark.parametrize("name, variant", CASES, ids=IDS)
+def test_time_limit_stops_the_run(name, variant):
+    _get(name)
+    res = pcaoa.minimize(shifted_sphere_problem(3), algorithm=name, max_iter=10_000, time_limit=1e-9, rng=0,
+                         **_params(variant))
+    assert (res.status, res.message, res.success) == (pcaoa.result.STATUS_TIME_LIMIT, "time limit reached", False)
+    assert res.nit <= 1 and np.isfinite(res.fun)
+
+
+@pytest.mark.parametrize("how", ["return", "raise"])
+@pytest.mark.parametrize("name, variant", CASES, ids=IDS)
+def test_callback_stops_by_returning_true_or_raising_stop_iteration(name, variant, how):
+    _get(name)
+
+    def cb(info):
+        if info["nit"] >= 3:
+            if how == "raise":
+                raise StopIteration
+            return True
+        return None
+
+    res = pcaoa.minimize(shifted_sphere_problem(3), algorithm=name, max_iter=50, callback=cb, rng=0,
+                         **_params(variant))
+    assert (res.status, res.nit, res.success) == (pcaoa.result.STATUS_CALLBACK, 3, False)
+    assert res.message == "stopped by callback"
+
+
+@pytest.mark.parametrize("name, variant", CASES, ids=IDS)
+def test_x0_is_used(name, variant):
+    cls = _get(name)
+    p = shifted_sphere_problem(5)
+    x0 = p.x_star + 0.5  # f(x0) = 1.25, far better than any random start in [-100, 100]^5
+    res = pcaoa.minimize(p, algorithm=name, max_iter=3, x0=x0, rng=0, **_params(variant))
+    assert cls.x0_use
+    if "mean" in cls.x0_use and "elite" not in cls.x0_use:  # cmaes: the search distribution's centre
+        opt = cls(p, max_iter=3, rng=0, x0=x0, **_params(variant))
+        X = opt.ask()
+        assert np.linalg.norm(X.mean(axis=0) - x0) < np.linalg.norm(X.mean(axis=0) - p.x_star) + 100
+        assert np.abs(X - x0).max() < np.abs(p.upper - p.lower).max()
+    else:  # evaluated first: the run can only be as good or better
+        assert res.fun <= float(p(x0[None])[0]) * (1 + 1e-9)
+
+
+@pytest.mark.parametrize("x0, err", [([0.0, 0.0], pcaoa.errors.ShapeError), ([1e3, 0, 0], pcaoa.errors.BoundsError),
+                                     ([np.nan, 0, 0], pcaoa.errors.BoundsError)])
+def test_bad_x0_is_refused(x0, err):
+    with pytest.raises(err, match="x0"):
+        pcaoa.minimize(shifted_sphere_problem(3), algorithm="pso", max_iter=2, x0=x0)
+
+
+@pytest.mark.parametrize("bad", [0, -1.0, float("nan"), "1s", True])
+def test_bad_time_limit_is_refused(bad):
+    with pytest.raises(pcaoa.BudgetError, match="time_limit"):
+        pcaoa.minimize(shifted_sphere_problem(3), algorithm="pso", max_iter=2, time_limit=bad)
+
+
+@pytest.mark.parametrize("name, variant", CASES, ids=IDS)
+def test_ask_tell_stops_after_the_last_iteration(name, variant):
+    cls = _get(name)
+    p = shifted_sphere_problem(3)
+    opt = cls(p, max_iter=4, rng=0, **_params(variant))
+    while not opt.stop():
+        X = opt.ask()
+        opt.tell(X, p(X))
+    assert opt.t == 4 and opt.stop()["max_iter"] == 4
+    with pytest.raises(AskTellError, match="iterations are done"):
+        opt.ask()
+    with pytest.raises(AskTellError, match="without a pending ask"):
+        opt.tell(np.zeros((1, 3)), [0.0])

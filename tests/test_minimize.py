@@ -116,6 +116,7 @@ def test_ask_tell_protocol_by_hand(sphere_problem):
         X = opt.ask()
         events.append(opt.tell(X, sphere(X)))
     assert events[0] == "init" and events.count("iteration") == 10
+    fresh = pcaoa.get_optimizer("caoa")(sphere_problem, max_iter=10, rng=0)
     with pytest.raises(ShapeError):
-        X = opt.ask()
-        opt.tell(X, [1.0, 2.0, 3.0])
+        X = fresh.ask()
+        fresh.tell(X, [1.0, 2.0, 3.0])

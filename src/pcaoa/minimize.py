@@ -13,7 +13,15 @@ from .evaluator import Evaluator, NanPolicy
 from .optimizers.base import Optimizer, as_generator
 from .problem import Problem, wrap_scalar
 from .registry import get_optimizer
-from .result import History, Result
+from .result import (
+    STATUS_BUDGET,
+    STATUS_CALLBACK,
+    STATUS_ITERATIONS,
+    STATUS_MESSAGES,
+    STATUS_TIME_LIMIT,
+    History,
+    Result,
+)
 
 __all__ = ["minimize", "make_problem", "split_rng"]
 
@@ -74,6 +82,8 @@ def minimize(
     vectorized: bool = True,
     nan_policy: NanPolicy = "raise",
     callback: Callback | None = None,
+    x0: Any = None,
+    time_limit: float | None = None,
     **params: Any,
 ) -> Result:
     """Minimise a batch objective over a box with a registered optimizer.
@@ -101,13 +111,27 @@ def minimize(
         ``"raise"`` (default) or ``"inf"``; see :class:`~pcaoa.evaluator.Evaluator`.
     callback
         Called after every iteration with a dict (``nit``, ``nfev``, ``best_f``,
-        ``best_x``); returning True stops the run.
+        ``best_x``); returning True or raising ``StopIteration`` (scipy's
+        convention) stops the run (``status`` 3).
+    x0
+        A starting point inside the box, shape ``(d,)``. Each optimizer documents
+        its use in its ``x0_use`` attribute: the first member of the initial
+        population (population methods, evaluated first), the mean of the PV
+        and an initial elite (compact methods, evaluated first), the initial
+        mean (``cmaes``). For ``cmaes`` the strings ``"random"`` / ``"center"``
+        still select its own ``x0`` parameter.
+    time_limit
+        Wall-clock seconds after which the run stops (checked after every
+        evaluated batch; ``status`` 2).
     **params
         Algorithm parameters (unknown names raise :class:`ParameterError`).
 
     Returns
     -------
     Result
+        ``status``: 0 the iterations are done, 1 the FE budget is used up, 2 the
+        time limit passed, 3 the callback stopped the run; ``success`` is True for
+        0 and 1 (with a finite value).
 
     Examples
     --------
@@ -118,6 +142,13 @@ def minimize(
     (50, 2040)
     """
     problem = make_problem(fun_or_problem, bounds, vectorized=vectorized)
+    if isinstance(x0, str):  # an optimizer's own "x0" parameter (cmaes: "random" / "center")
+        params["x0"], x0 = x0, None
+    if time_limit is not None:
+        if isinstance(time_limit, bool) or not isinstance(time_limit, (int, float, np.integer, np.floating)) \
+                or not time_limit > 0 or not np.isfinite(time_limit):
+            raise BudgetError(f"time_limit must be a positive number of seconds, got {time_limit!r}")
+        time_limit = float(time_limit)
     cls: type[Optimizer] = get_optimizer(algorithm)
     p = cls.validate_params(params)
     max_iter = _check_budget("max_iter", max_iter)
@@ -130,13 +161,16 @@ def minimize(
     else:
         T = max_iter
     opt_rng, noise_rng, seed = split_rng(rng)
-    opt = cls(problem, max_iter=T, rng=opt_rng, **p)
+    kw = dict(p)
+    if x0 is not None:  # a point (cmaes's own string "x0" parameter then keeps its default)
+        kw["x0"] = x0
+    opt = cls(problem, max_iter=T, rng=opt_rng, **kw)
     ev = Evaluator(problem, max_evals, nan_policy=nan_policy, rng=noise_rng)
 
     nits: list[int] = []
     fes: list[int] = []
     bests: list[float] = []
-    message = ""
+    status = STATUS_ITERATIONS
     t0 = time.perf_counter()
     while True:
         X = opt.ask()
@@ -147,25 +181,32 @@ def minimize(
             fes.append(ev.nfev)
             bests.append(ev.best_f)
             if event == "iteration" and callback is not None:
-                stop = callback({"nit": opt.t, "nfev": ev.nfev, "best_f": ev.best_f,
-                                 "best_x": ev.best_x.copy()})
+                try:
+                    stop = callback({"nit": opt.t, "nfev": ev.nfev, "best_f": ev.best_f,
+                                     "best_x": ev.best_x.copy()})
+                except StopIteration:
+                    stop = True
                 if stop:
-                    message = "stopped by callback"
+                    status = STATUS_CALLBACK
                     break
         if ev.exhausted:
-            message = "max_evals reached"
-            if event is None:  # stopped inside an iteration: record the partial one
-                nits.append(opt.t + 1)
-                fes.append(ev.nfev)
-                bests.append(ev.best_f)
+            status = STATUS_BUDGET
+        elif event == "iteration" and opt.t >= T:
+            status = STATUS_ITERATIONS
             break
-        if event == "iteration" and opt.t >= T:
-            message = "max_iter reached"
-            break
+        elif time_limit is not None and time.perf_counter() - t0 >= time_limit:
+            status = STATUS_TIME_LIMIT
+        else:
+            continue
+        if event is None:  # stopped inside an iteration: record the partial one
+            nits.append(opt.t + 1)
+            fes.append(ev.nfev)
+            bests.append(ev.best_f)
+        break
     elapsed = time.perf_counter() - t0
     history = History(np.asarray(nits, dtype=np.int64), np.asarray(fes, dtype=np.int64),
                       np.asarray(bests, dtype=float))
     return Result(
-        x=ev.best_x, fun=ev.best_f, nfev=ev.nfev, nit=opt.t, time_s=elapsed, message=message,
-        algorithm=cls.name, params=dict(p), seed=seed, history=history, problem=problem.name,
+        x=ev.best_x, fun=ev.best_f, nfev=ev.nfev, nit=opt.t, time_s=elapsed, message=STATUS_MESSAGES[status],
+        algorithm=cls.name, params=dict(p), seed=seed, history=history, problem=problem.name, status=status,
     )

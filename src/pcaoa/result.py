@@ -12,7 +12,21 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-__all__ = ["History", "Result"]
+__all__ = ["History", "Result", "STATUS_ITERATIONS", "STATUS_BUDGET", "STATUS_TIME_LIMIT", "STATUS_CALLBACK",
+           "STATUS_MESSAGES"]
+
+#: ``Result.status`` codes: why a run stopped
+STATUS_ITERATIONS = 0  #: the ``max_iter`` iterations are done
+STATUS_BUDGET = 1  #: the ``max_evals`` budget is used up
+STATUS_TIME_LIMIT = 2  #: the ``time_limit`` passed
+STATUS_CALLBACK = 3  #: the callback returned True or raised ``StopIteration``
+#: the ``Result.message`` of each status
+STATUS_MESSAGES: dict[int, str] = {
+    STATUS_ITERATIONS: "max_iter reached",
+    STATUS_BUDGET: "max_evals reached",
+    STATUS_TIME_LIMIT: "time limit reached",
+    STATUS_CALLBACK: "stopped by callback",
+}
 
 
 @dataclass
@@ -78,7 +92,7 @@ class Result:
     time_s : float
         Wall time of the run in seconds.
     message : str
-        Why the run stopped (``"max_iter reached"``, ``"max_evals reached"``, ...).
+        Why the run stopped, in words (:data:`STATUS_MESSAGES`).
     algorithm : str
         Registered name of the optimizer.
     params : dict
@@ -90,6 +104,10 @@ class Result:
         Best-so-far value per iteration with the FE count at each.
     problem : str
         Name of the problem.
+    status : int
+        Why the run stopped: ``0`` the ``max_iter`` iterations are done, ``1`` the
+        ``max_evals`` budget is used up, ``2`` the ``time_limit`` passed, ``3`` the
+        callback asked to stop (returned True or raised ``StopIteration``).
     """
 
     x: NDArray[np.float64]
@@ -103,11 +121,17 @@ class Result:
     seed: int | None
     history: History
     problem: str = ""
+    status: int = STATUS_ITERATIONS
 
     @property
     def success(self) -> bool:
-        """True when a finite objective value was found."""
-        return bool(np.isfinite(self.fun))
+        """True when the run used its whole budget (status 0 or 1) and found a finite value.
+
+        A run cut short by the time limit or the callback is not a success (as in
+        scipy, where a callback's ``StopIteration`` gives ``success=False``); its
+        ``x`` and ``fun`` are still the best point evaluated.
+        """
+        return self.status in (STATUS_ITERATIONS, STATUS_BUDGET) and bool(np.isfinite(self.fun))
 
     def to_dict(self) -> dict[str, Any]:
         """A JSON-friendly dict of every field."""
@@ -120,6 +144,8 @@ class Result:
             "nit": int(self.nit),
             "time_s": float(self.time_s),
             "message": self.message,
+            "status": int(self.status),
+            "success": self.success,
             "params": _jsonable(self.params),
             "seed": self.seed,
             "history": self.history.to_dict(),
@@ -131,7 +157,7 @@ class Result:
     def __repr__(self) -> str:
         return (
             f"Result(algorithm={self.algorithm!r}, fun={self.fun:.6g}, nfev={self.nfev}, "
-            f"nit={self.nit}, time_s={self.time_s:.3g}, message={self.message!r})"
+            f"nit={self.nit}, time_s={self.time_s:.3g}, status={self.status}, message={self.message!r})"
         )
 
 

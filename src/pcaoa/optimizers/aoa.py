@@ -107,7 +107,7 @@ class AOA(PopulationOptimizer):
         return resolve_phase_rule(self.p)
 
     def _initialize(self) -> Step:
-        self.X = self.uniform(self.p["pop_size"])
+        self.X = self.initial_population(self.p["pop_size"])
         self.f = (yield self.X).copy()
         i = int(np.argmin(self.f))
         self.best_x, self.best_f = self.X[i].copy(), float(self.f[i])

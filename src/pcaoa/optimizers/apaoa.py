@@ -178,7 +178,7 @@ class APAOA(PopulationOptimizer):
 
     def _initialize(self) -> Step:
         G, n = self.p["groups"], self.n_group
-        self.X = self.uniform(G * n).reshape(G, n, self.dim)
+        self.X = self.initial_population(G * n).reshape(G, n, self.dim)
         self.f = np.asarray((yield self.X.reshape(G * n, self.dim)), dtype=float).reshape(G, n).copy()
         self._update_bests()
 

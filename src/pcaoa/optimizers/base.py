@@ -24,13 +24,45 @@ from typing import Any, ClassVar, Literal
 import numpy as np
 from numpy.typing import NDArray
 
-from ..errors import ParameterError, ShapeError
+from ..errors import BoundsError, ParameterError, PcaoaError, ShapeError
 from ..problem import Problem
 from .params import Bool, Choice, Float, Int, Param
 
-__all__ = ["Optimizer", "PopulationOptimizer", "Param", "Int", "Float", "Choice", "Bool", "Step", "as_generator"]
+__all__ = ["Optimizer", "PopulationOptimizer", "Param", "Int", "Float", "Choice", "Bool", "Step", "as_generator",
+           "AskTellError", "check_x0"]
 
 Step = Generator[NDArray[np.float64], NDArray[np.float64], None]
+
+
+class AskTellError(PcaoaError, RuntimeError):
+    """``ask``/``tell`` used out of order: ``tell`` without a pending ``ask``, or an
+    ``ask`` after the last of the ``max_iter`` iterations (see :meth:`Optimizer.stop`)."""
+
+
+def check_x0(x0: Any, problem: Problem) -> NDArray[np.float64] | None:
+    """``x0`` as a float vector of the problem's dimension inside its box (or None).
+
+    Raises
+    ------
+    ShapeError, BoundsError
+        If it has another shape, non-finite values, or a coordinate outside the box.
+    """
+    if x0 is None:
+        return None
+    try:
+        x = np.array(x0, dtype=float)
+    except (TypeError, ValueError):
+        raise ShapeError(f"x0 must be a vector of {problem.dim} numbers, got {x0!r}") from None
+    if x.shape != (problem.dim,):
+        raise ShapeError(f"x0 must have shape ({problem.dim},) like the bounds, got {x.shape}")
+    if not np.all(np.isfinite(x)):
+        raise BoundsError("x0 must be finite")
+    out = np.flatnonzero((x < problem.lower) | (x > problem.upper))
+    if out.size:
+        j = int(out[0])
+        raise BoundsError(f"x0[{j}] = {x[j]} lies outside the bounds [{problem.lower[j]}, {problem.upper[j]}]; "
+                          "clip x0 to the box or widen the bounds")
+    return x
 Event = Literal["init", "iteration"] | None
 
 
@@ -60,6 +92,12 @@ class Optimizer:
         Number of iterations ``T`` that drives the schedules (SPEC §1).
     rng
         Seed or generator; the optimizer draws every random number from it.
+    x0
+        An optional starting point inside the box; how it is used is the class's
+        :attr:`x0_use` (the first member of the initial population, the mean of a
+        compact model, or a search distribution's centre). A string is taken as
+        the ``x0`` parameter of optimizers that declare one (``cmaes``'s
+        ``"random"``/``"center"``).
     **params
         Algorithm parameters, validated against :attr:`params`.
 
@@ -81,6 +119,8 @@ class Optimizer:
     default_max_iter: ClassVar[int] = 500
     #: variant name -> ``"module:Class"`` of a subclass implementing it (lazy import)
     variant_impls: ClassVar[dict[str, str]] = {}
+    #: how a starting point ``x0`` is used (shown in the docs of each optimizer)
+    x0_use: ClassVar[str] = "x0 is the first member of the initial population (evaluated first)"
 
     def __new__(cls, *args: Any, **kwargs: Any) -> Optimizer:
         # ``variant="authors"`` selects the faithful port of the authors' code, kept
@@ -107,8 +147,11 @@ class Optimizer:
         *,
         max_iter: int = 500,
         rng: int | np.random.Generator | None = None,
+        x0: Any = None,
         **params: Any,
     ) -> None:
+        if isinstance(x0, str):  # an optimizer's own "x0" parameter (cmaes: "random" / "center")
+            params["x0"], x0 = x0, None
         self.problem = problem
         self.dim = problem.dim
         self.lower = np.asarray(problem.lower, dtype=float)
@@ -116,6 +159,7 @@ class Optimizer:
         self.max_iter = int(max_iter)
         self.rng = as_generator(rng)
         self.p: dict[str, Any] = self.validate_params(params)
+        self.x0 = check_x0(x0, problem)
         self.t = 0
         self._initialized = False
         self._gen: Step | None = None
@@ -188,12 +232,32 @@ class Optimizer:
         return total
 
     # ------------------------------------------------------------ public API
+    def stop(self) -> dict[str, Any]:
+        """Why the optimizer has finished, as pycma's ``stop()``: an empty dict while it runs.
+
+        ``{"max_iter": T}`` once the ``T`` iterations that drive its schedules are done
+        (then :meth:`ask` raises :class:`AskTellError`). FE budgets, time limits and
+        callbacks are the business of :func:`pcaoa.minimize` (see ``Result.status``).
+        """
+        return {"max_iter": self.max_iter} if self._initialized and self.t >= self.max_iter else {}
+
     def ask(self) -> NDArray[np.float64]:
-        """The next batch to evaluate, shape ``(n, d)``."""
+        """The next batch to evaluate, shape ``(n, d)``.
+
+        Raises
+        ------
+        AskTellError
+            After the last iteration: the schedules (MOA, MOP, inertia ...) are
+            defined for ``t = 1..max_iter`` only.
+        """
         while self._pending is None:
             if self._gen is None:
                 if not self._initialized:
                     self._gen, self._phase = self._initialize(), "init"
+                elif self.t >= self.max_iter:
+                    raise AskTellError(
+                        f"{self.name}: all {self.max_iter} iterations are done (stop() = {self.stop()}); "
+                        "create a new optimizer with a larger max_iter to continue")
                 else:
                     self._gen, self._phase = self._iterate(self.t + 1), "iteration"
             try:
@@ -211,7 +275,7 @@ class Optimizer:
             Which phase this call completed, if any.
         """
         if self._pending is None or self._gen is None:
-            raise RuntimeError("tell() called without a pending ask()")
+            raise AskTellError("tell() called without a pending ask(): call ask() first and tell() its batch")
         if X is not self._pending and (np.shape(X) != self._pending.shape
                                        or not np.array_equal(X, self._pending)):
             raise ShapeError("tell() must receive the batch returned by the last ask()")
@@ -238,6 +302,13 @@ class Optimizer:
     def uniform(self, n: int) -> NDArray[np.float64]:
         """``n`` points drawn uniformly in the box."""
         return self.lower + self.rng.random((n, self.dim)) * (self.upper - self.lower)
+
+    def initial_population(self, n: int) -> NDArray[np.float64]:
+        """:meth:`uniform` with ``x0``, if given, as its first row (the same draws either way)."""
+        X = self.uniform(n)
+        if self.x0 is not None:
+            X[0] = self.x0
+        return X
 
     def clip(self, X: NDArray[np.float64]) -> NDArray[np.float64]:
         """Clip candidates to the box (``minimum(maximum())``: a third cheaper than ``np.clip``)."""

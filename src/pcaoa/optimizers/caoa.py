@@ -73,6 +73,7 @@ class CAOA(Optimizer):
     description: ClassVar[str] = "compact AOA: one perturbation vector and one elite, 2 FEs per iteration"
     reference: ClassVar[str] = "Wang et al., Neural Comput. Appl. (2023), Algorithm 1"
     params: ClassVar[dict[str, Param]] = {**COMPACT_PARAMS, **AOA_PARAMS, "variant": COMPACT_VARIANT}
+    x0_use: ClassVar[str] = "x0 is the mean of the PV (in [-1, 1] space) and the initial elite (evaluated first)"
     variant_impls: ClassVar[dict[str, str]] = {"authors": "pcaoa.optimizers.authors.caoa:CAOAAuthors"}
 
     @classmethod
@@ -93,12 +94,14 @@ class CAOA(Optimizer):
 
     def _setup(self) -> None:
         self.m, self.s = init_pv((self.dim,), self.p["lam"])  # Eq. (9)
+        if self.x0 is not None:  # the PV is centred on x0
+            self.m[:] = to_unit(self.x0, self.lower, self.upper)
 
     def _sample(self) -> np.ndarray:
         return to_box(sample_pv(self.m, self.s, self.rng.random(self.dim)), self.lower, self.upper)
 
     def _initialize(self) -> Step:
-        self.elite = self._sample()
+        self.elite = self._sample() if self.x0 is None else self.x0.copy()
         self.elite_f = float((yield self.elite[None, :])[0])
 
     def _iterate(self, t: int) -> Step:

@@ -58,7 +58,8 @@ class CMAES(Optimizer):
         Initial step size in unit-cube coordinates (0.3 of every box width).
     x0 : {"random", "center"}, default "random"
         Initial mean: uniform in the box (drawn from the run's generator) or the
-        box centre.
+        box centre. A point given as ``minimize(..., x0=array)`` is the initial
+        mean instead.
 
     Notes
     -----
@@ -79,6 +80,8 @@ class CMAES(Optimizer):
     name: ClassVar[str] = "cmaes"
     description: ClassVar[str] = "CMA-ES via the cma package (optional extra: pip install pcaoa[baselines])"
     reference: ClassVar[str] = "Hansen, arXiv:1604.00772 (2016); pycma"
+    x0_use: ClassVar[str] = ("a point x0 is the initial mean of the search distribution (not evaluated by "
+                             "itself); the x0 parameter's 'random'/'center' apply when no point is given")
     params: ClassVar[dict[str, Param]] = {
         "popsize": OptionalInt(None, "offspring per iteration; None = 4 + floor(3 ln d)", low=2),
         "sigma0": Float(0.3, "initial step size as a fraction of the box width", low=0.0, low_open=True),
@@ -97,7 +100,10 @@ class CMAES(Optimizer):
     def _setup(self) -> None:
         cma = _import_cma()
         self.popsize = self._popsize(self.dim, self.p)
-        x0 = self.rng.random(self.dim) if self.p["x0"] == "random" else np.full(self.dim, 0.5)
+        if self.x0 is not None:  # minimize(x0=...): the initial mean, in the unit cube
+            x0 = (self.x0 - self.lower) / (self.upper - self.lower)
+        else:
+            x0 = self.rng.random(self.dim) if self.p["x0"] == "random" else np.full(self.dim, 0.5)
         rng = self.rng
         inf = float("inf")
         opts = {
@@ -122,6 +128,10 @@ class CMAES(Optimizer):
         if not finite.all():
             f = np.where(finite, f, f[finite].max() if finite.any() else 1.0)
         self.es.tell(U, f.tolist())
+
+    def stop(self) -> dict[str, Any]:
+        """:meth:`Optimizer.stop` and pycma's own reasons (its tolerances are off: see Notes)."""
+        return {**dict(self.es.stop()), **super().stop()}
 
 
 def _load_cmaes() -> type[Optimizer]:

@@ -184,6 +184,8 @@ class ParallelCompact(Optimizer):
     """
 
     params: ClassVar[dict[str, Param]] = {**PARALLEL_PARAMS, **COMPACT_PARAMS}
+    x0_use: ClassVar[str] = ("x0 is the mean of every module's PV (in [-1, 1] space) and module 0's "
+                             "initial elite (evaluated in the first batch)")
 
     @classmethod
     def initial_evals(cls, dim: int, p: dict[str, Any]) -> int:
@@ -200,6 +202,8 @@ class ParallelCompact(Optimizer):
                       (("lower", self.lower), ("upper", self.upper), ("half", self._half), ("mid", self._mid))}
         self.best_x: NDArray[np.float64] | None = None
         self.best_f = np.inf
+        if self.x0 is not None:  # every module's PV is centred on x0
+            self.m[:] = self._unit(self.x0)
 
     def _box(self, U: NDArray[np.float64]) -> NDArray[np.float64]:
         """Eq. (15) with the cached half-width and centre (the values of :func:`to_box`)."""
@@ -226,6 +230,8 @@ class ParallelCompact(Optimizer):
 
     def _initialize(self) -> Step:
         self.elite = self._box(sample_pv(self.m, self.s, self.rng.random((self.G, self.dim))))  # Eq. (14)-(15)
+        if self.x0 is not None:
+            self.elite[0] = self.x0  # module 0 starts from x0 (evaluated in the first batch)
         self.elite_f = np.asarray((yield self.elite), dtype=float).copy()
         self._update_global()
 

@@ -143,6 +143,8 @@ class DE(Optimizer):
             self.U = np.take_along_axis(samples, order, axis=0)
         else:
             self.U = self.rng.random((n, d))
+        if self.x0 is not None:  # the first member, in the unit cube (its image is x0 up to rounding)
+            self.U[0] = (self.x0 - self.lower) / (self.upper - self.lower)
         self.f = np.asarray((yield self._box(self.U)), dtype=float).copy()
 
     def _iterate(self, t: int) -> Step:

@@ -138,7 +138,7 @@ class MVO(PopulationOptimizer):
             raise ParameterError(f"wep_min ({p['wep_min']}) must not exceed wep_max ({p['wep_max']})")
 
     def _initialize(self) -> Step:
-        self.X = self.uniform(self.p["pop_size"])
+        self.X = self.initial_population(self.p["pop_size"])
         self.f = np.asarray((yield self.X), dtype=float).copy()
         i = int(np.argmin(self.f))
         self.best_x, self.best_f = self.X[i].copy(), float(self.f[i])

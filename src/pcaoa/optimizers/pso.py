@@ -91,7 +91,7 @@ class PSO(PopulationOptimizer):
 
     def _initialize(self) -> Step:
         n = self.p["pop_size"]
-        self.X = self.uniform(n)
+        self.X = self.initial_population(n)
         self.V = np.zeros_like(self.X)
         f = np.asarray((yield self.X), dtype=float)
         self.pbest_x, self.pbest_f = self.X.copy(), f.copy()

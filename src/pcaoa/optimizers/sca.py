@@ -110,7 +110,7 @@ class SCA(PopulationOptimizer):
     }
 
     def _initialize(self) -> Step:
-        self.X = self.uniform(self.p["pop_size"])
+        self.X = self.initial_population(self.p["pop_size"])
         f = yield self.X
         i = int(np.argmin(f))
         self.best_x, self.best_f = self.X[i].copy(), float(f[i])

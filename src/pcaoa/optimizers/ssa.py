@@ -110,7 +110,7 @@ class SSA(PopulationOptimizer):
         self.W = follower_weights(n - self.n_leaders)  # the last leader seeds the chain
 
     def _initialize(self) -> Step:
-        self.X = self.uniform(self.p["pop_size"])
+        self.X = self.initial_population(self.p["pop_size"])
         f = yield self.X
         i = int(np.argmin(f))
         self.food_x, self.food_f = self.X[i].copy(), float(f[i])

@@ -94,7 +94,7 @@ class AOAAuthors(AOA):
     def _initialize(self) -> Step:
         # X=initialization(N,Dim,UB,LB): uniform in the box; the MATLAB evaluates the
         # rows one by one, but nothing moves in between, so one batch is the same.
-        self.X = self.uniform(self.p["pop_size"])
+        self.X = self.initial_population(self.p["pop_size"])
         self.f = np.asarray((yield self.X), dtype=float).copy()
         i = int(np.argmin(self.f))  # `Ffun(i) < Best_FF`, strict: the first minimum wins, as argmin
         self.best_x, self.best_f = self.X[i].copy(), float(self.f[i])

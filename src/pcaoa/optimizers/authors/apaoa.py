@@ -103,7 +103,7 @@ class APAOAAuthors(APAOA):
 
     def _initialize(self) -> Step:
         G, n = self.p["groups"], self.n_group
-        self.X = self.uniform(G * n).reshape(G, n, self.dim)  # initialization(sizepop,...) per group
+        self.X = self.initial_population(G * n).reshape(G, n, self.dim)  # initialization(sizepop,...) per group
         self.f = np.asarray((yield self.X.reshape(G * n, self.dim)), dtype=float).reshape(G, n).copy()
         k = np.argmin(self.f, axis=1)
         self.gbest_x, self.gbest_f = self.X[np.arange(G), k].copy(), self.f[np.arange(G), k].copy()

@@ -104,7 +104,7 @@ class CAOAAuthors(CAOA):
     def _initialize(self) -> Step:
         # QUIRK: the mis-mapped sample lies in [LB-(UB-LB)/2, LB+(UB-LB)/2]; the MATLAB
         # evaluates it as is (outside the box); we clip it to the box (SPEC §1).
-        self.elite = self.clip(self._misplaced_sample())
+        self.elite = self.clip(self._misplaced_sample()) if self.x0 is None else self.x0.copy()
         self.elite_f = float((yield self.elite[None, :])[0])
 
     def _iterate(self, t: int) -> Step:

@@ -137,6 +137,8 @@ class PCAOAAuthors(PCAOA):
 
     def _initialize(self) -> Step:
         self.elite = self._sample()  # one PV sample per group, evaluated (the groups do not interact)
+        if self.x0 is not None:
+            self.elite[0] = self.x0  # x0 (not in the MATLAB): group 1's first elite
         self.elite_f = np.asarray((yield self.elite), dtype=float).copy()
 
     def _iterate(self, t: int) -> Step:
