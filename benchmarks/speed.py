@@ -12,6 +12,11 @@ virtual environment (``.bench-venv``, created on first use, git-ignored) so that
 pinned dependencies never touch the project's environment; it is timed by a child
 process that this script starts, right after ours, on the same machine.
 
+Each run is timed twice: wall clock (``perf_counter``) and the process's CPU time
+(``process_time``). On a shared, loaded machine the wall time is inflated by waiting
+for a core; the CPU time is not (much), so the speed-ups are taken from CPU times and
+the load average (``os.getloadavg``) is printed with the table.
+
 The compact optimizers' state size (bytes of NumPy state) is printed for several
 dimensions to show that it grows as O(d) and does not depend on a population.
 """
@@ -20,6 +25,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import statistics
 import subprocess
 import sys
@@ -44,7 +50,7 @@ PEERS = {
     "pso": ("PSO", "OriginalPSO", {"c1": 2.0, "c2": 2.0, "w": 0.9}, {"w": 0.9}),
     "ssa": ("SSO", "OriginalSSO", {}, {}),  # mealpy's salp swarm is SSO; its SSA is another algorithm
 }
-OURS_ONLY = ["caoa", "pcaoa"]
+OURS_ONLY = ["caoa", "pcaoa", "pcaoa:elitist"]
 
 CHILD = r"""
 import json, sys, time, statistics
@@ -55,16 +61,17 @@ out = {}
 for name, (mod, cls, kw, _) in spec["peers"].items():
     import mealpy
     Alg = getattr(getattr(mealpy, mod), cls)
-    times = []
+    times, cpu = [], []
     for seed in range(spec["runs"]):
         prob = {"obj_func": lambda x: float(np.sum(x * x)),
                 "bounds": FloatVar(lb=(-100.0,) * spec["dim"], ub=(100.0,) * spec["dim"]),
                 "minmax": "min", "log_to": None}
         alg = Alg(epoch=spec["iter"], pop_size=spec["pop"], **kw)
-        t0 = time.perf_counter()
+        t0, c0 = time.perf_counter(), time.process_time()
         alg.solve(prob, seed=seed)
         times.append(time.perf_counter() - t0)
-    out[name] = {"median_s": statistics.median(times), "times": times}
+        cpu.append(time.process_time() - c0)
+    out[name] = {"median_s": statistics.median(times), "median_cpu_s": statistics.median(cpu), "times": times}
 print(json.dumps(out))
 """
 
@@ -85,18 +92,23 @@ def time_ours(names: list[str], runs: int) -> dict[str, dict]:
         return np.sum(X * X, axis=1)
 
     out = {}
-    for name in names:
+    for label in names:
+        name, _, variant = label.partition(":")
         if name not in pcaoa.list_optimizers():
             continue
-        params = PEERS[name][3] if name in PEERS else {}
+        params = dict(PEERS[name][3]) if name in PEERS else {}
+        if variant:
+            params["variant"] = variant
         pcaoa.minimize(sphere, [(-100, 100)] * DIM, algorithm=name, max_iter=5, rng=0, **params)  # warm-up
-        times, fes = [], 0
+        times, cpu, fes = [], [], 0
         for seed in range(runs):
-            t0 = time.perf_counter()
+            t0, c0 = time.perf_counter(), time.process_time()
             res = pcaoa.minimize(sphere, [(-100, 100)] * DIM, algorithm=name, max_iter=ITER, rng=seed, **params)
             times.append(time.perf_counter() - t0)
+            cpu.append(time.process_time() - c0)
             fes = res.nfev
-        out[name] = {"median_s": statistics.median(times), "times": times, "nfev": fes}
+        out[label] = {"median_s": statistics.median(times), "median_cpu_s": statistics.median(cpu),
+                      "times": times, "nfev": fes}
     return out
 
 
@@ -115,24 +127,31 @@ def state_sizes() -> list[tuple[str, int, int]]:
     return rows
 
 
-def render(ours: dict, peers: dict, sizes: list, runs: int) -> str:
+def render(ours: dict, peers: dict, sizes: list, runs: int, load: tuple[float, float]) -> str:
     lines = [
-        f"Per-run wall time, 30-D sphere, {ITER} iterations, population 40, median of {runs} runs, "
+        f"Per-run time, 30-D sphere, {ITER} iterations, population 40, median of {runs} runs, "
         "measured by `python benchmarks/speed.py` in one invocation (mealpy 3.0.3 in its own venv, timed by a "
         "child process right after ours). Equal settings; where mealpy refuses a value both sides run the "
         "nearest one it accepts (AOA moa_max 0.999, PSO w 0.9). mealpy calls the objective once per "
-        "solution (its design); ours evaluates a batch per iteration.",
+        "solution (its design); ours evaluates a batch per iteration. Wall = `perf_counter`, CPU = "
+        f"`process_time` of the process; 1-min load average {load[0]:.1f} at the start, {load[1]:.1f} at the end "
+        "(2 cores): wall times are inflated by the load, the speed-ups use CPU times.",
         "",
-        "| algorithm | pcaoa (s) | FEs | mealpy class | mealpy (s) | speed-up |",
-        "|---|---:|---:|---|---:|---:|",
+        "| algorithm | pcaoa wall (s) | pcaoa CPU (s) | FEs | mealpy class | mealpy wall (s) | mealpy CPU (s) "
+        "| speed-up (CPU) |",
+        "|---|---:|---:|---:|---|---:|---:|---:|",
     ]
     for name, r in ours.items():
         if name in PEERS and name in peers:
-            m = peers[name]["median_s"]
-            lines.append(f"| {name} | {r['median_s']:.4f} | {r['nfev']} | {PEERS[name][1]} | {m:.3f} | "
-                         f"{m / r['median_s']:.0f}x |")
+            m = peers[name]
+            lines.append(f"| {name} | {r['median_s']:.4f} | {r['median_cpu_s']:.4f} | {r['nfev']} | "
+                         f"{PEERS[name][1]} | {m['median_s']:.3f} | {m['median_cpu_s']:.3f} | "
+                         f"{m['median_cpu_s'] / r['median_cpu_s']:.0f}x |")
         else:
-            lines.append(f"| {name} | {r['median_s']:.4f} | {r['nfev']} | - | - | - |")
+            lines.append(f"| {name} | {r['median_s']:.4f} | {r['median_cpu_s']:.4f} | {r['nfev']} | - | - | - | - |")
+    if "pcaoa" in ours and "aoa" in ours:
+        ratio = ours["pcaoa"]["median_cpu_s"] / ours["aoa"]["median_cpu_s"]
+        lines += ["", f"PCAOA / AOA per-run CPU time in this invocation: {ratio:.2f}."]
     lines += ["", "State held by the optimizer after initialisation (bytes of NumPy arrays):", "",
               "| algorithm | d = 10 | d = 100 | d = 1000 |", "|---|---:|---:|---:|"]
     by = {}
@@ -162,6 +181,7 @@ def main() -> None:
     ap.add_argument("--no-mealpy", action="store_true", help="time pcaoa only")
     args = ap.parse_args()
     names = list(PEERS) + OURS_ONLY
+    load0 = os.getloadavg()[0]
     ours = time_ours(names, args.runs)
     peers = {}
     if not args.no_mealpy:
@@ -172,7 +192,7 @@ def main() -> None:
         if out.returncode != 0:
             sys.exit(f"mealpy child failed:\n{out.stderr}")
         peers = json.loads(out.stdout.strip().splitlines()[-1])
-    text = render(ours, peers, state_sizes(), args.runs)
+    text = render(ours, peers, state_sizes(), args.runs, (load0, os.getloadavg()[0]))
     print(text)
     if args.write:
         write_section(text)

@@ -198,8 +198,8 @@ class ParallelCompact(Optimizer):
         # the same vectors repeated to the modules' (G, d) shape: ufuncs on equal shapes skip
         # broadcasting, about half the cost of a call on 4 x 30 arrays
         self._shape = (self.G, self.dim)
-        self._full = {k: np.tile(v, (self.G, 1)) for k, v in
-                      (("lower", self.lower), ("upper", self.upper), ("half", self._half), ("mid", self._mid))}
+        self._lower_g, self._upper_g, self._half_g, self._mid_g = (
+            np.tile(v, (self.G, 1)) for v in (self.lower, self.upper, self._half, self._mid))
         self.best_x: NDArray[np.float64] | None = None
         self.best_f = np.inf
         if self.x0 is not None:  # every module's PV is centred on x0
@@ -208,19 +208,19 @@ class ParallelCompact(Optimizer):
     def _box(self, U: NDArray[np.float64]) -> NDArray[np.float64]:
         """Eq. (15) with the cached half-width and centre (the values of :func:`to_box`)."""
         if U.shape == self._shape:
-            return U * self._full["half"] + self._full["mid"]  # Eq. (15)
+            return U * self._half_g + self._mid_g  # Eq. (15)
         return U * self._half + self._mid  # Eq. (15)
 
     def _unit(self, X: NDArray[np.float64]) -> NDArray[np.float64]:
         """Inverse of Eq. (15) (the values of :func:`to_unit`)."""
         if X.shape == self._shape:
-            return (X - self._full["mid"]) / self._full["half"]
+            return (X - self._mid_g) / self._half_g
         return (X - self._mid) / self._half
 
     def clip(self, X: NDArray[np.float64]) -> NDArray[np.float64]:
         """:meth:`Optimizer.clip`, with the bounds of the modules' shape at hand."""
         if X.shape == self._shape:
-            return np.minimum(np.maximum(X, self._full["lower"]), self._full["upper"])
+            return np.minimum(np.maximum(X, self._lower_g), self._upper_g)
         return super().clip(X)
 
     def _samples(self, m: NDArray[np.float64], s: NDArray[np.float64], k: int) -> NDArray[np.float64]:

@@ -115,14 +115,11 @@ class PCAOA(ParallelCompact):
     # ---------------------------------------------------------------- state
     def _setup(self) -> None:
         super()._setup()
-        p, T = self.p, self.max_iter
+        p = self.p
         self.K = p["n_p"] // self.G - 1
-        # kept for the loop: the operators' step (ub - lb) * mu + lb and the schedules of t = 1..T
+        # kept for the loop: the operators' step (ub - lb) * mu + lb at the modules' shape, n_p as a 0-d array
         self._step = np.tile((self.upper - self.lower) * p["mu"] + self.lower, (self.G, 1))
         self._n_p = np.array(float(p["n_p"]))
-        t = np.arange(1, T + 1)
-        self._moa = moa(t, T, p["moa_min"], p["moa_max"])  # Eq. (5), as moa(t) element by element
-        self._mop = mop(t, T, p["alpha"])  # Eq. (8)
 
     # ------------------------------------------------------------ iteration
     def _iterate(self, t: int) -> Step:
@@ -130,8 +127,9 @@ class PCAOA(ParallelCompact):
         # 1. one CAOA step per module, all modules in one batch: the PV samples' draws, then r1, r2, r3
         R = self.rng.random((4, G, self.dim))
         x1 = self._box(sample_pv(self.m, self.s, R[0]))  # Eq. (14)-(15)
-        x2 = self.clip(aoa_move(self.elite, self.lower, self.upper, self._moa[t - 1, ...], self._mop[t - 1, ...],
-                                R[1], R[2], R[3], phase_rule=self.phase_rule, step=self._step))  # Eq. (6)-(7)
+        moa_t, mop_t = moa(t, self.max_iter, p["moa_min"], p["moa_max"]), mop(t, self.max_iter, p["alpha"])
+        x2 = self.clip(aoa_move(self.elite, self.lower, self.upper, moa_t, mop_t, R[1], R[2], R[3],
+                                phase_rule=self.phase_rule, step=self._step))  # Eq. (5)-(8)
         f = yield np.concatenate([x1, x2])
         f1, f2 = f[:G], f[G:]
         first = (f1 <= f2)[:, None]
