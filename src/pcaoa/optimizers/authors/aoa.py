@@ -1,11 +1,11 @@
 """AOA as the published MATLAB runs it (``variant="authors"`` of :class:`~pcaoa.optimizers.aoa.AOA`).
 
 The reference is the original ``AOA.m`` of Abualigah et al. (2021), the loop that
-every AOA-family code of the PCAOA/APAOA authors copies. (``main.m`` of
-``wangweifeng-fight/PCAOA`` calls ``AOA(Solution_no, ...)`` with
-``Solution_no = 2*Dim`` but the repository ships no ``AOA.m``; the loop ported here is
-the original one, which ``wangweifeng-fight/APAOA/AOA.m`` also contains with the
-phase test flipped to ``r1 > MOA``.)
+every AOA-family code of the PCAOA/APAOA authors copies. ``wangweifeng-fight/PCAOA``
+ships that file unchanged: its ``AOA.m`` explores when ``r1<MOA`` (line 42, the
+scalar-bounds branch; line 62 for per-coordinate bounds), and its ``main.m`` calls
+``AOA(Solution_no, ...)`` with ``Solution_no = 2*Dim``. ``wangweifeng-fight/APAOA/AOA.m``
+contains the same loop with the phase test flipped to ``r1 > MOA``.
 
 What the MATLAB does, and this port reproduces:
 
@@ -18,15 +18,17 @@ What the MATLAB does, and this port reproduces:
   batch (40 batches per iteration);
 - greedy selection per individual, clipping to the box.
 
-Which test did the paper's AOA column use? The authors' own copy of this loop
-(``wangweifeng-fight/APAOA/AOA.m``) has ``r1 > MOA``, commented "the original
+Which test did the paper's AOA column use? The authors' copy of this loop in
+``wangweifeng-fight/APAOA/AOA.m`` has ``r1 > MOA``, commented "the original
 version is a less-than sign". With ``phase_rule="paper"`` this port reproduces
 Table 3 of the seed paper for AOA (30-D, 500 iterations: F1 mean 2.8e-6 vs 2.58e-6
 printed, F5 27.7 vs 27.8, F12 0.688 vs 0.692, F13 2.97 vs 2.95); with the original
-``r1 < MOA`` F1 reaches about 1e-49, nowhere near the paper's column. So the default
-of ``variant="authors"`` is the authors' test ``r1 > MOA``: the variant reproduces the
-code behind the paper's numbers. ``phase_rule="reference-code"`` runs the original
-Abualigah et al. loop.
+``r1 < MOA`` (the test of the ``AOA.m`` in the PCAOA repository) F1 reaches a median
+of about 1e-140 (10 seeds, 40 individuals; the mean, 4e-49, is one run in ten at
+4e-48; with ``main.m``'s ``2*Dim = 60`` individuals the median is about 1e-214),
+nowhere near the paper's column. So the default of ``variant="authors"`` is the test
+``r1 > MOA``: the variant reproduces the code behind the paper's numbers.
+``phase_rule="reference-code"`` runs the loop of the shipped ``AOA.m``.
 """
 
 from __future__ import annotations
