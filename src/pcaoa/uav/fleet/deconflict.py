@@ -19,7 +19,7 @@ Shifts accumulate, but no vertex ends up more than ``max_offset`` away from the 
 vertically or horizontally.
 
 Geometric moves are kept only if the vehicle's changed path is still proven feasible (the
-``feasible`` callback; :func:`~pcaoa.uav.fleet.own_proof.prove_path` in :func:`plan_fleet`). A
+``feasible`` callback; the proof of :func:`pcaoa.uav.constraints.certify` in ``plan_fleet``). A
 move search combines up to ``depth`` moves (beam search, ``beam`` partial combinations per level,
 each level attacking the earliest conflict left) and returns the cheapest conflict-free
 combination, else the one leaving the least conflicting time. The cost, with ``v`` the cruise
@@ -122,10 +122,28 @@ class _Ctx:
     base: list[Trajectory]
     depth: int = 3
     beam: int = 3
+    grid: np.ndarray | None = None
+    cache: dict[int, tuple[Trajectory, np.ndarray, np.ndarray]] = field(default_factory=dict)
+
+    def sampled(self, tr: Trajectory, t: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Positions and airborne mask of ``tr`` on the grid ``t`` (cached while ``tr`` is alive in the cache)."""
+        hit = self.cache.get(id(tr))
+        if hit is not None and hit[0] is tr:
+            return hit[1], hit[2]
+        P, up = tr.position(t), (t >= tr.t_dep) & (t <= tr.t_arr)
+        if len(self.cache) > 4096:
+            self.cache.clear()
+        self.cache[id(tr)] = (tr, P, up)
+        return P, up
 
 
 def _measure(trs: Sequence[Trajectory], i: int, ctx: _Ctx) -> tuple[float, list[Conflict]]:
-    cs = find_conflicts(trs, ctx.separation, margin=ctx.margin, only=i, dt=ctx.dt)
+    """Conflicting time of vehicle ``i`` and its conflicts, on the context's grid with cached positions."""
+    g = ctx.grid
+    if g is None or any(t.t_dep < g[0] or t.t_arr > g[-1] for t in trs):  # outside the cached grid
+        cs = find_conflicts(trs, ctx.separation, margin=ctx.margin, only=i, dt=ctx.dt)
+    else:
+        cs = find_conflicts(trs, ctx.separation, margin=ctx.margin, only=i, grid=g, sampled=ctx.sampled)
     return sum(c.t1 - c.t0 + ctx.dt for c in cs), cs
 
 
@@ -137,9 +155,13 @@ def _cost(tr: Trajectory, base: Trajectory, ctx: _Ctx) -> float:
     return (tr.length - base.length) + v * (0.2 * later + 0.5 * longer + 4.0 * over + 0.5 * tr.delay)
 
 
-def _candidates(i: int, tr: Trajectory, c: Conflict, ctx: _Ctx) -> list[tuple[str, Trajectory]]:
+def _candidates(i: int, tr: Trajectory, c: Conflict, ctx: _Ctx) -> list[tuple[str, Trajectory, bool]]:
+    """Moves of vehicle ``i`` against conflict ``c``: ``(name, trajectory, path changed)``.
+
+    A changed path still needs ``ctx.feasible`` (checked lazily, only for moves that may be chosen).
+    """
     sep, lim = ctx.separation, ctx.limits
-    out: list[tuple[str, Trajectory]] = []
+    out: list[tuple[str, Trajectory, bool]] = []
     s_a, s_b = float(tr.arc_at(np.array([c.t0]))[0]), float(tr.arc_at(np.array([c.t1]))[0])
     duration = c.t1 - c.t0 + 2 * sep / tr.cruise_speed
     # later arrival at the conflict: slow the segments before it
@@ -150,7 +172,8 @@ def _candidates(i: int, tr: Trajectory, c: Conflict, ctx: _Ctx) -> list[tuple[st
         for mult in (0.25, 0.5, 1.0, 2.0):
             f = t_before / (t_before + mult * duration)
             if f >= lim.min_speed_ratio - 1e-12:
-                out.append((f"slow x{f:.3f}", tr.with_slowdown(0, k, f, lim.min_speed_ratio * tr.cruise_speed)))
+                out.append((f"slow x{f:.3f}", tr.with_slowdown(0, k, f, lim.min_speed_ratio * tr.cruise_speed),
+                            False))
     max_off = 2.5 * sep if lim.max_offset is None else lim.max_offset
     ramp = RAMP * sep
     base = ctx.base[i]
@@ -165,19 +188,19 @@ def _candidates(i: int, tr: Trajectory, c: Conflict, ctx: _Ctx) -> list[tuple[st
             moved = cand.path - base.path
             too_far = (np.abs(moved[:, 2]).max() > max_off * (1 + 1e-9)
                        or np.hypot(moved[:, 0], moved[:, 1]).max() > max_off * (1 + 1e-9))
-            if not too_far and ctx.feasible(i, cand):
-                out.append((f"{name} {abs(hh):.3g}", cand))
+            if not too_far:
+                out.append((f"{name} {abs(hh):.3g}", cand, True))
     if tr is not base:  # undo: back to the single plan's path, or to cruise speed
         if not np.array_equal(tr.path, base.path):
             out.append(("path reset", Trajectory(tr.id, base.path, tr.speeds, tr.t_dep, tr.cruise_speed,
-                                                 tr.departure_s)))
+                                                 tr.departure_s), False))
         if (tr.speeds < tr.cruise_speed).any():
             out.append(("speed reset", Trajectory(tr.id, tr.path, np.full_like(tr.speeds, tr.cruise_speed), tr.t_dep,
-                                                  tr.cruise_speed, tr.departure_s)))
+                                                  tr.cruise_speed, tr.departure_s), False))
     for mult in (1.0, 2.0):
         d = mult * duration
         if lim.max_delay_s is None or tr.delay + d <= lim.max_delay_s + 1e-12:
-            out.append((f"delay {d:.3g}s", tr.with_delay(d)))
+            out.append((f"delay {d:.3g}s", tr.with_delay(d), False))
     return out
 
 
@@ -195,23 +218,36 @@ def _best_move(i: int, trs: list[Trajectory], c: Conflict, ctx: _Ctx, gi: int | 
     anyk: tuple[float, float, str, Trajectory] | None = None
     frontier: list[tuple[float, float, str, Trajectory, Conflict]] = [(math.inf, 0.0, "", trs[i], c)]
     view = list(trs)
+
+    def ok(e: tuple[Any, ...]) -> bool:
+        return not e[5] or ctx.feasible(gi, e[3])
+
     for _ in range(ctx.depth):
-        children: list[tuple[float, float, str, Trajectory, Conflict]] = []
+        level: list[tuple[float, float, str, Trajectory, list[Conflict], bool]] = []
         for _, _, names, tr, conflict in frontier:
-            for name, cand in _candidates(gi, tr, conflict, ctx):
+            for name, cand, check in _candidates(gi, tr, conflict, ctx):
                 view[i] = cand
                 bad, cs = _measure(view, i, ctx)
-                cost = _cost(cand, base, ctx)
-                label = f"{names} + {name}" if names else name
-                if anyk is None or (bad, cost) < anyk[:2]:
-                    anyk = (bad, cost, label, cand)
-                if not cs:
-                    if free is None or cost < free[1]:
-                        free = (0.0, cost, label, cand)
-                elif free is None or cost < free[1]:
-                    children.append((bad, cost, label, cand, cs[0]))
-        children.sort(key=lambda ch: (ch[0], ch[1]))
-        frontier = children[:ctx.beam]
+                level.append((bad, _cost(cand, base, ctx), f"{names} + {name}" if names else name, cand, cs, check))
+        level.sort(key=lambda e: (e[0], e[1]))
+        for e in sorted((e for e in level if not e[4]), key=lambda e: e[1]):  # cheapest conflict-free
+            if free is not None and e[1] >= free[1]:
+                break
+            if ok(e):
+                free = (0.0, e[1], e[2], e[3])
+                break
+        for e in level:  # fewest conflicts
+            if anyk is not None and (e[0], e[1]) >= anyk[:2]:
+                break
+            if ok(e):
+                anyk = (e[0], e[1], e[2], e[3])
+                break
+        frontier = []
+        for e in level:
+            if len(frontier) >= ctx.beam:
+                break
+            if e[4] and (free is None or e[1] < free[1]) and ok(e):
+                frontier.append((e[0], e[1], e[2], e[3], e[4][0]))
         if not frontier:
             break
     return free or anyk
@@ -344,6 +380,9 @@ def deconflict(
     ctx = _Ctx(float(separation), float(margin), limits, feasible or (lambda i, t: True),
                min(t.t_dep for t in base) + 1.25 * longest, max(t.t_arr for t in base),
                grid_step(base, separation, margin), base, depth, beam)
+    lo = min(t.t_dep for t in base)
+    hi = max(t.t_arr for t in base) + 2.0 * longest  # room for the later arrivals of the moves
+    ctx.grid = np.linspace(lo, hi, int(np.ceil((hi - lo) / ctx.dt)) + 2)
     if method == "none":
         return DeconflictionResult(base, "none", find_conflicts(base, separation, margin=margin, dt=ctx.dt))
     if method == "prioritized":

@@ -4,8 +4,8 @@
 flies each path at cruise speed from its earliest departure, resolves the conflicts by local
 changes (:mod:`~pcaoa.uav.fleet.deconflict`), then proves
 
-* every vehicle's own feasibility on the path it actually flies (the changed polyline),
-  :func:`~pcaoa.uav.fleet.own_proof.prove_path`, and
+* every vehicle's own feasibility on the polyline it actually flies (changed by deconfliction),
+  with the proof of SPEC §9.7 (:func:`pcaoa.uav.constraints.certify`, ``feasible`` = proven), and
 * the separation of every pair (:func:`~pcaoa.uav.fleet.separation.prove_separation`).
 
 The plan is ``feasible`` only if all of these hold.
@@ -22,9 +22,9 @@ from typing import Any
 import numpy as np
 
 from ...result import _jsonable
-from ..planner import Plan, plan
+from ..constraints import Certification, certify
+from ..planner import Plan, plan, scale_of
 from .deconflict import DeconflictionLimits, DeconflictionResult, deconflict
-from .own_proof import OwnProof, prove_path
 from .scenario import FleetScenario, load_fleet
 from .separation import SeparationProof, prove_separation
 from .trajectory import Trajectory
@@ -44,13 +44,13 @@ class VehiclePlan:
     trajectory: Trajectory
     single_length: float
     lb1: float | None
-    own: OwnProof
+    own: Certification
     moves: list[str]
 
     @property
     def proven(self) -> bool:
-        """The vehicle's own path is proven feasible (:func:`~pcaoa.uav.fleet.own_proof.prove_path`)."""
-        return self.own.proven
+        """The vehicle's own flown polyline is proven feasible (:func:`pcaoa.uav.constraints.certify`)."""
+        return bool(self.own.feasible)
 
     def to_dict(self) -> dict[str, Any]:
         tr = self.trajectory
@@ -200,21 +200,23 @@ def plan_fleet(
     t_plan = time.perf_counter() - t0
     base = [Trajectory.at_cruise(v.id, p.path, v.cruise_speed, v.departure_s) for v, p in zip(fl.vehicles, singles,
                                                                                             strict=True)]
-    cache: dict[tuple[int, bytes], OwnProof] = {}
+    cache: dict[tuple[int, bytes, float], Certification] = {}
+    scales = [scale_of(v.scenario) for v in fl.vehicles]
 
-    def cert(i: int, tr: Trajectory) -> OwnProof:
-        key = (i, tr.path.tobytes())
+    def cert(i: int, tr: Trajectory, spacing: float = 0.05) -> Certification:
+        """The proof of SPEC 9.7 of vehicle ``i``'s polyline (``spacing``: of its initial samples, x scale)."""
+        key = (i, tr.path.tobytes(), spacing)
         if key not in cache:
-            cache[key] = prove_path(fl.vehicles[i].scenario, tr.path)
+            cache[key] = certify(fl.vehicles[i].scenario, tr.path, spacing * scales[i])
         return cache[key]
 
     t1 = time.perf_counter()
     dec = deconflict(base, fl.separation, method=method, limits=lim, rng=seed,
-                     feasible=lambda i, tr: cert(i, tr).proven, **dict(options or {}))
+                     feasible=lambda i, tr: cert(i, tr, 0.5).feasible, **dict(options or {}))
     t_dec = time.perf_counter() - t1
     t2 = time.perf_counter()
     proof = prove_separation(dec.trajectories, fl.separation)
-    certs = [cert(i, tr) for i, tr in enumerate(dec.trajectories)]
+    certs = [cert(i, tr) for i, tr in enumerate(dec.trajectories)]  # the final proof at the plan's spacing
     t_proof = time.perf_counter() - t2
     t3 = time.perf_counter()
     lbs: list[float | None] = [None] * len(fl.vehicles)

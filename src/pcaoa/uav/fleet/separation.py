@@ -18,7 +18,7 @@ for any motion of the vehicles with those speeds between the samples.
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from typing import Any
 
@@ -220,26 +220,31 @@ def grid_step(trajectories: Sequence[Trajectory], separation: float, margin: flo
 
 
 def find_conflicts(trajectories: Sequence[Trajectory], separation: float, *, margin: float = 0.05,
-                   only: int | None = None, dt: float | None = None) -> list[Conflict]:
+                   only: int | None = None, dt: float | None = None, grid: FloatArray | None = None,
+                   sampled: Callable[[Trajectory, FloatArray], tuple[FloatArray, NDArray[np.bool_]]] | None = None
+                   ) -> list[Conflict]:
     """Runs of instants (on a grid of step :func:`grid_step`) where two airborne vehicles are closer than
     ``(1 + margin) x separation``. With ``only=i``, just the pairs involving vehicle ``i``.
 
     No conflict found means the separation is proven (the grid is fine enough for the Lipschitz bound).
+    ``grid`` (a uniform time grid covering every trajectory's flight) and ``sampled(trajectory, grid)``
+    (positions and airborne mask on it, e.g. cached) let a caller reuse the positions of trajectories
+    that do not change.
     """
     trs = list(trajectories)
-    dt = grid_step(trs, separation, margin) if dt is None else dt
-    lo, hi = min(tr.t_dep for tr in trs), max(tr.t_arr for tr in trs)
-    t = np.linspace(lo, hi, int(np.ceil((hi - lo) / dt)) + 2)
+    if grid is None:
+        dt = grid_step(trs, separation, margin) if dt is None else dt
+        lo, hi = min(tr.t_dep for tr in trs), max(tr.t_arr for tr in trs)
+        grid = np.linspace(lo, hi, int(np.ceil((hi - lo) / dt)) + 2)
+    t = grid
     thr = (1 + margin) * separation
     idx = range(len(trs)) if only is None else [only]
-    P: dict[int, FloatArray] = {}
-    up: dict[int, NDArray[np.bool_]] = {}
+    P: dict[int, tuple[FloatArray, NDArray[np.bool_]]] = {}
 
     def get(i: int) -> tuple[FloatArray, NDArray[np.bool_]]:
         if i not in P:
-            P[i] = trs[i].position(t)
-            up[i] = (t >= trs[i].t_dep) & (t <= trs[i].t_arr)
-        return P[i], up[i]
+            P[i] = sampled(trs[i], t) if sampled is not None else _sample(trs[i], t)
+        return P[i]
 
     out: list[Conflict] = []
     for i in idx:
@@ -247,18 +252,29 @@ def find_conflicts(trajectories: Sequence[Trajectory], separation: float, *, mar
         for j in range(len(trs)):
             if j == i or (only is None and j < i):
                 continue
-            pj, uj = get(j)
-            both = ui & uj
-            if not both.any():
+            tj = trs[j]
+            if tj.t_arr < trs[i].t_dep or tj.t_dep > trs[i].t_arr:
                 continue
-            d = np.linalg.norm(pi - pj, axis=1)
-            bad = both & (d < thr)
+            pj, uj = get(j)
+            k0 = int(np.searchsorted(t, max(trs[i].t_dep, tj.t_dep)))
+            k1 = int(np.searchsorted(t, min(trs[i].t_arr, tj.t_arr), side="right"))
+            if k1 <= k0:
+                continue
+            diff = pi[k0:k1] - pj[k0:k1]
+            d = np.sqrt(np.einsum("ij,ij->i", diff, diff))
+            bad = ui[k0:k1] & uj[k0:k1] & (d < thr)
             if not bad.any():
                 continue
             k = np.flatnonzero(bad)
+            d = np.concatenate([np.full(k0, np.inf), d])
+            k = k + k0
             splits = np.flatnonzero(np.diff(k) > 1)
             for run in np.split(k, splits + 1):
                 m = run[int(d[run].argmin())]
                 a, b = (i, j) if i < j else (j, i)
                 out.append(Conflict(a, b, float(t[run[0]]), float(t[run[-1]]), float(t[m]), float(d[m])))
     return sorted(out, key=lambda c: c.t0)
+
+
+def _sample(tr: Trajectory, t: FloatArray) -> tuple[FloatArray, NDArray[np.bool_]]:
+    return tr.position(t), (t >= tr.t_dep) & (t <= tr.t_arr)

@@ -14,6 +14,7 @@ ramps), :meth:`Trajectory.with_slowdown` (a factor on the speeds of a segment ra
 from __future__ import annotations
 
 from dataclasses import dataclass, replace
+from functools import cached_property
 
 import numpy as np
 from numpy.typing import NDArray
@@ -58,25 +59,26 @@ class Trajectory:
                           float(cruise_speed), float(departure_s))
 
     # ----------------------------------------------------------------- geometry and timing
-    @property
+    # (cached: a trajectory never changes; the local changes below return new ones)
+    @cached_property
     def seg_lengths(self) -> FloatArray:
         return np.linalg.norm(np.diff(self.path, axis=0), axis=1)
 
-    @property
+    @cached_property
     def arc(self) -> FloatArray:
         """Arc length at each vertex."""
         return np.concatenate([[0.0], np.cumsum(self.seg_lengths)])
 
-    @property
+    @cached_property
     def times(self) -> FloatArray:
         """Time at each vertex."""
         return self.t_dep + np.concatenate([[0.0], np.cumsum(self.seg_lengths / self.speeds)])
 
-    @property
+    @cached_property
     def length(self) -> float:
         return float(self.seg_lengths.sum())
 
-    @property
+    @cached_property
     def t_arr(self) -> float:
         return float(self.times[-1])
 
