@@ -120,6 +120,7 @@ class PCAOA(ParallelCompact):
         # kept for the loop: the operators' step (ub - lb) * mu + lb at the modules' shape, n_p as a 0-d array
         self._step = np.tile((self.upper - self.lower) * p["mu"] + self.lower, (self.G, 1))
         self._n_p = np.array(float(p["n_p"]))
+        self._rule, self._elitist = resolve_phase_rule(p), p["variant"] == "elitist"
 
     # ------------------------------------------------------------ iteration
     def _iterate(self, t: int) -> Step:
@@ -129,13 +130,13 @@ class PCAOA(ParallelCompact):
         x1 = self._box(sample_pv(self.m, self.s, R[0]))  # Eq. (14)-(15)
         moa_t, mop_t = moa(t, self.max_iter, p["moa_min"], p["moa_max"]), mop(t, self.max_iter, p["alpha"])
         x2 = self.clip(aoa_move(self.elite, self.lower, self.upper, moa_t, mop_t, R[1], R[2], R[3],
-                                phase_rule=self.phase_rule, step=self._step))  # Eq. (5)-(8)
+                                phase_rule=self._rule, step=self._step))  # Eq. (5)-(8)
         f = yield np.concatenate([x1, x2])
         f1, f2 = f[:G], f[G:]
         first = (f1 <= f2)[:, None]
         win, lose = np.where(first, x1, x2), np.where(first, x2, x1)
         f_win = np.minimum(f1, f2)
-        if p["variant"] == "elitist":  # SPEC §5.5: the PV learns from (better of the two, elite)
+        if self._elitist:  # SPEC §5.5: the PV learns from (better of the two, elite)
             win, lose, f_win = elitist_pair(win, lose, f_win, self.elite, self.elite_f)
         self.m, self.s = update_pv(self.m, self.s, self._unit(win), self._unit(lose), self._n_p)  # Eq. (12)-(13)
         improved = f_win < self.elite_f
