@@ -28,8 +28,9 @@ import numpy as np
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "src"))
 
+from pcaoa.experiments import run_experiment  # noqa: E402
 from pcaoa.experiments.report import bias_table, fmt  # noqa: E402
-from pcaoa.experiments.runner import AlgorithmSpec, build_grid, run_experiment  # noqa: E402
+from pcaoa.experiments.runner import AlgorithmSpec, build_grid  # noqa: E402
 from pcaoa.experiments.stats import ERROR_FLOOR, wilcoxon_holm  # noqa: E402
 from pcaoa.experiments.store import ResultStore  # noqa: E402
 
@@ -72,10 +73,21 @@ def _errors(rows: list[dict]) -> dict[tuple[str, str, str], dict[str, float]]:
     return out
 
 
+def complete_runs(rows: list[dict]) -> int:
+    """How many run indices 0..n-1 every cell of the grid has (an interrupted run leaves a tail)."""
+    have = {(r["label"], r["function"], r["transform"], r["run"]) for r in rows}
+    cells = {(s.algorithm.label, s.function, s.transform) for s in grid(1)}
+    n = 0
+    while all((*c, n) in have for c in cells):
+        n += 1
+    return n
+
+
 def render(rows: list[dict]) -> str:
     labels = [a.label for a in ALGORITHMS]
+    n_runs = complete_runs(rows)
+    rows = [r for r in rows if r["run"] < n_runs]
     errs = _errors(rows)
-    n_runs = min((len(v) for v in errs.values()), default=0)
     parts = [
         f"30-D, equal FEs ({EVALS:,} per run, the FEs of PCAOA's 500 iterations), {n_runs} paired runs per "
         "cell (same seed keys and transform instances for every algorithm). Median error `f - f*` (floored at "
