@@ -2,17 +2,16 @@
 
 Every optimizer name of :func:`pcaoa.list_optimizers` is a planner through
 :func:`pcaoa.minimize` on a :class:`~pcaoa.uav.problem.UAVProblem`. Other planners
-(``"aca"``, ``"reference"``, the OMPL ones) register a function with
-:func:`register_planner`; their modules are imported on first use, and a module that
-is not installed is skipped.
+(``"aca"``, ``"reference"``, the OMPL ones, ``"corridor"``) register a function with
+:func:`register_planner` (:mod:`pcaoa.uav.planners.registry`, re-exported here).
 
 Whatever produced them, the control points are smoothed and scored by the same cost,
-and the result is certified densely against the exact terrain.
+and the curve is proven valid (:mod:`pcaoa.uav.validity`, SPEC §9.7), lifted first if its
+proof needs it (:mod:`pcaoa.uav.lift`).
 """
 
 from __future__ import annotations
 
-import importlib
 import json
 import time
 from collections.abc import Callable, Mapping
@@ -22,105 +21,34 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from ..errors import ParameterError, RegistryError, UnknownAlgorithmError
+from ..errors import ParameterError, UnknownAlgorithmError
 from ..result import History, _jsonable
-from .constraints import Certification, certify
-from .problem import UAVProblem, scale_of
+from .constraints import Certification
+from .flight import Flight, flight_of
+from .lift import lift_to_proof
+from .planners.registry import (
+    PLANNER_MODULES,
+    PlannerOutput,
+    check_planner_params,
+    describe_planners,
+    get_planner,
+    planner_names,
+    planner_spec,
+    register_planner,
+)
+from .problem import UAVProblem
 from .scenario import Scenario, load_scenario
 from .spline import SplineKind, fit_control_points, smooth
+from .validity import scale_of
 
 __all__ = ["Plan", "PlannerOutput", "plan", "register_planner", "list_planners", "get_planner", "describe_planners",
            "scale_of", "PLANNER_MODULES"]
-
-#: modules that register planners when imported (missing ones are skipped)
-PLANNER_MODULES = ("aco", "reference", "ompl_planners")
-
-
-@dataclass
-class PlannerOutput:
-    """What a planner function returns.
-
-    Attributes
-    ----------
-    control_points
-        ``(n, 3)`` interior control points, or ``None`` if the planner returns a polyline.
-    path
-        Dense polyline ``(m, 3)`` from start to goal, if the planner has one.
-    nfev
-        Evaluations (or collision checks) the planner spent.
-    history
-        :class:`pcaoa.History` or ``None``.
-    params
-        Parameters and diagnostics to record in the plan.
-    """
-
-    control_points: NDArray[np.float64] | None
-    path: NDArray[np.float64] | None = None
-    nfev: int = 0
-    history: Any = None
-    params: dict[str, Any] = field(default_factory=dict)
-
-
-PlannerFn = Callable[..., PlannerOutput]
-_PLANNERS: dict[str, tuple[PlannerFn, str, str]] = {}
-_loaded = False
-
-
-def register_planner(name: str, fn: PlannerFn, description: str, reference: str) -> None:
-    """Register a planner function.
-
-    ``fn(scenario, *, n_control, rng, max_iter, time_limit, **params) -> PlannerOutput``.
-
-    Raises
-    ------
-    RegistryError
-        If another function is already registered under ``name``.
-    """
-    if not isinstance(name, str) or not name:
-        raise RegistryError("a planner needs a non-empty name")
-    old = _PLANNERS.get(name)
-    if old is not None:
-        same = (getattr(old[0], "__module__", None), getattr(old[0], "__qualname__", None)) == (
-            getattr(fn, "__module__", None), getattr(fn, "__qualname__", None))
-        if not same:
-            raise RegistryError(f"a planner named {name!r} is already registered")
-    _PLANNERS[name] = (fn, str(description), str(reference))
-
-
-def _ensure_loaded() -> None:
-    global _loaded
-    if _loaded:
-        return
-    _loaded = True
-    for mod in PLANNER_MODULES:
-        full = f"{__package__}.{mod}"
-        try:
-            importlib.import_module(full)
-        except ModuleNotFoundError as exc:
-            if exc.name != full:
-                raise
-
-
-def get_planner(name: str) -> PlannerFn:
-    """The planner function registered under ``name`` (not the optimizers)."""
-    _ensure_loaded()
-    if name not in _PLANNERS:
-        raise UnknownAlgorithmError(f"no planner named {name!r}; planners: {', '.join(list_planners())}")
-    return _PLANNERS[name][0]
-
 
 def list_planners() -> list[str]:
     """Every name :func:`plan` accepts: registered optimizers and planners, sorted."""
     from ..registry import list_optimizers
 
-    _ensure_loaded()
-    return sorted({*list_optimizers(), *_PLANNERS})
-
-
-def describe_planners() -> list[dict[str, str]]:
-    """Name, description and reference of each non-optimizer planner."""
-    _ensure_loaded()
-    return [{"name": k, "description": v[1], "reference": v[2]} for k, v in sorted(_PLANNERS.items())]
+    return sorted({*list_optimizers(), *planner_names()})
 
 
 @dataclass
@@ -144,6 +72,7 @@ class Plan:
     certification: Certification
     problem: dict[str, Any] = field(default_factory=dict)
     extra: dict[str, Any] = field(default_factory=dict)
+    flight: Flight | None = None  # time and energy at the scenario vehicle's cruise speed (SPEC 9.8)
 
     def to_dict(self) -> dict[str, Any]:
         """JSON-friendly dict: the ``plan.json`` document."""
@@ -158,6 +87,7 @@ class Plan:
             "length": float(self.length),
             "feasible": bool(self.feasible),
             "min_clearance": float(self.min_clearance),
+            "clearance_lower_bound": _jsonable(self.certification.clearance_lower_bound),
             "terms": {k: float(v) for k, v in self.terms.items()},
             "cost": _jsonable(float(self.cost)),
             "control_points": np.asarray(self.control_points, dtype=float).tolist(),
@@ -166,6 +96,8 @@ class Plan:
             "problem": _jsonable(self.problem),
             "certification": self.certification.to_dict(),
         }
+        if self.flight is not None:
+            d["flight"] = self.flight.to_dict()
         if self.extra:
             d["extra"] = _jsonable({k: (np.asarray(v).tolist() if isinstance(v, np.ndarray) else v)
                                     for k, v in self.extra.items()})
@@ -177,8 +109,10 @@ class Plan:
     def summary(self) -> str:
         """A few human-readable lines."""
         return (f"{self.algorithm} on {self.scenario.name}: length {self.length:.2f}, "
-                f"{'feasible' if self.feasible else 'INFEASIBLE'}, min clearance {self.min_clearance:.3f}, "
-                f"{self.nfev} FEs, {self.time_s:.2f} s")
+                f"{'proven feasible' if self.feasible else 'INFEASIBLE'}, min clearance {self.min_clearance:.3f} "
+                f"(proven >= {self.certification.clearance_lower_bound:.3f}), "
+                f"{self.nfev} FEs, {self.time_s:.2f} s"
+                + (f"; flight {self.flight.summary()}" if self.flight is not None else ""))
 
 
 def _time_callback(time_limit: float | None) -> Callable[[dict[str, Any]], bool] | None:
@@ -205,6 +139,7 @@ def plan(
     margin: float | None = None,
     weights: Mapping[str, float] | None = None,
     spacing: float | None = None,
+    lift_attempts: int = 5,
     **params: Any,
 ) -> Plan:
     """Plan a path with a registered optimizer or planner and certify it.
@@ -231,7 +166,12 @@ def plan(
     kind, penalty, margin, weights
         Path model and cost options (see :class:`~pcaoa.uav.problem.UAVProblem`).
     spacing
-        Certification spacing (default ``0.05 × scale_of(scenario)``).
+        Initial sample spacing of the proof (default ``0.05 × scale_of(scenario)``).
+    lift_attempts
+        When the curve's dense samples pass but its proof does not (it dips between samples, or
+        touches the terrain too closely to prove), the interior control points are lifted by the
+        unproven amount and the curve proven again, at most this many times
+        (:func:`pcaoa.uav.lift.lift_to_proof`); ``0`` only proves.
     **params
         Algorithm parameters (validated by the algorithm).
 
@@ -251,15 +191,15 @@ def plan(
     spacing = 0.05 * scale if spacing is None else float(spacing)
     problem = UAVProblem(sc, n_control, ds, kind=kind, penalty=penalty, margin=margin, weights=weights)
     t0 = time.perf_counter()
-    _ensure_loaded()
     extra: dict[str, Any] = {}
-    if algorithm in _PLANNERS:
+    if algorithm in planner_names():
         if max_evals is not None:
             raise ParameterError(f"max_evals applies to optimizers; planner {algorithm!r} takes max_iter / "
                                  "time_limit")
         ss = np.random.SeedSequence(seed)
         rec_seed = int(ss.entropy) if isinstance(ss.entropy, int) else None
-        fn = _PLANNERS[algorithm][0]
+        fn = planner_spec(algorithm).fn
+        params = check_planner_params(algorithm, params)
         out = fn(sc, n_control=n_control, rng=np.random.default_rng(ss), max_iter=max_iter, time_limit=time_limit,
                  **params)
         if out.control_points is None:
@@ -290,15 +230,19 @@ def plan(
     n_used = ctrl.shape[0]
     if n_used != problem.n_control:  # a planner chose its own number of control points
         problem = UAVProblem(sc, n_used, ds, kind=kind, penalty=penalty, margin=margin, weights=weights)
+    lifted = lift_to_proof(sc, ctrl, kind=kind, ds=ds, spacing=spacing, attempts=lift_attempts)
+    if lifted.attempts:
+        extra["lift"] = lifted.info()
+    ctrl, cert, poly = lifted.control_points, lifted.curve, lifted.polyline
     cost = float(problem.details(ctrl.ravel())["cost"][0])
     path = smooth(ctrl, sc.start, sc.goal, ds=ds, kind=kind)
     curve = smooth(ctrl, sc.start, sc.goal, ds=spacing, kind=kind)
-    cert = certify(sc, curve, spacing, control_points=ctrl)  # the curve itself, densely
-    poly = certify(sc, path, spacing, control_points=ctrl)  # the output polyline, densely
     elapsed = time.perf_counter() - t0
     if not poly.feasible and cert.feasible:
         extra["polyline_certification"] = poly.to_dict()
     feasible = cert.feasible and poly.feasible
+    if not feasible:
+        cert.reason = lifted.reason or cert.reason or poly.reason
     length = float(np.linalg.norm(np.diff(curve, axis=0), axis=1).sum())  # Eq. (3) on the dense curve
     return Plan(
         scenario=sc, algorithm=algorithm, params=run_params, seed=rec_seed, nfev=nfev, time_s=elapsed,
@@ -307,5 +251,5 @@ def plan(
         problem={"n_control": n_used, "ds": ds, "kind": kind, "penalty": penalty,
                  "margin": float(problem.cost.margin or 0.0), "weights": dict(problem.cost.w),
                  "certification_spacing": spacing},
-        extra=extra,
+        extra=extra, flight=flight_of(curve, getattr(sc, "vehicle", None)),
     )

@@ -12,11 +12,9 @@ OMPL's path-length objective. A state is valid when it lies inside the box, at l
 cylinder (``margin`` is the ``extra_clearance`` parameter, default 1 % of the box height,
 tapering linearly to 0 within ``10 * margin`` of the start and the goal, which may sit
 just ``clearance`` above the ground). Motions (straight segments) are checked by a
-vectorised Python motion validator that samples the segment at spacing ``h = margin / K``
-with ``K = sqrt(1 + L**2) + 0.1`` (``L`` the terrain's slope bound, 0.1 the taper's rate):
-the clearance of a point moving at unit speed along a segment, less the required margin,
-changes at most ``K`` per unit length, so a segment whose samples all pass keeps at most
-``margin / 2`` short of its required margin *everywhere*, not only at the samples. The margin is there because the
+motion validator that calls the project's validity model (:mod:`pcaoa.uav.validity`): a
+segment is valid when it is *proven* (adaptive bisection with local terrain slope bounds, not
+samples) to keep half of its smallest tapered margin everywhere. The margin is there because the
 returned polyline is then fitted by the project's B-spline model (SPEC §9.3), which
 cuts corners; :func:`pcaoa.uav.planner.plan` certifies the fitted spline like every
 other plan. Climb and turn limits are not planned for (they show in the certificate).
@@ -60,12 +58,18 @@ from __future__ import annotations
 import math
 import time
 from dataclasses import dataclass, field
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 from numpy.typing import NDArray
 
-from ..errors import BudgetError, MissingDependencyError, ParameterError
+from ...errors import BudgetError, MissingDependencyError, ParameterError
+from ...optimizers.params import Bool, Float, Int, Param
+from ..validity import scale_of, validity_of
+from .registry import PlannerOutput, register_planner
+
+if TYPE_CHECKING:
+    from ..scenario import Scenario
 
 __all__ = ["OMPL_PLANNERS", "OmplSolution", "ompl_available", "solve_ompl", "fit_and_lift", "ompl_planner"]
 
@@ -82,8 +86,6 @@ OMPL_PLANNERS: dict[str, tuple[str, str, str]] = {
         "Gammell et al. 2015, ICRA, doi:10.1109/ICRA.2015.7139620; OMPL (Sucan et al. 2012)"),
 }
 
-#: parameters accepted by every OMPL planner, with their defaults (None: derived from the scenario)
-_COMMON = {"extra_clearance": None, "check_spacing": None, "simplify": True, "densify": 0.5, "lift": True}
 #: planner-specific parameters -> OMPL setter
 _SPECIFIC: dict[str, dict[str, str]] = {
     "RRTstar": {"range": "setRange", "goal_bias": "setGoalBias", "rewire_factor": "setRewireFactor"},
@@ -156,81 +158,54 @@ class OmplSolution:
 
 
 class _Validity:
-    """Box, terrain clearance and threat checks of one scenario, for states and segments."""
+    """OMPL's state and motion checks: :class:`pcaoa.uav.validity.Validity` with the planning margin.
 
-    def __init__(self, scenario: Any, margin: float, check_spacing: float | None = None) -> None:
-        b = np.asarray(scenario.bounds, dtype=float)
-        self.lo, self.hi = b[:, 0].copy(), b[:, 1].copy()
-        self.terrain = scenario.terrain
-        self.clearance = float(scenario.clearance)
+    A state needs ``margin`` (tapering to 0 within ``10 * margin`` of the start and the goal) above
+    the clearance and outside every threat; a motion (straight segment) is *proven* to keep half
+    the smallest tapered margin of the segment everywhere (the validity model's continuous
+    segment proof, not samples).
+    """
+
+    def __init__(self, scenario: Scenario, margin: float, check_spacing: float | None = None) -> None:
+        self.validity = validity_of(scenario)
         self.margin = margin
-        # the margin tapers to 0 within `taper` of the start and the goal, which may sit just `clearance` above
-        # the ground
         self.taper = 10.0 * margin
         self.ends = np.vstack([np.asarray(scenario.start, dtype=float), np.asarray(scenario.goal, dtype=float)])
-        threats = tuple(getattr(scenario, "threats", ()) or ())
-        self.tx = np.array([t.x for t in threats], dtype=float)
-        self.ty = np.array([t.y for t in threats], dtype=float)
-        self.tr = np.array([t.radius for t in threats], dtype=float)
-        self.ttop = np.array([t.top for t in threats], dtype=float)
-        self.has_threats = len(threats) > 0
+        # the resolution OMPL's own interpolation helpers use (the motion validator proves, it does not sample)
         L = float(scenario.terrain.slope_bound)
-        # along a unit-speed segment, z - T(x, y) changes at most sqrt(1 + L^2) per unit length,
-        # and the horizontal distance to a threat axis (or z - top) at most 1
-        self.rate = math.hypot(1.0, L) + 1.0 / 10.0  # + the taper's rate margin / taper
-        self.h = margin / self.rate if check_spacing is None else float(check_spacing)
-        # the float32 terrain (error ~1e-4) when the terrain has one: 5x faster; the tolerance covers its error
-        fast = getattr(scenario.terrain, "height_fast", None)
-        self.height = fast if callable(fast) else scenario.terrain.height
-        self.height_tol = 1e-3 if callable(fast) else 0.0
+        self.h = margin / math.hypot(1.0, L) if check_spacing is None else float(check_spacing)
         self.state_checks = 0
         self.motion_checks = 0
 
-    def points_ok(self, P: NDArray[np.float64], *, near_ends: bool = True, in_box: bool = False) -> bool:
-        """All rows of ``P`` (k, 3) are valid.
+    def _tapered(self, dist: NDArray[np.float64]) -> NDArray[np.float64]:
+        return self.margin * np.minimum(1.0, dist / self.taper)
 
-        ``near_ends=False`` promises that no row is within the taper distance of the start or goal;
-        ``in_box=True`` that all rows are inside the box (a segment between two valid states is).
-        """
-        if not in_box and (np.any(P < self.lo) or np.any(P > self.hi)):
-            return False
-        if near_ends:
-            d2 = np.minimum(((P - self.ends[0]) ** 2).sum(axis=1), ((P - self.ends[1]) ** 2).sum(axis=1))
-            m = self.margin * np.minimum(1.0, np.sqrt(d2) / self.taper)
-        else:
-            m = np.full(P.shape[0], self.margin)
-        if np.any(P[:, 2] - self.height(P[:, 0], P[:, 1]) < self.clearance + m + self.height_tol):
-            return False
-        if self.has_threats:
-            d2 = (P[:, 0:1] - self.tx) ** 2 + (P[:, 1:2] - self.ty) ** 2
-            inside = (d2 < (self.tr + m[:, None]) ** 2) & (P[:, 2:3] < self.ttop + m[:, None])
-            if np.any(inside):
-                return False
-        return True
+    def points_ok(self, P: NDArray[np.float64]) -> bool:
+        """All rows of ``P`` (k, 3) are valid with the tapered margin."""
+        d = np.sqrt(np.minimum(((P - self.ends[0]) ** 2).sum(axis=1), ((P - self.ends[1]) ** 2).sum(axis=1)))
+        g = self.validity.term_margins(P)
+        m = self._tapered(d)
+        return bool(np.all(g["box"] >= 0) and np.all(g["terrain"] >= m) and np.all(g["threat"] >= m))
 
     def state(self, s: Any) -> bool:
         self.state_checks += 1
         return self.points_ok(np.array([[s[0], s[1], s[2]]]))
 
-    def _near_ends(self, a: NDArray[np.float64], b: NDArray[np.float64]) -> bool:
+    def _end_distance(self, a: NDArray[np.float64], b: NDArray[np.float64]) -> float:
+        """Smallest distance from the segment ``a -> b`` to the start or the goal."""
         d = b - a
         dd = float(d @ d)
+        best = math.inf
         for e in self.ends:
             t = 0.0 if dd == 0.0 else min(1.0, max(0.0, float((e - a) @ d) / dd))
-            if float(np.sum((a + t * d - e) ** 2)) < self.taper**2:
-                return True
-        return False
+            best = min(best, float(np.linalg.norm(a + t * d - e)))
+        return best
 
     def motion(self, a: NDArray[np.float64], b: NDArray[np.float64]) -> bool:
-        """Segment ``a -> b`` passes at samples spaced ``<= h`` (coarse pass first, to reject fast)."""
+        """Segment ``a -> b`` is proven to keep half its smallest tapered margin everywhere."""
         self.motion_checks += 1
-        n = max(1, int(math.ceil(float(np.linalg.norm(b - a)) / self.h)))
-        t = np.linspace(0.0, 1.0, n + 1)
-        near = self._near_ends(a, b)
-        step = 32
-        if n > 4 * step and not self.points_ok(a + t[::step, None] * (b - a), near_ends=near, in_box=True):
-            return False
-        return self.points_ok(a + t[:, None] * (b - a), near_ends=near, in_box=True)
+        m = 0.5 * float(self._tapered(np.array(self._end_distance(a, b))))
+        return self.validity.segment_ok(a, b, margin=m)
 
 
 def _densify(V: NDArray[np.float64], spacing: float) -> NDArray[np.float64]:
@@ -247,35 +222,46 @@ def _seed_from(rng: Any) -> int:
     return int(g.integers(1, 2**31 - 1))
 
 
+_POSITIVE = {"low": 0.0, "low_open": True}
+#: parameter specs: those of every OMPL planner, then each class's own (the setter is in _SPECIFIC)
+_COMMON_PARAMS: dict[str, Param] = {
+    "extra_clearance": Param(None, "clearance planned for on top of the scenario's (default 1 % of the box height)"),
+    "check_spacing": Param(None, "state-checking resolution of OMPL's helpers (default extra_clearance / hypot(1, L))"),
+    "simplify": Bool(True, "shorten the solution with OMPL's PathSimplifier"),
+    "densify": Float(0.5, "output spacing of the polyline", **_POSITIVE),
+    "lift": Bool(True, "fit the polyline with the spline model and lift it until proven"),
+}
+_OWN_PARAMS: dict[str, Param] = {
+    "range": Float(None, "longest motion added to the tree (OMPL's default if None)", **_POSITIVE),
+    "goal_bias": Float(None, "probability of sampling the goal", low=0.0, high=1.0),
+    "rewire_factor": Float(None, "rewiring radius factor", **_POSITIVE),
+    "samples_per_batch": Int(None, "samples per batch", low=1),
+}
+_OPTIONAL_POSITIVE = ("extra_clearance", "check_spacing")
+
+
+def ompl_params(cls_name: str) -> dict[str, Param]:
+    """The parameter specs of one OMPL planner class."""
+    return {**_COMMON_PARAMS, **{k: _OWN_PARAMS[k] for k in _SPECIFIC[cls_name]}}
+
+
 def _check_params(cls_name: str, params: dict[str, Any]) -> dict[str, Any]:
-    allowed = set(_COMMON) | set(_SPECIFIC[cls_name])
-    unknown = sorted(set(params) - allowed)
+    specs = ompl_params(cls_name)
+    unknown = sorted(set(params) - set(specs))
     if unknown:
-        raise ParameterError(f"unknown parameter(s) {unknown} for OMPL {cls_name}; allowed: {sorted(allowed)}")
-    out = dict(_COMMON)
-    out.update(params)
-    for k in ("extra_clearance", "check_spacing", "densify", "range", "goal_bias", "rewire_factor"):
-        v = out.get(k)
+        raise ParameterError(f"unknown parameter(s) {unknown} for OMPL {cls_name}; allowed: {sorted(specs)}")
+    out = {k: p.default for k, p in _COMMON_PARAMS.items()}
+    for k, v in params.items():
         if v is None:
-            continue
-        if isinstance(v, bool) or not isinstance(v, (int, float, np.integer, np.floating)) or not math.isfinite(v):
-            raise ParameterError(f"parameter {k!r} must be a finite number, got {v!r}")
-        if k == "goal_bias" and not 0.0 <= v <= 1.0:
-            raise ParameterError(f"parameter 'goal_bias' must be in [0, 1], got {v}")
-        if k != "goal_bias" and v <= 0:
-            raise ParameterError(f"parameter {k!r} must be > 0, got {v}")
-        out[k] = float(v)
-    if "samples_per_batch" in out:
-        v = out["samples_per_batch"]
-        if isinstance(v, bool) or not isinstance(v, (int, np.integer)) or v < 1:
-            raise ParameterError(f"parameter 'samples_per_batch' must be an integer >= 1, got {v!r}")
-        out["samples_per_batch"] = int(v)
-    out["simplify"] = bool(out["simplify"])
-    out["lift"] = bool(out["lift"])
+            out[k] = None
+        elif k in _OPTIONAL_POSITIVE:
+            out[k] = Float(None, low=0.0, low_open=True).check(k, v)
+        else:
+            out[k] = specs[k].check(k, v)
     return out
 
 
-def solve_ompl(scenario: Any, planner: str = "InformedRRTstar", *, seed: int = 1, time_limit: float | None = None,
+def solve_ompl(scenario: Scenario, planner: str = "InformedRRTstar", *, seed: int = 1, time_limit: float | None = None,
                max_iter: int | None = None, **params: Any) -> OmplSolution:
     """Solve one scenario with one OMPL planner.
 
@@ -294,8 +280,8 @@ def solve_ompl(scenario: Any, planner: str = "InformedRRTstar", *, seed: int = 1
         Stop after this many planner iterations (reproducible budget).
     **params
         ``extra_clearance`` (clearance planned for on top of the scenario's, tapering to 0 near
-        the start and goal; default 1 % of the box height), ``check_spacing`` (segment check
-        spacing; default ``extra_clearance / sqrt(1 + L**2)``, see the module docstring), ``lift``
+        the start and goal; default 1 % of the box height), ``check_spacing`` (the
+        state-checking resolution OMPL's own helpers use; default ``extra_clearance / sqrt(1 + L**2)``), ``lift``
         (fit and lift onto the spline model, default True; planner functions only),
         ``simplify`` (default True), ``densify`` (output spacing, default 0.5) and the
         planner's own ``range``, ``goal_bias``, ``rewire_factor`` (RRT*, Informed RRT*)
@@ -408,20 +394,16 @@ def solve_ompl(scenario: Any, planner: str = "InformedRRTstar", *, seed: int = 1
                         params={**p, "extra_clearance": margin, "check_spacing": val.h})
 
 
-def _plan_feasible(scenario: Any, ctrl: NDArray[np.float64]) -> bool:
-    """The check :func:`pcaoa.uav.planner.plan` applies: the curve and its ``ds`` polyline, densely."""
-    from .constraints import certify
-    from .planner import scale_of
-    from .spline import smooth
+def _plan_feasible(scenario: Scenario, ctrl: NDArray[np.float64]) -> bool:
+    """The check :func:`pcaoa.uav.planner.plan` applies: the curve and its ``ds`` polyline, proven."""
+    from ..lift import prove_curve
 
     scale = scale_of(scenario)
-    ds, spacing = 0.5 * scale, 0.05 * scale
-    S, G = scenario.start, scenario.goal
-    return bool(certify(scenario, smooth(ctrl, S, G, ds=spacing), spacing, control_points=ctrl).feasible
-                and certify(scenario, smooth(ctrl, S, G, ds=ds), spacing, control_points=ctrl).feasible)
+    cert, poly, _ = prove_curve(scenario, ctrl, kind="bspline", ds=0.5 * scale, spacing=0.05 * scale)
+    return bool(cert.feasible and poly.feasible)
 
 
-def fit_and_lift(scenario: Any, path: NDArray[np.float64], n_control: int, *, tol: float = 0.01,
+def fit_and_lift(scenario: Scenario, path: NDArray[np.float64], n_control: int, *, tol: float = 0.01,
                  ds: float = 0.02, attempts: int = 4) -> tuple[NDArray[np.float64], bool]:
     """Control points of the B-spline model following ``path``, lifted until the curve clears the ground.
 
@@ -460,7 +442,7 @@ def fit_and_lift(scenario: Any, path: NDArray[np.float64], n_control: int, *, to
     """
     from scipy.optimize import linprog
 
-    from .spline import basis_at, control_net, fit_control_points, sample_count
+    from ..spline import basis_at, control_net, fit_control_points, sample_count
 
     b = np.asarray(scenario.bounds, dtype=float)
     S, G = np.asarray(scenario.start, dtype=float), np.asarray(scenario.goal, dtype=float)
@@ -498,10 +480,8 @@ def ompl_planner(name: str) -> Any:
     """The planner function registered under ``name`` (see :data:`OMPL_PLANNERS`)."""
     cls_name = OMPL_PLANNERS[name][0]
 
-    def fn(scenario: Any, *, n_control: int = 5, rng: Any = None, max_iter: int | None = None,
+    def fn(scenario: Scenario, *, n_control: int = 5, rng: Any = None, max_iter: int | None = None,
            time_limit: float | None = None, **params: Any) -> Any:
-        from .planner import PlannerOutput
-
         sol = solve_ompl(scenario, cls_name, seed=_seed_from(rng), time_limit=time_limit, max_iter=max_iter,
                          **params)
         info = {"ompl_planner": cls_name, "ompl_seed": sol.seed, "exact": sol.exact, "iterations": sol.iterations,
@@ -521,14 +501,5 @@ def ompl_planner(name: str) -> Any:
     return fn
 
 
-def _register() -> None:
-    from .planner import register_planner
-
-    for name, (_, desc, ref) in OMPL_PLANNERS.items():
-        register_planner(name, ompl_planner(name), desc, ref)
-
-
-try:  # planner.py imports this module lazily; register when it is there
-    _register()
-except ImportError:  # pragma: no cover - planner.py not importable (partial install)
-    pass
+for _name, (_cls, _desc, _ref) in OMPL_PLANNERS.items():
+    register_planner(_name, ompl_planner(_name), _desc, _ref, ompl_params(_cls))
