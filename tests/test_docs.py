@@ -25,6 +25,8 @@ def api_names() -> list[str]:
     """Fully qualified names listed in the autosummary blocks of the API pages."""
     names: list[str] = []
     for page in sorted(API.glob("*.rst")):
+        if page.name == "optimizers.rst":  # generated at build time from the registry (see below)
+            continue
         module = ""
         in_block = False
         for line in page.read_text().splitlines():
@@ -57,7 +59,22 @@ def resolve(name: str) -> object:
     raise ImportError(name)
 
 
-NAMES = api_names()
+def optimizer_names() -> list[str]:
+    """The classes of the generated optimizer page: every registered optimizer that imports here."""
+    from pcaoa.errors import MissingDependencyError
+    from pcaoa.registry import get_optimizer, list_optimizers
+
+    out = []
+    for name in list_optimizers():
+        try:
+            cls = get_optimizer(name)
+        except MissingDependencyError:
+            continue
+        out.append(f"{cls.__module__}.{cls.__qualname__}")
+    return out
+
+
+NAMES = api_names() + optimizer_names()
 
 
 def test_the_api_pages_list_the_core_objects() -> None:

@@ -176,10 +176,16 @@ class Certification:
         Largest distance between the initial samples.
     n_checked
         Number of initial samples; ``n_refined`` more points were evaluated by the proof.
+    n_refined
+        Points the proof evaluated beyond the initial samples.
+    depth
+        Deepest subdivision level the proof reached.
     worst
         ``[x, y, z]`` of the evaluated point of smallest margin.
     reason
         Why the path is not feasible (``None`` when it is).
+    proof
+        The full :class:`~pcaoa.uav.validity.Proof` (not serialised), or ``None``.
     """
 
     feasible: bool

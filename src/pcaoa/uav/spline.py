@@ -97,6 +97,15 @@ def bspline_basis(n_control: int, n_samples: int, kind: SplineKind = "bspline") 
     non-negative and sums to one for ``kind="bspline"`` (so every sample is a convex
     combination of the control polygon's vertices).
 
+    Parameters
+    ----------
+    n_control
+        Interior control points; the basis has ``n_control + 2`` columns (start and goal added).
+    n_samples
+        Uniform parameter values, at least 2.
+    kind
+        ``"bspline"`` (cubic, clamped) or ``"interp"`` (interpolating cubic spline).
+
     Examples
     --------
     >>> B = bspline_basis(5, 11)

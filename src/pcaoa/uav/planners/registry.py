@@ -86,7 +86,19 @@ def register_planner(name: str, fn: PlannerFn, description: str, reference: str,
                      params: Mapping[str, Param] | None = None) -> None:
     """Register a planner function.
 
-    ``fn(scenario, *, n_control, rng, max_iter, time_limit, **params) -> PlannerOutput``.
+    Parameters
+    ----------
+    name
+        The name :func:`~pcaoa.uav.planner.plan` and ``pcaoa plan -a`` accept.
+    fn
+        ``fn(scenario, *, n_control, rng, max_iter, time_limit, **params) -> PlannerOutput``.
+    description
+        One line for ``pcaoa list``.
+    reference
+        Where the method comes from (paper, library).
+    params
+        The planner's parameters as ``Param`` specs (checked before the planner runs); ``None``
+        accepts none.
 
     Raises
     ------

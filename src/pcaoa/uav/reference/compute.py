@@ -71,6 +71,8 @@ class Reference:
 
     Attributes
     ----------
+    scenario
+        Name of the scenario the bounds belong to.
     lb0, lb1, ub
         ``|SG|``, the certified cut bound, the length of the certified ``path``.
     path
