@@ -16,19 +16,21 @@ DEFAULT_OUT = "pcaoa-out"
 def add_parser(sub: Any) -> None:
     p = sub.add_parser(
         "plan",
-        help="plan a UAV path over mountain terrain (default: the 'paper' preset with PCAOA)",
+        help="plan a UAV path over mountain terrain (default: the 'paper' preset with the corridor planner)",
         description="Plan a smooth path from start to goal above the terrain with any registered optimizer "
         "or planner, certify it densely against the exact terrain, and write plan.json, plan.html (interactive, "
         "offline), plan.png (3-D), topview.png, profile.png and convergence.png. With no arguments: the 'paper' "
-        "preset, PCAOA, seed 1.",
+        "preset, the corridor planner, seed 1.",
     )
     p.add_argument("--scenario", "-s", default="paper", help="preset name or scenario JSON file (default: paper)")
     p.add_argument("--algorithm", "-a", default=None,
-                   help="optimizer or planner name (pcaoa list shows them; default: pcaoa, for a fleet: reference)")
+                   help="optimizer or planner name (pcaoa list shows them; default: corridor, for a fleet: reference)")
     p.add_argument("--seed", type=nonnegative_int, default=1, help="random seed (default: 1)")
     p.add_argument("--iterations", "-n", type=positive_int, default=None,
                    help="iterations (default: the algorithm's own, 500 for the AOA family)")
-    p.add_argument("--control-points", "-c", type=positive_int, default=5, help="interior control points (default: 5)")
+    p.add_argument("--control-points", "-c", type=control_points, default=None, metavar="auto|N",
+                   help="interior control points: a number, or 'auto' (as many as the scenario's best corridor "
+                   "needs); default: auto for corridor, 5 for the others")
     p.add_argument("--time-limit", type=float, default=None, help="stop after this many seconds")
     p.add_argument("--spline", choices=("bspline", "interp"), default="bspline",
                    help="path model: clamped cubic B-spline on the control polygon (default) or an "
@@ -51,6 +53,11 @@ def add_parser(sub: Any) -> None:
     p.add_argument("--json", action="store_true", help="print the plan JSON to stdout")
     p.add_argument("--quiet", "-q", action="store_true", help="print nothing but errors (and --json)")
     p.set_defaults(run=run)
+
+
+def control_points(text: str) -> int | str:
+    """``auto`` or a positive integer (``--control-points``)."""
+    return "auto" if text.strip().lower() == "auto" else positive_int(text)
 
 
 def parse_params(items: list[str]) -> dict[str, Any]:
@@ -86,7 +93,9 @@ def run(args: argparse.Namespace) -> int:
         from ..uav.export import preflight
 
         preflight(scenario, args.export, **mission_kwargs(args))
-    result = plan(scenario, args.algorithm or "pcaoa", seed=args.seed, max_iter=args.iterations, n_control=args.control_points,
+    from ..uav.planner import DEFAULT_ALGORITHM
+
+    result = plan(scenario, args.algorithm or DEFAULT_ALGORITHM, seed=args.seed, max_iter=args.iterations, n_control=args.control_points,
                   time_limit=args.time_limit, kind=args.spline, **params)
     doc = result.to_dict()
     if args.reference:
@@ -117,6 +126,8 @@ def run(args: argparse.Namespace) -> int:
         print(f"{result.algorithm} on scenario {scenario.name!r} (seed {args.seed})")
         print(f"  length         {result.length:.3f}   (straight line {float(_dist(scenario)):.3f})")
         print(f"  feasible       {result.feasible}   (dense check at spacing {result.certification.spacing:g})")
+        if result.extra.get("reason"):
+            print(f"  reason         {result.extra['reason']}")
         print(f"  min clearance  {result.min_clearance:.3f}   (required {scenario.clearance:g})")
         print(f"  FEs            {result.nfev}")
         print(f"  time           {result.time_s:.2f} s")

@@ -31,10 +31,17 @@ from .scenario import Scenario, load_scenario
 from .spline import SplineKind, fit_control_points, smooth
 
 __all__ = ["Plan", "PlannerOutput", "plan", "register_planner", "list_planners", "get_planner", "describe_planners",
-           "scale_of", "PLANNER_MODULES"]
+           "scale_of", "PLANNER_MODULES", "DEFAULT_ALGORITHM", "resolve_n_control", "NControl"]
 
 #: modules that register planners when imported (missing ones are skipped)
-PLANNER_MODULES = ("aco", "reference", "ompl_planners")
+PLANNER_MODULES = ("aco", "reference", "ompl_planners", "corridor")
+
+#: what :func:`plan` and ``pcaoa plan`` use when no algorithm is named (issue 12)
+DEFAULT_ALGORITHM = "corridor"
+
+#: ``n_control``: a number of interior control points, ``"auto"`` (as the corridor needs), or None
+#: (the planner's own default: ``"auto"`` for ``corridor``, 5 for everything else)
+NControl = int | str | None
 
 
 @dataclass
@@ -70,7 +77,10 @@ _loaded = False
 def register_planner(name: str, fn: PlannerFn, description: str, reference: str) -> None:
     """Register a planner function.
 
-    ``fn(scenario, *, n_control, rng, max_iter, time_limit, **params) -> PlannerOutput``.
+    ``fn(scenario, *, n_control, rng, max_iter, time_limit, **params) -> PlannerOutput``;
+    ``n_control`` is an integer, except for ``corridor``, which also takes ``None`` / ``"auto"``.
+    A planner that knows the scenario has no feasible path says why in ``params["reason"]``
+    (the plan then records it as ``extra["reason"]`` and is infeasible).
 
     Raises
     ------
@@ -195,14 +205,41 @@ def _time_callback(time_limit: float | None) -> Callable[[dict[str, Any]], bool]
     return lambda info: time.perf_counter() - t0 >= time_limit
 
 
+def resolve_n_control(scenario: Scenario, n_control: NControl, algorithm: str) -> int | str | None:
+    """The ``n_control`` a planner or optimizer gets: an integer (``corridor`` also takes ``"auto"``).
+
+    ``None`` is the algorithm's default (``"auto"`` for ``corridor``, 5 otherwise); ``"auto"`` for
+    any other algorithm is the number of control points the corridor planner's global stage and
+    adaptive fit choose for this scenario (:func:`pcaoa.uav.corridor.auto_control_points`).
+
+    Raises
+    ------
+    ParameterError
+        If ``n_control`` is neither a positive integer, ``"auto"`` nor None.
+    """
+    if n_control is None:
+        return "auto" if algorithm == "corridor" else 5
+    if isinstance(n_control, str):
+        if n_control != "auto":
+            raise ParameterError(f"n_control must be a positive integer or 'auto', got {n_control!r}")
+        if algorithm == "corridor":
+            return "auto"
+        from .corridor import auto_control_points
+
+        return auto_control_points(scenario)
+    if isinstance(n_control, bool) or not isinstance(n_control, (int, np.integer)) or n_control < 1:
+        raise ParameterError(f"n_control must be a positive integer or 'auto', got {n_control!r}")
+    return int(n_control)
+
+
 def plan(
     scenario: Scenario | str,
-    algorithm: str = "pcaoa",
+    algorithm: str = DEFAULT_ALGORITHM,
     *,
     seed: int | None = None,
     max_iter: int | None = None,
     max_evals: int | None = None,
-    n_control: int = 5,
+    n_control: NControl = None,
     time_limit: float | None = None,
     ds: float | None = None,
     kind: SplineKind = "bspline",
@@ -219,7 +256,8 @@ def plan(
     scenario
         A :class:`Scenario`, a preset name or a scenario JSON file.
     algorithm
-        Any name of :func:`list_planners` (optimizers and planners).
+        Any name of :func:`list_planners` (optimizers and planners); default
+        :data:`DEFAULT_ALGORITHM` (``"corridor"``).
     seed
         Seed; the same seed repeats the plan.
     max_iter
@@ -228,7 +266,9 @@ def plan(
         Evaluation budget, for optimizers only (with ``max_iter=None`` the schedules are
         stretched to the budget, SPEC §1).
     n_control
-        Interior control points (default 5; ``d = 3 n`` for optimizers).
+        Interior control points (``d = 3 n`` for optimizers): an integer, ``"auto"`` (as many
+        as the scenario's best corridor needs, see :func:`resolve_n_control`) or ``None``
+        (default: ``"auto"`` for ``corridor``, 5 for every other algorithm).
     time_limit
         Stop after this many seconds (checked once per iteration).
     ds
@@ -254,10 +294,14 @@ def plan(
     scale = scale_of(sc)
     ds = 0.5 * scale if ds is None else float(ds)
     spacing = 0.05 * scale if spacing is None else float(spacing)
-    problem = UAVProblem(sc, n_control, ds, kind=kind, penalty=penalty, margin=margin, weights=weights)
     t0 = time.perf_counter()
     _ensure_loaded()
+    n_req = resolve_n_control(sc, n_control, algorithm)
+    n_int = n_req if isinstance(n_req, int) else 5  # corridor with "auto" picks its own (the problem follows)
+    problem = UAVProblem(sc, n_int, ds, kind=kind, penalty=penalty, margin=margin, weights=weights)
     extra: dict[str, Any] = {}
+    if n_control == "auto" and algorithm != "corridor":
+        extra["n_control_auto"] = n_int
     if algorithm in _PLANNERS:
         if max_evals is not None:
             raise ParameterError(f"max_evals applies to optimizers; planner {algorithm!r} takes max_iter / "
@@ -265,18 +309,20 @@ def plan(
         ss = np.random.SeedSequence(seed)
         rec_seed = int(ss.entropy) if isinstance(ss.entropy, int) else None
         fn = _PLANNERS[algorithm][0]
-        out = fn(sc, n_control=n_control, rng=np.random.default_rng(ss), max_iter=max_iter, time_limit=time_limit,
+        out = fn(sc, n_control=n_req, rng=np.random.default_rng(ss), max_iter=max_iter, time_limit=time_limit,
                  **params)
         if out.control_points is None:
             if out.path is None:
                 raise ParameterError(f"planner {algorithm!r} returned neither control points nor a path")
-            ctrl = fit_control_points(out.path, n_control, sc.start, sc.goal, kind=kind, bounds=sc.bounds)
+            ctrl = fit_control_points(out.path, n_int, sc.start, sc.goal, kind=kind, bounds=sc.bounds)
             extra["polyline"] = np.asarray(out.path, dtype=float)
         else:
             ctrl = np.asarray(out.control_points, dtype=float).reshape(-1, 3)
             if out.path is not None:
                 extra["polyline"] = np.asarray(out.path, dtype=float)
         nfev, history, run_params = int(out.nfev), out.history, dict(out.params)
+        if run_params.get("reason"):  # the planner knows why there is no feasible path
+            extra["reason"] = str(run_params["reason"])
     else:
         from ..minimize import minimize
         from ..registry import get_optimizer
@@ -303,7 +349,7 @@ def plan(
     elapsed = time.perf_counter() - t0
     if not poly.feasible and cert.feasible:
         extra["polyline_certification"] = poly.to_dict()
-    feasible = cert.feasible and poly.feasible
+    feasible = cert.feasible and poly.feasible and "reason" not in extra
     length = float(np.linalg.norm(np.diff(curve, axis=0), axis=1).sum())  # Eq. (3) on the dense curve
     return Plan(
         scenario=sc, algorithm=algorithm, params=run_params, seed=rec_seed, nfev=nfev, time_s=elapsed,
