@@ -7,6 +7,7 @@ Usage::
     python benchmarks/planners.py my_scenario.json     # the presets plus scenario files
     python benchmarks/planners.py --smoke              # CI: 1 seed, tiny budgets, 1 scenario, < 60 s
     python benchmarks/planners.py --write              # also write the tables into BENCHMARKS.md
+    python benchmarks/planners.py --corridor --write   # the default planner vs its peers (planners_corridor.py)
 
 Every plan goes through :func:`pcaoa.uav.planner.plan`: the same B-spline path model
 (5 interior control points), the same smoothing and the same dense certification
@@ -379,14 +380,14 @@ def plot(all_stats: dict[str, dict[str, dict[str, Any]]], ents: list[Entry], pat
     plt.close(fig)
 
 
-def write_section(text: str, path: Path = BENCH_MD) -> None:
-    """Replace the planners section of BENCHMARKS.md (markers appended at the end if absent)."""
+def write_section(text: str, path: Path = BENCH_MD, *, begin: str = BEGIN, end: str = END) -> None:
+    """Replace a marked section of BENCHMARKS.md (markers appended at the end if absent)."""
     doc = path.read_text() if path.exists() else ""
-    if BEGIN not in doc or END not in doc:
-        doc = doc.rstrip("\n") + ("\n\n" if doc else "") + f"{BEGIN}\n{END}\n"
-    head, rest = doc.split(BEGIN, 1)
-    _, tail = rest.split(END, 1)
-    path.write_text(f"{head}{BEGIN}\n{text.rstrip()}\n{END}{tail}")
+    if begin not in doc or end not in doc:
+        doc = doc.rstrip("\n") + ("\n\n" if doc else "") + f"{begin}\n{end}\n"
+    head, rest = doc.split(begin, 1)
+    _, tail = rest.split(end, 1)
+    path.write_text(f"{head}{begin}\n{text.rstrip()}\n{end}{tail}")
 
 
 # ------------------------------------------------------------------------------------------- main
@@ -416,7 +417,16 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--plot", type=Path, default=None, help="PNG path (default benchmarks/results/planners.png)")
     ap.add_argument("--summary", type=Path, default=None,
                     help="JSON summary path (default benchmarks/results/planners.json)")
+    ap.add_argument("--corridor", action="store_true",
+                    help="issue 12: corridor vs pcaoa, cmaes, de, OMPL at corridor's wall time, on the presets and "
+                    "generated scenarios (5 seeds by default; see planners_corridor.py)")
+    ap.add_argument("--generated", type=int, default=None, help="with --corridor: generated scenarios (default 30)")
     a = ap.parse_args(argv)
+    if a.corridor:
+        sys.path.insert(0, str(Path(__file__).resolve().parent))
+        from planners_corridor import main as corridor_main
+
+        return corridor_main(a)
 
     mode = "smoke" if a.smoke else "full"
     n_seeds = a.seeds if a.seeds is not None else (1 if a.smoke else 10)

@@ -7,8 +7,9 @@ Stages (each one's time and length are recorded in the plan's ``params["stages"]
 2. **fit**: each corridor fitted by the B-spline with as many control points as it needs to
    stay within ``fit_tol`` (:func:`~.fit.fit_adaptive`), then lifted to clear the terrain
    (:func:`~.fit.lift_control_points`);
-3. **polish**: the best fitted corridors' control points polished by the optimizer
-   ``refine`` in a trust region (:func:`~.polish.polish`), and lifted again;
+3. **polish** (off by default, ``-p refine=NAME``): the best fitted corridor's control points
+   polished by the optimizer ``refine`` in a trust region (:func:`~.polish.polish`), and
+   lifted again;
 4. **proof**: every candidate is checked (:func:`prove`); the shortest one that passes is
    returned; one that fails is lifted by twice the margin and checked again.
 
@@ -39,8 +40,10 @@ __all__ = ["corridor_planner", "prove", "auto_control_points", "DEFAULT_REFINE",
 
 FloatArray = NDArray[np.float64]
 
-#: the default polish optimizer (chosen by measurement, BENCHMARKS.md; core install: numpy + scipy)
-DEFAULT_REFINE = "de"
+#: the default polish optimizer: none. Measured (issue 12 report, BENCHMARKS.md): ``de``, ``pcaoa`` and
+#: ``cmaes`` at 800 evaluations left the median gap of the presets and 8 generated scenarios unchanged
+#: (0.225 %) and cost 0.5-15 s per plan; ``-p refine=NAME`` turns the polish on
+DEFAULT_REFINE = "none"
 
 #: the corridor planner's parameters and their defaults (``-p KEY=VALUE``)
 CORRIDOR_PARAMS: dict[str, Any] = {

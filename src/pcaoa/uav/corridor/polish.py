@@ -6,8 +6,9 @@ corridor's corners and the lift that clears the terrain adds length. Here any op
 (:class:`~pcaoa.uav.problem.UAVProblem`: length plus penalised violation, with a small
 margin) over the box ``ctrl ± radius`` (clipped to the scenario box), whose centre is the
 start. CMA-ES is started at that centre with a step of a tenth of the trust region
-(``x0="center"``, ``sigma0=0.1``) unless told otherwise; the population methods sample
-the trust region.
+(``x0="center"``, ``sigma0=0.1``) and DE gets 20 members (scipy's ``15 d`` would not finish
+its first generation within the budget) unless told otherwise; the population methods
+sample the trust region.
 """
 
 from __future__ import annotations
@@ -26,7 +27,8 @@ __all__ = ["polish", "check_refine"]
 FloatArray = NDArray[np.float64]
 
 #: optimizer parameters used by default for a local polish (a user's -p refine_params win)
-_LOCAL_DEFAULTS: dict[str, dict[str, Any]] = {"cmaes": {"x0": "center", "sigma0": 0.1}}
+_LOCAL_DEFAULTS: dict[str, dict[str, Any]] = {"cmaes": {"x0": "center", "sigma0": 0.1},
+                                              "de": {"pop_size": 20}}  # scipy's 15 d members exceed the budget
 
 
 def check_refine(name: str) -> None:
