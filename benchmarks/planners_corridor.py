@@ -66,12 +66,12 @@ def run_one(sc: Any, name: str, seed: int, budget: float | None) -> dict[str, An
         kw["time_limit"] = budget
         if not name.startswith("ompl"):
             kw["max_iter"] = 10**7  # the clock decides
-    t0 = time.perf_counter()
+    t0, c0 = time.perf_counter(), time.process_time()
     p = plan(sc, name, seed=seed, **kw)
-    wall = time.perf_counter() - t0
+    wall, cpu = time.perf_counter() - t0, time.process_time() - c0
     proven = getattr(p.certification, "proven", None)
     return {"length": float(p.length), "feasible": bool(p.feasible), "proven": None if proven is None else bool(proven),
-            "time_s": wall, "budget_s": budget, "n_control": int(p.control_points.shape[0]),
+            "time_s": wall, "cpu_s": cpu, "budget_s": budget, "n_control": int(p.control_points.shape[0]),
             "clearance_lower_bound": p.certification.clearance_lower_bound}
 
 
@@ -89,7 +89,8 @@ def summary(rows: list[dict[str, Any]]) -> dict[str, Any]:
     return {"n": len(rows), "n_ok": sum(ok(r) for r in rows),
             "median_gap": statistics.median(gaps) if gaps else math.nan,
             "worst_gap": max(gaps) if gaps else math.nan,
-            "median_time": statistics.median([r["time_s"] for r in rows]) if rows else math.nan}
+            "median_time": statistics.median([r["time_s"] for r in rows]) if rows else math.nan,
+            "median_cpu": statistics.median([r.get("cpu_s", math.nan) for r in rows]) if rows else math.nan}
 
 
 def main(a: Any) -> int:
@@ -167,8 +168,10 @@ def report(per: dict[str, dict[str, list[dict[str, Any]]]], refs: dict[str, Any]
              "median wall time on that scenario as `time_limit` (the optimizers with unbounded iterations and "
              "5 control points, OMPL for its solve, then the fit). Gap: `(L - lb1) / lb1` to the certified lower "
              "bound, over the proven-feasible runs. Time: one `plan()` call, planning + certification, no plots.",
-             "", "| planner | proven feasible | median gap to lb1 | worst gap to lb1 | median wall (s) |",
-             "|---|---|---|---|---|"]
+             "CPU: the process's CPU time of that call (less sensitive to the machine's load than the wall time; "
+             "BLAS may add threads).",
+             "", "| planner | proven feasible | median gap to lb1 | worst gap to lb1 | median wall (s) | median CPU (s) |",
+             "|---|---|---|---|---|---|"]
     overall: dict[str, dict[str, Any]] = {}
     for n in names:
         rows = [r for s in done for r in per[s].get(n, [])]
@@ -177,14 +180,16 @@ def report(per: dict[str, dict[str, list[dict[str, Any]]]], refs: dict[str, Any]
         s_ = summary(rows)
         overall[n] = s_
         lines.append(f"| {n} | {s_['n_ok']}/{s_['n']} ({100 * s_['n_ok'] / s_['n']:.0f} %) | "
-                     f"{_pct(s_['median_gap'])} | {_pct(s_['worst_gap'])} | {s_['median_time']:.2f} |")
+                     f"{_pct(s_['median_gap'])} | {_pct(s_['worst_gap'])} | {s_['median_time']:.2f} "
+                     f"| {s_['median_cpu']:.2f} |")
     lines.append("")
     c = overall.get("corridor")
     if c:
         checks = [("proven feasible in 100 % of runs", c["n_ok"] == c["n"], f"{c['n_ok']}/{c['n']}"),
                   ("median gap <= 0.5 %", c["median_gap"] <= 0.005, _pct(c["median_gap"])),
                   ("worst gap <= 1.5 %", c["worst_gap"] <= 0.015, _pct(c["worst_gap"])),
-                  ("median wall <= 1.5 s", c["median_time"] <= 1.5, f"{c['median_time']:.2f} s")]
+                  ("median wall <= 1.5 s", c["median_time"] <= 1.5,
+                   f"{c['median_time']:.2f} s (CPU {c['median_cpu']:.2f} s)")]
         for o in ("ompl-informed-rrtstar", "ompl-bitstar"):
             if o in overall and math.isfinite(overall[o]["median_gap"]) and c["median_gap"] > 0:
                 ratio = overall[o]["median_gap"] / c["median_gap"]

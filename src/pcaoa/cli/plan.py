@@ -57,7 +57,12 @@ def add_parser(sub: Any) -> None:
 
 def control_points(text: str) -> int | str:
     """``auto`` or a positive integer (``--control-points``)."""
-    return "auto" if text.strip().lower() == "auto" else positive_int(text)
+    if text.strip().lower() == "auto":
+        return "auto"
+    try:
+        return positive_int(text)
+    except argparse.ArgumentTypeError:
+        raise argparse.ArgumentTypeError(f"expected a positive integer or 'auto', got {text!r}") from None
 
 
 def parse_params(items: list[str]) -> dict[str, Any]:
