@@ -170,7 +170,8 @@ def report(per: dict[str, dict[str, list[dict[str, Any]]]], refs: dict[str, Any]
              "bound, over the proven-feasible runs. Time: one `plan()` call, planning + certification, no plots.",
              "CPU: the process's CPU time of that call (less sensitive to the machine's load than the wall time; "
              "BLAS may add threads).",
-             "", "| planner | proven feasible | median gap to lb1 | worst gap to lb1 | median wall (s) | median CPU (s) |",
+             "", "| planner | proven feasible | median gap to lb1 | worst gap to lb1 | median wall (s) "
+             "| median CPU (s) |",
              "|---|---|---|---|---|---|"]
     overall: dict[str, dict[str, Any]] = {}
     for n in names:

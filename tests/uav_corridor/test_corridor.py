@@ -20,12 +20,10 @@ from pcaoa.uav.scenario import get_preset, list_presets
 
 
 def _proven(p: object) -> bool:
-    """Proven feasible: the certification's proof where it has one, else the continuous segment test."""
+    """Proven feasible: the plan's proof (SPEC 9.7) says so, with a bound of z - T at least the clearance."""
     cert = p.certification  # type: ignore[attr-defined]
-    if hasattr(cert, "proven"):
-        return bool(cert.proven) and cert.clearance_lower_bound >= p.scenario.clearance  # type: ignore[attr-defined]
-    ok, _, _ = prove(p.scenario, p.control_points, spacing=0.05, ds=0.5)  # type: ignore[attr-defined]
-    return ok
+    ok, _, info = prove(p.scenario, p.control_points, spacing=0.05, ds=0.5)  # type: ignore[attr-defined]
+    return bool(cert.proven) and cert.clearance_lower_bound >= p.scenario.clearance and ok  # type: ignore[attr-defined]
 
 
 @pytest.mark.parametrize("name", list_presets())

@@ -100,7 +100,8 @@ def run(args: argparse.Namespace) -> int:
         preflight(scenario, args.export, **mission_kwargs(args))
     from ..uav.planner import DEFAULT_ALGORITHM
 
-    result = plan(scenario, args.algorithm or DEFAULT_ALGORITHM, seed=args.seed, max_iter=args.iterations, n_control=args.control_points,
+    result = plan(scenario, args.algorithm or DEFAULT_ALGORITHM, seed=args.seed, max_iter=args.iterations,
+                  n_control=args.control_points,
                   time_limit=args.time_limit, kind=args.spline, **params)
     doc = result.to_dict()
     if args.reference:

@@ -27,9 +27,8 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ...errors import ParameterError
-from ..constraints import certify
+from ..lift import prove_curve
 from ..problem import scale_of
-from ..reference_geometry import segment_clearance_ok
 from ..spline import smooth
 from .band import polyline_length
 from .fit import fit_adaptive, lift_control_points
@@ -62,33 +61,26 @@ CORRIDOR_PARAMS: dict[str, Any] = {
 
 
 def prove(scenario: Any, ctrl: FloatArray, *, spacing: float, ds: float) -> tuple[bool, float, dict[str, Any]]:
-    """Check a control net as the plan will: the curve and its ``ds`` polyline, densely and continuously.
+    """Prove a control net as the plan will: the curve itself and its ``ds`` polyline (SPEC §9.7).
 
-    The curve sampled at ``spacing`` and the polyline of its samples at ``ds`` are both
-    certified (:func:`pcaoa.uav.constraints.certify`), and every segment of the dense curve
-    polyline passes the continuous-safe segment test
-    (:func:`pcaoa.uav.reference_geometry.segment_clearance_ok`, local slope bounds).
+    Uses :func:`pcaoa.uav.lift.prove_curve` (the proof of :func:`pcaoa.uav.constraints.certify`).
 
     Returns
     -------
     ok : bool
+        Both proven (and within the flight limits).
     length : float
-        Length of the dense curve (Eq. 3).
+        Length of the curve sampled at ``spacing`` (Eq. 3).
     info : dict
-        ``min_clearance`` and ``continuous`` (the segment test's verdict).
+        ``min_clearance`` (sampled), ``clearance_lower_bound`` (proven, of ``z - T``) and ``reason``.
     """
-    S, G = scenario.start, scenario.goal
-    curve = smooth(ctrl, S, G, ds=spacing)
-    poly = smooth(ctrl, S, G, ds=ds)
-    c1 = certify(scenario, curve, spacing, control_points=ctrl)
-    c2 = certify(scenario, poly, spacing, control_points=ctrl)
-    length = polyline_length(curve)
-    ok = bool(c1.feasible and c2.feasible)
-    cont = False
-    if ok:
-        cont = bool(np.all(segment_clearance_ok(scenario, curve[:-1], curve[1:])))
-        ok = cont
-    return ok, length, {"min_clearance": float(min(c1.min_clearance, c2.min_clearance)), "continuous": cont}
+    cert, poly, _ = prove_curve(scenario, ctrl, kind="bspline", ds=ds, spacing=spacing)
+    length = polyline_length(smooth(ctrl, scenario.start, scenario.goal, ds=spacing))
+    ok = bool(cert.feasible and poly.feasible)
+    lbs = [c.clearance_lower_bound for c in (cert, poly) if c.clearance_lower_bound is not None]
+    return ok, length, {"min_clearance": float(min(cert.min_clearance, poly.min_clearance)),
+                        "clearance_lower_bound": float(min(lbs)) if lbs else None,
+                        "reason": cert.reason or poly.reason}
 
 
 def _options(params: dict[str, Any]) -> dict[str, Any]:
@@ -195,7 +187,7 @@ def corridor_planner(scenario: Any, *, n_control: int | str | None = None, rng: 
     nfev = 0
     pol: list[dict[str, Any]] = []
     if p["refine"] != "none":
-        for length, ctrl, k, _ in fitted[:int(p["refine_corridors"])]:
+        for _length, ctrl, k, _ in fitted[:int(p["refine_corridors"])]:
             best, pinfo = polish(scenario, ctrl, refine=p["refine"], radius=float(p["refine_radius"]) * scale,
                                  ds=0.25 * scale, margin=margin, max_evals=int(p["refine_evals"]),
                                  time_limit=time_limit, rng=rng, params=p["refine_params"], max_iter=max_iter)
