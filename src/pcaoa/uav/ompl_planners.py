@@ -402,9 +402,10 @@ def fit_and_lift(scenario: Any, path: NDArray[np.float64], n_control: int, *, to
     points' altitudes by ``delta >= 0`` leaves the curve's ground track unchanged and raises
     each sample by ``B(u_k) @ delta`` (the basis is non-negative), so the smallest total
     lift that puts every sample at least ``clearance + tol`` above the terrain and above
-    the top of every threat it flies over is a linear programme (solved with scipy's
-    HiGHS). Samples are taken at arc spacing ``<= ds``; the result is re-checked as
-    :func:`pcaoa.uav.planner.plan` will check it (the curve, and the polyline of its samples
+    the top of every threat it flies over is a linear programme
+    (:func:`pcaoa.uav.corridor.fit.lift_control_points`, scipy's HiGHS). Samples are taken
+    at arc spacing ``<= ds``; the result is re-checked as :func:`pcaoa.uav.planner.plan` will
+    check it (the curve, and the polyline of its samples
     at the cost spacing, both densely certified), and the lift is repeated with a doubled
     tolerance if that check fails (up to ``attempts`` times).
 
@@ -430,39 +431,20 @@ def fit_and_lift(scenario: Any, path: NDArray[np.float64], n_control: int, *, to
     certified : bool
         The returned curve passed the dense certification.
     """
-    from scipy.optimize import linprog
-
-    from .spline import basis_at, control_net, fit_control_points, sample_count
+    from .corridor.fit import lift_control_points  # the LP lift, shared with the corridor planner
+    from .spline import fit_control_points
 
     b = np.asarray(scenario.bounds, dtype=float)
     S, G = np.asarray(scenario.start, dtype=float), np.asarray(scenario.goal, dtype=float)
     ctrl0 = fit_control_points(path, n_control, S, G, bounds=b)
-    threats = tuple(getattr(scenario, "threats", ()) or ())
     ctrl = ctrl0.copy()
     for attempt in range(attempts):
         if _plan_feasible(scenario, ctrl):
             return ctrl, True
-        net = control_net(ctrl0, S, G)
-        u = np.linspace(0.0, 1.0, sample_count(net, ds))
-        B = basis_at(u, n_control)
-        X = B @ net
-        t = tol * 2**attempt
-        need = scenario.terrain.height(X[:, 0], X[:, 1]) + float(scenario.clearance) + t
-        for th in threats:  # flying over a cylinder clears it (it reaches up to `top` only)
-            over = np.hypot(X[:, 0] - th.x, X[:, 1] - th.y) < th.radius + t
-            need = np.where(over, np.maximum(need, th.top + t), need)
-        deficit = need - X[:, 2]
-        rows = deficit > 0
-        if not np.any(rows):
-            ctrl = ctrl0
-            continue
-        room = b[2, 1] - ctrl0[:, 2]
-        res = linprog(np.ones(n_control), A_ub=-B[rows][:, 1:-1], b_ub=-deficit[rows],
-                      bounds=list(zip(np.zeros(n_control), np.maximum(room, 0.0), strict=True)), method="highs")
-        if res.status != 0:  # no lift within the box clears the ground (e.g. a dip right at an end point)
+        lifted = lift_control_points(scenario, ctrl0, tol=tol * 2**attempt, ds=ds)
+        if lifted is None:  # no lift within the box clears the ground (e.g. a dip right at an end point)
             return ctrl0, False
-        ctrl = ctrl0.copy()
-        ctrl[:, 2] += res.x
+        ctrl = lifted
     return ctrl, _plan_feasible(scenario, ctrl)
 
 
