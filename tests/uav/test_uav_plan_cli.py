@@ -71,7 +71,8 @@ def test_cli_plan_without_arguments(tmp_path, monkeypatch, capsys):
         assert (out / n).stat().st_size > 5000
         assert png_size(out / n) == (800, 600)
     doc = json.loads((out / "plan.json").read_text())
-    assert doc["scenario"] == "paper" and doc["algorithm"] == "pcaoa" and doc["seed"] == 1
+    assert doc["scenario"] == "paper" and doc["algorithm"] == "corridor" and doc["seed"] == 1  # issue 12
+    assert doc["feasible"] and doc["certification"]["proven"]
     text = capsys.readouterr().out
     assert "length" in text and "feasible" in text and "plan.json" in text
 
