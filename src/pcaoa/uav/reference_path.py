@@ -181,15 +181,25 @@ def lattice_routes(scenario: Any, *, spacing: float = 2.0, z_spacing: float | No
     return routes
 
 
-def shortcut(scenario: Any, path: FloatArray, *, margin: float = 0.0) -> FloatArray:
-    """Greedy shortcutting: from each kept vertex jump to the farthest vertex it sees safely."""
+def shortcut(scenario: Any, path: FloatArray, *, margin: float = 0.0, batch: int = 16) -> FloatArray:
+    """Greedy shortcutting: from each kept vertex jump to the farthest vertex it sees safely.
+
+    The candidates of each jump are tested from the far end in batches of ``batch``, stopping at
+    the first batch with a visible vertex (it holds the farthest one, so the result is that of
+    testing them all): a segment proven safe costs a full proof, one that hits the terrain is
+    rejected at its first bad sample, so this proves few segments.
+    """
     path = np.asarray(path, dtype=float)
     out = [path[0]]
     i, n = 0, len(path)
     while i < n - 1:
-        cand = np.arange(i + 1, n)
-        ok = segment_clearance_ok(scenario, np.repeat(path[i][None], cand.size, 0), path[cand], margin=margin)
-        j = int(cand[ok].max()) if np.any(ok) else i + 1
+        j = i + 1
+        for hi in range(n, i + 1, -batch):
+            cand = np.arange(max(i + 1, hi - batch), hi)
+            ok = segment_clearance_ok(scenario, np.repeat(path[i][None], cand.size, 0), path[cand], margin=margin)
+            if np.any(ok):
+                j = int(cand[ok].max())
+                break
         out.append(path[j])
         i = j
     return np.asarray(out)
