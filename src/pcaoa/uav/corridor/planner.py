@@ -10,8 +10,9 @@ Stages (each one's time and length are recorded in the plan's ``params["stages"]
 3. **polish** (off by default, ``-p refine=NAME``): the best fitted corridor's control points
    polished by the optimizer ``refine`` in a trust region (:func:`~.polish.polish`), and
    lifted again;
-4. **proof**: every candidate is checked (:func:`prove`); the shortest one that passes is
-   returned; one that fails is lifted by twice the margin and checked again.
+4. **proof**: the candidates are proven shortest first (:func:`prove`, the plan's own proof of
+   SPEC §9.7) and the first that passes is returned; one that fails is lifted by twice the
+   margin and proven again.
 
 When the lattice finds no route, the cut lower bound ``lb1`` of SPEC §9.5 decides: ``lb1 =
 inf`` proves that no feasible path exists, and the plan says so (``params["reason"]``).
@@ -203,7 +204,11 @@ def corridor_planner(scenario: Any, *, n_control: int | str | None = None, rng: 
     t3 = time.perf_counter()
     checked: list[dict[str, Any]] = []
     best_out: tuple[float, FloatArray, str, int] | None = None
-    for label, ctrl, k in cands:
+    order = sorted(cands, key=lambda c: polyline_length(smooth(c[1], scenario.start, scenario.goal, ds=spacing)))
+    for label, ctrl, k in order:  # shortest first: stop once the rest cannot beat a proven one
+        if best_out is not None and polyline_length(
+                smooth(ctrl, scenario.start, scenario.goal, ds=spacing)) >= best_out[0]:
+            break
         c = ctrl
         for attempt in range(4):
             ok, length, cinfo = prove(scenario, c, spacing=spacing, ds=ds)
@@ -219,7 +224,8 @@ def corridor_planner(scenario: Any, *, n_control: int | str | None = None, rng: 
     stages["proof"] = {"time_s": time.perf_counter() - t3, "checked": checked}
     if best_out is None:
         ctrl = cands[0][1] if cands else fit_adaptive(scenario, corridors[0].path, tol=1.0, n_control=fixed_n)[0]
-        out_params.update(stages=stages, reason="no candidate passed the proof", time_s=time.perf_counter() - t0)
+        out_params.update(stages=stages, warning="no candidate passed the proof (plan() lifts and proves it again)",
+                          time_s=time.perf_counter() - t0)
         return PlannerOutput(control_points=ctrl, path=corridors[0].path, nfev=nfev, params=out_params)
     length, ctrl, label, k = best_out
     out_params.update(stages=stages, chosen=label, length=length, n_control_used=int(ctrl.shape[0]),
