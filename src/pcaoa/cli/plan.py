@@ -101,8 +101,7 @@ def run(args: argparse.Namespace) -> int:
     from ..uav.planner import DEFAULT_ALGORITHM
 
     result = plan(scenario, args.algorithm or DEFAULT_ALGORITHM, seed=args.seed, max_iter=args.iterations,
-                  n_control=args.control_points,
-                  time_limit=args.time_limit, kind=args.spline, **params)
+                  n_control=args.control_points, time_limit=args.time_limit, kind=args.spline, **params)
     doc = result.to_dict()
     if args.reference:
         from ..uav.reference import attach_reference, compute_reference

@@ -107,7 +107,7 @@ def _options(params: dict[str, Any]) -> dict[str, Any]:
 
 def _infeasible(scenario: Any, scale: float, stages: dict[str, Any], t0: float) -> tuple[str, float]:
     """Why no corridor exists: the cut lower bound ``lb1`` (SPEC §9.5) decides."""
-    from ..reference_bound import cut_lower_bound
+    from ..reference.bound import cut_lower_bound
 
     t = time.perf_counter()
     lb1, _ = cut_lower_bound(scenario, n_t=40, n_theta=13, two_planes=False, scale=scale)
