@@ -62,7 +62,8 @@ def test_plan_html_in_chromium(browser, doc, tmp_path):
         const p = gd.data.find(t => t.type === 'scatter3d' && t.meta === 'pcaoa');
         return {zs: [s.z.length, s.z[0].length], x0: s.x[0], x1: s.x[s.x.length - 1], px: p.x, py: p.y, pz: p.z,
                 gl: !!(gd._fullLayout.scene && gd._fullLayout.scene._scene),
-                figs: ['fig3d', 'figtop', 'figprofile', 'figconv'].map(i => !!document.getElementById(i)._fullData)}; }""")
+                figs: ['fig3d', 'figtop', 'figprofile', 'figconv']
+                    .map(i => !!document.getElementById(i)._fullData)}; }""")
     assert got["gl"] and all(got["figs"])
     assert got["zs"][0] > 50 and got["zs"][1] > 50 and (got["x0"], got["x1"]) == (0.0, 100.0)
     assert np.allclose(np.column_stack([got["px"], got["py"], got["pz"]]), doc["path"], atol=1e-6)
