@@ -66,7 +66,8 @@ def test_cli_plan_without_arguments(tmp_path, monkeypatch, capsys):
     assert main(["plan", "--iterations", "20"]) == 0
     out = tmp_path / "pcaoa-out"
     names = ["plan.json", "plan.png", "topview.png", "profile.png", "convergence.png"]
-    assert sorted(f.name for f in out.iterdir()) == sorted(names)
+    assert sorted(f.name for f in out.iterdir()) == sorted([*names, "plan.html"])
+    assert 1_000_000 < (out / "plan.html").stat().st_size < 10_000_000  # plotly inlined, decimated terrain
     for n in names[1:]:
         assert (out / n).stat().st_size > 5000
         assert png_size(out / n) == (800, 600)

@@ -229,7 +229,8 @@ def _fig6_7(name: str, out: Path, store: _Store, runs: int, seed: int, variants:
     sc = get_preset("paper")
     if name == "fig6":
         res = _runs(store, "paper", cells, 1, seed, quiet)
-        paths = {_label(a, v): np.asarray(rs[0]["path"]) for (a, v), rs in res.items()}
+        paths = {_label(a, v) + ("" if rs[0]["feasible"] else " (infeasible)"): np.asarray(rs[0]["path"])
+                 for (a, v), rs in res.items()}
         f3 = plot_paths([sc], [paths], out / "fig6.png", titles=["paths on the paper preset (run 0)"], view="3d",
                         ncols=1)
         f2 = plot_paths([sc], [paths], out / "fig6_top.png", titles=["paths on the paper preset (run 0), top view"],
@@ -241,17 +242,20 @@ def _fig6_7(name: str, out: Path, store: _Store, runs: int, seed: int, variants:
             "\n![3-D](fig6.png)\n![top](fig6_top.png)\n", encoding="utf-8")
         return [md, f3, f2]
     res = _runs(store, "paper", cells, runs, seed, quiet)
-    curves = {}
+    curves, infeasible = {}, set()
     for (a, v), rs in res.items():
         hs = [r["history"] for r in rs if r["history"]]
         if not hs:
             continue
         n = min(len(h["best"]) for h in hs)
         best = np.array([[np.inf if b in (None, "inf") else float(b) for b in h["best"][:n]] for h in hs])
-        curves[_label(a, v)] = {"nit": hs[0]["nit"][:n], "nfev": hs[0]["nfev"][:n],
-                                "best": np.median(best, axis=0).tolist()}
-    f1 = plot_plan_convergence(curves, out / "fig7.png", title=f"median best cost over {runs} runs vs iteration")
-    f2 = plot_plan_convergence(curves, out / "fig7_fes.png", xaxis="nfev",
+        ok = sum(bool(r["feasible"]) for r in rs)
+        label = f"{_label(a, v)}: {ok}/{len(rs)} feasible"
+        infeasible |= {label} if 2 * ok < len(rs) else set()  # the median run is infeasible
+        curves[label] = {"nit": hs[0]["nit"][:n], "nfev": hs[0]["nfev"][:n], "best": np.median(best, axis=0).tolist()}
+    f1 = plot_plan_convergence(curves, out / "fig7.png", title=f"median best cost over {runs} runs vs iteration",
+                               infeasible=infeasible)
+    f2 = plot_plan_convergence(curves, out / "fig7_fes.png", xaxis="nfev", infeasible=infeasible,
                                title=f"median best cost over {runs} runs vs function evaluations")
     md = out / "fig7.md"
     md.write_text("# Fig. 7 — convergence on the `paper` preset\n\nMedian over runs of the best cost "

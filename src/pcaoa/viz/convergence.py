@@ -1,5 +1,9 @@
 """Convergence plots like the paper's Fig. 4–5: best-so-far vs iteration or FEs, log scale.
 
+Each panel's y range starts one decade above what the runs reach after their first 2 %
+of iterations, so the initial population's values do not flatten the curves; the points
+cut off are marked on the top edge with how far they go.
+
 matplotlib is imported inside the functions only (``pip install pcaoa[plot]``).
 """
 
@@ -13,6 +17,8 @@ from typing import Any
 import numpy as np
 
 from ..errors import MissingDependencyError
+from .html import display_range
+from .uav import mark_off_scale
 
 __all__ = ["plot_convergence"]
 
@@ -71,15 +77,26 @@ def plot_convergence(
         ax.set_visible(False)
     for ax, fn in zip(axes.ravel(), fns, strict=False):
         is_error = True
+        drawn = []
         for label, c in curves[fn].items():
             x = np.asarray(c[xaxis], dtype=float)
             y = np.asarray(c["value"], dtype=float)
             is_error = bool(np.asarray(c.get("is_error", True)))
-            ax.plot(x, y, label=label, linewidth=1.2)
-        ys = np.concatenate([np.asarray(c["value"], dtype=float) for c in curves[fn].values()])
-        if np.all(ys[np.isfinite(ys)] > 0):
+            (line,) = ax.plot(x, y, label=label, linewidth=1.2)
+            drawn.append((x, y, line.get_color()))
+        ys = np.concatenate([d[1] for d in drawn]) if drawn else np.zeros(0)
+        fin = ys[np.isfinite(ys)]
+        positive = bool(fin.size) and bool(np.all(fin > 0))
+        if positive:
             ax.set_yscale("log")
             ax.yaxis.set_major_locator(LogLocator(base=10, numticks=5))
+        # the initial population's values (1e8 on F5) would flatten the rest: show one decade above
+        # what the runs reach after their first 2 % of iterations, and mark what is cut off
+        rng = display_range([d[1] for d in drawn], headroom=10.0 if positive else 1.6)
+        if rng is not None:
+            lo, hi = rng
+            ax.set_ylim(lo / 2 if positive else lo - 0.05 * (hi - lo), hi)
+            mark_off_scale(ax, drawn, hi, fontsize=6)
         ax.yaxis.set_minor_locator(NullLocator())  # minor log ticks cost most of the drawing time
         ax.xaxis.set_major_locator(MaxNLocator(4))
         ax.set_title(fn, fontsize=9)

@@ -7,7 +7,7 @@ raises :class:`~pcaoa.errors.MissingDependencyError` naming ``pip install pcaoa[
 
 from __future__ import annotations
 
-from collections.abc import Mapping, Sequence
+from collections.abc import Collection, Mapping, Sequence
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
@@ -21,7 +21,7 @@ if TYPE_CHECKING:
     from ..uav.scenario import Scenario
 
 __all__ = ["plot_plan_3d", "plot_topview", "plot_profile", "plot_plan_convergence", "plot_paths",
-           "write_plan_figures", "FIGSIZE", "DPI"]
+           "write_plan_figures", "violations", "mark_off_scale", "FIGSIZE", "DPI", "INFEASIBLE_TAG"]
 
 #: default figure size (inches) and resolution: 800 × 600 pixels
 FIGSIZE = (8.0, 6.0)
@@ -61,11 +61,41 @@ def _paths_of(paths: Mapping[str, ArrayLike] | ArrayLike) -> dict[str, NDArray[n
     return {"path": np.asarray(paths, dtype=float)}
 
 
-def _draw_3d(ax: Any, scenario: Scenario, paths: dict[str, NDArray[np.float64]]) -> None:
+INFEASIBLE_TAG = "(infeasible)"
+
+
+def violations(scenario: Scenario, p: NDArray[np.float64]) -> NDArray[np.bool_]:
+    """Samples of a path that break a hard constraint: below terrain + clearance, outside the box, in a threat."""
+    ground = np.asarray(scenario.terrain.height(p[:, 0], p[:, 1]), dtype=float)
+    b = np.asarray(scenario.bounds, dtype=float)
+    bad = (p[:, 2] < ground + scenario.clearance - 1e-9) | np.any((p < b[:, 0] - 1e-9) | (p > b[:, 1] + 1e-9), axis=1)
+    for t in scenario.threats:
+        bad |= (np.hypot(p[:, 0] - t.x, p[:, 1] - t.y) < t.radius) & (p[:, 2] <= t.top)
+    return bad
+
+
+def _styled(scenario: Scenario, paths: dict[str, NDArray[np.float64]], infeasible: Collection[str]
+            ) -> list[tuple[str, NDArray[np.float64], bool, NDArray[np.bool_]]]:
+    """``(label, path, infeasible, violating samples)``; infeasible = named, tagged, or seen violating."""
+    out = []
+    for name, p in paths.items():
+        bad = violations(scenario, p)
+        flag = name in infeasible or INFEASIBLE_TAG in name.lower() or bool(bad.any())
+        label = name if not flag or INFEASIBLE_TAG in name.lower() else f"{name} {INFEASIBLE_TAG}"
+        out.append((label, p, flag, bad))
+    return out
+
+
+def _draw_3d(ax: Any, scenario: Scenario, paths: dict[str, NDArray[np.float64]],
+             infeasible: Collection[str] = ()) -> None:
     X, Y, Z = _grid(scenario, 55)
     ax.plot_surface(X, Y, Z, cmap="terrain", linewidth=0, antialiased=False, alpha=0.75, rstride=1, cstride=1)
-    for i, (name, p) in enumerate(paths.items()):
-        ax.plot(p[:, 0], p[:, 1], p[:, 2], color=_COLORS[i % len(_COLORS)], lw=2.0, label=name, zorder=10)
+    for i, (name, p, flag, bad) in enumerate(_styled(scenario, paths, infeasible)):
+        ax.plot(p[:, 0], p[:, 1], p[:, 2], color=_COLORS[i % len(_COLORS)], lw=2.0, label=name, zorder=10,
+                ls="--" if flag else "-")
+        if bad.any():
+            ax.scatter(p[bad, 0], p[bad, 1], p[bad, 2], color="black", marker="x", s=18, depthshade=False, zorder=12,
+                       label="violating samples")
     S, D = scenario.start, scenario.goal
     ax.scatter(*S, color="lime", edgecolor="black", s=60, label="start", depthshade=False, zorder=11)
     ax.scatter(*D, color="gold", edgecolor="black", marker="*", s=160, label="goal", depthshade=False, zorder=11)
@@ -80,14 +110,17 @@ def _draw_3d(ax: Any, scenario: Scenario, paths: dict[str, NDArray[np.float64]])
     ax.legend(loc="upper left", fontsize=8)
 
 
-def _draw_top(ax: Any, scenario: Scenario, paths: dict[str, NDArray[np.float64]]) -> Any:
+def _draw_top(ax: Any, scenario: Scenario, paths: dict[str, NDArray[np.float64]],
+              infeasible: Collection[str] = ()) -> Any:
     X, Y, Z = _grid(scenario)
     cs = ax.contourf(X, Y, Z, levels=20, cmap="terrain")
     ax.contour(X, Y, Z, levels=20, colors="k", linewidths=0.3, alpha=0.5)
     for t in scenario.threats:
         ax.add_patch(_circle(t.x, t.y, t.radius))
-    for i, (name, p) in enumerate(paths.items()):
-        ax.plot(p[:, 0], p[:, 1], color=_COLORS[i % len(_COLORS)], lw=2.0, label=name)
+    for i, (name, p, flag, bad) in enumerate(_styled(scenario, paths, infeasible)):
+        ax.plot(p[:, 0], p[:, 1], color=_COLORS[i % len(_COLORS)], lw=2.0, label=name, ls="--" if flag else "-")
+        if bad.any():
+            ax.plot(p[bad, 0], p[bad, 1], "x", color="black", ms=4, label="violating samples")
     ax.plot(*scenario.start[:2], "o", color="lime", mec="black", ms=8, label="start")
     ax.plot(*scenario.goal[:2], "*", color="gold", mec="black", ms=14, label="goal")
     b = np.asarray(scenario.bounds, dtype=float)
@@ -107,7 +140,8 @@ def _circle(x: float, y: float, r: float) -> Any:
 
 
 def plot_plan_3d(scenario: Scenario, paths: Mapping[str, ArrayLike] | ArrayLike, path: str | Path, *,
-                 title: str | None = None, figsize: tuple[float, float] = FIGSIZE, dpi: int = DPI) -> Path:
+                 title: str | None = None, figsize: tuple[float, float] = FIGSIZE, dpi: int = DPI,
+                 infeasible: Collection[str] = ()) -> Path:
     """3-D terrain surface with the path(s), start and goal; written as PNG.
 
     Parameters
@@ -118,22 +152,27 @@ def plot_plan_3d(scenario: Scenario, paths: Mapping[str, ArrayLike] | ArrayLike,
         One ``(m, 3)`` path or a mapping label → path.
     path
         Output file.
+    infeasible
+        Labels of infeasible paths. They, paths whose label says ``(infeasible)`` and paths
+        with samples that break a constraint are dashed and labelled infeasible; the
+        breaking samples are marked with black crosses.
     """
     import mpl_toolkits.mplot3d  # noqa: F401  (registers the 3-D projection)
 
     fig = _figure(figsize)
     ax = fig.add_subplot(projection="3d")
-    _draw_3d(ax, scenario, _paths_of(paths))
+    _draw_3d(ax, scenario, _paths_of(paths), infeasible)
     ax.set_title(title or f"scenario {scenario.name}")
     return _save(fig, path, dpi)
 
 
 def plot_topview(scenario: Scenario, paths: Mapping[str, ArrayLike] | ArrayLike, path: str | Path, *,
-                 title: str | None = None, figsize: tuple[float, float] = FIGSIZE, dpi: int = DPI) -> Path:
-    """Top view: terrain contours (and threats) with the path(s); written as PNG."""
+                 title: str | None = None, figsize: tuple[float, float] = FIGSIZE, dpi: int = DPI,
+                 infeasible: Collection[str] = ()) -> Path:
+    """Top view: terrain contours (and threats) with the path(s); written as PNG (``infeasible``: as plot_plan_3d)."""
     fig = _figure(figsize)
     ax = fig.add_subplot()
-    cs = _draw_top(ax, scenario, _paths_of(paths))
+    cs = _draw_top(ax, scenario, _paths_of(paths), infeasible)
     fig.colorbar(cs, ax=ax, label="terrain height")
     ax.set_title(title or f"scenario {scenario.name}: top view")
     return _save(fig, path, dpi)
@@ -161,19 +200,56 @@ def plot_profile(scenario: Scenario, path_xyz: ArrayLike, path: str | Path, *, t
     return _save(fig, path, dpi)
 
 
+def mark_off_scale(ax: Any, curves: Sequence[tuple[NDArray[np.float64], NDArray[np.float64], str]],
+                   hi: float, *, fontsize: int = 8) -> int:
+    """Mark the points above ``hi`` (the top of the axis) with triangles on the top edge; say how far they go.
+
+    ``curves`` are ``(x, y, colour)``. Returns how many points were off scale.
+    """
+    from matplotlib.transforms import blended_transform_factory
+
+    top = blended_transform_factory(ax.transData, ax.transAxes)
+    n, worst = 0, -np.inf
+    for x, y, colour in curves:
+        off = np.isfinite(y) & (y > hi)
+        if off.any():
+            ax.plot(x[off], np.full(int(off.sum()), 0.985), "^", color=colour, ms=4, transform=top, clip_on=False)
+            n += int(off.sum())
+            worst = max(worst, float(y[off].max()))
+    if n:
+        ax.text(0.99, 0.93, f"▲ {n} value{'s' if n > 1 else ''} off scale (up to {worst:.3g})", transform=ax.transAxes,
+                ha="right", va="top", fontsize=fontsize, color="#a33",
+                bbox={"facecolor": "white", "alpha": 0.8, "edgecolor": "none", "pad": 1})
+    return n
+
+
 def plot_plan_convergence(histories: Mapping[str, Any], path: str | Path, *, xaxis: str = "nit",
                           title: str | None = None, log: bool = True, figsize: tuple[float, float] = FIGSIZE,
-                          dpi: int = DPI) -> Path:
+                          dpi: int = DPI, infeasible: Collection[str] = ()) -> Path:
     """Best-so-far cost against iterations (``xaxis="nit"``) or FEs (``"nfev"``); PNG.
+
+    The y axis shows the range the runs converge in (see
+    :func:`pcaoa.viz.html.display_range`): the first, far worse values (an infeasible
+    start costs length + 1000 × violation, e.g. 4e4 against a length of 160) are drawn
+    as triangles on the top edge with a note of how far they go, instead of squashing
+    the rest into a flat line. Curves named in ``infeasible`` are dashed, labelled
+    infeasible and do not set the range; a curve that never enters it is noted as
+    off scale with its final value. The scale is logarithmic (``log``) only where the
+    shown range spans more than a decade.
 
     Parameters
     ----------
     histories
         Label → :class:`pcaoa.History` (or its dict form).
+    infeasible
+        Labels of curves whose runs ended infeasible.
     """
+    from .html import display_range
+
     fig = _figure(figsize)
     ax = fig.add_subplot()
-    drawn = 0
+    drawn: list[tuple[NDArray[np.float64], NDArray[np.float64], str]] = []
+    ranged, notes = [], []
     for i, (name, h) in enumerate(histories.items()):
         if h is None:
             continue
@@ -181,23 +257,49 @@ def plot_plan_convergence(histories: Mapping[str, Any], path: str | Path, *, xax
         x = np.asarray(d[xaxis], dtype=float)
         y = np.asarray([np.inf if v in (None, "inf") else float(v) for v in d["best"]], dtype=float)
         ok = np.isfinite(y)
-        if ok.any():
-            ax.plot(x[ok], y[ok], color=_COLORS[i % len(_COLORS)], lw=1.8, label=name)
-            drawn += 1
-    if log and drawn:
-        ax.set_yscale("log")
+        if not ok.any():
+            continue
+        bad = name in infeasible
+        colour = _COLORS[i % len(_COLORS)]
+        ax.plot(x[ok], y[ok], color=colour, lw=1.8, ls="--" if bad else "-", drawstyle="steps-post",
+                label=f"{name} {INFEASIBLE_TAG}" if bad and INFEASIBLE_TAG not in name else name)
+        drawn.append((x[ok], y[ok], colour))
+        if not bad:
+            ranged.append(y[ok])
+        else:
+            notes.append((name, float(y[ok][-1])))
+    rng = display_range(ranged or [c[1] for c in drawn])
+    ys = np.concatenate(ranged or [c[1] for c in drawn]) if drawn else np.zeros(0)
+    lo = float(ys.min()) if ys.size else 1.0
+    hi = rng[1] if rng is not None else (float(ys.max()) if ys.size else 1.0)
+    if drawn:
+        use_log = log and lo > 0 and hi / lo > 10
+        if use_log:
+            ax.set_yscale("log")
+        pad = 0.03 * (hi - lo) if not use_log else 0.0
+        ax.set_ylim(lo * 0.98 if use_log else lo - pad, hi if rng is not None else hi + pad)
+        if rng is not None or any(v > hi for _, v in notes):
+            mark_off_scale(ax, [c for c in drawn if c[1][-1] <= hi], hi)
+        for k, (name, final) in enumerate(v for v in notes if v[1] > hi):
+            ax.text(0.99, 0.86 - 0.06 * k, f"{name}: off scale, ends at {final:.4g} {INFEASIBLE_TAG}",
+                    transform=ax.transAxes, ha="right", va="top", fontsize=8, color="#a33")
     ax.set_xlabel("iteration" if xaxis == "nit" else "function evaluations")
     ax.set_ylabel("best cost (length + penalty × violation)")
     ax.grid(alpha=0.3, which="both")
     if drawn:
-        ax.legend(loc="upper right", fontsize=8)
+        ax.legend(loc="center right", fontsize=8)
     ax.set_title(title or "convergence")
     return _save(fig, path, dpi)
 
 
 def plot_paths(scenarios: Sequence[Scenario], paths: Sequence[Mapping[str, ArrayLike]], path: str | Path, *,
-               titles: Sequence[str] | None = None, view: str = "3d", ncols: int = 2, dpi: int = DPI) -> Path:
-    """A grid of panels, one per scenario, each with several labelled paths (Fig. 6 / Fig. 8)."""
+               titles: Sequence[str] | None = None, view: str = "3d", ncols: int = 2, dpi: int = DPI,
+               infeasible: Sequence[Collection[str]] | None = None) -> Path:
+    """A grid of panels, one per scenario, each with several labelled paths (Fig. 6 / Fig. 8).
+
+    ``infeasible[k]`` names the infeasible paths of panel ``k``; they (and paths whose label
+    says ``(infeasible)`` or whose samples break a constraint) are dashed and labelled so.
+    """
     import mpl_toolkits.mplot3d  # noqa: F401
 
     n = len(scenarios)
@@ -207,10 +309,10 @@ def plot_paths(scenarios: Sequence[Scenario], paths: Sequence[Mapping[str, Array
     for k, (sc, ps) in enumerate(zip(scenarios, paths, strict=True)):
         if view == "3d":
             ax = fig.add_subplot(nrows, ncols, k + 1, projection="3d")
-            _draw_3d(ax, sc, _paths_of(ps))
+            _draw_3d(ax, sc, _paths_of(ps), infeasible[k] if infeasible else ())
         else:
             ax = fig.add_subplot(nrows, ncols, k + 1)
-            _draw_top(ax, sc, _paths_of(ps))
+            _draw_top(ax, sc, _paths_of(ps), infeasible[k] if infeasible else ())
         ax.set_title(titles[k] if titles else sc.name)
     fig.tight_layout()
     return _save(fig, path, dpi)
@@ -221,9 +323,10 @@ def write_plan_figures(plan: Plan, out_dir: str | Path, *, dpi: int = DPI) -> li
     out = Path(out_dir)
     sc, label = plan.scenario, plan.algorithm
     title = f"{plan.algorithm} on {sc.name}: length {plan.length:.2f}, {'feasible' if plan.feasible else 'INFEASIBLE'}"
+    bad = () if plan.feasible else (label,)
     return [
-        plot_plan_3d(sc, {label: plan.path}, out / "plan.png", title=title, dpi=dpi),
-        plot_topview(sc, {label: plan.path}, out / "topview.png", title=title, dpi=dpi),
+        plot_plan_3d(sc, {label: plan.path}, out / "plan.png", title=title, dpi=dpi, infeasible=bad),
+        plot_topview(sc, {label: plan.path}, out / "topview.png", title=title, dpi=dpi, infeasible=bad),
         plot_profile(sc, plan.path, out / "profile.png", dpi=dpi),
         plot_plan_convergence({label: plan.history}, out / "convergence.png",
                               title=f"{plan.algorithm} on {sc.name}: best cost per iteration", dpi=dpi),
