@@ -94,7 +94,9 @@ def figure_fleet_3d(scenario: Scenario, trajs: dict[str, NDArray[np.float64]], i
     fig.frames = [go.Frame(name=n, data=[_vehicle_trace(go, trajs, float(t))], traces=[idx])
                   for n, t in zip(names, times, strict=True)]
     anim = {"mode": "immediate", "frame": {"duration": 0, "redraw": True}, "transition": {"duration": 0}}
-    steps = [{"method": "animate", "label": f"{t:.0f}", "args": [[n], anim]} for n, t in zip(names, times, strict=True)]
+    nd = 1 if t1 - t0 < 60 else 0
+    steps = [{"method": "animate", "label": f"{t:.{nd}f}", "args": [[n], anim]}
+             for n, t in zip(names, times, strict=True)]
     fig.update_layout(
         sliders=[{"active": 0, "steps": steps, "x": 0.05, "len": 0.9, "y": 0.02, "yanchor": "top",
                   "currentvalue": {"prefix": "t = ", "suffix": " s", "visible": True}, "pad": {"t": 10}}],
@@ -152,16 +154,31 @@ def fleet_sections(doc: dict[str, Any], scenario: Scenario, grid: tuple[Any, Any
     t0 = min(float(tr[0, 0]) for tr in trajs.values())
     t1 = max(float(tr[-1, 0]) for tr in trajs.values())
     sep = doc.get("separation")
-    rows = [r for r in summary_rows(doc, scenario) if r[0] not in ("length", "min_clearance")]
+    rows = [r for r in summary_rows(doc, scenario) if r[0] in ("scenario", "algorithm", "seed")]
+    if doc.get("method"):
+        rows.append(("method", "deconfliction", html.escape(str(doc["method"]))))
+    if "feasible" in doc:
+        ok = bool(doc["feasible"])
+        rows.append(("feasible", "feasible (every vehicle proven, separation proven)",
+                     f"<span class=\"{'v-good' if ok else 'v-bad'}\">{'yes' if ok else 'NO'}</span>"
+                     + (f" ({html.escape(str(doc['reason']))})" if doc.get("reason") else "")))
+    total = doc.get("total_length", sum(float(v.get("length", 0.0)) for v in fleet))
     rows += [("vehicles", "vehicles", str(len(fleet))),
              ("separation", "required separation", _f(sep, 3)),
-             ("min_separation", "smallest separation", _f(doc.get("min_separation"), 3)),
-             ("makespan", "makespan (first departure to last arrival)", f"{t1 - t0:.2f} s"),
-             ("total_length", "total length", _f(sum(float(v.get("length", 0.0)) for v in fleet), 3))]
+             ("min_separation", "proven smallest separation" if doc.get("separation_proven") is not None
+              else "smallest separation", _f(doc.get("min_separation"), 3)),
+             ("makespan", "makespan (first departure to last arrival)", f"{_f(doc.get('makespan_s', t1 - t0))} s"
+              + (f" (longest single flight {_f(doc['longest_single_flight_s'])} s)"
+                 if doc.get("longest_single_flight_s") is not None else "")),
+             ("total_length", "total length", _f(total, 3)
+              + (f" ({100 * float(doc['gap_to_lower_bound']):.2f} % above the lower bound "
+                 f"{_f(doc.get('lower_bound_total'), 3)})" if doc.get("gap_to_lower_bound") is not None else ""))]
     if doc.get("min_separation") is not None and sep is not None:
         ok = float(doc["min_separation"]) >= float(sep)
         rows.append(("separated", "separated", f"<span class=\"{'v-good' if ok else 'v-bad'}\">"
                      f"{'yes' if ok else 'NO'}</span>"))
+    if (doc.get("timings") or {}).get("total_s") is not None:
+        rows.append(("time", "planning time", f"{_f(doc['timings']['total_s'])} s"))
     table = escape_cells(
         [[str(v.get("id", k)), "yes" if v.get("feasible", True) else "NO", _f(v.get("length"), 3),
           _f(v.get("flight_time_s")), _f(v.get("delay_s")), _f(trajs[str(v.get("id", k))][0, 0]),
@@ -176,8 +193,9 @@ def fleet_sections(doc: dict[str, Any], scenario: Scenario, grid: tuple[Any, Any
         Section("3-D view over time", note, [("fig3d", figure_fleet_3d(scenario, trajs, bad, grid=grid), "tall")],
                 anchor="view3d"),
         Section("Top view", "", [("figtop", figure_top(scenario, {k: tr[:, 1:4] for k, tr in trajs.items()},
-                                                       grid=grid, infeasible=bad), "tall")], anchor="top"),
-        Section("Altitude and separation over time", html.escape(""),
+                                                       grid=grid, infeasible=bad, endpoints=False), "tall")],
+                anchor="top"),
+        Section("Altitude and separation over time", "",
                 [("figtime", figure_fleet_time(scenario, trajs, None if sep is None else float(sep)), "")],
                 anchor="profile"),
     ]

@@ -74,6 +74,10 @@ def scenario_of(doc: dict[str, Any], scenario: Scenario | str | None = None) -> 
         return load_scenario(scenario)
     sd = doc.get("scenario_doc")
     try:
+        if isinstance(sd, dict) and "fleet" in sd:  # a fleet document: the vehicles share one world
+            from ..uav.fleet.scenario import fleet_from_dict
+
+            return fleet_from_dict(sd).world
         if isinstance(sd, dict):
             return scenario_from_dict(sd)
         return load_scenario(str(doc.get("scenario", "")))
@@ -166,8 +170,8 @@ def figure_3d(scenario: Scenario, paths: dict[str, NDArray[np.float64]], *, grid
 
 
 def figure_top(scenario: Scenario, paths: dict[str, NDArray[np.float64]], *, grid: tuple[Any, Any, Any],
-               infeasible: set[str] | frozenset[str] = frozenset(), title: str = "") -> Any:
-    """Top view: terrain contours, threat circles, paths, start and goal (equal axes)."""
+               infeasible: set[str] | frozenset[str] = frozenset(), title: str = "", endpoints: bool = True) -> Any:
+    """Top view: terrain contours, threat circles, paths, start and goal (or each path's ends; equal axes)."""
     go, _ = plotly_modules()
     x, y, Z = grid
     b = np.asarray(scenario.bounds, dtype=float)
@@ -186,10 +190,13 @@ def figure_top(scenario: Scenario, paths: dict[str, NDArray[np.float64]], *, gri
         data.append(go.Scatter(x=rounded(p[:, 0], 4), y=rounded(p[:, 1], 4), mode="lines",
                                name=f"{name} (infeasible)" if bad else name,
                                line={"color": COLORS[i % len(COLORS)], "width": 3, "dash": "dash" if bad else "solid"}))
-    S, D = np.asarray(scenario.start, dtype=float), np.asarray(scenario.goal, dtype=float)
-    data.append(go.Scatter(x=[S[0]], y=[S[1]], mode="markers", name="start",
+    if endpoints:
+        S, D = np.asarray(scenario.start, dtype=float), np.asarray(scenario.goal, dtype=float)
+    else:
+        S, D = (np.array([p[k] for p in paths.values()]).T for k in (0, -1))
+    data.append(go.Scatter(x=np.atleast_1d(S[0]), y=np.atleast_1d(S[1]), mode="markers", name="start",
                            marker={"size": 11, "color": "lime", "line": {"color": "black", "width": 1}}))
-    data.append(go.Scatter(x=[D[0]], y=[D[1]], mode="markers", name="goal",
+    data.append(go.Scatter(x=np.atleast_1d(D[0]), y=np.atleast_1d(D[1]), mode="markers", name="goal",
                            marker={"size": 15, "color": "gold", "symbol": "star",
                                    "line": {"color": "black", "width": 1}}))
     fig = go.Figure(data)
@@ -365,7 +372,7 @@ def plan_page(doc: dict[str, Any], scenario: Scenario | str | None = None, *, gr
     sc = scenario_of(doc, scenario)
     grid = terrain_grid(sc, grid_max)
     alg = str(doc.get("algorithm", "plan"))
-    title = f"{alg} on {sc.name}"
+    title = f"{alg} on {doc.get('scenario', sc.name)}"
     if doc.get("fleet"):
         from .fleet_html import fleet_sections
 

@@ -338,15 +338,9 @@ def write_plan_figures(plan: Plan, out_dir: str | Path, *, dpi: int = DPI) -> li
     title = f"{plan.algorithm} on {sc.name}: length {plan.length:.2f}, {'feasible' if plan.feasible else 'INFEASIBLE'}"
     bad = () if plan.feasible else (label,)
     return [
-<<<<<<< HEAD
         plot_plan_3d(sc, {label: plan.path}, out / "plan.png", title=title, dpi=dpi, infeasible=bad),
         plot_topview(sc, {label: plan.path}, out / "topview.png", title=title, dpi=dpi, infeasible=bad),
-        plot_profile(sc, plan.path, out / "profile.png", dpi=dpi),
-=======
-        plot_plan_3d(sc, {label: plan.path}, out / "plan.png", title=title, dpi=dpi),
-        plot_topview(sc, {label: plan.path}, out / "topview.png", title=title, dpi=dpi),
         plot_profile(sc, plan.path, out / "profile.png", dpi=dpi, flight=getattr(plan, "flight", None)),
->>>>>>> main
         plot_plan_convergence({label: plan.history}, out / "convergence.png",
                               title=f"{plan.algorithm} on {sc.name}: best cost per iteration", dpi=dpi),
     ]
