@@ -17,20 +17,28 @@ def quick_plan_doc(seed: int = 1, iterations: int = 40) -> dict[str, Any]:
 
 
 def fleet_doc(base: dict[str, Any]) -> dict[str, Any]:
-    """A fleet plan.json in the format of SPEC §9.9, written by hand: three vehicles crossing the paper preset."""
-    legs = [((2.0, 2.0, 97.0), (98.0, 98.0, 97.0), 0.0), ((98.0, 2.0, 92.0), (2.0, 98.0, 92.0), 8.0),
-            ((50.0, 2.0, 99.0), (50.0, 98.0, 99.0), 20.0)]
+    """A fleet plan.json in the format ``pcaoa plan -s crossing-4`` writes (SPEC §9.9), made by hand.
+
+    The 4 vehicles of the ``crossing-4`` preset fly straight from start to goal at 10 units/s after their
+    departure times (a real fleet plan takes minutes to compute); the last one is marked infeasible.
+    """
+    from pcaoa.uav.fleet.presets import fleet_preset_doc
+
+    sd = fleet_preset_doc("crossing-4")
     fleet = []
-    for k, (a, b, dep) in enumerate(legs):
-        a, b = np.asarray(a), np.asarray(b)
+    for k, v in enumerate(sd["fleet"]):
+        a, b, dep = np.asarray(v["start"], float), np.asarray(v["goal"], float), float(v["departure_s"])
         length = float(np.linalg.norm(b - a))
-        s = np.linspace(0.0, 1.0, 25)
-        t = dep + s * length / 2.0  # 2 units per second
+        s = np.linspace(0.0, 1.0, 30)
+        t = dep + s * length / 10.0
         xyz = a + s[:, None] * (b - a)
-        fleet.append({"id": f"uav{k + 1}", "feasible": k != 2, "length": length, "flight_time_s": float(t[-1] - t[0]),
-                      "delay_s": dep, "trajectory": np.column_stack([t, xyz]).tolist()})
-    doc = {k: base[k] for k in ("scenario", "scenario_doc", "algorithm", "params", "seed", "nfev", "time_s")}
-    doc.update({"fleet": fleet, "separation": 5.0, "min_separation": 7.5})
+        fleet.append({"id": v["id"], "feasible": k != 3, "length": length, "flight_time_s": float(t[-1] - t[0]),
+                      "delay_s": 0.0, "departure_s": dep, "arrival_s": float(t[-1]),
+                      "trajectory": np.column_stack([t, xyz]).tolist()})
+    doc = {k: base[k] for k in ("algorithm", "seed")}
+    doc.update({"scenario": sd["name"], "scenario_doc": sd, "kind": "fleet", "method": "by hand", "feasible": False,
+                "reason": "test", "fleet": fleet, "separation": sd["separation"], "min_separation": 3.0,
+                "separation_proven": True})
     return doc
 
 

@@ -94,7 +94,7 @@ def test_fleet_slider_moves_the_vehicles(browser, doc, tmp_path):
     want = positions_at(trajs, float(times[now["active"]]))[0]
     assert np.allclose(np.column_stack([now["x"], now["y"], now["z"]]), want, atol=1e-3)
     assert not np.allclose(np.column_stack([now["x"], now["y"]]), np.column_stack([before["x"], before["y"]]))
-    assert "uav2" in v.page.inner_text("#vehicles")
+    assert "w2" in v.page.inner_text("#vehicles") and "2.500" in v.page.inner_text("#summary-separation")
     _clean(v)
 
 

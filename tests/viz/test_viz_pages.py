@@ -80,7 +80,7 @@ def test_fleet_page_has_every_vehicle_and_a_time_slider(doc):
     f3 = figs["fig3d"]
     assert len(f3["frames"]) == FRAMES and len(f3["layout"]["sliders"][0]["steps"]) == FRAMES
     names = [t.get("name") for t in f3["data"]]
-    assert {"uav1", "uav2", "uav3 (infeasible)", "vehicles"} <= set(names)
+    assert {"e1", "e2", "w1", "w2 (infeasible)", "vehicles"} <= set(names)
     trajs = {v["id"]: np.asarray(v["trajectory"]) for v in fd["fleet"]}
     last = f3["frames"][-1]["data"][0]
     p, _ = positions_at(trajs, max(tr[-1, 0] for tr in trajs.values()))
