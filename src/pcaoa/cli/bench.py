@@ -200,6 +200,10 @@ def run(args: argparse.Namespace) -> int:
     report = out / "report.md"
     report.write_text("\n".join(parts) + "\n", encoding="utf-8")
     written.append(report)
+    if not args.no_plots:  # one interactive page of the whole folder (issue 16)
+        from .report import write_report_after
+
+        written += filter(None, [write_report_after(out, args.quiet)])
     if not args.quiet:
         for path in written:
             print(path)

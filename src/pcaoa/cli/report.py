@@ -25,3 +25,18 @@ def run(args: argparse.Namespace) -> int:
     if not args.quiet:
         print(path)
     return 0
+
+
+def write_report_after(folder: Any, quiet: bool = False) -> Any:
+    """``report.html`` at the end of ``pcaoa reproduce`` / ``pcaoa bench``; without plotly, a note instead."""
+    import sys
+
+    from ..errors import MissingDependencyError
+    from ..viz.report_html import write_report_html
+
+    try:
+        return write_report_html(folder)
+    except MissingDependencyError as exc:
+        if not quiet:
+            print(f"pcaoa: no report.html: {exc}", file=sys.stderr)
+        return None

@@ -38,6 +38,10 @@ def run(args: argparse.Namespace) -> int:
     cmd = command_line(argv) if argv else f"pcaoa reproduce {args.target}"
     paths = reproduce(args.target, args.out, runs=args.runs, variant=args.variant, seed=args.seed,
                       workers=args.workers, dask_scheduler=args.dask_scheduler, quiet=args.quiet, command=cmd)
+    if paths:  # one interactive page of the whole folder (issue 16)
+        from .report import write_report_after
+
+        paths = [*paths, *filter(None, [write_report_after(paths[0].parent, args.quiet)])]
     for path in paths:
         print(path)
     return 0

@@ -169,7 +169,7 @@ def plot_plan_3d(scenario: Scenario, paths: Mapping[str, ArrayLike] | ArrayLike,
 def plot_topview(scenario: Scenario, paths: Mapping[str, ArrayLike] | ArrayLike, path: str | Path, *,
                  title: str | None = None, figsize: tuple[float, float] = FIGSIZE, dpi: int = DPI,
                  infeasible: Collection[str] = ()) -> Path:
-    """Top view: terrain contours (and threats) with the path(s); written as PNG (``infeasible``: as plot_plan_3d)."""
+    """Top view: terrain contours (and threats) with the path(s); PNG (``infeasible``: as :func:`plot_plan_3d`)."""
     fig = _figure(figsize)
     ax = fig.add_subplot()
     cs = _draw_top(ax, scenario, _paths_of(paths), infeasible)
@@ -246,9 +246,9 @@ def plot_plan_convergence(histories: Mapping[str, Any], path: str | Path, *, xax
     start costs length + 1000 × violation, e.g. 4e4 against a length of 160) are drawn
     as triangles on the top edge with a note of how far they go, instead of squashing
     the rest into a flat line. Curves named in ``infeasible`` are dashed, labelled
-    infeasible and do not set the range; a curve that never enters it is noted as
-    off scale with its final value. The scale is logarithmic (``log``) only where the
-    shown range spans more than a decade.
+    infeasible and do not set the range, nor does a curve ending more than 10 times
+    above the lowest final value; either is noted as off scale with its final value.
+    The scale is logarithmic (``log``) only where the shown range spans more than a decade.
 
     Parameters
     ----------
@@ -262,7 +262,8 @@ def plot_plan_convergence(histories: Mapping[str, Any], path: str | Path, *, xax
     fig = _figure(figsize)
     ax = fig.add_subplot()
     drawn: list[tuple[NDArray[np.float64], NDArray[np.float64], str]] = []
-    ranged, notes = [], []
+    named: list[tuple[str, NDArray[np.float64]]] = []
+    notes: list[tuple[str, float]] = []
     for i, (name, h) in enumerate(histories.items()):
         if h is None:
             continue
@@ -278,9 +279,15 @@ def plot_plan_convergence(histories: Mapping[str, Any], path: str | Path, *, xax
                 label=f"{name} {INFEASIBLE_TAG}" if bad and INFEASIBLE_TAG not in name else name)
         drawn.append((x[ok], y[ok], colour))
         if not bad:
-            ranged.append(y[ok])
+            named.append((name, y[ok]))
         else:
-            notes.append((name, float(y[ok][-1])))
+            notes.append((f"{name} {INFEASIBLE_TAG}", float(y[ok][-1])))
+    # a curve ending 10x above the best one (an infeasible run's penalty) must not flatten the others either
+    low = min((float(y[-1]) for _, y in named), default=0.0)
+    if len(named) > 1 and low > 0:
+        notes += [(n, float(y[-1])) for n, y in named if y[-1] > 10 * low]
+        named = [(n, y) for n, y in named if y[-1] <= 10 * low]
+    ranged = [y for _, y in named]
     rng = display_range(ranged or [c[1] for c in drawn])
     ys = np.concatenate(ranged or [c[1] for c in drawn]) if drawn else np.zeros(0)
     lo = float(ys.min()) if ys.size else 1.0
@@ -294,7 +301,7 @@ def plot_plan_convergence(histories: Mapping[str, Any], path: str | Path, *, xax
         if rng is not None or any(v > hi for _, v in notes):
             mark_off_scale(ax, [c for c in drawn if c[1][-1] <= hi], hi)
         for k, (name, final) in enumerate(v for v in notes if v[1] > hi):
-            ax.text(0.99, 0.86 - 0.06 * k, f"{name}: off scale, ends at {final:.4g} {INFEASIBLE_TAG}",
+            ax.text(0.99, 0.86 - 0.06 * k, f"{name}: off scale, ends at {final:.4g}",
                     transform=ax.transAxes, ha="right", va="top", fontsize=8, color="#a33")
     ax.set_xlabel("iteration" if xaxis == "nit" else "function evaluations")
     ax.set_ylabel("best cost (length + penalty × violation)")
