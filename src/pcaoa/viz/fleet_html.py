@@ -159,7 +159,7 @@ def fleet_sections(doc: dict[str, Any], scenario: Scenario, grid: tuple[Any, Any
         rows.append(("method", "deconfliction", html.escape(str(doc["method"]))))
     if "feasible" in doc:
         ok = bool(doc["feasible"])
-        rows.append(("feasible", "feasible (every vehicle proven, separation proven)",
+        rows.append(("feasible", "feasible (vehicles and separation proven)",
                      f"<span class=\"{'v-good' if ok else 'v-bad'}\">{'yes' if ok else 'NO'}</span>"
                      + (f" ({html.escape(str(doc['reason']))})" if doc.get("reason") else "")))
     total = doc.get("total_length", sum(float(v.get("length", 0.0)) for v in fleet))
@@ -167,7 +167,7 @@ def fleet_sections(doc: dict[str, Any], scenario: Scenario, grid: tuple[Any, Any
              ("separation", "required separation", _f(sep, 3)),
              ("min_separation", "proven smallest separation" if doc.get("separation_proven") is not None
               else "smallest separation", _f(doc.get("min_separation"), 3)),
-             ("makespan", "makespan (first departure to last arrival)", f"{_f(doc.get('makespan_s', t1 - t0))} s"
+             ("makespan", "makespan (departure to last arrival)", f"{_f(doc.get('makespan_s', t1 - t0))} s"
               + (f" (longest single flight {_f(doc['longest_single_flight_s'])} s)"
                  if doc.get("longest_single_flight_s") is not None else "")),
              ("total_length", "total length", _f(total, 3)
@@ -189,9 +189,10 @@ def fleet_sections(doc: dict[str, Any], scenario: Scenario, grid: tuple[Any, Any
     note = ("<p class=\"note\">Move the slider (or press ▶) to fly the fleet; a hollow marker is a vehicle "
             "on the ground (before departure or after arrival).</p>")
     return [
-        Section("Summary", summary_table(rows) + "<h3>Vehicles</h3>" + table, anchor="summary-section"),
-        Section("3-D view over time", note, [("fig3d", figure_fleet_3d(scenario, trajs, bad, grid=grid), "tall")],
-                anchor="view3d"),
+        Section("Summary and 3-D view over time", summary_table(rows) + note,
+                [("fig3d", figure_fleet_3d(scenario, trajs, bad, grid=grid), "tall")], anchor="summary-section",
+                side=True),
+        Section("Vehicles", table, anchor="vehicles-section"),
         Section("Top view", "", [("figtop", figure_top(scenario, {k: tr[:, 1:4] for k, tr in trajs.items()},
                                                        grid=grid, infeasible=bad, endpoints=False), "tall")],
                 anchor="top"),

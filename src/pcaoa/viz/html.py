@@ -47,7 +47,9 @@ th{background:#f1f3f7}td:first-child,th:first-child{text-align:left}
 .fig{width:100%;height:560px}.fig.auto{height:auto}.fig.small{height:420px}.fig.tall{height:720px}
 .note{color:#555;font-size:13px}code{background:#f3f3f6;padding:0 3px;border-radius:3px}
 .tablewrap{overflow-x:auto}.grid2{display:grid;grid-template-columns:1fr 1fr;gap:12px}
-@media (max-width:900px){.grid2{grid-template-columns:1fr}}
+.side{display:grid;grid-template-columns:minmax(280px,460px) minmax(0,1fr);gap:14px;align-items:start}
+.side>div:first-child{overflow-x:auto}.summary td{white-space:normal}
+@media (max-width:900px){.grid2,.side{grid-template-columns:1fr}}
 """
 
 
@@ -65,12 +67,15 @@ class Section:
         ``(div_id, figure, css_class)`` triples; ``figure`` is a Plotly figure or its dict.
     anchor
         ``id`` of the section element.
+    side
+        Put ``body`` on the left and the figures on the right (on wide screens).
     """
 
     title: str
     body: str = ""
     figures: Sequence[tuple[str, Any, str]] = ()
     anchor: str = ""
+    side: bool = False
 
 
 def plotly_modules() -> tuple[Any, Any]:
@@ -178,12 +183,16 @@ def page(title: str, sections: Sequence[Section], *, subtitle: str = "") -> str:
         parts.append(f"<section{anchor}>")
         if sec.title:
             parts.append(f"<h2>{html.escape(sec.title)}</h2>")
+        if sec.side:
+            parts.append("<div class=\"side\"><div>")
         if sec.body:
             parts.append(sec.body)
+        if sec.side:
+            parts.append("</div><div>")
         for div_id, fig, css in sec.figures:
             parts.append(f"<div id=\"{html.escape(div_id)}\" class=\"fig {html.escape(css)}\"></div>")
             calls.append(f"[{json.dumps(div_id)},{figure_json(fig)}]")
-        parts.append("</section>")
+        parts.append("</div></div></section>" if sec.side else "</section>")
     # draw every figure, then flag the page as ready; an error is printed to the console
     parts.append("<script>(function(){var figs=[" + ",".join(calls) + "];"
                  "var cfg={responsive:true,displaylogo:false,showLink:false};"

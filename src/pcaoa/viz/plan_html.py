@@ -382,9 +382,11 @@ def plan_page(doc: dict[str, Any], scenario: Scenario | str | None = None, *, gr
         bad = frozenset() if doc.get("feasible", True) else frozenset({alg})
         cert = doc.get("certification") or {}
         sections = [
-            Section("Summary", summary_table(summary_rows(doc, sc)), anchor="summary-section"),
-            Section("3-D view", "<p class=\"note\">Drag to turn, scroll to zoom; click a legend entry to hide it.</p>",
-                    [("fig3d", figure_3d(sc, {alg: path}, grid=grid, infeasible=bad), "tall")], anchor="view3d"),
+            Section("Summary and 3-D view", summary_table(summary_rows(doc, sc))
+                    + "<p class=\"note\">Drag the 3-D view to turn it, scroll to zoom; click a legend entry to hide "
+                    "it. Below: the top view, the altitude profile and the convergence curve.</p>",
+                    [("fig3d", figure_3d(sc, {alg: path}, grid=grid, infeasible=bad), "tall")],
+                    anchor="summary-section", side=True),
             Section("Top view", "", [("figtop", figure_top(sc, {alg: path}, grid=grid, infeasible=bad), "tall")],
                     anchor="top"),
             Section("Altitude profile", "", [("figprofile", figure_profile(
