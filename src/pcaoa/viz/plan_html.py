@@ -175,11 +175,14 @@ def figure_top(scenario: Scenario, paths: dict[str, NDArray[np.float64]], *, gri
     go, _ = plotly_modules()
     x, y, Z = grid
     b = np.asarray(scenario.bounds, dtype=float)
-    data = [go.Contour(x=rounded(x, 3), y=rounded(y, 3), z=rounded(Z, 2), colorscale="Earth", ncontours=20,
-                       name="terrain", colorbar={"title": {"text": "terrain"}, "len": 0.8},
-                       contours={"coloring": "heatmap", "showlines": True},
-                       line={"width": 0.5, "color": "rgba(0,0,0,0.35)"},
-                       hovertemplate="x %{x:.2f}<br>y %{y:.2f}<br>terrain %{z:.2f}<extra></extra>")]
+    X, Y, Zr = rounded(x, 3), rounded(y, 3), rounded(Z, 2)
+    # a heatmap under contour lines draws 3-4x faster than a filled contour plot, and looks the same
+    data = [go.Heatmap(x=X, y=Y, z=Zr, colorscale="Earth", name="terrain", zsmooth="best",
+                       colorbar={"title": {"text": "terrain"}, "len": 0.8},
+                       hovertemplate="x %{x:.2f}<br>y %{y:.2f}<br>terrain %{z:.2f}<extra></extra>"),
+            go.Contour(x=X, y=Y, z=Zr, ncontours=20, contours={"coloring": "none"}, showscale=False,
+                       line={"width": 0.6, "color": "rgba(0,0,0,0.35)"}, hoverinfo="skip", name="contours",
+                       showlegend=False)]
     a = np.linspace(0, 2 * np.pi, 73)
     for k, t in enumerate(scenario.threats):
         data.append(go.Scatter(x=rounded(t.x + t.radius * np.cos(a), 3), y=rounded(t.y + t.radius * np.sin(a), 3),
