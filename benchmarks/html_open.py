@@ -10,7 +10,8 @@ The default plan is ``pcaoa plan`` with no arguments (paper preset, PCAOA, seed 
 the flags of :data:`pcaoa.viz.browser.CHROMIUM_FLAGS`): the time runs from navigation
 to every figure drawn (``document.body.dataset.ready``). The peer measured in the same
 run is a page holding only the inlined plotly.js and one empty 2-D plot: the part of
-the time that is the library's own start-up. Results go to
+the time that is the library's own start-up. ``first_figure_s`` is the page's own
+clock when the summary and the 3-D view (the first figure) were drawn. Results go to
 ``benchmarks/results/html_open.json`` with the machine's load average.
 """
 
@@ -50,6 +51,7 @@ def main() -> None:
     peer.write_text(page("plotly only", [Section("", "", [("empty", go.Figure(), "small")])]), encoding="utf-8")
     load0 = os.getloadavg()
     times: dict[str, list[float]] = {"plan.html": [], "plotly_only.html": []}
+    first: list[float] = []
     with Browser(viewport=(1280, 900)) as b:
         for _ in range(args.opens):
             for name, p in (("plan.html", html_path), ("plotly_only.html", peer)):
@@ -57,6 +59,8 @@ def main() -> None:
                 if v.errors or v.blocked:
                     raise SystemExit(f"{name}: console errors {v.errors} or network requests {v.blocked}")
                 times[name].append(v.seconds)
+                if name == "plan.html":
+                    first.append(v.first_s)
                 if args.screenshot and name == "plan.html" and len(times[name]) == 1:
                     out = Path(args.screenshot)
                     out.parent.mkdir(parents=True, exist_ok=True)
@@ -70,6 +74,8 @@ def main() -> None:
         "opens": args.opens,
         "open_s_median": round(statistics.median(times["plan.html"]), 3),
         "open_s_all": [round(t, 3) for t in times["plan.html"]],
+        "first_figure_s_median": round(statistics.median(first), 3),
+        "first_figure_s_all": [round(t, 3) for t in first],
         "plotly_only_open_s_median": round(statistics.median(times["plotly_only.html"]), 3),
         "plotly_only_open_s_all": [round(t, 3) for t in times["plotly_only.html"]],
         "loadavg_before": [round(x, 2) for x in load0], "loadavg_after": [round(x, 2) for x in os.getloadavg()],

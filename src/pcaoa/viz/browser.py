@@ -55,7 +55,9 @@ class Visit:
     blocked
         Requests to the network that were aborted.
     seconds
-        From navigation start until every figure was drawn (``document.body.dataset.ready``).
+        From the navigation call until every figure was drawn (``document.body.dataset.ready``).
+    first_s, all_s
+        The page's own clock (since navigation start): first figure drawn, every figure drawn.
     """
 
     page: Any
@@ -64,6 +66,8 @@ class Visit:
     requests: list[str] = field(default_factory=list)
     blocked: list[str] = field(default_factory=list)
     seconds: float = float("nan")
+    first_s: float = float("nan")
+    all_s: float = float("nan")
 
 
 class Browser:
@@ -137,6 +141,9 @@ class Browser:
         page.wait_for_function("document.body && document.body.dataset.ready", timeout=timeout_s * 1000)
         visit.seconds = time.perf_counter() - t0
         state = page.evaluate("document.body.dataset.ready")
+        times = page.evaluate("window.pcaoaTimes || {}")
+        visit.first_s = float(times.get("first", float("nan"))) / 1000
+        visit.all_s = float(times.get("all", float("nan"))) / 1000
         if state != "1":
             visit.errors.append(f"figures not drawn: ready={state!r}")
         return visit

@@ -2,9 +2,10 @@
 
 Every page written here opens offline: the plotly.js bundle that ships with the
 ``plotly`` Python package is inlined once per page, figures are embedded as JSON and
-drawn by an inline script, and nothing refers to another file or host. Once every
-figure is drawn the page sets ``document.body.dataset.ready = "1"`` (the browser tests
-and the open-time benchmark wait for it).
+drawn by an inline script in page order, and nothing refers to another file or host.
+Once every figure is drawn the page sets ``document.body.dataset.ready = "1"`` (the
+browser tests and the open-time benchmark wait for it); ``window.pcaoaTimes`` holds
+when the first and the last figure were drawn (ms since navigation).
 
 The small Markdown renderer :func:`markdown_to_html` covers the subset the
 experiment reports write (headings, paragraphs, lists, pipe tables, code spans,
@@ -193,12 +194,15 @@ def page(title: str, sections: Sequence[Section], *, subtitle: str = "") -> str:
             parts.append(f"<div id=\"{html.escape(div_id)}\" class=\"fig {html.escape(css)}\"></div>")
             calls.append(f"[{json.dumps(div_id)},{figure_json(fig)}]")
         parts.append("</div></div></section>" if sec.side else "</section>")
-    # draw every figure, then flag the page as ready; an error is printed to the console
+    # draw the figures in page order (the first one is what a reader sees first), note when the first
+    # and the last were drawn (ms since navigation), then flag the page as ready; errors go to the console
     parts.append("<script>(function(){var figs=[" + ",".join(calls) + "];"
-                 "var cfg={responsive:true,displaylogo:false,showLink:false};"
-                 "Promise.all(figs.map(function(f){var d=f[1];return Plotly.newPlot(f[0],d.data,d.layout||{},cfg)"
-                 ".then(function(gd){if(d.frames&&d.frames.length){return Plotly.addFrames(gd,d.frames);}});}))"
-                 ".then(function(){document.body.dataset.ready='1';},"
+                 "var cfg={responsive:true,displaylogo:false,showLink:false};window.pcaoaTimes={};"
+                 "figs.reduce(function(p,f,i){return p.then(function(){var d=f[1];"
+                 "return Plotly.newPlot(f[0],d.data,d.layout||{},cfg).then(function(gd){"
+                 "if(i===0){window.pcaoaTimes.first=performance.now();}"
+                 "if(d.frames&&d.frames.length){return Plotly.addFrames(gd,d.frames);}});});},Promise.resolve())"
+                 ".then(function(){window.pcaoaTimes.all=performance.now();document.body.dataset.ready='1';},"
                  "function(e){console.error('pcaoa: a figure failed: '+e);document.body.dataset.ready='error';});"
                  "})();</script>")
     parts.append("</body></html>")
