@@ -52,3 +52,11 @@ class MissingDependencyError(PcaoaError, ImportError):
 
 class RegistryError(PcaoaError, ValueError):
     """A name is registered twice."""
+
+
+class ScenarioError(PcaoaError, ValueError):
+    """A scenario document or file is invalid; the message names the field and the fix.
+
+    Raised by every scenario reader (analytic, DEM, geographic) and by DEM loading
+    (:class:`pcaoa.uav.dem.DEMError` derives from it).
+    """

@@ -11,7 +11,9 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from pcaoa.errors import PcaoaError
-from pcaoa.uav.dem import DEMError, DEMTerrain, fill_voids, read_hgt, terrain_from_dict
+from pcaoa.errors import ScenarioError
+from pcaoa.uav.dem import DEMError, DEMTerrain, fill_voids, read_hgt
+from pcaoa.uav.scenario import terrain_from_dict
 
 pytest.importorskip("pyproj")
 
@@ -182,9 +184,9 @@ def test_geotiff_without_crs_needs_one(tmp_path):
 
 
 def test_terrain_spec_errors(tmp_path):
-    with pytest.raises(DEMError, match="unknown field"):
+    with pytest.raises(ScenarioError, match="'terrain.colour': unknown key"):
         terrain_from_dict({"kind": "dem", "path": "a.hgt", "colour": 1}, tmp_path)
-    with pytest.raises(DEMError, match="path"):
+    with pytest.raises(ScenarioError, match="'terrain.path': is required"):
         terrain_from_dict({"kind": "dem"}, tmp_path)
 
 

@@ -23,9 +23,10 @@ from .scenario import (
     list_presets,
     load_scenario,
     scenario_from_dict,
+    terrain_from_dict,
 )
 from .spline import bspline_basis, fit_control_points, smooth
-from .terrain import AnalyticTerrain, Peak, Terrain, terrain_from_dict
+from .terrain import AnalyticTerrain, Peak, Terrain
 
 __all__ = [
     "AnalyticTerrain", "Peak", "Terrain", "terrain_from_dict", "Scenario", "Threat", "Limits", "ScenarioError",

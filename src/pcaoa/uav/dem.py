@@ -1,4 +1,4 @@
-"""Digital elevation models as planning terrain, and geographic scenarios (SPEC §9.6).
+"""Digital elevation models as planning terrain (SPEC §9.6).
 
 :class:`DEMTerrain` implements the Terrain protocol of ``pcaoa.uav.terrain`` over a
 regular grid of heights in a local metric frame (``x`` east, ``y`` north, metres;
@@ -41,7 +41,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from ..errors import PcaoaError
+from ..errors import ScenarioError
 from .geo import Georef, require_pyproj, utm_crs_for
 
 __all__ = [
@@ -49,9 +49,8 @@ __all__ = [
     "DEMTerrain",
     "read_hgt",
     "fill_voids",
-    "terrain_from_dict",
-    "scenario_from_geo_dict",
     "FILL_METHODS",
+    "DEFAULT_Z_MARGIN",
 ]
 
 FILL_METHODS = ("nearest", "idw", "none")
@@ -61,14 +60,14 @@ MAX_CELLS = 40_000_000
 #: default head room above the highest terrain + clearance for the z bound (metres)
 DEFAULT_Z_MARGIN = 150.0
 
-_GEO_TOP_KEYS = {"version", "name", "description", "bounds", "bbox", "start", "goal", "terrain", "clearance",
-                 "z_margin", "threats", "limits", "geo"}
-
 _HGT_NAME = re.compile(r"^([NS])(\d{1,2})([EW])(\d{1,3})", re.IGNORECASE)
 
 
-class DEMError(PcaoaError, ValueError):
-    """A DEM file cannot be used: unreadable, not a raster, all void, wrong units, ..."""
+class DEMError(ScenarioError):
+    """A DEM file cannot be used: unreadable, not a raster, all void, wrong units, ...
+
+    A :class:`~pcaoa.errors.ScenarioError`: the DEM is part of the scenario.
+    """
 
 
 def _require_rasterio() -> Any:
@@ -148,7 +147,6 @@ def read_hgt(path: str | Path) -> tuple[NDArray[np.float64], float, float, float
 
 def _read_geotiff(path: Path, crs_override: str | None) -> _Raster:
     rasterio = _require_rasterio()
-    pyproj = require_pyproj()
     try:
         ds = rasterio.open(path)
     except Exception as exc:  # rasterio raises RasterioIOError for non-rasters
@@ -164,10 +162,7 @@ def _read_geotiff(path: Path, crs_override: str | None) -> _Raster:
         crs = crs_override if crs_override is not None else (ds.crs.to_wkt() if ds.crs is not None else None)
     if crs is None:
         raise DEMError(f"{path.name} has no coordinate reference system; give one as terrain.crs, e.g. 'EPSG:4326'")
-    try:
-        crs = pyproj.CRS.from_user_input(crs)
-    except Exception as exc:
-        raise DEMError(f"terrain.crs {crs!r} is not a CRS pyproj understands: {exc}") from None
+    crs = _user_crs(crs)
     if abs(t.b) > 0 or abs(t.d) > 0:
         raise DEMError(f"{path.name} has a rotated or sheared grid; warp it to a north-up grid first (gdalwarp)")
     heights[~np.isfinite(heights)] = np.nan
@@ -185,6 +180,17 @@ def _read_geotiff(path: Path, crs_override: str | None) -> _Raster:
     else:
         y_first = t.f + 0.5 * e
     return _Raster(heights, float(x_first), float(y_first), a, -e, crs, "geotiff")
+
+
+def _user_crs(crs: Any) -> Any:
+    """A pyproj CRS from ``terrain.crs`` (or a raster's WKT), or :class:`DEMError` naming the field."""
+    pyproj = require_pyproj()
+    try:
+        return pyproj.CRS.from_user_input(crs)
+    except Exception as exc:  # pyproj raises CRSError (and TypeError for odd input)
+        first = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
+        raise DEMError(f"terrain.crs {crs!r} is not a CRS pyproj understands ({first}); give e.g. 'EPSG:4326'"
+                       ) from None
 
 
 def _horizontal_crs(crs: Any) -> Any:
@@ -462,16 +468,22 @@ class DEMTerrain:
             metres or degrees, a grid too large.
         """
         p = Path(path)
-        if not p.is_file():
+        if not p.exists():
             raise DEMError(f"DEM file {p} does not exist (terrain.path is relative to the scenario file)")
-        if resolution is not None and not (isinstance(resolution, int | float) and resolution > 0):
+        if p.is_dir():
+            raise DEMError(f"DEM path {p} is a directory; terrain.path must name a GeoTIFF or SRTM .hgt file")
+        if not p.is_file():
+            raise DEMError(f"DEM path {p} is not a regular file (a device or pipe?); terrain.path must name a "
+                           "GeoTIFF or SRTM .hgt file")
+        if resolution is not None and (isinstance(resolution, bool) or not isinstance(resolution, int | float)
+                                       or not math.isfinite(resolution) or resolution <= 0):
             raise DEMError(f"terrain.resolution must be a positive number of metres, got {resolution!r}")
         if p.suffix.lower() == ".hgt":
             pyproj = require_pyproj()
             h, lon_w, lat_n, step = read_hgt(p)
             raster = _Raster(h, lon_w, lat_n, step, step, pyproj.CRS.from_epsg(4326), "hgt")
             if crs is not None:
-                raster.crs = pyproj.CRS.from_user_input(crs)
+                raster.crs = _user_crs(crs)
         else:
             raster = _read_geotiff(p, crs)
         hcrs = _horizontal_crs(raster.crs)
@@ -514,225 +526,3 @@ class DEMTerrain:
         if resolution is not None:
             spec["resolution"] = float(resolution)
         return cls(np.array(grid), float(dx), float(dy), georef=geo, spec=spec, report=report)
-
-
-def terrain_from_dict(spec: dict[str, Any], base_dir: Path | str | None = None) -> DEMTerrain:
-    """Build a :class:`DEMTerrain` from a scenario file's ``terrain`` object.
-
-    Parameters
-    ----------
-    spec
-        ``{"kind": "dem", "path": "N46E007.hgt", "fill": "nearest", "crs": null,
-        "resolution": null}``; ``path`` is relative to ``base_dir``.
-    base_dir
-        Folder of the scenario file (default: the working directory).
-
-    Raises
-    ------
-    DEMError
-        Missing or wrong fields, or a file that cannot be used.
-    """
-    if not isinstance(spec, dict) or spec.get("kind") != "dem":
-        raise DEMError("a DEM terrain object needs \"kind\": \"dem\"")
-    unknown = set(spec) - {"kind", "path", "fill", "crs", "resolution"}
-    if unknown:
-        raise DEMError(f"terrain has unknown field(s) {sorted(unknown)}; allowed: path, fill, crs, resolution")
-    if not isinstance(spec.get("path"), str) or not spec["path"]:
-        raise DEMError("terrain.path must name a GeoTIFF or SRTM .hgt file")
-    path = Path(spec["path"]).expanduser()
-    if not path.is_absolute():
-        path = Path(base_dir or ".") / path
-    return DEMTerrain.from_file(
-        path, fill=spec.get("fill", "nearest"), crs=spec.get("crs"), resolution=spec.get("resolution"),
-        spec_path=spec["path"] if Path(spec["path"]).is_absolute() else str(path.resolve()),
-    )
-
-
-# --------------------------------------------------------------------------- scenarios
-
-
-def _scenario_module() -> Any:
-    from . import scenario as mod  # the UAV core's scenario module (imported lazily)
-
-    return mod
-
-
-def _point(doc: dict[str, Any], key: str, terrain: DEMTerrain, geo: Georef, err: type) -> NDArray[np.float64]:
-    val = doc.get(key)
-    if isinstance(val, list | tuple) and len(val) == 3:
-        try:
-            p = np.array([float(v) for v in val])
-        except (TypeError, ValueError):
-            raise err(f"{key} must be [x, y, z] numbers (local metres) or {{lat, lon, alt_agl|alt_amsl}}") from None
-        if not terrain.contains(p[0], p[1]):
-            raise err(f"{key} ({p[0]:.1f}, {p[1]:.1f}) is outside the DEM (x in [0, {terrain.x_max:.1f}], "
-                      f"y in [0, {terrain.y_max:.1f}] local metres)")
-        return p
-    if not isinstance(val, dict) or "lat" not in val or "lon" not in val:
-        raise err(f"{key} must be {{lat, lon, alt_agl}} (or alt_amsl) degrees/metres, or [x, y, z] local metres")
-    extra = set(val) - {"lat", "lon", "alt_agl", "alt_amsl"}
-    if extra:
-        raise err(f"{key} has unknown field(s) {sorted(extra)}; allowed: lat, lon, alt_agl, alt_amsl")
-    if ("alt_agl" in val) == ("alt_amsl" in val):
-        raise err(f"{key} needs exactly one of alt_agl (metres above ground) or alt_amsl (metres above sea level)")
-    try:
-        lat, lon = float(val["lat"]), float(val["lon"])
-        alt = float(val["alt_agl"] if "alt_agl" in val else val["alt_amsl"])
-    except (TypeError, ValueError):
-        raise err(f"{key}: lat, lon and the altitude must be numbers") from None
-    if not (-90 <= lat <= 90 and -180 <= lon <= 180):
-        raise err(f"{key}: latitude {lat} / longitude {lon} out of range")
-    x, y = geo.from_lonlat(lon, lat)
-    x, y = float(x), float(y)
-    if not terrain.contains(x, y):
-        lo0, la0 = geo.to_lonlat(0.0, 0.0)
-        lo1, la1 = geo.to_lonlat(terrain.x_max, terrain.y_max)
-        raise err(
-            f"{key} (lat {lat}, lon {lon}) is outside the DEM, which covers about lat [{float(la0):.4f}, "
-            f"{float(la1):.4f}], lon [{float(lo0):.4f}, {float(lo1):.4f}]; move the point or use a DEM that covers it"
-        )
-    ground = float(terrain.height(x, y))
-    z = ground + alt if "alt_agl" in val else alt - geo.alt0
-    return np.array([x, y, z])
-
-
-def _box(doc: dict[str, Any], terrain: DEMTerrain, geo: Georef, err: type) -> tuple[list[float], list[float], Any]:
-    if "bounds" in doc and "bbox" in doc:
-        raise err("give either bounds (local metres) or bbox (lon/lat), not both")
-    zb = None
-    if "bounds" in doc:
-        b = doc["bounds"]
-        try:
-            xb = [float(v) for v in b["x"]]
-            yb = [float(v) for v in b["y"]]
-            zb = [float(v) for v in b["z"]] if b.get("z") is not None else None
-        except (TypeError, ValueError, KeyError):
-            raise err("bounds must be {\"x\": [lo, hi], \"y\": [lo, hi], \"z\": [lo, hi]} in local metres") from None
-    elif "bbox" in doc:
-        bb = doc["bbox"]
-        try:
-            if isinstance(bb, dict):
-                w, s, e, n = (float(bb[k]) for k in ("west", "south", "east", "north"))
-            else:
-                w, s, e, n = (float(v) for v in bb)
-        except (TypeError, ValueError, KeyError):
-            raise err("bbox must be [west, south, east, north] degrees or an object with those keys") from None
-        if not (w < e and s < n):
-            raise err(f"bbox [{w}, {s}, {e}, {n}] is empty: need west < east and south < north")
-        t = np.linspace(0.0, 1.0, 65)
-        lon = np.concatenate([w + t * (e - w), np.full_like(t, e), e - t * (e - w), np.full_like(t, w)])
-        lat = np.concatenate([np.full_like(t, s), s + t * (n - s), np.full_like(t, n), n - t * (n - s)])
-        bx, by = geo.from_lonlat(lon, lat)
-        xb, yb = [float(bx.min()), float(bx.max())], [float(by.min()), float(by.max())]
-    else:
-        xb, yb = [0.0, terrain.x_max], [0.0, terrain.y_max]
-    if not (xb[0] < xb[1] and yb[0] < yb[1]):
-        raise err(f"the box x {xb}, y {yb} is empty")
-    tol = 1e-6 * max(terrain.x_max, terrain.y_max)
-    if xb[0] < -tol or yb[0] < -tol or xb[1] > terrain.x_max + tol or yb[1] > terrain.y_max + tol:
-        raise err(
-            f"the box x {[round(v, 1) for v in xb]}, y {[round(v, 1) for v in yb]} (local metres) leaves the DEM, "
-            f"which covers x [0, {terrain.x_max:.1f}], y [0, {terrain.y_max:.1f}]; shrink bbox/bounds"
-        )
-    xb = [max(xb[0], 0.0), min(xb[1], terrain.x_max)]
-    yb = [max(yb[0], 0.0), min(yb[1], terrain.y_max)]
-    return xb, yb, zb
-
-
-def scenario_from_geo_dict(doc: dict[str, Any], base_dir: Path | str | None = None) -> Any:
-    """Build a Scenario over a DEM from a (geographic) scenario document.
-
-    Parameters
-    ----------
-    doc
-        The scenario JSON. ``terrain`` is a DEM object (see :func:`terrain_from_dict`).
-        ``start``/``goal``: ``{"lat", "lon", "alt_agl"}`` or ``{"lat", "lon",
-        "alt_amsl"}`` (metres), or ``[x, y, z]`` in the local frame (metres, as
-        ``Scenario.to_dict`` writes them back). The box: ``bounds`` in local metres,
-        or ``bbox`` ``[west, south, east, north]`` in degrees (the smallest local
-        rectangle containing it), else the DEM's whole extent. ``clearance`` in
-        metres. ``z`` bounds, unless given: from the lowest terrain in the box to the
-        highest terrain + clearance + ``z_margin`` (default 150 m), raised to the
-        start/goal altitude if those are higher. ``threats``: ``{"lat", "lon",
-        "radius", "top"}`` (metres, ``top`` AMSL) or local ``{"x", "y", "radius", "top"}``.
-    base_dir
-        Folder the DEM path is relative to.
-
-    Returns
-    -------
-    Scenario
-        With ``terrain`` a :class:`DEMTerrain` and ``geo`` its :class:`~pcaoa.uav.geo.Georef`.
-
-    Raises
-    ------
-    ScenarioError
-        Bad fields, start/goal outside the DEM or the box or below terrain + clearance.
-    DEMError
-        The DEM cannot be used.
-    """
-    mod = _scenario_module()
-    err = mod.ScenarioError
-    if not isinstance(doc, dict):
-        raise err("a scenario must be a JSON object")
-    unknown = sorted(set(doc) - _GEO_TOP_KEYS)
-    if unknown:
-        raise err(f"scenario field {unknown[0]!r}: unknown key; allowed keys are {', '.join(sorted(_GEO_TOP_KEYS))}")
-    if doc.get("version", 1) != 1:
-        raise err(f"scenario field 'version': must be 1, got {doc.get('version')!r}")
-    tspec = doc.get("terrain")
-    if not isinstance(tspec, dict) or tspec.get("kind") != "dem":
-        raise err("lat/lon start/goal need terrain {\"kind\": \"dem\", \"path\": ...}; analytic scenarios "
-                  "take [x, y, z] start/goal (export them with --origin LAT,LON,ALT)")
-    terrain = terrain_from_dict(tspec, base_dir)
-    geo = terrain.georef
-    assert geo is not None
-    try:
-        clearance = float(doc.get("clearance", 0.0))
-        margin = float(doc.get("z_margin", DEFAULT_Z_MARGIN))
-    except (TypeError, ValueError):
-        raise err("clearance and z_margin must be numbers of metres") from None
-    if clearance < 0 or margin < 0 or not (math.isfinite(clearance) and math.isfinite(margin)):
-        raise err(f"clearance ({clearance}) and z_margin ({margin}) must be finite and >= 0 metres")
-    xb, yb, zb = _box(doc, terrain, geo, err)
-    start = _point(doc, "start", terrain, geo, err)
-    goal = _point(doc, "goal", terrain, geo, err)
-    tmin, tmax = terrain.range_over((xb[0], xb[1]), (yb[0], yb[1]))
-    if zb is None:
-        zb = [math.floor(tmin), math.ceil(max(tmax + clearance + margin, start[2], goal[2]))]
-    bounds = np.array([xb, yb, zb], dtype=float)
-    for key, p in (("start", start), ("goal", goal)):
-        below = float(terrain.height(p[0], p[1])) + clearance - p[2]
-        if below > 1e-9:
-            raise err(f"{key} is {below:.2f} m below terrain + clearance ({clearance} m); raise its altitude")
-        lo, hi = bounds[:, 0], bounds[:, 1]
-        out = np.maximum(lo - p, 0) + np.maximum(p - hi, 0)
-        if np.any(out > 1e-9):
-            raise err(f"{key} {np.round(p, 2).tolist()} is outside the box {np.round(bounds, 2).tolist()} by "
-                      f"{np.round(out, 2).tolist()} m (x, y, z); adjust bbox/bounds")
-    threats = []
-    for k, t in enumerate(doc.get("threats") or []):
-        try:
-            if "lat" in t:
-                tx, ty = geo.from_lonlat(float(t["lon"]), float(t["lat"]))
-                tx, ty = float(tx), float(ty)
-            else:
-                tx, ty = float(t["x"]), float(t["y"])
-            threats.append(mod.Threat(x=tx, y=ty, radius=float(t["radius"]), top=float(t["top"]) - geo.alt0))
-        except (TypeError, ValueError, KeyError):
-            msg = f"threats[{k}] must be {{lat, lon, radius, top}} (metres, top AMSL) or local {{x, y, radius, top}}"
-            raise err(msg) from None
-    lim_in = doc.get("limits") or {}
-    if not isinstance(lim_in, dict) or set(lim_in) - {"max_climb_deg", "max_turn_deg"}:
-        raise err("limits must be {\"max_climb_deg\": number|null, \"max_turn_deg\": number|null}")
-    lim: dict[str, float | None] = {}
-    for k, top in (("max_climb_deg", 90.0), ("max_turn_deg", 180.0)):
-        v = lim_in.get(k)
-        if v is not None and (isinstance(v, bool) or not isinstance(v, int | float) or not 0 < v <= top):
-            raise err(f"scenario field 'limits.{k}': must be in (0, {top:g}] degrees or null, got {v!r}")
-        lim[k] = None if v is None else float(v)
-    name = str(doc.get("name") or Path(str(tspec["path"])).stem)
-    for arr in (bounds, start, goal):
-        arr.setflags(write=False)
-    return mod.Scenario(name=name, bounds=bounds, start=start, goal=goal, terrain=terrain, clearance=clearance,
-                        threats=tuple(threats), limits=mod.Limits(**lim), geo=geo,
-                        description=str(doc.get("description", "")))

@@ -17,15 +17,14 @@ from __future__ import annotations
 import math
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
-from pathlib import Path
 from typing import Any, Literal, Protocol, runtime_checkable
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from ..errors import MissingDependencyError, ParameterError
+from ..errors import ParameterError
 
-__all__ = ["Terrain", "Peak", "AnalyticTerrain", "terrain_from_dict", "BASE_KEYS"]
+__all__ = ["Terrain", "Peak", "AnalyticTerrain", "BASE_KEYS"]
 
 #: names of the base-model constants (the paper's α, β, γ, μ, φ, ω, ϑ)
 BASE_KEYS = ("a", "b", "c", "d", "e", "f", "g")
@@ -273,32 +272,3 @@ class AnalyticTerrain:
 
     def __repr__(self) -> str:
         return f"AnalyticTerrain(peaks={len(self.peaks)}, combine={self.combine!r})"
-
-
-def terrain_from_dict(spec: Mapping[str, Any], base_dir: Path | None = None) -> Terrain:
-    """Build a terrain from the scenario-file ``"terrain"`` object.
-
-    ``kind="analytic"`` is handled here (already validated by
-    :func:`pcaoa.uav.scenario.scenario_from_dict`); ``kind="dem"`` is delegated to
-    :func:`pcaoa.uav.dem.terrain_from_dict`.
-
-    Raises
-    ------
-    MissingDependencyError
-        If a DEM terrain is requested and the DEM module is not available.
-    """
-    kind = spec.get("kind", "analytic")
-    if kind == "dem":
-        try:
-            from . import dem
-        except ImportError as exc:
-            raise MissingDependencyError(
-                f"terrain kind 'dem' needs pcaoa.uav.dem, which could not be imported ({exc}); "
-                "install the geo extra: pip install pcaoa[geo]"
-            ) from None
-        return dem.terrain_from_dict(dict(spec), Path(base_dir or "."))  # type: ignore[no-any-return]
-    if kind != "analytic":
-        raise ParameterError(f"unknown terrain kind {kind!r}: use 'analytic' or 'dem'")
-    peaks = [Peak(float(p["x"]), float(p["y"]), float(p["height"]), float(p["sx"]), float(p["sy"]))
-             for p in spec.get("peaks", [])]
-    return AnalyticTerrain(spec["base"], peaks, spec.get("combine", "sum"))

@@ -1,0 +1,160 @@
+"""The DEM half of the scenario reader: terrain file, geographic points and box (SPEC §9.6).
+
+Read through the same field layer as analytic scenarios (:mod:`.fields`):
+
+* ``terrain``: ``{"kind": "dem", "path": "N46E007.hgt", "fill": "nearest", "crs": null,
+  "resolution": null}``; ``path`` is relative to the scenario file's folder.
+* ``start``/``goal``: ``{"lat", "lon", "alt_agl"}`` or ``{"lat", "lon", "alt_amsl"}``
+  (degrees, metres), or ``[x, y, z]`` in the local frame (metres, as
+  ``Scenario.to_dict`` writes them back).
+* the box: ``bounds`` in local metres (``z`` optional), or ``bbox`` ``[west, south,
+  east, north]`` degrees (the smallest local rectangle containing it), else the DEM's
+  whole extent. ``z`` bounds, unless given: from the lowest terrain in the box to the
+  highest terrain + clearance + ``z_margin`` (default 150 m), raised to the start/goal
+  altitude if those are higher.
+* ``threats``: ``{"lat", "lon", "radius", "top"}`` (metres, ``top`` AMSL) or local
+  ``{"x", "y", "radius", "top"}``.
+* ``geo``: the georeference ``Scenario.to_dict`` writes (informative: it is recomputed
+  from the DEM).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+from numpy.typing import NDArray
+
+from ..dem import DEFAULT_Z_MARGIN, FILL_METHODS, DEMTerrain
+from ..geo import Georef
+from .fields import Field, Obj, read_bounds
+
+__all__ = ["read_world", "dem_terrain", "threat_center", "World", "THREAT_KEYS"]
+
+THREAT_KEYS = ("lat", "lon", "x", "y", "radius", "top")
+_TERRAIN_KEYS = ("kind", "path", "fill", "crs", "resolution")
+_POINT_KEYS = ("lat", "lon", "alt_agl", "alt_amsl")
+_GEO_KEYS = ("kind", "crs", "x0", "y0", "lat0", "lon0", "alt0", "axes")
+
+
+@dataclass(frozen=True)
+class World:
+    """What the DEM half reads: the terrain, its georeference, the box and the endpoints."""
+
+    terrain: DEMTerrain
+    geo: Georef
+    bounds: NDArray[np.float64]
+    start: NDArray[np.float64]
+    goal: NDArray[np.float64]
+
+
+def dem_terrain(f: Field, base_dir: Path | str | None) -> DEMTerrain:
+    """The :class:`~pcaoa.uav.dem.DEMTerrain` of a ``terrain`` object with ``"kind": "dem"``."""
+    obj = f.obj(_TERRAIN_KEYS, ("kind", "path"))
+    text = obj.string("path", nonempty=True)
+    fill = obj.string("fill", "nearest", choices=FILL_METHODS)
+    crs = None if obj.data.get("crs") is None else obj.string("crs", nonempty=True)
+    resolution = obj.number("resolution", None, nullable=True, low=0.0, low_open=True, unit="metres")
+    path = Path(text).expanduser()
+    if not path.is_absolute():
+        path = Path(base_dir or ".") / path
+    return DEMTerrain.from_file(path, fill=fill, crs=crs, resolution=resolution,
+                                spec_path=text if Path(text).is_absolute() else str(path.resolve()))
+
+
+def _lonlat(obj: Obj) -> tuple[float, float]:
+    return obj.number("lon", low=-180.0, high=180.0, unit="degrees"), obj.number("lat", low=-90.0, high=90.0,
+                                                                                   unit="degrees")
+
+
+def _extent(terrain: DEMTerrain, geo: Georef) -> str:
+    lo0, la0 = geo.to_lonlat(0.0, 0.0)
+    lo1, la1 = geo.to_lonlat(terrain.x_max, terrain.y_max)
+    return (f"lat [{float(la0):.4f}, {float(la1):.4f}], lon [{float(lo0):.4f}, {float(lo1):.4f}] "
+            f"(local x [0, {terrain.x_max:.1f}], y [0, {terrain.y_max:.1f}] metres)")
+
+
+def _point(f: Field, terrain: DEMTerrain, geo: Georef) -> NDArray[np.float64]:
+    if not f.is_object():
+        p = f.vector(3, "[x, y, z] (local metres) or an object {lat, lon, alt_agl|alt_amsl}")
+        if not terrain.contains(p[0], p[1]):
+            raise f.fail(f"({p[0]:.1f}, {p[1]:.1f}) is outside the DEM, which covers {_extent(terrain, geo)}")
+        return p
+    obj = f.obj(_POINT_KEYS, ("lat", "lon"))
+    if obj.has("alt_agl") == obj.has("alt_amsl"):
+        raise f.fail("needs exactly one of alt_agl (metres above ground) or alt_amsl (metres above sea level)")
+    lon, lat = _lonlat(obj)
+    alt = obj.number("alt_agl" if obj.has("alt_agl") else "alt_amsl", unit="metres")
+    x, y = (float(v) for v in geo.from_lonlat(lon, lat))
+    if not (math.isfinite(x) and math.isfinite(y)) or not terrain.contains(x, y):
+        raise f.fail(f"(lat {lat}, lon {lon}) is outside the DEM, which covers about {_extent(terrain, geo)}; "
+                     "move the point or use a DEM that covers it")
+    z = float(terrain.height(x, y)) + alt if obj.has("alt_agl") else alt - geo.alt0
+    return np.array([x, y, z])
+
+
+def _box(top: Obj, terrain: DEMTerrain, geo: Georef) -> NDArray[np.float64]:
+    if top.has("bounds") and top.has("bbox"):
+        raise top["bbox"].fail("give either bounds (local metres) or bbox (lon/lat degrees), not both")
+    where = "bounds"
+    if top.has("bounds"):
+        b = read_bounds(top["bounds"], z_optional=True)
+    elif top.has("bbox"):
+        where = "bbox"
+        f = top["bbox"]
+        if f.is_object():
+            o = f.obj(("west", "south", "east", "north"), ("west", "south", "east", "north"))
+            w, s, e, n = (o.number(k) for k in ("west", "south", "east", "north"))
+        else:
+            w, s, e, n = (float(v) for v in f.vector(4, "[west, south, east, north] (degrees)"))
+        if not (-180 <= w < e <= 180 and -90 <= s < n <= 90):
+            raise f.fail(f"[{w:g}, {s:g}, {e:g}, {n:g}] is empty or not degrees: need -180 <= west < east <= 180 "
+                         "and -90 <= south < north <= 90")
+        t = np.linspace(0.0, 1.0, 65)
+        lon = np.concatenate([w + t * (e - w), np.full_like(t, e), e - t * (e - w), np.full_like(t, w)])
+        lat = np.concatenate([np.full_like(t, s), s + t * (n - s), np.full_like(t, n), n - t * (n - s)])
+        bx, by = geo.from_lonlat(lon, lat)
+        if not (np.all(np.isfinite(bx)) and np.all(np.isfinite(by))):
+            raise f.fail("cannot be projected into the DEM's frame; use a bbox over the DEM")
+        b = np.array([[bx.min(), bx.max()], [by.min(), by.max()], [np.nan, np.nan]], dtype=float)
+    else:
+        b = np.array([[0.0, terrain.x_max], [0.0, terrain.y_max], [np.nan, np.nan]])
+    tol = 1e-6 * max(terrain.x_max, terrain.y_max)
+    if b[0, 0] < -tol or b[1, 0] < -tol or b[0, 1] > terrain.x_max + tol or b[1, 1] > terrain.y_max + tol:
+        raise top[where].fail(
+            f"the box x {np.round(b[0], 1).tolist()}, y {np.round(b[1], 1).tolist()} (local metres) leaves the "
+            f"DEM, which covers {_extent(terrain, geo)}; shrink bbox/bounds")
+    b[0] = [max(b[0, 0], 0.0), min(b[0, 1], terrain.x_max)]
+    b[1] = [max(b[1, 0], 0.0), min(b[1, 1], terrain.y_max)]
+    return b
+
+
+def read_world(top: Obj, clearance: float, base_dir: Path | str | None) -> World:
+    """Read the DEM terrain, the box and the endpoints of a DEM scenario document."""
+    terrain = dem_terrain(top["terrain"], base_dir)
+    geo = terrain.georef
+    if geo is None:  # pragma: no cover - from_file always georeferences
+        raise top["terrain"].fail("the DEM has no georeference")
+    margin = top.number("z_margin", DEFAULT_Z_MARGIN, low=0.0, unit="metres")
+    if top.has("geo"):
+        top["geo"].obj(_GEO_KEYS)  # informative (written by to_dict); recomputed from the DEM
+    bounds = _box(top, terrain, geo)
+    start, goal = _point(top["start"], terrain, geo), _point(top["goal"], terrain, geo)
+    if np.isnan(bounds[2, 0]):
+        tmin, tmax = terrain.range_over((bounds[0, 0], bounds[0, 1]), (bounds[1, 0], bounds[1, 1]))
+        bounds[2] = [math.floor(tmin), math.ceil(max(tmax + clearance + margin, start[2], goal[2]))]
+    return World(terrain=terrain, geo=geo, bounds=bounds, start=start, goal=goal)
+
+
+def threat_center(obj: Obj, geo: Georef) -> tuple[float, float]:
+    """Local ``(x, y)`` of a threat given by ``lat``/``lon`` or by local ``x``/``y`` (not both)."""
+    geo_keys, local = obj.has("lat") or obj.has("lon"), obj.has("x") or obj.has("y")
+    if geo_keys == local:
+        raise obj.field.fail("needs either lat and lon (degrees) or x and y (local metres)")
+    if local:
+        return obj.number("x"), obj.number("y")
+    lon, lat = _lonlat(obj)
+    x, y = geo.from_lonlat(lon, lat)
+    return float(x), float(y)
