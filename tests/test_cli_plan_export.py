@@ -19,13 +19,13 @@ def test_plan_export_writes_every_format(tmp_path, capsys):
     assert (out / "plan.waypoints").read_text().startswith("QGC WPL 110")
 
 
-def test_plan_export_without_origin_fails_cleanly_and_keeps_the_plan(tmp_path, capsys):
+def test_plan_export_without_origin_is_refused_before_planning(tmp_path, capsys):
     out = tmp_path / "o"
     code = main(["plan", "-n", "20", "--no-plots", "--out", str(out), "--export", "kml", "--quiet"])
     assert code == 2
     err = capsys.readouterr().err.strip()
     assert "--origin" in err and len(err.splitlines()) == 1
-    assert (out / "plan.json").exists()  # what was computed is not lost
+    assert not out.exists()  # checked before any work: nothing planned, nothing written
 
 
 @pytest.mark.parametrize("fmt", ["shp", "kml,xyz"])

@@ -65,12 +65,20 @@ def main(argv: Sequence[str] | None = None) -> int:
         return 2
     try:
         return int(args.run(args) or 0)
-    except (PcaoaError, FileNotFoundError, IsADirectoryError, PermissionError) as exc:
-        print(f"pcaoa: error: {exc}", file=sys.stderr)
+    except PcaoaError as exc:
+        print(f"pcaoa: error: {_one_line(str(exc))}", file=sys.stderr)
+        return 2
+    except OSError as exc:  # a path the user gave: missing, a directory, read-only, under a file, disk full
+        where = f": {exc.filename}" if exc.filename else ""
+        print(f"pcaoa: error: {exc.strerror or exc}{where}", file=sys.stderr)
         return 2
     except KeyboardInterrupt:
         print("pcaoa: interrupted", file=sys.stderr)
         return 130
+
+
+def _one_line(text: str) -> str:
+    return " ".join(text.split()) if "\n" in text else text
 
 
 if __name__ == "__main__":  # pragma: no cover

@@ -8,7 +8,18 @@ from pathlib import Path
 from typing import Any
 
 from ..experiments.runner import PROTOCOLS, TRANSFORMS
-from ._args import nonnegative_int, positive_int
+from ._args import (
+    add_algorithm,
+    add_evals,
+    add_iterations,
+    add_json,
+    add_out,
+    add_param,
+    add_quiet,
+    add_seed,
+    dask_address,
+    positive_int,
+)
 
 
 def _names(text: str) -> list[str]:
@@ -46,27 +57,30 @@ def add_parser(sub: Any) -> None:
         description="Run every combination of the given algorithms, functions, dimensions and transforms, "
         "RUNS times each, under a protocol; store each finished run at once in OUT/runs.sqlite (re-running the "
         "same command resumes) and write OUT/runs.csv, OUT/summary.csv, OUT/report.md and convergence plots.")
-    p.add_argument("--algorithms", type=_names, required=True,
-                   help="comma-separated registered names; NAME:authors picks the authors' variant")
-    p.add_argument("--variant", choices=("paper", "authors", "both"), default="paper",
-                   help="variant of every algorithm that has one (default paper)")
+    add_algorithm(p, None, many=True, type=_names, required=True)
+    p.add_argument("--variant", choices=("paper", "authors", "both"), default=None,
+                   help="variant of every algorithm that has one (default paper; the same as -p variant=...)")
+    add_param(p)
     p.add_argument("--functions", type=_functions, required=True, help="e.g. F1,F5,F9 or F1-F13")
-    p.add_argument("--dims", type=_dims, default=[30], help="comma-separated dimensions (default 30)")
+    p.add_argument("--dims", type=_dims, default=None,
+                   help="comma-separated dimensions of the scalable functions (default 30); fixed-dimension "
+                   "functions (F14-F23) refuse other dimensions")
     p.add_argument("--transform", type=_names, default=["none"],
                    help=f"one or more of {', '.join(TRANSFORMS)} (default none)")
     p.add_argument("--protocol", choices=PROTOCOLS, default="paper",
                    help="paper: 500 iterations, FEs not matched; equal-fe: --evals FEs each (default paper)")
-    p.add_argument("--evals", type=positive_int, default=None, help="FE budget of equal-fe (default 10000·D)")
-    p.add_argument("--iterations", type=positive_int, default=None, help="iterations of the paper protocol (500)")
+    add_evals(p, "FE budget of equal-fe (default 10000·D)")
+    add_iterations(p, "iterations of the paper protocol (500)")
     p.add_argument("--runs", type=positive_int, default=30, help="runs per cell (default 30)")
-    p.add_argument("--seed", type=nonnegative_int, default=0, help="master seed (default 0)")
+    add_seed(p, 0, "master seed")
     p.add_argument("--workers", type=positive_int, default=None, help="local worker processes (default: all cores)")
-    p.add_argument("--dask-scheduler", default=None, metavar="ADDR",
+    p.add_argument("--dask-scheduler", default=None, metavar="ADDR", type=dask_address,
                    help="send runs to a running Dask scheduler tcp://HOST:PORT (pip install pcaoa[distributed])")
     p.add_argument("--control", default=None, help="control algorithm of the Wilcoxon tests (default: the first)")
-    p.add_argument("--out", required=True, help="output folder")
+    add_out(p, None, "output folder (a re-run with the same folder resumes)", required=True)
     p.add_argument("--no-plots", action="store_true", help="skip the convergence plots")
-    p.add_argument("--quiet", action="store_true", help="no progress line")
+    add_json(p, "print the per-cell summary as JSON instead of the list of files")
+    add_quiet(p, "no progress line, no list of files")
     p.set_defaults(run=run)
 
 
@@ -81,25 +95,26 @@ def run(args: argparse.Namespace) -> int:
         write_summary_csv,
     )
     from ..experiments.reproduce import command_line
-    from ..experiments.runner import build_grid, parse_algorithms, run_experiment
+    from ..experiments.runner import build_grid, run_experiment
     from ..experiments.store import ResultStore
 
     for t in args.transform:
         if t not in TRANSFORMS:
             raise ParameterError(f"unknown transform {t!r}; use one of: {', '.join(TRANSFORMS)}")
-    specs = parse_algorithms(args.algorithms, args.variant)
-    grid = build_grid(specs, args.functions, args.dims, transforms=args.transform, runs=args.runs,
+    specs = _specs(args)
+    _check_dims(args.functions, args.dims)
+    grid = build_grid(specs, args.functions, args.dims or [30], transforms=args.transform, runs=args.runs,
                       protocol=args.protocol, evals=args.evals, iterations=args.iterations, master=args.seed)
+    labels = [s.label for s in specs]
+    control = args.control or labels[0]
+    if control not in labels:
+        raise ParameterError(f"--control {control!r} is not one of the algorithms run: {', '.join(labels)}")
     out = Path(args.out)
     with ResultStore(out / "runs.sqlite") as store:
         run_experiment(grid, store, workers=args.workers, dask_scheduler=args.dask_scheduler, quiet=args.quiet,
                        label="bench")
         keys = {s.key for s in grid}
         rows = [r for r in store.rows() if r["run_key"] in keys]
-    labels = [s.label for s in specs]
-    control = args.control or labels[0]
-    if control not in labels:
-        raise ParameterError(f"--control {control!r} is not one of the algorithms run: {', '.join(labels)}")
     cells = summarize_rows(rows)
     written = [write_runs_csv(rows, out / "runs.csv"), write_summary_csv(cells, out / "summary.csv")]
     argv = sys.argv[1:] if sys.argv and sys.argv[0].endswith(("pcaoa", "__main__.py")) else None
@@ -124,7 +139,50 @@ def run(args: argparse.Namespace) -> int:
     report = out / "report.md"
     report.write_text("\n".join(parts) + "\n", encoding="utf-8")
     written.append(report)
-    if not args.quiet:
+    if args.json:
+        import json
+
+        print(json.dumps({"files": [str(p) for p in written], "cells": cells}, default=str))
+    elif not args.quiet:
         for path in written:
             print(path)
     return 0
+
+
+def _specs(args: argparse.Namespace) -> list[Any]:
+    """The algorithms of ``--algorithm`` with ``--variant`` / ``-p``, every parameter checked before any run."""
+    import dataclasses
+
+    from ..errors import ParameterError
+    from ..experiments.runner import parse_algorithms
+    from ..registry import get_optimizer
+
+    params = dict(args.param)
+    variant = params.pop("variant", None)
+    if variant is not None and args.variant is not None and variant != args.variant:
+        raise ParameterError(f"--variant {args.variant} and -p variant={variant} disagree; give one")
+    specs = parse_algorithms(args.algorithm, str(variant or args.variant or "paper"))
+    if params:
+        specs = [dataclasses.replace(s, params=tuple(sorted(params.items()))) for s in specs]
+    for s in specs:
+        get_optimizer(s.name).validate_params(s.optimizer_params())
+    return specs
+
+
+def _check_dims(functions: list[str], dims: list[int] | None) -> None:
+    """Refuse an explicit ``--dims`` that a fixed-dimension function cannot run at (as ``optimize`` does)."""
+    from ..benchmarks import function_info
+    from ..errors import ParameterError, UnknownFunctionError
+
+    if dims is None:
+        return
+    for name in functions:
+        try:
+            info = function_info(name)
+        except UnknownFunctionError:
+            continue  # not a built-in benchmark function: build_grid judges it
+        if not info.get("scalable") and info.get("dim") not in dims:
+            raise ParameterError(
+                f"{name} is a fixed-dimension function (dim {info.get('dim')}), it cannot run at --dims "
+                f"{','.join(map(str, dims))}; drop --dims (fixed-dimension functions run at their own dimension) "
+                f"or bench {name} separately")

@@ -9,6 +9,7 @@ from pathlib import Path
 from typing import Any
 
 from . import CliError
+from ._args import add_json, add_quiet
 
 
 def add_parser(sub: Any) -> None:
@@ -39,6 +40,8 @@ def add_parser(sub: Any) -> None:
     p.add_argument("--vehicle", default="quadrotor",
                    help=f"qgc-plan vehicleType: {', '.join(VEHICLE)} (default quadrotor)")
     p.add_argument("--force", action="store_true", help="export even if the plan or a leg is not clear")
+    add_json(p, "print the export report (waypoints, clearances, files) as JSON")
+    add_quiet(p, "print nothing but errors (and --json)")
     p.set_defaults(run=run)
 
 
@@ -53,11 +56,16 @@ def _read_plan(path: Path) -> dict[str, Any]:
 
 
 def run(args: argparse.Namespace) -> int:
-    from ..uav.export import FORMATS, build_mission, parse_formats, render
+    from ..uav.export import FIRMWARE, FORMATS, VEHICLE, build_mission, parse_formats, render
 
     plan_path = Path(args.plan)
+    formats = parse_formats(args.format)  # every option checked before the plan is read
+    if args.out == "-" and len(formats) != 1:
+        raise CliError("--out - (standard output) takes a single --format")
+    if args.firmware not in FIRMWARE or args.vehicle not in VEHICLE:
+        bad, names = ("--firmware", FIRMWARE) if args.firmware not in FIRMWARE else ("--vehicle", VEHICLE)
+        raise CliError(f"{bad} must be one of {', '.join(names)}")
     plan = _read_plan(plan_path)
-    formats = parse_formats(args.format)
     mission = build_mission(plan, altitude=args.altitude, spacing=args.spacing, origin=args.origin,
                             force=args.force, base_dir=plan_path.parent)
     opts = {"firmware": args.firmware, "vehicle": args.vehicle}
@@ -65,8 +73,6 @@ def run(args: argparse.Namespace) -> int:
     summary = (f"{rep['waypoints']} waypoints ({rep['inserted']} inserted for clear legs), min leg clearance "
                f"{rep['min_leg_clearance']:.3f}, altitude {rep['altitude']} (frame {rep['frame']})")
     if args.out == "-":
-        if len(formats) != 1:
-            raise CliError("--out - (standard output) takes a single --format")
         sys.stdout.write(render(mission, formats[0], **(opts if formats[0] == "qgc-plan" else {})))
         print(f"pcaoa export: {summary}", file=sys.stderr)
         return 0
@@ -80,8 +86,12 @@ def run(args: argparse.Namespace) -> int:
         targets = [out / (plan_path.stem + FORMATS[f]) for f in formats]
     for f, target in zip(formats, targets, strict=True):
         target.write_text(render(mission, f, **(opts if f == "qgc-plan" else {})), encoding="utf-8")
-        print(f"wrote {target} ({f})")
-    print(summary)
+        if not (args.quiet or args.json):
+            print(f"wrote {target} ({f})")
+    if args.json:
+        print(json.dumps({"files": [str(t) for t in targets], "report": rep}, default=str))
+    elif not args.quiet:
+        print(summary)
     if not rep["legs_clear"]:
         print("warning: some legs are NOT clear of terrain + clearance (--force)", file=sys.stderr)
     return 0

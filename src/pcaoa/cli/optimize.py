@@ -8,17 +8,7 @@ import sys
 from typing import Any
 
 from . import CliError
-from ._args import nonnegative_int, positive_int
-
-
-def _param(text: str) -> tuple[str, Any]:
-    key, sep, value = text.partition("=")
-    if not sep or not key:
-        raise argparse.ArgumentTypeError(f"expected NAME=VALUE, got {text!r}")
-    try:
-        return key, json.loads(value)
-    except json.JSONDecodeError:
-        return key, value
+from ._args import add_algorithm, add_evals, add_iterations, add_json, add_param, add_quiet, add_seed, positive_int
 
 
 def add_parser(sub: Any) -> None:
@@ -27,21 +17,21 @@ def add_parser(sub: Any) -> None:
         description="Minimise a benchmark function (F1-F23) with a registered algorithm and print a "
         "summary (or the full result as JSON).",
     )
-    p.add_argument("--algorithm", "-a", default="pcaoa", help="registered algorithm (default: pcaoa)")
+    add_algorithm(p)
     p.add_argument("--function", "-f", default="F1", help="benchmark function F1..F23, F6_yao, F20_std (default F1)")
     p.add_argument("--dim", "-d", type=positive_int, default=None,
                    help="dimension of a scalable function (F1-F13; default 30)")
-    p.add_argument("--iterations", "-i", type=positive_int, default=None,
-                   help="iterations T (default 500 unless --evals is given)")
-    p.add_argument("--evals", type=positive_int, default=None, help="budget in function evaluations")
-    p.add_argument("--seed", "-s", type=nonnegative_int, default=1, help="random seed (default 1)")
+    add_iterations(p, "iterations T (default 500 unless --evals is given)", "-i")
+    add_evals(p)
+    add_seed(p, 1)
     p.add_argument("--variant", choices=("paper", "authors"), default=None,
-                   help="AOA-family variant: the paper's text (default) or the authors' public code")
+                   help="AOA-family variant: the paper's text (default) or the authors' public code "
+                   "(the same as -p variant=...)")
     p.add_argument("--shifted", action="store_true",
                    help="move the optimum off the diagonal (shift; sign flips for F8) to expose centre bias")
-    p.add_argument("--param", "-p", type=_param, action="append", default=[], metavar="NAME=VALUE",
-                   help="an algorithm parameter, e.g. -p pop_size=20 (repeatable)")
-    p.add_argument("--json", action="store_true", help="print the result as JSON")
+    add_param(p)
+    add_json(p)
+    add_quiet(p, "print nothing but errors (and --json)")
     p.set_defaults(run=run)
 
 
@@ -53,11 +43,14 @@ def run(args: argparse.Namespace) -> int:
     if args.shifted:
         problem = bias_transform(problem, args.seed)
     params = dict(args.param)
+    cls = get_optimizer(args.algorithm)
     if args.variant is not None:
-        cls = get_optimizer(args.algorithm)
         if "variant" not in cls.params:
             raise CliError(f"algorithm {args.algorithm!r} has no variants; drop --variant")
+        if params.get("variant", args.variant) != args.variant:
+            raise CliError(f"--variant {args.variant} and -p variant={params['variant']} disagree; give one")
         params["variant"] = args.variant
+    cls.validate_params(params)
     max_iter = args.iterations
     if max_iter is None and args.evals is None:
         max_iter = 500
@@ -71,6 +64,8 @@ def run(args: argparse.Namespace) -> int:
         out["error"] = float(error(problem, res.fun)) if problem.f_star is not None else None
         json.dump(out, sys.stdout)
         print()
+        return 0
+    if args.quiet:
         return 0
     err = f"   error f - f*: {float(error(problem, res.fun)):.6g}" if problem.f_star is not None else ""
     variant = res.params.get("variant")

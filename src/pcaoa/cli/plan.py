@@ -8,9 +8,23 @@ import sys
 from pathlib import Path
 from typing import Any
 
-from ._args import nonnegative_int, positive_int
+from ._args import (
+    add_algorithm,
+    add_evals,
+    add_iterations,
+    add_json,
+    add_out,
+    add_param,
+    add_quiet,
+    add_scenario,
+    add_seed,
+    positive_float,
+    positive_int,
+)
+from ._progress import ticker
 
 DEFAULT_OUT = "pcaoa-out"
+PLOT_HINT = 'figures need matplotlib: pip install "pcaoa[plot]" (plan.json was written)'
 
 
 def add_parser(sub: Any) -> None:
@@ -21,24 +35,22 @@ def add_parser(sub: Any) -> None:
         "or planner, certify it densely against the exact terrain, and write plan.json, plan.png (3-D), "
         "topview.png, profile.png and convergence.png. With no arguments: the 'paper' preset, PCAOA, seed 1.",
     )
-    p.add_argument("--scenario", "-s", default="paper", help="preset name or scenario JSON file (default: paper)")
-    p.add_argument("--algorithm", "-a", default="pcaoa",
-                   help="optimizer or planner name (pcaoa list shows them; default: pcaoa)")
-    p.add_argument("--seed", type=nonnegative_int, default=1, help="random seed (default: 1)")
-    p.add_argument("--iterations", "-n", type=positive_int, default=None,
-                   help="iterations (default: the algorithm's own, 500 for the AOA family)")
+    add_scenario(p)
+    add_algorithm(p)
+    add_seed(p, 1)
+    add_iterations(p, "iterations (default: the algorithm's own, 500 for the AOA family)")
+    add_evals(p, "budget in cost evaluations (default: none, the iterations decide)")
     p.add_argument("--control-points", "-c", type=positive_int, default=5, help="interior control points (default: 5)")
-    p.add_argument("--time-limit", type=float, default=None, help="stop after this many seconds")
+    p.add_argument("--time-limit", type=positive_float, default=None, help="stop after this many seconds")
     p.add_argument("--spline", choices=("bspline", "interp"), default="bspline",
                    help="path model: clamped cubic B-spline on the control polygon (default) or an "
                    "interpolating cubic spline through the points")
-    p.add_argument("--param", "-p", action="append", default=[], metavar="KEY=VALUE",
-                   help="algorithm parameter (VALUE parsed as JSON when it can be), repeatable; "
-                   "e.g. -p variant=authors")
-    p.add_argument("--out", "-o", default=DEFAULT_OUT, help=f"output directory (default: ./{DEFAULT_OUT})")
+    add_param(p, "variant=authors")
+    add_out(p, DEFAULT_OUT, f"output directory (default: ./{DEFAULT_OUT})")
     p.add_argument("--no-plots", action="store_true", help="write plan.json only")
     p.add_argument("--reference", action="store_true",
-                   help="add the certified reference bounds and the plan's optimality gap (SPEC 9.5; cached)")
+                   help="add the certified reference bounds and the plan's optimality gap (SPEC 9.5; cached; "
+                   "10-30 s the first time per scenario)")
     p.add_argument("--export", default=None, metavar="FORMATS",
                    help="also write mission files: qgc-plan, wpl, geojson, kml (comma-separated) or all; "
                    "analytic scenarios need --origin")
@@ -48,48 +60,76 @@ def add_parser(sub: Any) -> None:
                    help="geographic anchor of an analytic scenario for --export (x east, y north, metres)")
     p.add_argument("--export-spacing", type=float, default=None, metavar="METRES",
                    help="waypoint spacing along the path for --export (default: length / 40)")
-    p.add_argument("--json", action="store_true", help="print the plan JSON to stdout")
-    p.add_argument("--quiet", "-q", action="store_true", help="print nothing but errors (and --json)")
+    add_json(p, "print the plan JSON to stdout")
+    add_quiet(p)
     p.set_defaults(run=run)
 
 
-def parse_params(items: list[str]) -> dict[str, Any]:
-    """``["k=v", ...]`` → dict, values parsed as JSON where possible."""
+def parse_params(items: list[Any]) -> dict[str, Any]:
+    """``[("k", v), ...]`` or ``["k=v", ...]`` → dict, string values parsed as JSON where possible."""
     from . import CliError
+    from ._args import param
 
     out: dict[str, Any] = {}
     for item in items:
-        key, sep, val = item.partition("=")
-        if not sep or not key:
-            raise CliError(f"--param expects KEY=VALUE, got {item!r}")
-        try:
-            out[key] = json.loads(val)
-        except json.JSONDecodeError:
-            out[key] = val
+        if isinstance(item, str):
+            try:
+                item = param(item)
+            except argparse.ArgumentTypeError as exc:
+                raise CliError(f"--param: {exc}") from None
+        key, value = item
+        out[key] = value
     return out
 
 
+def check_export(scenario: Any, formats: str | None, origin: str | None) -> None:
+    """Refuse ``--export`` / ``--origin`` combinations before any work (formats, anchor)."""
+    from . import CliError
+
+    if formats is None:
+        if origin is not None:
+            raise CliError("--origin only applies with --export; add --export FORMATS or drop --origin")
+        return
+    from ..uav.export import parse_formats
+    from ..uav.geo import parse_origin
+
+    parse_formats(formats)
+    if scenario.geo is not None and origin is not None:
+        raise CliError("this scenario is already georeferenced (a DEM scenario); drop --origin")
+    if scenario.geo is None:
+        if origin is None:
+            raise CliError("--export of this analytic scenario needs --origin LAT,LON,ALT (its local x east and "
+                           "y north in metres, AMSL = z + ALT), e.g. --origin 46.5,7.25,1200")
+        parse_origin(origin)
+
+
 def run(args: argparse.Namespace) -> int:
+    from ..errors import MissingDependencyError
     from ..uav.planner import plan
     from ..uav.scenario import load_scenario
 
     scenario = load_scenario(args.scenario)
     params = parse_params(args.param)
-    result = plan(scenario, args.algorithm, seed=args.seed, max_iter=args.iterations, n_control=args.control_points,
-                  time_limit=args.time_limit, kind=args.spline, **params)
+    check_export(scenario, args.export, args.origin)
+    result = plan(scenario, args.algorithm, seed=args.seed, max_iter=args.iterations, max_evals=args.evals,
+                  n_control=args.control_points, time_limit=args.time_limit, kind=args.spline, **params)
     doc = result.to_dict()
     if args.reference:
         from ..uav.reference import attach_reference, compute_reference
 
-        attach_reference(doc, compute_reference(scenario))
+        with ticker("computing the reference bounds (10-30 s the first time, cached after)", quiet=args.quiet):
+            attach_reference(doc, compute_reference(scenario))
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     files = [out / "plan.json"]
     files[0].write_text(json.dumps(doc, indent=1) + "\n", encoding="utf-8")
     if not args.no_plots:
-        from ..viz.uav import write_plan_figures
+        try:
+            from ..viz.uav import write_plan_figures
 
-        files += write_plan_figures(result, out)
+            files += write_plan_figures(result, out)
+        except MissingDependencyError:
+            print(f"pcaoa plan: {PLOT_HINT}", file=sys.stderr)
     if args.export:
         from ..uav.export import export_files
 

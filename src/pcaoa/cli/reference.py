@@ -7,6 +7,9 @@ import json
 import time
 from typing import Any
 
+from ._args import add_json, add_quiet, add_scenario
+from ._progress import ticker
+
 
 def add_parser(sub: Any) -> None:
     p = sub.add_parser(
@@ -14,10 +17,12 @@ def add_parser(sub: Any) -> None:
         help="lower bounds and a certified near-optimal path of a scenario",
         description="Compute lb0 = |SG|, the certified cut lower bound lb1 and the length ub of a certified "
         "feasible near-optimal path, so that lb0 <= lb1 <= optimum <= ub. Results are cached per "
-        "scenario (cache directory: $PCAOA_CACHE_DIR, else $XDG_CACHE_HOME/pcaoa, else ~/.cache/pcaoa).",
+        "scenario (cache directory: $PCAOA_CACHE_DIR, else $XDG_CACHE_HOME/pcaoa, else ~/.cache/pcaoa). "
+        "The first computation of a preset takes 10-30 s.",
     )
-    p.add_argument("--scenario", "-s", default="paper", help="preset name or scenario JSON file (default: paper)")
-    p.add_argument("--json", action="store_true", help="print JSON (with the ub path) instead of text")
+    add_scenario(p)
+    add_json(p, "print JSON (with the ub path) instead of text")
+    add_quiet(p, "no progress line on the terminal")
     p.add_argument("--no-cache", action="store_true", help="recompute and do not write the cache")
     p.add_argument("--cache-dir", default=None, help="cache directory (overrides $PCAOA_CACHE_DIR)")
     p.set_defaults(run=run)
@@ -29,7 +34,9 @@ def run(args: argparse.Namespace) -> int:
 
     scenario = load_scenario(args.scenario)
     t0 = time.perf_counter()
-    ref = compute_reference(scenario, cache_dir=args.cache_dir, use_cache=not args.no_cache)
+    with ticker(f"reference of {scenario.name!r} (10-30 s the first time, cached after)",
+                quiet=args.quiet or args.json):
+        ref = compute_reference(scenario, cache_dir=args.cache_dir, use_cache=not args.no_cache)
     wall = time.perf_counter() - t0
     if args.json:
         doc = ref.to_dict()

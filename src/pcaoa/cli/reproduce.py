@@ -7,7 +7,7 @@ import sys
 from typing import Any
 
 from ..experiments.reproduce import ALL_TARGETS, TARGETS, UAV_TARGETS, command_line, reproduce
-from ._args import nonnegative_int, positive_int
+from ._args import add_out, add_quiet, add_seed, dask_address, positive_int
 
 
 def add_parser(sub: Any) -> None:
@@ -24,12 +24,12 @@ def add_parser(sub: Any) -> None:
     p.add_argument("--runs", type=positive_int, default=None, help="runs per cell (default: the paper's, 30 or 10)")
     p.add_argument("--variant", choices=("authors", "paper", "both"), default="both",
                    help="which implementation of the AOA family runs (default: both, side by side)")
-    p.add_argument("--out", default=None, help="output folder (default: results/<experiment>)")
-    p.add_argument("--seed", type=nonnegative_int, default=0, help="master seed (default 0)")
+    add_out(p, None, "output folder (default: results/<experiment>; a re-run with the same folder resumes)")
+    add_seed(p, 0, "master seed")
     p.add_argument("--workers", type=positive_int, default=None, help="local worker processes (default: all cores)")
-    p.add_argument("--dask-scheduler", default=None, metavar="ADDR",
+    p.add_argument("--dask-scheduler", default=None, metavar="ADDR", type=dask_address,
                    help="send runs to a running Dask scheduler tcp://HOST:PORT (pip install pcaoa[distributed])")
-    p.add_argument("--quiet", action="store_true", help="no progress line")
+    add_quiet(p, "no progress line")
     p.set_defaults(run=run)
 
 
