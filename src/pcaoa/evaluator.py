@@ -92,6 +92,13 @@ class Evaluator:
                     "treat NaN as +inf"
                 )
             vals = np.where(nan, np.inf, vals)
+        neg = vals == -np.inf
+        if neg.any():
+            i = int(np.flatnonzero(neg)[0])
+            raise ObjectiveError(
+                f"{self.problem.name}: the objective returned -inf for candidate {X[i].tolist()!r}; a minimum "
+                "cannot be -inf: the objective is unbounded below or overflowed there"
+            )
         if k == n:
             y = vals.copy()  # never hand an objective's own buffer to an optimizer
         else:  # the budget cut this batch: the rows not evaluated are +inf

@@ -20,6 +20,10 @@ __all__ = ["Problem", "as_bounds", "BatchObjective"]
 BatchObjective = Callable[..., ArrayLike]
 
 
+#: largest magnitude of a bound and of a box width (steps such as ``x + 2 (p - x)`` stay finite)
+MAX_BOUND = 1e300
+
+
 def as_bounds(bounds: Any, dim: int | None = None) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
     """Normalise user bounds to two float arrays ``(lower, upper)``.
 
@@ -83,6 +87,15 @@ def as_bounds(bounds: Any, dim: int | None = None) -> tuple[NDArray[np.float64],
     if bad.any():
         raise BoundsError(
             f"bounds must be finite; coordinate(s) {np.flatnonzero(bad).tolist()} are NaN or infinite"
+        )
+    with np.errstate(over="ignore"):
+        wide = (np.abs(lower) > MAX_BOUND) | (np.abs(upper) > MAX_BOUND) | ~(upper - lower <= MAX_BOUND)
+    if wide.any():
+        i = int(np.flatnonzero(wide)[0])
+        raise BoundsError(
+            f"coordinate {i} spans [{lower[i]:g}, {upper[i]:g}]: bounds and widths must stay within "
+            f"{MAX_BOUND:g} so that the algorithms' steps (differences and multiples of points) cannot "
+            "overflow; rescale the problem"
         )
     bad = lower >= upper
     if bad.any():
@@ -200,6 +213,9 @@ class Problem:
             out = self._fun(arr, *args)
         else:
             out = [self._fun(row, *args) for row in arr]
+        if np.iscomplexobj(out) or (not self.vectorized and any(np.iscomplexobj(v) for v in out)):
+            raise ObjectiveError(f"{self.name}: the objective returned complex values; return real numbers "
+                                 "(np.real(...) if the imaginary part is meant to be zero)")
         try:
             y = np.asarray(out, dtype=float)
         except (TypeError, ValueError) as exc:
@@ -246,6 +262,20 @@ def wrap_scalar(fun: Callable[[NDArray[np.float64]], float]) -> Callable[[NDArra
     """Turn ``f(x) -> float`` into a batch function evaluated row by row."""
 
     def batch(X: NDArray[np.float64]) -> NDArray[np.float64]:
-        return np.array([float(fun(row)) for row in X])
+        out = np.empty(len(X))
+        for i, row in enumerate(X):
+            value = np.asarray(fun(row))
+            if value.size != 1:
+                raise ShapeError(
+                    f"with vectorized=False the objective must return one number per (d,) vector; it returned "
+                    f"shape {value.shape} (is it a batch function? then drop vectorized=False)"
+                )
+            if np.iscomplexobj(value):
+                raise ObjectiveError("the objective returned a complex value; return a real number")
+            try:
+                out[i] = float(value.reshape(()))
+            except (TypeError, ValueError):
+                raise ObjectiveError(f"the objective returned {value.reshape(())!r}, not a number") from None
+        return out
 
     return batch

@@ -13,6 +13,7 @@ import json
 import math
 import sqlite3
 from collections.abc import Iterable, Iterator, Mapping
+from contextlib import contextmanager
 from pathlib import Path
 from typing import Any
 
@@ -62,7 +63,28 @@ TIMING_COLUMNS: frozenset[str] = frozenset({"time_s", "finished_at"})
 
 
 class StoreError(PcaoaError, ValueError):
-    """The database cannot be used (wrong schema version, not a pcaoa database)."""
+    """The database cannot be used (damaged, not a pcaoa database, wrong schema, read-only)."""
+
+
+def _explain(path: Path, exc: BaseException) -> str:
+    """One line saying what is wrong with the database at ``path`` and what to do (never delete it)."""
+    text = str(exc) or type(exc).__name__
+    low = text.lower()
+    if "readonly" in low or "read-only" in low or "permission" in low or "unable to open" in low:
+        return (f"{path} cannot be opened for writing ({text}); make it (and its folder) writable, "
+                "or give --out another folder")
+    if "locked" in low or "busy" in low:
+        return f"{path} is locked by another process ({text}); wait for it to finish or give --out another folder"
+    return (f"{path} is damaged or not a pcaoa results database ({text}); give --out another folder, "
+            "or delete the file yourself if its runs are not needed (pcaoa never deletes it)")
+
+
+@contextmanager
+def _guarded(path: Path) -> Iterator[None]:
+    try:
+        yield
+    except sqlite3.Error as exc:
+        raise StoreError(_explain(path, exc)) from None
 
 
 def _encode(value: Any) -> Any:
@@ -90,17 +112,45 @@ class ResultStore:
 
     def __init__(self, path: str | Path) -> None:
         self.path = Path(path)
-        self.path.parent.mkdir(parents=True, exist_ok=True)
-        self._con = sqlite3.connect(str(self.path), timeout=30.0)
-        self._con.execute("PRAGMA journal_mode=WAL")
-        self._con.execute("PRAGMA synchronous=NORMAL")
-        self._init_schema()
+        if self.path.is_dir():
+            raise StoreError(f"{self.path} is a directory where the results database should be; move it away "
+                             "or give --out another folder")
+        try:
+            self.path.parent.mkdir(parents=True, exist_ok=True)
+        except (FileExistsError, NotADirectoryError):
+            raise StoreError(f"{self.path.parent} is not a folder (a file is in the way); give --out another "
+                             "folder") from None
+        with _guarded(self.path):
+            self._con = sqlite3.connect(str(self.path), timeout=30.0)
+            try:
+                self._con.execute("PRAGMA journal_mode=WAL")
+                self._con.execute("PRAGMA synchronous=NORMAL")
+                self._init_schema()
+                self._check_integrity()
+            except BaseException:
+                self._con.close()
+                raise
+
+    def _check_integrity(self) -> None:
+        """Refuse a damaged file or a ``runs`` table that lacks columns, before any run starts."""
+        have = {r[1] for r in self._con.execute("PRAGMA table_info(runs)")}
+        missing = [c for c in COLUMN_NAMES if c not in have]
+        if missing:
+            raise StoreError(f"{self.path} is a pcaoa results database whose 'runs' table lacks column(s) "
+                             f"{', '.join(missing)}: it was damaged or edited; give --out another folder, or "
+                             "delete the file yourself if its runs are not needed")
+        status = self._con.execute("PRAGMA quick_check").fetchone()
+        if status is None or status[0] != "ok":
+            raise StoreError(_explain(self.path, sqlite3.DatabaseError(status[0] if status else "no answer")))
+        self._con.execute("SELECT COUNT(*) FROM runs").fetchone()
 
     # ---------------------------------------------------------------- schema
     def _init_schema(self) -> None:
         con = self._con
         con.execute("CREATE TABLE IF NOT EXISTS meta (key TEXT PRIMARY KEY, value TEXT NOT NULL)")
         row = con.execute("SELECT value FROM meta WHERE key = 'schema_version'").fetchone()
+        if row is not None and not str(row[0]).isdigit():
+            raise StoreError(f"{self.path} has a damaged schema version {row[0]!r}; give --out another folder")
         if row is None:
             tables = {r[0] for r in con.execute("SELECT name FROM sqlite_master WHERE type='table'")}
             if "runs" in tables:
@@ -146,7 +196,8 @@ class ResultStore:
     # ------------------------------------------------------------------ rows
     def finished_keys(self) -> set[str]:
         """``run_key`` of every stored run."""
-        return {r[0] for r in self._con.execute("SELECT run_key FROM runs")}
+        with _guarded(self.path):
+            return {r[0] for r in self._con.execute("SELECT run_key FROM runs")}
 
     def add(self, row: Mapping[str, Any]) -> None:
         """Write one finished run and commit at once (an existing key is kept)."""
@@ -155,7 +206,7 @@ class ResultStore:
             raise KeyError(f"run row lacks column(s) {missing}")
         values = tuple(_encode(row.get(c, OPTIONAL_COLUMNS.get(c))) for c in COLUMN_NAMES)
         marks = ", ".join("?" * len(COLUMN_NAMES))
-        with self._con:  # one transaction per row: committed when the block exits
+        with _guarded(self.path), self._con:  # one transaction per row: committed when the block exits
             self._con.execute(f"INSERT OR IGNORE INTO runs ({', '.join(COLUMN_NAMES)}) VALUES ({marks})", values)
 
     def add_many(self, rows: Iterable[Mapping[str, Any]]) -> None:
@@ -175,8 +226,9 @@ class ResultStore:
             sql += " WHERE " + " AND ".join(f"{k} = ?" for k in where)
         if order:
             sql += " ORDER BY label, function, dim, transform, protocol, run, run_key"
-        for values in self._con.execute(sql, tuple(where.values())):
-            yield dict(zip(COLUMN_NAMES, values, strict=True))
+        with _guarded(self.path):
+            for values in self._con.execute(sql, tuple(where.values())):
+                yield dict(zip(COLUMN_NAMES, values, strict=True))
 
     def __len__(self) -> int:
         return int(self._con.execute("SELECT COUNT(*) FROM runs").fetchone()[0])

@@ -75,6 +75,13 @@ def default_margin(scenario: Scenario, ds: float) -> float:
     is estimated as the base model's curvature bound plus that of the sharpest single
     peak (``2 |H| / min(sx, sy)²``), i.e. assuming peaks do not stack. This is a
     heuristic; the dense certification is what decides feasibility.
+
+    The margin never exceeds the terrain's total relief (the base model's oscillation
+    ``2 (|a| + 1 + |c| + |e| + |g|)`` plus the peaks' summed ``|H|``): no dip between
+    two samples can be deeper than that. This cap, and the computation in floating
+    point without division by a vanishing width, keep the margin finite for absurd
+    peak widths (``1e-200``) instead of raising ``ZeroDivisionError`` or turning the
+    cost into NaN.
     """
     t = scenario.terrain
     base = getattr(t, "base", None)
@@ -83,9 +90,16 @@ def default_margin(scenario: Scenario, ds: float) -> float:
         L = float(getattr(t, "slope_bound", 1.0))
         return min(0.5, 0.05 * L * ds)
     a, c, d, e, f, g = (abs(base[k]) for k in ("a", "c", "d", "e", "f", "g"))
-    kappa = a + 1.0 + g + c * d * d + e * f * f + max([2 * abs(p.height) / min(p.sx, p.sy) ** 2 for p in peaks],
-                                                       default=0.0)
-    return float(kappa * ds * ds / 8.0)
+    relief = 2.0 * (a + 1.0 + c + e + g) + sum(abs(p.height) for p in peaks)
+    with np.errstate(divide="ignore", over="ignore", invalid="ignore"):
+        widths = np.array([min(p.sx, p.sy) for p in peaks], dtype=float)
+        heights = np.array([abs(p.height) for p in peaks], dtype=float)
+        sharp = np.where(heights > 0, 2.0 * heights / np.square(widths), 0.0)
+        kappa = a + 1.0 + g + c * d * d + e * f * f + float(np.max(sharp, initial=0.0))
+        margin = kappa * ds * ds / 8.0
+    if not np.isfinite(margin) or margin > relief:
+        return float(relief)
+    return float(margin)
 
 
 @dataclass
