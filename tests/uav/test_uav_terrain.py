@@ -8,8 +8,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from pcaoa.uav.presets import PAPER_BASE, preset_names
-from pcaoa.uav.scenario import get_preset
-from pcaoa.uav.scenario import terrain_from_dict
+from pcaoa.uav.scenario import get_preset, terrain_from_dict
 from pcaoa.uav.terrain import AnalyticTerrain, Peak
 
 

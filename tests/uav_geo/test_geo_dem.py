@@ -10,8 +10,7 @@ from _geo_synth import bump_lonlat, hgt_grid, write_geotiff, write_hgt
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from pcaoa.errors import PcaoaError
-from pcaoa.errors import ScenarioError
+from pcaoa.errors import PcaoaError, ScenarioError
 from pcaoa.uav.dem import DEMError, DEMTerrain, fill_voids, read_hgt
 from pcaoa.uav.scenario import terrain_from_dict
 

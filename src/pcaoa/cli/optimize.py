@@ -8,7 +8,17 @@ import sys
 from typing import Any
 
 from . import CliError
-from ._args import add_algorithm, add_evals, add_iterations, add_json, add_param, add_quiet, add_seed, positive_int
+from ._args import (
+    add_algorithm,
+    add_evals,
+    add_iterations,
+    add_json,
+    add_out,
+    add_param,
+    add_quiet,
+    add_seed,
+    positive_int,
+)
 
 
 def add_parser(sub: Any) -> None:
@@ -30,6 +40,7 @@ def add_parser(sub: Any) -> None:
     p.add_argument("--shifted", action="store_true",
                    help="move the optimum off the diagonal (shift; sign flips for F8) to expose centre bias")
     add_param(p)
+    add_out(p, None, "also write the result as OUT/result.json (OUT is a folder)")
     add_json(p)
     add_quiet(p, "print nothing but errors (and --json)")
     p.set_defaults(run=run)
@@ -56,12 +67,15 @@ def run(args: argparse.Namespace) -> int:
         max_iter = 500
     res = minimize(problem, algorithm=args.algorithm, max_iter=max_iter, max_evals=args.evals,
                    rng=args.seed, **params)
+    out = res.to_dict()
+    out["function"] = problem.name
+    out["dim"] = problem.dim
+    out["transform"] = problem.meta.get("transform")
+    out["error"] = float(error(problem, res.fun)) if problem.f_star is not None else None
+    if args.out is not None:
+        args.out.mkdir(parents=True, exist_ok=True)
+        (args.out / "result.json").write_text(json.dumps(out) + "\n", encoding="utf-8")
     if args.json:
-        out = res.to_dict()
-        out["function"] = problem.name
-        out["dim"] = problem.dim
-        out["transform"] = problem.meta.get("transform")
-        out["error"] = float(error(problem, res.fun)) if problem.f_star is not None else None
         json.dump(out, sys.stdout)
         print()
         return 0
