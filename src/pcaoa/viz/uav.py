@@ -119,9 +119,9 @@ def plot_plan_3d(scenario: Scenario, paths: Mapping[str, ArrayLike] | ArrayLike,
     path
         Output file.
     """
+    fig = _figure(figsize)  # first: raises MissingDependencyError without matplotlib
     import mpl_toolkits.mplot3d  # noqa: F401  (registers the 3-D projection)
 
-    fig = _figure(figsize)
     ax = fig.add_subplot(projection="3d")
     _draw_3d(ax, scenario, _paths_of(paths))
     ax.set_title(title or f"scenario {scenario.name}")
@@ -198,12 +198,12 @@ def plot_plan_convergence(histories: Mapping[str, Any], path: str | Path, *, xax
 def plot_paths(scenarios: Sequence[Scenario], paths: Sequence[Mapping[str, ArrayLike]], path: str | Path, *,
                titles: Sequence[str] | None = None, view: str = "3d", ncols: int = 2, dpi: int = DPI) -> Path:
     """A grid of panels, one per scenario, each with several labelled paths (Fig. 6 / Fig. 8)."""
-    import mpl_toolkits.mplot3d  # noqa: F401
-
     n = len(scenarios)
     ncols = max(1, min(ncols, n))
     nrows = -(-n // ncols)
-    fig = _figure((6.0 * ncols, 4.8 * nrows))
+    fig = _figure((6.0 * ncols, 4.8 * nrows))  # first: raises MissingDependencyError without matplotlib
+    import mpl_toolkits.mplot3d  # noqa: F401
+
     for k, (sc, ps) in enumerate(zip(scenarios, paths, strict=True)):
         if view == "3d":
             ax = fig.add_subplot(nrows, ncols, k + 1, projection="3d")
