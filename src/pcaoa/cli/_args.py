@@ -115,12 +115,12 @@ def add_scenario(p: argparse.ArgumentParser, default: str | None = "paper") -> N
 
 
 def add_algorithm(p: argparse.ArgumentParser, default: str | None = "pcaoa", *, many: bool = False,
-                  type: Any = None, required: bool = False) -> None:
+                  type: Any = None, required: bool = False, dest: str = "algorithm", help: str | None = None) -> None:
     """``--algorithm/-a`` (``many``: a comma-separated list, ``--algorithms`` accepted too)."""
     flags = ("--algorithm", "-a", "--algorithms") if many else ("--algorithm", "-a")
     what = "comma-separated registered names; NAME:authors picks the authors' variant" if many else \
         f"optimizer or planner name (pcaoa list shows them; default: {default})"
-    p.add_argument(*flags, dest="algorithm", default=default, type=type, required=required, help=what)
+    p.add_argument(*flags, dest=dest, default=default, type=type, required=required, help=help or what)
 
 
 def add_seed(p: argparse.ArgumentParser, default: int = 1, help: str = "random seed") -> None:

@@ -24,7 +24,7 @@ from ._args import (
 from ._progress import ticker
 
 DEFAULT_OUT = "pcaoa-out"
-PLOT_HINT = 'figures need matplotlib: pip install "pcaoa[plot]" (plan.json was written)'
+PLOT_HINT = 'figures and plan.html need the plot extra: pip install "pcaoa[plot]" (plan.json was written)'
 
 
 def add_parser(sub: Any) -> None:
@@ -32,11 +32,13 @@ def add_parser(sub: Any) -> None:
         "plan",
         help="plan a UAV path over mountain terrain (default: the 'paper' preset with PCAOA)",
         description="Plan a smooth path from start to goal above the terrain with any registered optimizer "
-        "or planner, certify it densely against the exact terrain, and write plan.json, plan.png (3-D), "
-        "topview.png, profile.png and convergence.png. With no arguments: the 'paper' preset, PCAOA, seed 1.",
+        "or planner, certify it densely against the exact terrain, and write plan.json, plan.html (interactive, "
+        "offline), plan.png (3-D), topview.png, profile.png and convergence.png. With no arguments: the 'paper' "
+        "preset, PCAOA, seed 1.",
     )
     add_scenario(p)
-    add_algorithm(p)
+    add_algorithm(p, None, help="optimizer or planner name (pcaoa list shows them; default: pcaoa, for a fleet: "
+                  "reference)")
     add_seed(p, 1)
     add_iterations(p, "iterations (default: the algorithm's own, 500 for the AOA family)")
     add_evals(p, "budget in cost evaluations (default: none, the iterations decide)")
@@ -47,19 +49,18 @@ def add_parser(sub: Any) -> None:
                    "interpolating cubic spline through the points")
     add_param(p, "variant=authors")
     add_out(p, DEFAULT_OUT, f"output directory (default: ./{DEFAULT_OUT})")
-    p.add_argument("--no-plots", action="store_true", help="write plan.json only")
+    p.add_argument("--no-plots", action="store_true", help="write plan.json only (no PNGs, no plan.html)")
     p.add_argument("--reference", action="store_true",
                    help="add the certified reference bounds and the plan's optimality gap (SPEC 9.5; cached; "
                    "10-30 s the first time per scenario)")
     p.add_argument("--export", default=None, metavar="FORMATS",
                    help="also write mission files: qgc-plan, wpl, geojson, kml (comma-separated) or all; "
                    "analytic scenarios need --origin")
-    p.add_argument("--altitude", choices=("amsl", "relative", "terrain"), default="amsl",
-                   help="altitude reference of exported waypoints (default: amsl)")
-    p.add_argument("--origin", default=None, metavar="LAT,LON,ALT",
-                   help="geographic anchor of an analytic scenario for --export (x east, y north, metres)")
-    p.add_argument("--export-spacing", type=float, default=None, metavar="METRES",
-                   help="waypoint spacing along the path for --export (default: length / 40)")
+    from .export import add_mission_options
+
+    add_mission_options(p, prefix="export-")  # --altitude, --export-spacing, --origin, --end, --cruise-speed
+    p.add_argument("--deconfliction", choices=("negotiate", "prioritized", "none"), default="negotiate",
+                   help="fleet scenarios only: how conflicts between vehicles are resolved (default: negotiate)")
     add_json(p, "print the plan JSON to stdout")
     add_quiet(p)
     p.set_defaults(run=run)
@@ -82,36 +83,29 @@ def parse_params(items: list[Any]) -> dict[str, Any]:
     return out
 
 
-def check_export(scenario: Any, formats: str | None, origin: str | None) -> None:
-    """Refuse ``--export`` / ``--origin`` combinations before any work (formats, anchor)."""
-    from . import CliError
-
-    if formats is None:
-        if origin is not None:
-            raise CliError("--origin only applies with --export; add --export FORMATS or drop --origin")
-        return
-    from ..uav.export import parse_formats
-    from ..uav.geo import parse_origin
-
-    parse_formats(formats)
-    if scenario.geo is not None and origin is not None:
-        raise CliError("this scenario is already georeferenced (a DEM scenario); drop --origin")
-    if scenario.geo is None:
-        if origin is None:
-            raise CliError("--export of this analytic scenario needs --origin LAT,LON,ALT (its local x east and "
-                           "y north in metres, AMSL = z + ALT), e.g. --origin 46.5,7.25,1200")
-        parse_origin(origin)
-
-
 def run(args: argparse.Namespace) -> int:
     from ..errors import MissingDependencyError
+    from ..uav.fleet.scenario import fleet_doc_of
     from ..uav.planner import plan
     from ..uav.scenario import load_scenario
+    from .export import mission_kwargs, print_warnings
 
+    fleet = fleet_doc_of(args.scenario)
+    if fleet is not None:
+        from . import fleet as fleet_cli
+
+        return fleet_cli.run(args, *fleet)
     scenario = load_scenario(args.scenario)
     params = parse_params(args.param)
-    check_export(scenario, args.export, args.origin)
-    result = plan(scenario, args.algorithm, seed=args.seed, max_iter=args.iterations, max_evals=args.evals,
+    if args.export is not None:  # refuse bad export options before planning
+        from ..uav.export import preflight
+
+        preflight(scenario, args.export, **mission_kwargs(args))
+    elif args.origin is not None:
+        from . import CliError
+
+        raise CliError("--origin only applies with --export; add --export FORMATS or drop --origin")
+    result = plan(scenario, args.algorithm or "pcaoa", seed=args.seed, max_iter=args.iterations, max_evals=args.evals,
                   n_control=args.control_points, time_limit=args.time_limit, kind=args.spline, **params)
     doc = result.to_dict()
     if args.reference:
@@ -124,17 +118,21 @@ def run(args: argparse.Namespace) -> int:
     files = [out / "plan.json"]
     files[0].write_text(json.dumps(doc, indent=1) + "\n", encoding="utf-8")
     if not args.no_plots:
-        try:
+        try:  # the plot extra (matplotlib, plotly); without it plan.json is the result
             from ..viz.uav import write_plan_figures
 
             files += write_plan_figures(result, out)
+            from ..viz.plan_html import write_plan_html  # one offline page of everything above (issue 16)
+
+            files.append(write_plan_html(doc, out / "plan.html", scenario=scenario))
         except MissingDependencyError:
             print(f"pcaoa plan: {PLOT_HINT}", file=sys.stderr)
-    if args.export:
+    if args.export is not None:
         from ..uav.export import export_files
 
-        files += export_files(doc, out, args.export, stem="plan", altitude=args.altitude, origin=args.origin,
-                              spacing=args.export_spacing, scenario=scenario)
+        report: dict[str, Any] = {}
+        files += export_files(result, out, args.export, stem="plan", report=report, **mission_kwargs(args))
+        print_warnings(report)
     if args.json:
         json.dump(doc, sys.stdout)
         sys.stdout.write("\n")
@@ -145,11 +143,19 @@ def run(args: argparse.Namespace) -> int:
         print(f"  min clearance  {result.min_clearance:.3f}   (required {scenario.clearance:g})")
         print(f"  FEs            {result.nfev}")
         print(f"  time           {result.time_s:.2f} s")
+        if result.flight is not None:
+            print(f"  flight         {result.flight.summary()}   (cruise speed {_cruise(scenario):g} m/s)")
         if "gap_to_ub" in doc and doc["gap_to_ub"] is not None:
             gap, bound = 100 * doc["gap_to_ub"], 100 * doc["gap_bound"]
             print(f"  gap to ub      {gap:.3f} %   (certified gap <= {bound:.3f} %)")
         print("  files          " + ", ".join(str(f) for f in files))
     return 0
+
+
+def _cruise(scenario: Any) -> float:
+    from ..uav.vehicle import DEFAULT_VEHICLE
+
+    return float((getattr(scenario, "vehicle", None) or DEFAULT_VEHICLE).cruise_speed)
 
 
 def _dist(scenario: Any) -> float:
