@@ -340,6 +340,7 @@ def test_library_refuses_what_the_cli_refuses():
     assert p.scenario.name == "paper"
 
 
+@pytest.mark.filterwarnings("ignore:overflow encountered")
 def test_default_margin_is_finite_for_absurd_widths():
     import dataclasses
 

@@ -142,7 +142,7 @@ def read_plan(path: str | Path) -> dict[str, Any]:
         raise ExportError(f"{p} does not exist; give a plan.json written by pcaoa plan")
     try:
         doc = json.loads(p.read_text(encoding="utf-8"))
-    except (json.JSONDecodeError, UnicodeDecodeError, RecursionError) as exc:
+    except (ValueError, UnicodeDecodeError, RecursionError) as exc:  # ValueError: bad JSON, 4,300+ digit integers
         raise ExportError(f"{p} is not JSON ({exc}); give a plan.json written by pcaoa plan") from None
     if not isinstance(doc, dict) or "path" not in doc:
         raise ExportError(f"{p} is not a plan (no 'path'); give a plan.json written by pcaoa plan")

@@ -20,7 +20,6 @@ vehicles, ids unique non-empty strings, ``separation > 0``, two starts (and two 
 from __future__ import annotations
 
 import copy
-import json
 import math
 from dataclasses import dataclass
 from pathlib import Path
@@ -29,7 +28,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from ..scenario import Scenario, ScenarioError, scenario_from_dict
+from ..scenario import Scenario, ScenarioError, read_scenario_file, scenario_from_dict
 
 __all__ = ["Vehicle", "FleetScenario", "fleet_from_dict", "load_fleet", "is_fleet_doc", "fleet_doc_of",
            "DEFAULT_CRUISE_SPEED", "MIN_VEHICLES", "MAX_VEHICLES"]
@@ -212,8 +211,8 @@ def fleet_doc_of(name_or_path: str | Path) -> tuple[dict[str, Any], Path] | None
     path = Path(text)
     if path.is_file() and path.suffix == ".json":
         try:
-            doc = json.loads(path.read_text(encoding="utf-8"))
-        except (json.JSONDecodeError, UnicodeDecodeError):
+            doc = read_scenario_file(path)  # the scenario reader's strict JSON (huge numbers, deep nesting)
+        except ScenarioError:
             return None  # the single reader reports it
         if is_fleet_doc(doc):
             return doc, path.parent
