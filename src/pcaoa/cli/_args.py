@@ -18,7 +18,8 @@ from pathlib import Path
 from typing import Any
 
 __all__ = [
-    "positive_int", "nonnegative_int", "positive_float", "param", "output_dir", "dask_address", "check_out_dir",
+    "positive_int", "nonnegative_int", "positive_float", "param", "parse_params", "output_dir", "dask_address",
+    "check_out_dir",
     "add_scenario", "add_algorithm", "add_seed", "add_iterations", "add_evals", "add_param", "add_out",
     "add_json", "add_quiet",
 ]
@@ -66,6 +67,22 @@ def param(text: str) -> tuple[str, Any]:
         return key, json.loads(value)
     except (json.JSONDecodeError, RecursionError):
         return key, value
+
+
+def parse_params(items: list[Any]) -> dict[str, Any]:
+    """``-p`` values (``(key, value)`` pairs, or ``"KEY=VALUE"`` strings) as a dict."""
+    from ..errors import ParameterError
+
+    out: dict[str, Any] = {}
+    for item in items:
+        if isinstance(item, str):
+            try:
+                item = param(item)
+            except argparse.ArgumentTypeError as exc:
+                raise ParameterError(f"--param: {exc}") from None
+        key, value = item
+        out[key] = value
+    return out
 
 
 def check_out_dir(text: str, flag: str = "--out") -> Path:

@@ -215,9 +215,11 @@ def run(args: argparse.Namespace) -> int:
     report.write_text("\n".join(parts) + "\n", encoding="utf-8")
     written.append(report)
     if args.json:
+        import dataclasses
         import json
 
-        print(json.dumps({"files": [str(p) for p in written], "cells": cells}, default=str))
+        print(json.dumps({"files": [str(p) for p in written],
+                          "cells": [dataclasses.asdict(c) for c in cells.values()]}, default=str))
     elif not args.quiet:
         for path in written:
             print(path)

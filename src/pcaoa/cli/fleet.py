@@ -17,7 +17,7 @@ from typing import Any
 def run(args: argparse.Namespace, doc: dict[str, Any], base_dir: Path) -> int:
     from ..uav.fleet.plan import DEFAULT_ALGORITHM, plan_fleet
     from ..uav.fleet.scenario import fleet_from_dict
-    from .plan import parse_params
+    from ._args import parse_params
 
     fleet = fleet_from_dict(doc, base_dir)
     params = parse_params(args.param)

@@ -18,6 +18,7 @@ from ._args import (
     add_quiet,
     add_scenario,
     add_seed,
+    parse_params,
     positive_float,
     positive_int,
 )
@@ -64,23 +65,6 @@ def add_parser(sub: Any) -> None:
     add_json(p, "print the plan JSON to stdout")
     add_quiet(p)
     p.set_defaults(run=run)
-
-
-def parse_params(items: list[Any]) -> dict[str, Any]:
-    """``[("k", v), ...]`` or ``["k=v", ...]`` → dict, string values parsed as JSON where possible."""
-    from . import CliError
-    from ._args import param
-
-    out: dict[str, Any] = {}
-    for item in items:
-        if isinstance(item, str):
-            try:
-                item = param(item)
-            except argparse.ArgumentTypeError as exc:
-                raise CliError(f"--param: {exc}") from None
-        key, value = item
-        out[key] = value
-    return out
 
 
 def run(args: argparse.Namespace) -> int:
