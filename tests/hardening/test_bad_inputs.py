@@ -138,6 +138,9 @@ def dem_cases(hgt: Path) -> list[tuple[str, dict, str]]:
         ("dem-threats-5", dem_doc(hgt, threats=5), "'threats'"),
         ("dem-alt-string", dem_doc(hgt, start={"lat": 46.4, "lon": 7.35, "alt_agl": "100"}), "start.alt_agl"),
         ("dem-start-bool", dem_doc(hgt, start=[True, 100, 1100]), "start[0]"),
+        ("dem-nan-altitude", dem_doc(hgt, goal={"lat": 46.6, "lon": 7.65, "alt_amsl": float("nan")}),
+         "goal.alt_amsl"),  # written as the JSON literal NaN
+        ("dem-nan-radius", threat(radius=float("nan")), "threats[0].radius"),
         ("dem-bounds-3", {**{k: v for k, v in dem_doc(hgt).items() if k != "bbox"},
                           "bounds": {"x": [1000, 20000, 5], "y": [1000, 20000]}}, "bounds.x"),
         ("dem-name-5", dem_doc(hgt, name=5), "'name'"),
