@@ -7,7 +7,7 @@ import json
 import time
 from typing import Any
 
-from ._args import add_json, add_quiet, add_scenario
+from ._args import add_json, add_quiet, add_scenario, check_out_dir
 from ._progress import ticker
 
 
@@ -24,7 +24,8 @@ def add_parser(sub: Any) -> None:
     add_json(p, "print JSON (with the ub path) instead of text")
     add_quiet(p, "no progress line on the terminal")
     p.add_argument("--no-cache", action="store_true", help="recompute and do not write the cache")
-    p.add_argument("--cache-dir", default=None, help="cache directory (overrides $PCAOA_CACHE_DIR)")
+    p.add_argument("--cache-dir", default=None, type=lambda t: check_out_dir(t, "--cache-dir"),
+                   help="cache directory (overrides $PCAOA_CACHE_DIR)")
     p.set_defaults(run=run)
 
 
