@@ -383,3 +383,17 @@ def test_real_entry_point_in_subprocesses(tmp_path):
         assert_one_line(r.returncode, r.stderr, fragment)
         if out is not None:
             assert not out.exists()
+
+
+def test_library_dask_address_is_refused_with_a_typed_error(tmp_path):
+    pytest.importorskip("distributed")
+    from pcaoa.errors import PcaoaError
+    from pcaoa.experiments.executors import run_experiment
+    from pcaoa.experiments.runner import build_grid, parse_algorithms
+    from pcaoa.experiments.store import ResultStore
+
+    grid = build_grid(parse_algorithms(["pso"]), ["F1"], [2], runs=1, iterations=2)
+    with ResultStore(tmp_path / "runs.sqlite") as store:
+        with pytest.raises(PcaoaError, match="tcp://HOST:PORT"):
+            run_experiment(grid, store, dask_scheduler="notanaddress", quiet=True)
+        assert len(store) == 0

@@ -117,8 +117,9 @@ def _dask(specs: Sequence[RunSpec], factory: ProblemFactory | None, scheduler: A
     own = isinstance(scheduler, str)
     try:
         client = distributed.Client(scheduler, timeout=30) if own else scheduler
-    except OSError as exc:
-        raise ExperimentError(f"cannot reach the Dask scheduler at {scheduler}: {exc}") from None
+    except (OSError, ValueError, TypeError) as exc:  # ValueError/TypeError: not an address at all
+        raise ExperimentError(f"cannot reach the Dask scheduler at {scheduler!r}: {exc}; give tcp://HOST:PORT"
+                              ) from None
     futures: list[Any] = []
     try:
         futures = [client.submit(execute, spec, factory, pure=False) for spec in specs]
