@@ -8,17 +8,12 @@ import numpy as np
 
 from ..registry import register
 from .aoa import AOA_PARAMS, check_moa, resolve_phase_rule
-from .base import Choice, Float, Int, Optimizer, Param, Step
-from .compact import init_pv, sample_pv, to_box, to_unit, update_pv
+from .base import Optimizer, Step
+from .compact import COMPACT_PARAMS, init_pv, sample_pv, to_box, to_unit, update_pv
 from .operators import aoa_move, moa, mop
+from .params import Choice, Param
 
 __all__ = ["CAOA", "COMPACT_PARAMS", "COMPACT_VARIANT", "elitist_pair"]
-
-#: parameters of the compact machinery (SPEC §3)
-COMPACT_PARAMS: dict[str, Param] = {
-    "n_p": Int(40, "virtual population size of the PV update", low=2),
-    "lam": Float(10.0, "initial standard deviation of the PV (lambda)", low=0.0, low_open=True),
-}
 
 #: the ``variant`` of CAOA and PCAOA: the AOA family's two plus ``elitist`` (SPEC §5.5)
 COMPACT_VARIANT = Choice("paper", "'paper' follows the text; 'authors' ports the public code; "
@@ -78,6 +73,7 @@ class CAOA(Optimizer):
     description: ClassVar[str] = "compact AOA: one perturbation vector and one elite, 2 FEs per iteration"
     reference: ClassVar[str] = "Wang et al., Neural Comput. Appl. (2023), Algorithm 1"
     params: ClassVar[dict[str, Param]] = {**COMPACT_PARAMS, **AOA_PARAMS, "variant": COMPACT_VARIANT}
+    x0_use: ClassVar[str] = "x0 is the mean of the PV (in [-1, 1] space) and the initial elite (evaluated first)"
     variant_impls: ClassVar[dict[str, str]] = {"authors": "pcaoa.optimizers.authors.caoa:CAOAAuthors"}
 
     @classmethod
@@ -98,12 +94,14 @@ class CAOA(Optimizer):
 
     def _setup(self) -> None:
         self.m, self.s = init_pv((self.dim,), self.p["lam"])  # Eq. (9)
+        if self.x0 is not None:  # the PV is centred on x0
+            self.m[:] = to_unit(self.x0, self.lower, self.upper)
 
     def _sample(self) -> np.ndarray:
         return to_box(sample_pv(self.m, self.s, self.rng.random(self.dim)), self.lower, self.upper)
 
     def _initialize(self) -> Step:
-        self.elite = self._sample()
+        self.elite = self._sample() if self.x0 is None else self.x0.copy()
         self.elite_f = float((yield self.elite[None, :])[0])
 
     def _iterate(self, t: int) -> Step:
