@@ -91,19 +91,13 @@ class Evaluator:
                     f"{X[i].tolist()!r}; fix the objective or pass nan_policy='inf' to "
                     "treat NaN as +inf"
                 )
-<<<<<<< HEAD
-            vals = np.where(nan, np.inf, vals)
-        neg = vals == -np.inf
-        if neg.any():
-            i = int(np.flatnonzero(neg)[0])
+            vals = np.where(np.isnan(vals), np.inf, vals)
+            i = int(vals.argmin())
+        if vals[i] == -np.inf:  # argmin finds a -inf if there is one
             raise ObjectiveError(
                 f"{self.problem.name}: the objective returned -inf for candidate {X[i].tolist()!r}; a minimum "
                 "cannot be -inf: the objective is unbounded below or overflowed there"
             )
-=======
-            vals = np.where(np.isnan(vals), np.inf, vals)
-            i = int(vals.argmin())
->>>>>>> main
         if k == n:
             y = vals.copy()  # never hand an objective's own buffer to an optimizer
         else:  # the budget cut this batch: the rows not evaluated are +inf

@@ -123,14 +123,10 @@ def _run_bbob(args: argparse.Namespace) -> int:
         if not (name[:1] in "fF" and name[1:].isdigit() and 1 <= int(name[1:]) <= 24):
             raise ParameterError(f"--suite bbob functions are F1 ... F24, got {name!r}")
         fids.append(int(name[1:]))
-<<<<<<< HEAD
     specs = _specs(args, args.algorithms or list_optimizers())
-=======
-    specs = parse_algorithms(args.algorithms or list_optimizers(), args.variant)
     labels = [s.label for s in specs]
     if args.control is not None and args.control not in labels:
         raise ParameterError(f"--control {args.control!r} is not one of the algorithms run: {', '.join(labels)}")
->>>>>>> main
     evals = args.evals_per_dim or DEFAULT_EVALS_PER_DIM
     grid = bbob_grid(specs, fids=fids, dims=args.dims or BBOB_DIMS, instances=args.instances or BBOB_INSTANCES,
                      repetitions=args.runs or 1, evals_per_dim=evals, master=args.seed)

@@ -85,15 +85,11 @@ def run(args: argparse.Namespace) -> int:
         from ..uav.export import preflight
 
         preflight(scenario, args.export, **mission_kwargs(args))
-<<<<<<< HEAD
     elif args.origin is not None:
         from . import CliError
 
         raise CliError("--origin only applies with --export; add --export FORMATS or drop --origin")
     result = plan(scenario, args.algorithm or "pcaoa", seed=args.seed, max_iter=args.iterations, max_evals=args.evals,
-=======
-    result = plan(scenario, args.algorithm or "pcaoa", seed=args.seed, max_iter=args.iterations,
->>>>>>> main
                   n_control=args.control_points, time_limit=args.time_limit, kind=args.spline, **params)
     doc = result.to_dict()
     if args.reference:
