@@ -222,13 +222,10 @@ def run(args: argparse.Namespace) -> int:
     report = out / "report.md"
     report.write_text("\n".join(parts) + "\n", encoding="utf-8")
     written.append(report)
-<<<<<<< HEAD
     if not args.no_plots:  # one interactive page of the whole folder (issue 16)
         from .report import write_report_after
 
         written += filter(None, [write_report_after(out, args.quiet)])
-    if not args.quiet:
-=======
     if args.json:
         import dataclasses
         import json
@@ -236,7 +233,6 @@ def run(args: argparse.Namespace) -> int:
         print(json.dumps({"files": [str(p) for p in written],
                           "cells": [dataclasses.asdict(c) for c in cells.values()]}, default=str))
     elif not args.quiet:
->>>>>>> hard
         for path in written:
             print(path)
     return 0

@@ -313,7 +313,6 @@ def plot_plan_convergence(histories: Mapping[str, Any], path: str | Path, *, xax
 
 
 def plot_paths(scenarios: Sequence[Scenario], paths: Sequence[Mapping[str, ArrayLike]], path: str | Path, *,
-<<<<<<< HEAD
                titles: Sequence[str] | None = None, view: str = "3d", ncols: int = 2, dpi: int = DPI,
                infeasible: Sequence[Collection[str]] | None = None) -> Path:
     """A grid of panels, one per scenario, each with several labelled paths (Fig. 6 / Fig. 8).
@@ -321,12 +320,6 @@ def plot_paths(scenarios: Sequence[Scenario], paths: Sequence[Mapping[str, Array
     ``infeasible[k]`` names the infeasible paths of panel ``k``; they (and paths whose label
     says ``(infeasible)`` or whose samples break a constraint) are dashed and labelled so.
     """
-    import mpl_toolkits.mplot3d  # noqa: F401
-
-=======
-               titles: Sequence[str] | None = None, view: str = "3d", ncols: int = 2, dpi: int = DPI) -> Path:
-    """A grid of panels, one per scenario, each with several labelled paths (Fig. 6 / Fig. 8)."""
->>>>>>> hard
     n = len(scenarios)
     ncols = max(1, min(ncols, n))
     nrows = -(-n // ncols)
