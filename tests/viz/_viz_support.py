@@ -27,7 +27,7 @@ def fleet_doc(base: dict[str, Any]) -> dict[str, Any]:
     sd = fleet_preset_doc("crossing-4")
     fleet = []
     for k, v in enumerate(sd["fleet"]):
-        a, b, dep = np.asarray(v["start"], float), np.asarray(v["goal"], float), float(v["departure_s"])
+        a, b, dep = np.asarray(v["start"], float), np.asarray(v["goal"], float), float(v.get("departure_s", 0.0))
         length = float(np.linalg.norm(b - a))
         s = np.linspace(0.0, 1.0, 30)
         t = dep + s * length / 10.0
