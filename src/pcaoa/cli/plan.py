@@ -8,38 +8,54 @@ import sys
 from pathlib import Path
 from typing import Any
 
-from ._args import nonnegative_int, positive_int
+from ._args import (
+    add_algorithm,
+    add_evals,
+    add_iterations,
+    add_json,
+    add_out,
+    add_param,
+    add_quiet,
+    add_scenario,
+    add_seed,
+    parse_params,
+    positive_float,
+    positive_int,
+)
+from ._progress import ticker
 
 DEFAULT_OUT = "pcaoa-out"
+PLOT_HINT = 'figures and plan.html need the plot extra: pip install "pcaoa[plot]" (plan.json was written)'
 
 
 def add_parser(sub: Any) -> None:
     p = sub.add_parser(
         "plan",
-        help="plan a UAV path over mountain terrain (default: the 'paper' preset with PCAOA)",
+        help="plan a UAV path over mountain terrain (default: the 'paper' preset with the corridor planner)",
         description="Plan a smooth path from start to goal above the terrain with any registered optimizer "
         "or planner, certify it densely against the exact terrain, and write plan.json, plan.html (interactive, "
         "offline), plan.png (3-D), topview.png, profile.png and convergence.png. With no arguments: the 'paper' "
-        "preset, PCAOA, seed 1.",
+        "preset, the corridor planner, seed 1.",
     )
-    p.add_argument("--scenario", "-s", default="paper", help="preset name or scenario JSON file (default: paper)")
-    p.add_argument("--algorithm", "-a", default=None,
-                   help="optimizer or planner name (pcaoa list shows them; default: pcaoa, for a fleet: reference)")
-    p.add_argument("--seed", type=nonnegative_int, default=1, help="random seed (default: 1)")
-    p.add_argument("--iterations", "-n", type=positive_int, default=None,
-                   help="iterations (default: the algorithm's own, 500 for the AOA family)")
-    p.add_argument("--control-points", "-c", type=positive_int, default=5, help="interior control points (default: 5)")
-    p.add_argument("--time-limit", type=float, default=None, help="stop after this many seconds")
+    add_scenario(p)
+    add_algorithm(p, None, help="optimizer or planner name (pcaoa list shows them; default: corridor, for a fleet: "
+                  "reference)")
+    add_seed(p, 1)
+    add_iterations(p, "iterations (default: the algorithm's own, 500 for the AOA family)")
+    add_evals(p, "budget in cost evaluations (default: none, the iterations decide)")
+    p.add_argument("--control-points", "-c", type=control_points, default=None, metavar="auto|N",
+                   help="interior control points: a number, or 'auto' (as many as the scenario's best corridor "
+                   "needs); default: auto for corridor, 5 for the others")
+    p.add_argument("--time-limit", type=positive_float, default=None, help="stop after this many seconds")
     p.add_argument("--spline", choices=("bspline", "interp"), default="bspline",
                    help="path model: clamped cubic B-spline on the control polygon (default) or an "
                    "interpolating cubic spline through the points")
-    p.add_argument("--param", "-p", action="append", default=[], metavar="KEY=VALUE",
-                   help="algorithm parameter (VALUE parsed as JSON when it can be), repeatable; "
-                   "e.g. -p variant=authors")
-    p.add_argument("--out", "-o", default=DEFAULT_OUT, help=f"output directory (default: ./{DEFAULT_OUT})")
+    add_param(p, "variant=authors")
+    add_out(p, DEFAULT_OUT, f"output directory (default: ./{DEFAULT_OUT})")
     p.add_argument("--no-plots", action="store_true", help="write plan.json only (no PNGs, no plan.html)")
     p.add_argument("--reference", action="store_true",
-                   help="add the certified reference bounds and the plan's optimality gap (SPEC 9.5; cached)")
+                   help="add the certified reference bounds and the plan's optimality gap (SPEC 9.5; cached; "
+                   "10-30 s the first time per scenario)")
     p.add_argument("--export", default=None, metavar="FORMATS",
                    help="also write mission files: qgc-plan, wpl, geojson, kml (comma-separated) or all; "
                    "analytic scenarios need --origin")
@@ -48,28 +64,23 @@ def add_parser(sub: Any) -> None:
     add_mission_options(p, prefix="export-")  # --altitude, --export-spacing, --origin, --end, --cruise-speed
     p.add_argument("--deconfliction", choices=("negotiate", "prioritized", "none"), default="negotiate",
                    help="fleet scenarios only: how conflicts between vehicles are resolved (default: negotiate)")
-    p.add_argument("--json", action="store_true", help="print the plan JSON to stdout")
-    p.add_argument("--quiet", "-q", action="store_true", help="print nothing but errors (and --json)")
+    add_json(p, "print the plan JSON to stdout")
+    add_quiet(p)
     p.set_defaults(run=run)
 
 
-def parse_params(items: list[str]) -> dict[str, Any]:
-    """``["k=v", ...]`` → dict, values parsed as JSON where possible."""
-    from . import CliError
-
-    out: dict[str, Any] = {}
-    for item in items:
-        key, sep, val = item.partition("=")
-        if not sep or not key:
-            raise CliError(f"--param expects KEY=VALUE, got {item!r}")
-        try:
-            out[key] = json.loads(val)
-        except json.JSONDecodeError:
-            out[key] = val
-    return out
+def control_points(text: str) -> int | str:
+    """``auto`` or a positive integer (``--control-points``)."""
+    if text.strip().lower() == "auto":
+        return "auto"
+    try:
+        return positive_int(text)
+    except argparse.ArgumentTypeError:
+        raise argparse.ArgumentTypeError(f"expected a positive integer or 'auto', got {text!r}") from None
 
 
 def run(args: argparse.Namespace) -> int:
+    from ..errors import MissingDependencyError
     from ..uav.fleet.scenario import fleet_doc_of
     from ..uav.planner import plan
     from ..uav.scenario import load_scenario
@@ -86,24 +97,35 @@ def run(args: argparse.Namespace) -> int:
         from ..uav.export import preflight
 
         preflight(scenario, args.export, **mission_kwargs(args))
-    result = plan(scenario, args.algorithm or "pcaoa", seed=args.seed, max_iter=args.iterations,
+    elif args.origin is not None:
+        from . import CliError
+
+        raise CliError("--origin only applies with --export; add --export FORMATS or drop --origin")
+    from ..uav.planner import DEFAULT_ALGORITHM
+
+    result = plan(scenario, args.algorithm or DEFAULT_ALGORITHM, seed=args.seed, max_iter=args.iterations,
+                  max_evals=args.evals,
                   n_control=args.control_points, time_limit=args.time_limit, kind=args.spline, **params)
     doc = result.to_dict()
     if args.reference:
         from ..uav.reference import attach_reference, compute_reference
 
-        attach_reference(doc, compute_reference(scenario))
+        with ticker("computing the reference bounds (10-30 s the first time, cached after)", quiet=args.quiet):
+            attach_reference(doc, compute_reference(scenario))
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     files = [out / "plan.json"]
     files[0].write_text(json.dumps(doc, indent=1) + "\n", encoding="utf-8")
     if not args.no_plots:
-        from ..viz.uav import write_plan_figures
+        try:  # the plot extra (matplotlib, plotly); without it plan.json is the result
+            from ..viz.uav import write_plan_figures
 
-        files += write_plan_figures(result, out)
-        from ..viz.plan_html import write_plan_html  # one offline page of everything above (issue 16)
+            files += write_plan_figures(result, out)
+            from ..viz.plan_html import write_plan_html  # one offline page of everything above (issue 16)
 
-        files.append(write_plan_html(doc, out / "plan.html", scenario=scenario))
+            files.append(write_plan_html(doc, out / "plan.html", scenario=scenario))
+        except MissingDependencyError:
+            print(f"pcaoa plan: {PLOT_HINT}", file=sys.stderr)
     if args.export is not None:
         from ..uav.export import export_files
 
@@ -117,6 +139,8 @@ def run(args: argparse.Namespace) -> int:
         print(f"{result.algorithm} on scenario {scenario.name!r} (seed {args.seed})")
         print(f"  length         {result.length:.3f}   (straight line {float(_dist(scenario)):.3f})")
         print(f"  feasible       {result.feasible}   (dense check at spacing {result.certification.spacing:g})")
+        if result.extra.get("reason"):
+            print(f"  reason         {result.extra['reason']}")
         print(f"  min clearance  {result.min_clearance:.3f}   (required {scenario.clearance:g})")
         print(f"  FEs            {result.nfev}")
         print(f"  time           {result.time_s:.2f} s")

@@ -74,6 +74,10 @@ def scenario_of(doc: dict[str, Any], scenario: Scenario | str | None = None) -> 
         return load_scenario(scenario)
     sd = doc.get("scenario_doc")
     try:
+        if isinstance(sd, dict) and "fleet" in sd:  # a fleet document: the vehicles share one world
+            from ..uav.fleet.scenario import fleet_from_dict
+
+            return fleet_from_dict(sd).world
         if isinstance(sd, dict):
             return scenario_from_dict(sd)
         return load_scenario(str(doc.get("scenario", "")))
@@ -166,16 +170,19 @@ def figure_3d(scenario: Scenario, paths: dict[str, NDArray[np.float64]], *, grid
 
 
 def figure_top(scenario: Scenario, paths: dict[str, NDArray[np.float64]], *, grid: tuple[Any, Any, Any],
-               infeasible: set[str] | frozenset[str] = frozenset(), title: str = "") -> Any:
-    """Top view: terrain contours, threat circles, paths, start and goal (equal axes)."""
+               infeasible: set[str] | frozenset[str] = frozenset(), title: str = "", endpoints: bool = True) -> Any:
+    """Top view: terrain contours, threat circles, paths, start and goal (or each path's ends; equal axes)."""
     go, _ = plotly_modules()
     x, y, Z = grid
     b = np.asarray(scenario.bounds, dtype=float)
-    data = [go.Contour(x=rounded(x, 3), y=rounded(y, 3), z=rounded(Z, 2), colorscale="Earth", ncontours=20,
-                       name="terrain", colorbar={"title": {"text": "terrain"}, "len": 0.8},
-                       contours={"coloring": "heatmap", "showlines": True},
-                       line={"width": 0.5, "color": "rgba(0,0,0,0.35)"},
-                       hovertemplate="x %{x:.2f}<br>y %{y:.2f}<br>terrain %{z:.2f}<extra></extra>")]
+    X, Y, Zr = rounded(x, 3), rounded(y, 3), rounded(Z, 2)
+    # a heatmap under contour lines draws 3-4x faster than a filled contour plot, and looks the same
+    data = [go.Heatmap(x=X, y=Y, z=Zr, colorscale="Earth", name="terrain", zsmooth="best",
+                       colorbar={"title": {"text": "terrain"}, "len": 0.8},
+                       hovertemplate="x %{x:.2f}<br>y %{y:.2f}<br>terrain %{z:.2f}<extra></extra>"),
+            go.Contour(x=X, y=Y, z=Zr, ncontours=20, contours={"coloring": "none"}, showscale=False,
+                       line={"width": 0.6, "color": "rgba(0,0,0,0.35)"}, hoverinfo="skip", name="contours",
+                       showlegend=False)]
     a = np.linspace(0, 2 * np.pi, 73)
     for k, t in enumerate(scenario.threats):
         data.append(go.Scatter(x=rounded(t.x + t.radius * np.cos(a), 3), y=rounded(t.y + t.radius * np.sin(a), 3),
@@ -186,10 +193,13 @@ def figure_top(scenario: Scenario, paths: dict[str, NDArray[np.float64]], *, gri
         data.append(go.Scatter(x=rounded(p[:, 0], 4), y=rounded(p[:, 1], 4), mode="lines",
                                name=f"{name} (infeasible)" if bad else name,
                                line={"color": COLORS[i % len(COLORS)], "width": 3, "dash": "dash" if bad else "solid"}))
-    S, D = np.asarray(scenario.start, dtype=float), np.asarray(scenario.goal, dtype=float)
-    data.append(go.Scatter(x=[S[0]], y=[S[1]], mode="markers", name="start",
+    if endpoints:
+        S, D = np.asarray(scenario.start, dtype=float), np.asarray(scenario.goal, dtype=float)
+    else:
+        S, D = (np.array([p[k] for p in paths.values()]).T for k in (0, -1))
+    data.append(go.Scatter(x=np.atleast_1d(S[0]), y=np.atleast_1d(S[1]), mode="markers", name="start",
                            marker={"size": 11, "color": "lime", "line": {"color": "black", "width": 1}}))
-    data.append(go.Scatter(x=[D[0]], y=[D[1]], mode="markers", name="goal",
+    data.append(go.Scatter(x=np.atleast_1d(D[0]), y=np.atleast_1d(D[1]), mode="markers", name="goal",
                            marker={"size": 15, "color": "gold", "symbol": "star",
                                    "line": {"color": "black", "width": 1}}))
     fig = go.Figure(data)
@@ -365,7 +375,7 @@ def plan_page(doc: dict[str, Any], scenario: Scenario | str | None = None, *, gr
     sc = scenario_of(doc, scenario)
     grid = terrain_grid(sc, grid_max)
     alg = str(doc.get("algorithm", "plan"))
-    title = f"{alg} on {sc.name}"
+    title = f"{alg} on {doc.get('scenario', sc.name)}"
     if doc.get("fleet"):
         from .fleet_html import fleet_sections
 
@@ -375,9 +385,11 @@ def plan_page(doc: dict[str, Any], scenario: Scenario | str | None = None, *, gr
         bad = frozenset() if doc.get("feasible", True) else frozenset({alg})
         cert = doc.get("certification") or {}
         sections = [
-            Section("Summary", summary_table(summary_rows(doc, sc)), anchor="summary-section"),
-            Section("3-D view", "<p class=\"note\">Drag to turn, scroll to zoom; click a legend entry to hide it.</p>",
-                    [("fig3d", figure_3d(sc, {alg: path}, grid=grid, infeasible=bad), "tall")], anchor="view3d"),
+            Section("Summary and 3-D view", summary_table(summary_rows(doc, sc))
+                    + "<p class=\"note\">Drag the 3-D view to turn it, scroll to zoom; click a legend entry to hide "
+                    "it. Below: the top view, the altitude profile and the convergence curve.</p>",
+                    [("fig3d", figure_3d(sc, {alg: path}, grid=grid, infeasible=bad), "tall")],
+                    anchor="summary-section", side=True),
             Section("Top view", "", [("figtop", figure_top(sc, {alg: path}, grid=grid, infeasible=bad), "tall")],
                     anchor="top"),
             Section("Altitude profile", "", [("figprofile", figure_profile(
