@@ -10,6 +10,13 @@ candidates across), so one call scores a whole population.
 * ``climb``: ``Σ_k max(0, |climb angle_k| − max_climb) · |segment_k|`` (radians × length).
 * ``turn``: at each interior vertex of the control polygon (the waypoints), the
   horizontal heading change beyond ``max_turn`` (radians) times the shorter leg.
+* ``band``: the integral of the height above the altitude band (``agl_max`` above the
+  terrain, ``alt_max``), SPEC §9.8.
+* ``radius``: the turn-radius violation of the vehicle's ``min_turn_radius``
+  (:func:`pcaoa.uav.vehicle.radius_excess`).
+
+``climb`` uses the stricter of ``limits.max_climb_deg`` and the vehicle's
+``max_climb_deg`` (climbs) / ``max_descent_deg`` (descents).
 """
 
 from __future__ import annotations
@@ -22,6 +29,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from ..errors import ShapeError
+from .vehicle import band_excess, climb_excess, radius_excess
 
 if TYPE_CHECKING:
     from .scenario import Scenario
@@ -29,7 +37,7 @@ if TYPE_CHECKING:
 __all__ = ["Certification", "certify", "path_terms", "turn_term", "resample", "TERMS", "FEAS_TOL"]
 
 #: names of the violation terms, in report order
-TERMS = ("terrain", "box", "threat", "climb", "turn")
+TERMS = ("terrain", "box", "threat", "climb", "turn", "band", "radius")
 
 #: tolerance of the certification (absolute, in length units)
 FEAS_TOL = 1e-9
@@ -102,12 +110,12 @@ def path_terms(
             pen += np.maximum(np.minimum(inside, t.top - z), 0.0)
         viol["threat"] = _integrate(pen, seg)
     if "climb" in terms:
-        lim = scenario.limits.max_climb_deg
-        if lim is None:
-            viol["climb"] = np.zeros(x.shape[1])
-        else:
-            ang = np.arctan2(np.abs(dz), np.sqrt(dxy2))
-            viol["climb"] = (np.maximum(ang - np.radians(lim), 0.0) * seg).sum(axis=0)
+        viol["climb"] = climb_excess(dz, np.sqrt(dxy2), seg, scenario)
+    if "band" in terms:
+        viol["band"] = _integrate(band_excess(above, z, scenario), seg)
+    if "radius" in terms:
+        r = getattr(getattr(scenario, "vehicle", None), "min_turn_radius", None)
+        viol["radius"] = np.zeros(x.shape[1]) if r is None else radius_excess(dx, dy, float(r))
     return length, viol, above
 
 
@@ -176,6 +184,10 @@ class Certification:
         ``L``: on a segment with horizontal length ``h`` and height change ``v``
         between points of clearance ``c0`` and ``c1``, clearance stays above
         ``(c0 + c1 − L h − v) / 2``. ``None`` if the terrain gives no slope bound.
+    agl_upper_bound
+        With an ``agl_max`` band: the same bound with the sign reversed, a rigorous
+        upper bound ``(c0 + c1 + L h + v) / 2`` of the height above the terrain of every
+        point of the polyline (SPEC §9.8); ``None`` without a band or a slope bound.
     """
 
     feasible: bool
@@ -185,11 +197,15 @@ class Certification:
     n_checked: int = 0
     worst: list[float] = field(default_factory=list)
     clearance_lower_bound: float | None = None
+    agl_upper_bound: float | None = None
 
     def to_dict(self) -> dict[str, Any]:
-        return {"feasible": self.feasible, "min_clearance": self.min_clearance, "terms": dict(self.terms),
-                "spacing": self.spacing, "n_checked": self.n_checked, "worst": list(self.worst),
-                "clearance_lower_bound": self.clearance_lower_bound}
+        d = {"feasible": self.feasible, "min_clearance": self.min_clearance, "terms": dict(self.terms),
+             "spacing": self.spacing, "n_checked": self.n_checked, "worst": list(self.worst),
+             "clearance_lower_bound": self.clearance_lower_bound}
+        if self.agl_upper_bound is not None:
+            d["agl_upper_bound"] = self.agl_upper_bound
+        return d
 
 
 def certify(scenario: Scenario, path: ArrayLike, spacing: float = 0.05, *,
@@ -229,13 +245,16 @@ def certify(scenario: Scenario, path: ArrayLike, spacing: float = 0.05, *,
     i = int(np.argmin(above))
     min_clear = float(above[i])
     L = getattr(scenario.terrain, "slope_bound", None)
-    lower = None
+    lower = upper = None
     if L is not None and np.isfinite(L) and pts.shape[0] > 1:
         d = np.diff(pts, axis=0)
         hh, vv = np.hypot(d[:, 0], d[:, 1]), np.abs(d[:, 2])
         seg_lb = 0.5 * (above[:-1] + above[1:] - float(L) * hh - vv)  # Lipschitz bound on each segment
         lower = float(min(seg_lb.min(), min_clear))
+        if getattr(scenario, "agl_max", None) is not None:  # the band: the same bound, sign reversed
+            upper = float(max((0.5 * (above[:-1] + above[1:] + float(L) * hh + vv)).max(), above.max()))
     ok = min_clear >= scenario.clearance - FEAS_TOL
-    ok = ok and all(terms[k] <= FEAS_TOL for k in ("box", "threat", "climb", "turn"))
+    ok = ok and all(terms[k] <= FEAS_TOL for k in ("box", "threat", "climb", "turn", "band", "radius"))
     return Certification(feasible=bool(ok), min_clearance=min_clear, terms=terms, spacing=float(spacing),
-                         n_checked=int(pts.shape[0]), worst=pts[i].tolist(), clearance_lower_bound=lower)
+                         n_checked=int(pts.shape[0]), worst=pts[i].tolist(), clearance_lower_bound=lower,
+                         agl_upper_bound=upper)

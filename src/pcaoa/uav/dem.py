@@ -62,7 +62,7 @@ MAX_CELLS = 40_000_000
 DEFAULT_Z_MARGIN = 150.0
 
 _GEO_TOP_KEYS = {"version", "name", "description", "bounds", "bbox", "start", "goal", "terrain", "clearance",
-                 "z_margin", "threats", "limits", "geo"}
+                 "z_margin", "threats", "limits", "geo", "agl_max", "alt_max", "vehicle"}
 
 _HGT_NAME = re.compile(r"^([NS])(\d{1,2})([EW])(\d{1,3})", re.IGNORECASE)
 
@@ -698,7 +698,12 @@ def scenario_from_geo_dict(doc: dict[str, Any], base_dir: Path | str | None = No
     goal = _point(doc, "goal", terrain, geo, err)
     tmin, tmax = terrain.range_over((xb[0], xb[1]), (yb[0], yb[1]))
     if zb is None:
-        zb = [math.floor(tmin), math.ceil(max(tmax + clearance + margin, start[2], goal[2]))]
+        top = tmax + clearance + margin
+        for key, base in (("agl_max", tmax), ("alt_max", -geo.alt0)):  # no head room above the band (checked below)
+            cap = doc.get(key)
+            if isinstance(cap, int | float) and not isinstance(cap, bool) and math.isfinite(cap):
+                top = min(top, base + cap)
+        zb = [math.floor(tmin), math.ceil(max(top, start[2], goal[2]))]
     bounds = np.array([xb, yb, zb], dtype=float)
     for key, p in (("start", start), ("goal", goal)):
         below = float(terrain.height(p[0], p[1])) + clearance - p[2]
@@ -730,9 +735,10 @@ def scenario_from_geo_dict(doc: dict[str, Any], base_dir: Path | str | None = No
         if v is not None and (isinstance(v, bool) or not isinstance(v, int | float) or not 0 < v <= top):
             raise err(f"scenario field 'limits.{k}': must be in (0, {top:g}] degrees or null, got {v!r}")
         lim[k] = None if v is None else float(v)
-    name = str(doc.get("name") or Path(str(tspec["path"])).stem)
+    name = str(doc.get("name") or Path(str(tspec.get("path") or tspec.get("sample"))).stem)
+    band = mod.scenario_band(doc, clearance, {"start": start, "goal": goal}, terrain, geo.alt0)  # alt_max AMSL
     for arr in (bounds, start, goal):
         arr.setflags(write=False)
     return mod.Scenario(name=name, bounds=bounds, start=start, goal=goal, terrain=terrain, clearance=clearance,
                         threats=tuple(threats), limits=mod.Limits(**lim), geo=geo,
-                        description=str(doc.get("description", "")))
+                        description=str(doc.get("description", "")), **band)

@@ -20,6 +20,7 @@ from numpy.typing import NDArray
 from ..errors import MissingDependencyError, PcaoaError
 from .presets import preset_doc, preset_names
 from .terrain import BASE_KEYS, AnalyticTerrain, Peak, Terrain
+from .vehicle import BAND_KEYS, DEFAULT_VEHICLE, Vehicle, VehicleError, band_endpoint_error, band_from_doc, band_to_doc
 
 __all__ = [
     "Threat", "Limits", "Scenario", "ScenarioError", "scenario_from_dict", "load_scenario",
@@ -29,7 +30,7 @@ __all__ = [
 SCHEMA_VERSION = 1
 
 _TOP_KEYS = {"version", "name", "description", "bounds", "start", "goal", "terrain", "clearance", "threats",
-             "limits"}
+             "limits", *BAND_KEYS}
 _TERRAIN_KEYS = {"kind", "combine", "base", "peaks"}
 _PEAK_KEYS = ("x", "y", "height", "sx", "sy")
 _THREAT_KEYS = ("x", "y", "radius", "top")
@@ -88,6 +89,11 @@ class Scenario:
         Georeference of a DEM scenario (defined by :mod:`pcaoa.uav.dem`), else ``None``.
     description
         Free text.
+    agl_max, alt_max
+        The altitude band (SPEC §9.8): largest height above the terrain and absolute
+        ceiling (local ``z``); ``None``: no limit.
+    vehicle
+        Flight limits and flight-model parameters (:mod:`pcaoa.uav.vehicle`).
     """
 
     name: str
@@ -100,6 +106,9 @@ class Scenario:
     limits: Limits = field(default_factory=Limits)
     geo: Any = None
     description: str = ""
+    agl_max: float | None = None
+    alt_max: float | None = None
+    vehicle: Vehicle = DEFAULT_VEHICLE
 
     def to_dict(self) -> dict[str, Any]:
         """The scenario as a JSON document (SPEC §9.2, ``"version": 1``)."""
@@ -116,6 +125,7 @@ class Scenario:
             "threats": [t.to_dict() for t in self.threats],
             "limits": self.limits.to_dict(),
         })
+        doc.update(band_to_doc(self.agl_max, self.alt_max, self.vehicle, getattr(self.geo, "alt0", 0.0)))
         if self.geo is not None and hasattr(self.geo, "to_dict"):
             doc["geo"] = self.geo.to_dict()
         return doc
@@ -309,10 +319,31 @@ def scenario_from_dict(doc: Any, base_dir: Path | str | None = None) -> Scenario
     goal = _point(doc["goal"], "goal")
     _check_endpoint("start", start, bounds, terrain, clearance)
     _check_endpoint("goal", goal, bounds, terrain, clearance)
+    band = scenario_band(doc, clearance, {"start": start, "goal": goal}, terrain)
     for arr in (bounds, start, goal):
         arr.setflags(write=False)
     return Scenario(name=name, bounds=bounds, start=start, goal=goal, terrain=terrain, clearance=clearance,
-                    threats=tuple(threats), limits=Limits(**lim), description=description)
+                    threats=tuple(threats), limits=Limits(**lim), description=description, **band)
+
+
+def scenario_band(doc: dict[str, Any], clearance: float, points: dict[str, NDArray[np.float64]], terrain: Terrain,
+                  alt_offset: float = 0.0) -> dict[str, Any]:
+    """``agl_max``, ``alt_max``, ``vehicle`` of a document, with start and goal checked against the band.
+
+    Raises
+    ------
+    ScenarioError
+        A bad field, or a start/goal outside the band (the message says by how much).
+    """
+    try:
+        agl_max, alt_max, vehicle = band_from_doc(doc, clearance, alt_offset)
+    except VehicleError as exc:
+        raise ScenarioError(str(exc)) from None
+    for key, p in points.items():
+        why = band_endpoint_error(key, float(p[2]), float(terrain.height(p[0], p[1])), agl_max, alt_max)
+        if why is not None:
+            raise _fail(f"{key}[2]", why)
+    return {"agl_max": agl_max, "alt_max": alt_max, "vehicle": vehicle}
 
 
 # --------------------------------------------------------------------- loading

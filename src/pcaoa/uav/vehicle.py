@@ -31,9 +31,13 @@ import math
 from dataclasses import asdict, dataclass
 from typing import Any
 
+import numpy as np
+from numpy.typing import NDArray
+
 from ..errors import PcaoaError
 
-__all__ = ["Vehicle", "VehicleError", "vehicle_from_dict", "VEHICLE_KEYS", "DEFAULT_VEHICLE"]
+__all__ = ["Vehicle", "VehicleError", "vehicle_from_dict", "VEHICLE_KEYS", "DEFAULT_VEHICLE", "BAND_KEYS", "band_from_doc",
+           "band_to_doc", "band_endpoint_error", "climb_limits", "band_excess", "climb_excess", "radius_excess"]
 
 
 class VehicleError(PcaoaError, ValueError):
@@ -133,3 +137,116 @@ def vehicle_from_dict(doc: Any, name: str = "vehicle") -> Vehicle:
             raise VehicleError(f"scenario field '{name}.{key}': must be in {span}, got {fv:g}")
         vals[key] = fv
     return Vehicle(**vals)  # type: ignore[arg-type]
+
+
+# ------------------------------------------------------------------ altitude band
+
+#: the scenario fields this module reads
+BAND_KEYS = ("agl_max", "alt_max", "vehicle")
+
+
+def band_from_doc(doc: dict[str, Any], clearance: float, alt_offset: float = 0.0
+                  ) -> tuple[float | None, float | None, Vehicle]:
+    """``agl_max``, ``alt_max`` (local ``z``) and the vehicle of a scenario document.
+
+    ``agl_max`` is the largest height above the terrain (must exceed ``clearance``);
+    ``alt_max`` the absolute ceiling, in the document's altitude datum (local ``z`` =
+    ``alt_max - alt_offset``; DEM scenarios give it in metres AMSL). Both ``null`` or
+    absent: no band.
+
+    Raises
+    ------
+    VehicleError
+        A non-number, ``agl_max <= clearance``, a bad ``vehicle`` object.
+    """
+    out: list[float | None] = []
+    for key in ("agl_max", "alt_max"):
+        v = doc.get(key)
+        if v is None:
+            out.append(None)
+            continue
+        if isinstance(v, bool) or not isinstance(v, int | float) or not math.isfinite(float(v)):
+            raise VehicleError(f"scenario field {key!r}: must be a finite number of metres or null, got {v!r}")
+        out.append(float(v))
+    agl_max, alt_max = out
+    if agl_max is not None and not agl_max > clearance:
+        raise VehicleError(f"scenario field 'agl_max': the largest height above the terrain ({agl_max:g}) must "
+                           f"exceed the clearance ({clearance:g}), the smallest")
+    if alt_max is not None:
+        alt_max -= alt_offset
+    return agl_max, alt_max, vehicle_from_dict(doc.get("vehicle"))
+
+
+def band_to_doc(agl_max: float | None, alt_max: float | None, vehicle: Vehicle, alt_offset: float = 0.0
+                ) -> dict[str, Any]:
+    """The scenario fields of a band and a vehicle (only those that differ from the defaults)."""
+    out: dict[str, Any] = {}
+    if agl_max is not None:
+        out["agl_max"] = float(agl_max)
+    if alt_max is not None:
+        out["alt_max"] = float(alt_max + alt_offset)
+    if vehicle != DEFAULT_VEHICLE:
+        out["vehicle"] = {k: v for k, v in vehicle.to_dict().items() if v != getattr(DEFAULT_VEHICLE, k)}
+    return out
+
+
+def band_endpoint_error(name: str, z: float, ground: float, agl_max: float | None, alt_max: float | None
+                        ) -> str | None:
+    """Why a start or goal at height ``z`` over terrain ``ground`` is outside the band (``None`` if it is inside)."""
+    if agl_max is not None and z - ground > agl_max:
+        return (f"{name} is {z - ground - agl_max:.4g} above the altitude band: it is {z - ground:.4g} above the "
+                f"terrain ({ground:.4g}) and agl_max is {agl_max:g}; lower it to z <= {ground + agl_max:.4g}")
+    if alt_max is not None and z > alt_max:
+        return f"{name} is {z - alt_max:.4g} above the ceiling alt_max ({alt_max:g}); lower it to z <= {alt_max:g}"
+    return None
+
+
+# ------------------------------------------------------------------ penalty terms (called by constraints.path_terms)
+
+
+def climb_limits(scenario: Any) -> tuple[float | None, float | None]:
+    """Steepest climb and descent angle (degrees): the stricter of ``limits.max_climb_deg`` and the vehicle's."""
+    lim = getattr(getattr(scenario, "limits", None), "max_climb_deg", None)
+    veh = getattr(scenario, "vehicle", None)
+    up = [v for v in (lim, getattr(veh, "max_climb_deg", None)) if v is not None]
+    down = [v for v in (lim, getattr(veh, "max_descent_deg", None)) if v is not None]
+    return (min(up) if up else None), (min(down) if down else None)
+
+
+def band_excess(above: NDArray[np.float64], z: NDArray[np.float64], scenario: Any) -> NDArray[np.float64]:
+    """How far samples are above the band: ``max(0, (z - T) - agl_max) + max(0, z - alt_max)``."""
+    out = np.zeros_like(above)
+    agl_max, alt_max = getattr(scenario, "agl_max", None), getattr(scenario, "alt_max", None)
+    if agl_max is not None:
+        out += np.maximum(above - agl_max, 0.0)
+    if alt_max is not None:
+        out += np.maximum(z - alt_max, 0.0)
+    return out
+
+
+def climb_excess(dz: NDArray[np.float64], dxy: NDArray[np.float64], seg: NDArray[np.float64], scenario: Any
+                 ) -> NDArray[np.float64]:
+    """``Σ_k max(0, climb angle_k − max_climb) |segment_k|`` plus the same for descents (radians × length)."""
+    up, down = climb_limits(scenario)
+    ang = np.arctan2(dz, dxy)
+    total = np.zeros(dz.shape[1:])
+    if up is not None:
+        total += (np.maximum(ang - np.radians(up), 0.0) * seg).sum(axis=0)
+    if down is not None:
+        total += (np.maximum(-ang - np.radians(down), 0.0) * seg).sum(axis=0)
+    return total
+
+
+def radius_excess(dx: NDArray[np.float64], dy: NDArray[np.float64], radius: float) -> NDArray[np.float64]:
+    """Turn-radius violation of sampled paths (length units).
+
+    At each interior sample the horizontal heading changes by ``θ`` between segments of
+    horizontal lengths ``a`` and ``b``; a turn of radius ``R`` needs arc ``R θ`` over that
+    stretch, of length about ``(a + b) / 2``. The term sums ``max(0, R θ − (a + b) / 2)``.
+    """
+    if dx.shape[0] < 2:
+        return np.zeros(dx.shape[1:])
+    ax, ay, bx, by = dx[:-1], dy[:-1], dx[1:], dy[1:]
+    theta = np.abs(np.arctan2(ax * by - ay * bx, ax * bx + ay * by))
+    half = 0.5 * (np.hypot(ax, ay) + np.hypot(bx, by))
+    return np.asarray(np.maximum(radius * theta - half, 0.0).sum(axis=0), dtype=float)

@@ -14,6 +14,7 @@ from numpy.typing import NDArray
 
 from ...errors import PcaoaError
 from ..geo import Georef, enu_georef, parse_origin
+from ..vehicle import climb_limits
 
 if TYPE_CHECKING:
     from ..planner import Plan
@@ -293,15 +294,6 @@ def _leg_min_margins(scenario: Any, wp: NDArray[np.float64], h: float
     return np.minimum.reduceat(g, offs), np.minimum.reduceat(above, offs), np.maximum.reduceat(above, offs)
 
 
-def _climb_limits(scenario: Any) -> tuple[float | None, float | None]:
-    """Steepest climb and descent angle (degrees) from ``limits`` and ``vehicle`` (the stricter of both)."""
-    lim = getattr(getattr(scenario, "limits", None), "max_climb_deg", None)
-    veh = getattr(scenario, "vehicle", None)
-    up = [v for v in (lim, getattr(veh, "max_climb_deg", None)) if v is not None]
-    down = [v for v in (lim, getattr(veh, "max_descent_deg", None)) if v is not None]
-    return (min(up) if up else None), (min(down) if down else None)
-
-
 def _leg_angles(poly: NDArray[np.float64]) -> NDArray[np.float64]:
     """Climb angle of each leg in degrees (positive up)."""
     d = np.diff(poly, axis=0)
@@ -321,7 +313,7 @@ def _bad_legs(scenario: Any, poly: NDArray[np.float64], h: float) -> tuple[set[i
     leg_g, leg_clear, leg_top = _leg_min_margins(scenario, poly, h)
     bad = set(np.flatnonzero(leg_g < -_TOL).tolist())
     ang = _leg_angles(poly)
-    up, down = _climb_limits(scenario)
+    up, down = climb_limits(scenario)
     if up is not None:
         bad |= set(np.flatnonzero(ang > up + 1e-9).tolist())
     if down is not None:
