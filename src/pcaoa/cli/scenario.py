@@ -36,10 +36,12 @@ def add_parser(sub: Any) -> None:
 
 def run_list(args: argparse.Namespace) -> int:
     from ..uav.fleet.presets import FLEET_PRESETS
-    from ..uav.presets import PRESETS
+    from ..uav.presets import PRESETS, REAL_PRESETS
 
     for name, doc in PRESETS.items():
         print(f"{name:8s} {len(doc['terrain']['peaks']):3d} peaks  {doc.get('description', '')}")
+    for name, doc in REAL_PRESETS.items():
+        print(f"{name:11s} real DEM  {doc.get('description', '')}")
     for name, doc in FLEET_PRESETS.items():
         print(f"{name:11s} fleet of {len(doc['fleet'])}  {doc.get('description', '')}")
     return 0

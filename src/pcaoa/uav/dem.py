@@ -534,6 +534,10 @@ def terrain_from_dict(spec: dict[str, Any], base_dir: Path | str | None = None) 
     """
     if not isinstance(spec, dict) or spec.get("kind") != "dem":
         raise DEMError("a DEM terrain object needs \"kind\": \"dem\"")
+    if "sample" in spec:  # a DEM shipped as a dependency's sample data (the real presets)
+        from .sample_dem import sample_terrain
+
+        return sample_terrain(spec)
     unknown = set(spec) - {"kind", "path", "fill", "crs", "resolution"}
     if unknown:
         raise DEMError(f"terrain has unknown field(s) {sorted(unknown)}; allowed: path, fill, crs, resolution")

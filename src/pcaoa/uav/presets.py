@@ -29,6 +29,18 @@ preset     what it is
            5.6-9 scattered over the whole map (drawn once with a fixed seed,
            then written out): many local optima and narrow valleys.
 =========  ====================================================================
+
+Real terrain (:data:`REAL_PRESETS`, geographic scenarios over a DEM, not in
+:func:`preset_names`, which lists the analytic maps the paper experiments run on):
+
+=============  ================================================================
+``jacksboro``  the SRTM DEM that matplotlib ships as sample data (public domain;
+               provenance in :mod:`pcaoa.uav.sample_dem`), Cumberland Mountains,
+               Tennessee/Kentucky, resampled at 90 m; a 7.7 km mission from the
+               valley at (36.56 N, 84.32 W) over ridges of 600-1000 m to
+               (36.61 N, 84.26 W), both 60 m above ground, inside the band
+               [30 m, 120 m] above ground. Needs matplotlib (``pcaoa[plot]``).
+=============  ================================================================
 """
 
 from __future__ import annotations
@@ -36,7 +48,7 @@ from __future__ import annotations
 import copy
 from typing import Any
 
-__all__ = ["PRESETS", "preset_doc", "preset_names", "PAPER_BASE"]
+__all__ = ["PRESETS", "REAL_PRESETS", "preset_doc", "preset_names", "real_preset_names", "PAPER_BASE"]
 
 #: the base-terrain constants of the ``paper`` preset (SPEC §9.1)
 PAPER_BASE: dict[str, float] = {"a": 0.5, "b": 4.0, "c": 0.5, "d": 0.5, "e": 0.5, "f": 0.5, "g": 0.5}
@@ -96,11 +108,30 @@ PRESETS: dict[str, dict[str, Any]] = {
 }
 
 
+REAL_PRESETS: dict[str, dict[str, Any]] = {
+    "jacksboro": {
+        "version": 1, "name": "jacksboro",
+        "description": "real SRTM DEM (public domain, shipped by matplotlib): Cumberland Mountains, TN/KY, 90 m grid; "
+                       "band [30 m, 120 m] above ground",
+        "terrain": {"kind": "dem", "sample": "jacksboro", "resolution": 90.0},
+        "bbox": [-84.345, 36.535, -84.235, 36.635],
+        "start": {"lat": 36.56, "lon": -84.32, "alt_agl": 60.0},
+        "goal": {"lat": 36.61, "lon": -84.26, "alt_agl": 60.0},
+        "clearance": 30.0, "agl_max": 120.0,
+    },
+}
+
+
+def real_preset_names() -> list[str]:
+    """Names of the geographic presets over real DEMs."""
+    return list(REAL_PRESETS)
+
+
 def preset_names() -> list[str]:
     """Preset names, in order of increasing difficulty."""
     return list(PRESETS)
 
 
 def preset_doc(name: str) -> dict[str, Any]:
-    """A deep copy of the preset's scenario document (raises ``KeyError`` if unknown)."""
-    return copy.deepcopy(PRESETS[name])
+    """A deep copy of the preset's scenario document, analytic or real (raises ``KeyError`` if unknown)."""
+    return copy.deepcopy(PRESETS[name] if name in PRESETS else REAL_PRESETS[name])

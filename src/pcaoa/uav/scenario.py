@@ -18,7 +18,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ..errors import MissingDependencyError, PcaoaError
-from .presets import preset_doc, preset_names
+from .presets import preset_doc, preset_names, real_preset_names
 from .terrain import BASE_KEYS, AnalyticTerrain, Peak, Terrain
 from .vehicle import BAND_KEYS, DEFAULT_VEHICLE, Vehicle, VehicleError, band_endpoint_error, band_from_doc, band_to_doc
 
@@ -364,7 +364,7 @@ def get_preset(name: str) -> Scenario:
         doc = preset_doc(name)
     except KeyError:
         raise ScenarioError(
-            f"unknown scenario preset {name!r}; presets are {', '.join(list_presets())} "
+            f"unknown scenario preset {name!r}; presets are {', '.join([*list_presets(), *real_preset_names()])} "
             "(or pass a path to a scenario JSON file)"
         ) from None
     return scenario_from_dict(doc)

@@ -1,0 +1,178 @@
+"""Terrain following inside the altitude band: the shortest altitude profile over a ground track (SPEC §9.8).
+
+For a fixed ground track ``(x(s), y(s))`` the altitude profile must stay between the
+floor ``T + clearance`` and the ceiling ``min(T + agl_max, alt_max)``. The shortest
+such profile is the *taut string* through that tube: the string pulled tight between
+the start and the goal heights, which bends only where it touches the floor (from
+above) or the ceiling (from below). :func:`taut_string` computes it on samples with
+the funnel method: from the last bend, keep the steepest slope to the floor samples and
+the flattest slope to the ceiling samples; when the two cross, the string bends at the
+sample that set the one crossed.
+
+:func:`band_path` follows the straight ground track from start to goal inside a band
+shrunk by ``margin`` on both sides (room for the B-spline smoothing and for the
+Lipschitz proof between certification samples), and the ``terrain-follow`` planner
+returns its vertices, every ``spacing``, as the control points of the path. It is a
+constructive feasible path for band scenarios (and the band-respecting upper bound of
+the reference), not an optimiser: it does not move the ground track.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from ..errors import ParameterError
+
+if TYPE_CHECKING:
+    from .planner import PlannerOutput
+    from .scenario import Scenario
+
+__all__ = ["taut_string", "band_tube", "band_path", "terrain_follow"]
+
+
+def taut_string(s: NDArray[np.float64], lower: NDArray[np.float64], upper: NDArray[np.float64],
+                z0: float, z1: float) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """The shortest polyline from ``(s[0], z0)`` to ``(s[-1], z1)`` with ``lower <= z <= upper`` at every sample.
+
+    Parameters
+    ----------
+    s
+        Increasing abscissae ``(n,)``.
+    lower, upper
+        The tube at ``s`` (``lower <= upper``; ``z0``, ``z1`` inside at the ends).
+
+    Returns
+    -------
+    s_bend, z_bend
+        The string's vertices (start, bends, end).
+    """
+    n = s.size
+    bs, bz = [float(s[0])], [float(z0)]
+    i = 0
+    while True:
+        ps, pz = bs[-1], bz[-1]
+        lo, lo_k, hi, hi_k = -math.inf, -1, math.inf, -1
+        bend = None
+        for k in range(i + 1, n):
+            ds = s[k] - ps
+            if k == n - 1:
+                end = (z1 - pz) / ds
+                if end < lo:
+                    bend = (lo_k, float(lower[lo_k]))
+                elif end > hi:
+                    bend = (hi_k, float(upper[hi_k]))
+                break
+            a, b = (lower[k] - pz) / ds, (upper[k] - pz) / ds
+            if a > hi:  # the floor rises above every line under the ceiling so far: bend under the ceiling
+                bend = (hi_k, float(upper[hi_k]))
+                break
+            if b < lo:  # the ceiling drops below every line over the floor so far: bend over the floor
+                bend = (lo_k, float(lower[lo_k]))
+                break
+            if a > lo:
+                lo, lo_k = a, k
+            if b < hi:
+                hi, hi_k = b, k
+        if bend is None:
+            bs.append(float(s[-1]))
+            bz.append(float(z1))
+            return np.array(bs), np.array(bz)
+        i = bend[0]
+        bs.append(float(s[i]))
+        bz.append(bend[1])
+
+
+def band_tube(scenario: Scenario, xy: NDArray[np.float64], margin: float) -> tuple[NDArray, NDArray]:
+    """Floor and ceiling of the band (shrunk by ``margin``, kept inside the box) at ground points ``(m, 2)``."""
+    ground = np.asarray(scenario.terrain.height(xy[:, 0], xy[:, 1]), dtype=float)
+    zlo, zhi = (float(v) for v in np.asarray(scenario.bounds, dtype=float)[2])
+    lower = np.maximum(ground + scenario.clearance + margin, zlo)
+    upper = np.full_like(ground, zhi)
+    if getattr(scenario, "agl_max", None) is not None:
+        upper = np.minimum(upper, ground + float(scenario.agl_max) - margin)
+    if getattr(scenario, "alt_max", None) is not None:
+        upper = np.minimum(upper, float(scenario.alt_max) - margin)
+    return lower, upper
+
+
+def band_path(scenario: Scenario, *, margin: float | None = None, step: float | None = None) -> NDArray[np.float64]:
+    """The taut string in the band over the straight ground track from start to goal, ``(m, 3)``.
+
+    Parameters
+    ----------
+    margin
+        Distance kept from the floor and the ceiling (default: a fifth of the band's
+        width ``agl_max - clearance``, at most 20).
+    step
+        Sample spacing of the tube along the track (default: a third of the terrain grid
+        spacing for a DEM, else 0.5).
+
+    Raises
+    ------
+    ParameterError
+        The shrunk band is empty somewhere on the track (raise ``agl_max``/``alt_max``,
+        lower the margin).
+    """
+    start, goal = np.asarray(scenario.start, dtype=float), np.asarray(scenario.goal, dtype=float)
+    agl_max = getattr(scenario, "agl_max", None)
+    width = (float(agl_max) - scenario.clearance) if agl_max is not None else math.inf
+    margin = min(0.2 * width, 20.0) if margin is None else float(margin)
+    dx = getattr(scenario.terrain, "dx", None)
+    step = (float(dx) / 3.0 if dx else 0.5) if step is None else float(step)
+    dist = float(np.hypot(*(goal - start)[:2]))
+    n = max(2, math.ceil(dist / step) + 1)
+    t = np.linspace(0.0, 1.0, n)
+    xy = start[:2] + t[:, None] * (goal - start)[:2]
+    lower, upper = band_tube(scenario, xy, margin)
+    lower[0], upper[0] = min(lower[0], start[2]), max(upper[0], start[2])
+    lower[-1], upper[-1] = min(lower[-1], goal[2]), max(upper[-1], goal[2])
+    if np.any(lower > upper):
+        k = int(np.argmax(lower - upper))
+        raise ParameterError(f"the band shrunk by {margin:g} is empty at ({xy[k, 0]:.1f}, {xy[k, 1]:.1f}) on the "
+                             "straight ground track; widen the band or lower the margin")
+    sb, zb = taut_string(t * dist, lower, upper, float(start[2]), float(goal[2]))
+    u = sb / dist if dist > 0 else sb
+    return np.column_stack([start[0] + u * (goal - start)[0], start[1] + u * (goal - start)[1], zb])
+
+
+def terrain_follow(scenario: Scenario, *, n_control: int = 5, rng: Any = None, max_iter: int | None = None,
+                   time_limit: float | None = None, spacing: float | None = None, margin: float | None = None
+                   ) -> PlannerOutput:
+    """Planner ``terrain-follow``: :func:`band_path`, resampled every ``spacing`` as control points.
+
+    ``spacing`` defaults to the terrain grid spacing (DEM) or 1 length unit;
+    ``n_control``, ``rng``, ``max_iter`` and ``time_limit`` are not used (the result is
+    deterministic). The returned control points are the string's points at that
+    spacing, so the number of control points adapts to the track's length.
+    """
+    from .constraints import resample
+    from .planner import PlannerOutput
+
+    poly = band_path(scenario, margin=margin)
+    dx = getattr(scenario.terrain, "dx", None)
+    h = (float(dx) if dx else 1.0) if spacing is None else float(spacing)
+    if not h > 0:
+        raise ParameterError(f"spacing must be > 0, got {spacing!r}")
+    dense = resample(poly, h / 8.0)
+    seg = np.linalg.norm(np.diff(dense, axis=0), axis=1)
+    arc = np.concatenate([[0.0], np.cumsum(seg)])
+    m = max(1, math.ceil(arc[-1] / h) - 1)
+    at = np.linspace(0.0, arc[-1], m + 2)[1:-1]
+    ctrl = np.column_stack([np.interp(at, arc, dense[:, j]) for j in range(3)])
+    return PlannerOutput(control_points=ctrl, path=poly, nfev=0,
+                         params={"spacing": h, "margin": margin, "bends": int(poly.shape[0] - 2)})
+
+
+def _register() -> None:
+    from .planner import register_planner
+
+    register_planner("terrain-follow", terrain_follow,
+                     "taut string inside the altitude band over the straight ground track (deterministic)",
+                     "pcaoa (SPEC 9.8); taut strings as in P. L. Davies and A. Kovac, Ann. Statist. 29(1), 2001")
+
+
+_register()
