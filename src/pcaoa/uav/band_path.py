@@ -31,7 +31,7 @@ if TYPE_CHECKING:
     from .planner import PlannerOutput
     from .scenario import Scenario
 
-__all__ = ["taut_string", "band_tube", "band_path", "terrain_follow"]
+__all__ = ["taut_string", "band_tube", "band_profile", "band_path", "terrain_follow"]
 
 
 def taut_string(s: NDArray[np.float64], lower: NDArray[np.float64], upper: NDArray[np.float64],
@@ -99,17 +99,21 @@ def band_tube(scenario: Scenario, xy: NDArray[np.float64], margin: float) -> tup
     return lower, upper
 
 
-def band_path(scenario: Scenario, *, margin: float | None = None, step: float | None = None) -> NDArray[np.float64]:
-    """The taut string in the band over the straight ground track from start to goal, ``(m, 3)``.
+def band_profile(scenario: Scenario, track: NDArray[np.float64], *, margin: float | None = None,
+                 step: float | None = None) -> NDArray[np.float64]:
+    """The taut string in the band over a ground track from start to goal, ``(m, 3)``.
 
     Parameters
     ----------
+    track
+        Ground track ``(k, 2)`` (or ``(k, 3)``: the heights are ignored) from the start's
+        ``(x, y)`` to the goal's; the heights at its ends are the start's and the goal's.
     margin
         Distance kept from the floor and the ceiling (default: a fifth of the band's
         width ``agl_max - clearance``, at most 20).
     step
         Sample spacing of the tube along the track (default: a third of the terrain grid
-        spacing for a DEM, else 0.5).
+        spacing for a DEM, else 0.5); the track's vertices are always samples.
 
     Raises
     ------
@@ -117,26 +121,41 @@ def band_path(scenario: Scenario, *, margin: float | None = None, step: float | 
         The shrunk band is empty somewhere on the track (raise ``agl_max``/``alt_max``,
         lower the margin).
     """
+    from .constraints import resample
+
     start, goal = np.asarray(scenario.start, dtype=float), np.asarray(scenario.goal, dtype=float)
     agl_max = getattr(scenario, "agl_max", None)
     width = (float(agl_max) - scenario.clearance) if agl_max is not None else math.inf
     margin = min(0.2 * width, 20.0) if margin is None else float(margin)
     dx = getattr(scenario.terrain, "dx", None)
     step = (float(dx) / 3.0 if dx else 0.5) if step is None else float(step)
-    dist = float(np.hypot(*(goal - start)[:2]))
-    n = max(2, math.ceil(dist / step) + 1)
-    t = np.linspace(0.0, 1.0, n)
-    xy = start[:2] + t[:, None] * (goal - start)[:2]
+    tr = np.asarray(track, dtype=float)[:, :2]
+    if tr.shape[0] < 2 or not np.linalg.norm(np.diff(tr, axis=0), axis=1).sum() > 0:
+        raise ParameterError("a ground track needs at least two distinct points")
+    xy = resample(np.column_stack([tr, np.zeros(tr.shape[0])]), step)[:, :2]
+    sarc = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(xy, axis=0), axis=1))])
     lower, upper = band_tube(scenario, xy, margin)
     lower[0], upper[0] = min(lower[0], start[2]), max(upper[0], start[2])
     lower[-1], upper[-1] = min(lower[-1], goal[2]), max(upper[-1], goal[2])
     if np.any(lower > upper):
         k = int(np.argmax(lower - upper))
         raise ParameterError(f"the band shrunk by {margin:g} is empty at ({xy[k, 0]:.1f}, {xy[k, 1]:.1f}) on the "
-                             "straight ground track; widen the band or lower the margin")
-    sb, zb = taut_string(t * dist, lower, upper, float(start[2]), float(goal[2]))
-    u = sb / dist if dist > 0 else sb
-    return np.column_stack([start[0] + u * (goal - start)[0], start[1] + u * (goal - start)[1], zb])
+                             "ground track; widen the band or lower the margin")
+    sb, zb = taut_string(sarc, lower, upper, float(start[2]), float(goal[2]))
+    at = np.union1d(sb, _vertex_arcs(tr))  # the string's bends (track samples) and the track's corners
+    out = np.column_stack([np.interp(at, sarc, xy[:, 0]), np.interp(at, sarc, xy[:, 1]), np.interp(at, sb, zb)])
+    out[0], out[-1] = start, goal
+    return out
+
+
+def _vertex_arcs(track: NDArray[np.float64]) -> NDArray[np.float64]:
+    return np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(track, axis=0), axis=1))])
+
+
+def band_path(scenario: Scenario, *, margin: float | None = None, step: float | None = None) -> NDArray[np.float64]:
+    """:func:`band_profile` over the straight ground track from start to goal."""
+    ends = np.asarray([scenario.start, scenario.goal], dtype=float)
+    return band_profile(scenario, ends, margin=margin, step=step)
 
 
 def terrain_follow(scenario: Scenario, *, n_control: int = 5, rng: Any = None, max_iter: int | None = None,
@@ -176,3 +195,43 @@ def _register() -> None:
 
 
 _register()
+
+
+# ------------------------------------------------------------------ the reference's upper bound with a band
+
+
+def has_band(scenario: Any) -> bool:
+    """Whether the scenario sets ``agl_max`` or ``alt_max``."""
+    return getattr(scenario, "agl_max", None) is not None or getattr(scenario, "alt_max", None) is not None
+
+
+def band_ub(scenario: Any, path: NDArray[np.float64]) -> NDArray[np.float64]:
+    """The reference's ``ub`` path re-profiled inside the band: the taut string over its ground track.
+
+    The reference's path (SPEC §9.5) flies the upper convex hull of the terrain profile,
+    which ignores a ceiling; with a band the shortest profile over the same ground track is
+    the taut string in the band, kept ``10 %`` of the band's width (at most 10) off its
+    floor and ceiling so that the Lipschitz certificate between samples holds. ``lb1``
+    needs no change: it minimises over a superset of the band-feasible points of each
+    plane, so it stays a valid (if looser) lower bound.
+    """
+    agl_max = getattr(scenario, "agl_max", None)
+    width = (float(agl_max) - scenario.clearance) if agl_max is not None else 100.0
+    return band_profile(scenario, np.asarray(path, dtype=float), margin=min(0.1 * width, 10.0))
+
+
+def ignored_limits(scenario: Any) -> list[str]:
+    """The flight limits a scenario sets that the reference's ``ub`` does not enforce (turn angle, turn radius).
+
+    Climb and descent limits are not ignored: over a fixed ground track the taut string
+    (with no ceiling: the upper convex hull of the floor) minimises every convex function
+    of the slope at once, so its steepest climb and descent are the smallest any path over
+    that track can have; the reference's certificate checks them and ``ub`` is infinite
+    when they are broken.
+    """
+    out = []
+    if getattr(getattr(scenario, "limits", None), "max_turn_deg", None) is not None:
+        out.append("max_turn_deg")
+    if getattr(getattr(scenario, "vehicle", None), "min_turn_radius", None) is not None:
+        out.append("min_turn_radius")
+    return out

@@ -174,6 +174,8 @@ class _Validity:
         self.tr = np.array([t.radius for t in threats], dtype=float)
         self.ttop = np.array([t.top for t in threats], dtype=float)
         self.has_threats = len(threats) > 0
+        self.agl_max = getattr(scenario, "agl_max", None)  # the altitude band (SPEC 9.8)
+        self.alt_max = getattr(scenario, "alt_max", None)
         L = float(scenario.terrain.slope_bound)
         # along a unit-speed segment, z - T(x, y) changes at most sqrt(1 + L^2) per unit length,
         # and the horizontal distance to a threat axis (or z - top) at most 1
@@ -199,7 +201,12 @@ class _Validity:
             m = self.margin * np.minimum(1.0, np.sqrt(d2) / self.taper)
         else:
             m = np.full(P.shape[0], self.margin)
-        if np.any(P[:, 2] - self.height(P[:, 0], P[:, 1]) < self.clearance + m + self.height_tol):
+        above = P[:, 2] - self.height(P[:, 0], P[:, 1])
+        if np.any(above < self.clearance + m + self.height_tol):
+            return False
+        if self.agl_max is not None and np.any(above > self.agl_max - m - self.height_tol):
+            return False
+        if self.alt_max is not None and np.any(P[:, 2] > self.alt_max - m):
             return False
         if self.has_threats:
             d2 = (P[:, 0:1] - self.tx) ** 2 + (P[:, 1:2] - self.ty) ** 2

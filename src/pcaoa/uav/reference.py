@@ -40,9 +40,11 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from .band_path import band_ub, has_band, ignored_limits
 from .reference_bound import cut_lower_bound
 from .reference_geometry import polyline_certificate, track_profile_path
 from .reference_path import lattice_routes, refine_track, shortcut
+from .vehicle import climb_limits
 
 __all__ = [
     "ALGORITHM_VERSION",
@@ -288,7 +290,8 @@ def _core_certificate(scenario: Any, path: FloatArray) -> dict[str, Any] | None:
     except (AttributeError, TypeError):  # a duck-typed scenario without limits
         return None
     return {"feasible": bool(c.feasible), "min_clearance": float(c.min_clearance),
-            "terms": {k: float(v) for k, v in c.terms.items()}, "spacing": float(c.spacing)}
+            "terms": {k: float(v) for k, v in c.terms.items()}, "spacing": float(c.spacing),
+            "agl_upper_bound": c.agl_upper_bound}
 
 
 def compute_reference(
@@ -348,6 +351,8 @@ def compute_reference(
     options = {"lattice_spacing": lattice_spacing, "opt_step": opt_step, "final_step": final_step,
                "max_vertices": max_vertices, "maxfev": maxfev, "n_routes": n_routes, "n_planes": n_planes,
                "two_planes": two_planes}
+    if has_band(scenario):  # the band's ub (band_path.band_ub) is another algorithm: another cache entry
+        options["band_ub"] = "taut-string-2"
     key = scenario_key(scenario, **options)
     cdir = Path(cache_dir) if cache_dir is not None else default_cache_dir()
     cfile = _cache_file(cdir, key)
@@ -368,12 +373,22 @@ def compute_reference(
     path, path_info = _ub_path(scenario, spacing=lattice_spacing * scale, opt_step=opt_step * scale,
                                final_step=final_step * scale, max_vertices=max_vertices, maxfev=maxfev,
                                n_routes=n_routes, scale=scale)
+    banded = has_band(scenario)
+    if banded:  # the altitude band (SPEC 9.8): the same ground track, the taut string in the band
+        path = band_ub(scenario, path)
     t_ub = time.perf_counter() - t0
     cert = polyline_certificate(scenario, path, spacing=0.05 * scale)
     core = _core_certificate(scenario, path)
     if core is not None:
         cert["core"] = core
         cert["limits_ok"] = bool(core["terms"].get("climb", 0.0) <= 1e-9 and core["terms"].get("turn", 0.0) <= 1e-9)
+    if banded:
+        cert["band_ok"] = bool(core is not None and core["terms"].get("band", 1.0) <= 1e-9
+                               and (core.get("agl_upper_bound") is None
+                                    or core["agl_upper_bound"] <= scenario.agl_max + 1e-9))
+        cert["feasible"] = bool(cert["feasible"] and cert["band_ok"])
+    if core is not None and any(v is not None for v in climb_limits(scenario)):  # honoured, not ignored
+        cert["feasible"] = bool(cert["feasible"] and core["terms"].get("climb", 0.0) <= 1e-9)
     ub = float(cert["length"])
     if cert["feasible"] and ub <= lb0 * (1 + 1e-12):  # the straight line is clear: the bracket is closed
         lb1, lb_info = lb0, {"plane": None, "plane_upper": lb0, "n_planes": 0}
@@ -396,7 +411,7 @@ def compute_reference(
         feasible=bool(cert["feasible"]),
         certificate=cert,
         info={"lb1": lb_info, "ub": path_info, "ub_s": t_ub, "lb1_s": elapsed - t_ub, "options": options,
-              "ignored_terms": ["max_climb_deg", "max_turn_deg"], "warning": warning},
+              **({"ignored_terms": ignored} if (ignored := ignored_limits(scenario)) else {}), "warning": warning},
         time_s=elapsed,
         key=key,
     )

@@ -36,8 +36,9 @@ from numpy.typing import NDArray
 
 from ..errors import PcaoaError
 
-__all__ = ["Vehicle", "VehicleError", "vehicle_from_dict", "VEHICLE_KEYS", "DEFAULT_VEHICLE", "BAND_KEYS", "band_from_doc",
-           "band_to_doc", "band_endpoint_error", "climb_limits", "band_excess", "climb_excess", "radius_excess"]
+__all__ = ["Vehicle", "VehicleError", "vehicle_from_dict", "VEHICLE_KEYS", "DEFAULT_VEHICLE", "BAND_KEYS",
+           "band_from_doc", "band_to_doc", "band_endpoint_error", "climb_limits", "band_excess", "climb_excess",
+           "radius_excess"]
 
 
 class VehicleError(PcaoaError, ValueError):
