@@ -39,9 +39,9 @@ def test_the_preset_is_real_terrain_with_a_band(scen):
 def test_the_plan_is_proven_inside_the_band_along_the_whole_curve(scen, result):
     cert = result.certification
     assert result.feasible
-    # Lipschitz bounds over every point of the densely sampled curve, not only the samples
-    assert cert.clearance_lower_bound >= scen.clearance
-    assert cert.agl_upper_bound <= scen.agl_max
+    # the proof (SPEC 9.7-9.8) covers every point of the curve, not only the samples
+    assert cert.proven and cert.clearance_lower_bound >= scen.clearance - 1e-9
+    assert scen.agl_max - cert.lower_bounds["agl"] <= scen.agl_max + 1e-9  # z - T <= agl_max everywhere
     assert cert.terms["band"] == 0.0
     assert result.flight.time_s > 0 and result.flight.climb_m > 300  # it climbs over ridges
 

@@ -43,12 +43,12 @@ CHEAP = {"n_planes": 40, "maxfev": 600, "n_routes": 1, "two_planes": False}
 def test_ub_satisfies_the_band_and_lb1_stays_below_band_feasible_plans(tmp_path):
     sc = _band_scenario()
     ref = compute_reference(sc, cache_dir=tmp_path, **CHEAP)
-    assert ref.feasible and ref.certificate["band_ok"]
+    assert ref.feasible and ref.certificate["feasible"]  # the proof of the validity model, band included
     cert = certify(sc, ref.path, 0.01)  # the ub path itself, densely, against every term
     assert cert.terms["band"] == 0.0 and cert.terms["climb"] == 0.0 and cert.min_clearance >= sc.clearance - 1e-9
-    assert cert.agl_upper_bound <= sc.agl_max
+    assert cert.proven and cert.lower_bounds["agl"] >= -1e-9
     tf = plan(sc, "terrain-follow")
-    assert tf.feasible and tf.certification.agl_upper_bound <= sc.agl_max
+    assert tf.feasible and tf.certification.proven and tf.certification.lower_bounds["agl"] >= -1e-9
     assert ref.lb1 <= ref.ub and ref.lb1 <= tf.length
     assert tf.certification.terms["climb"] == 0.0
     assert "ignored_terms" not in ref.info  # climb limits are honoured by ub, and nothing else is set

@@ -65,7 +65,7 @@ def test_band_and_vehicle_terms_in_the_cost_and_certification():
     zig = np.array([[[80, 5, 60.0], [5, 80, 70.0], [95, 60, 79.0]]])
     assert cost.details(zig)["radius"][0] > 0 and d_lo["radius"][0] == 0.0
     cert = certify(sc, _line(sc, z=np.linspace(1, 80, 400)))
-    assert cert.terms["band"] == 0.0 and cert.agl_upper_bound is not None
+    assert cert.terms["band"] == 0.0 and cert.lower_bounds["agl"] >= 0 and cert.lower_bounds["alt"] >= 0
     over = certify(sc, _line(sc, z=99.0 * np.ones(400)) * [1, 1, 1])
     assert not over.feasible and over.terms["band"] > 0
     steep_down = np.array([[1, 1, 1.0], [50, 50, 90.0], [100, 100, 80.0]])
