@@ -24,7 +24,9 @@ def scen():
 
 @pytest.fixture(scope="module")
 def result(scen):
-    return plan(scen, "terrain-follow")
+    import pcaoa.uav.corridor  # noqa: F401  (registers the default planner, corridor)
+
+    return plan(scen, "corridor", seed=1)
 
 
 def test_the_preset_is_real_terrain_with_a_band(scen):
@@ -43,7 +45,9 @@ def test_the_plan_is_proven_inside_the_band_along_the_whole_curve(scen, result):
     assert cert.proven and cert.clearance_lower_bound >= scen.clearance - 1e-9
     assert scen.agl_max - cert.lower_bounds["agl"] <= scen.agl_max + 1e-9  # z - T <= agl_max everywhere
     assert cert.terms["band"] == 0.0
-    assert result.flight.time_s > 0 and result.flight.climb_m > 300  # it climbs over ridges
+    assert result.flight.time_s > 0 and result.flight.climb_m > 300  # it follows the terrain over the ridges
+    tf = plan(scen, "terrain-follow")  # the deterministic taut string is proven too
+    assert tf.certification.proven and tf.certification.lower_bounds["agl"] >= -1e-9
 
 
 def test_exported_legs_stay_in_the_band_with_takeoff_rtl_and_geofence(scen, result, tmp_path):

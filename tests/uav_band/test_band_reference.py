@@ -47,6 +47,13 @@ def test_ub_satisfies_the_band_and_lb1_stays_below_band_feasible_plans(tmp_path)
     cert = certify(sc, ref.path, 0.01)  # the ub path itself, densely, against every term
     assert cert.terms["band"] == 0.0 and cert.terms["climb"] == 0.0 and cert.min_clearance >= sc.clearance - 1e-9
     assert cert.proven and cert.lower_bounds["agl"] >= -1e-9
+    import pcaoa.uav.corridor  # noqa: F401  (registers the corridor planner)
+
+    cor = plan(sc, "corridor", seed=1)
+    cc = cor.certification
+    assert cor.feasible and cc.proven and cc.lower_bounds["agl"] >= -1e-9  # proven inside the band
+    assert all(cc.terms[k] == 0.0 for k in ("climb", "turn", "band", "radius"))  # every limit
+    assert ref.lb1 <= cor.length
     tf = plan(sc, "terrain-follow")
     assert tf.feasible and tf.certification.proven and tf.certification.lower_bounds["agl"] >= -1e-9
     assert ref.lb1 <= ref.ub and ref.lb1 <= tf.length

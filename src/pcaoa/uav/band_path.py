@@ -31,7 +31,8 @@ if TYPE_CHECKING:
     from .planner import PlannerOutput
     from .scenario import Scenario
 
-__all__ = ["taut_string", "band_tube", "band_profile", "band_path", "terrain_follow"]
+__all__ = ["taut_string", "band_tube", "band_profile", "band_path", "band_control_points", "without_band",
+           "terrain_follow", "band_ub", "has_band", "ignored_limits"]
 
 
 def taut_string(s: NDArray[np.float64], lower: NDArray[np.float64], upper: NDArray[np.float64],
@@ -158,6 +159,30 @@ def band_path(scenario: Scenario, *, margin: float | None = None, step: float | 
     return band_profile(scenario, ends, margin=margin, step=step)
 
 
+def band_control_points(scenario: Scenario, poly: NDArray[np.float64], spacing: float | None = None
+                        ) -> NDArray[np.float64]:
+    """Interior control points along a polyline every ``spacing`` (default: the DEM grid spacing, else 1)."""
+    from .constraints import resample
+
+    dx = getattr(scenario.terrain, "dx", None)
+    h = (float(dx) if dx else 1.0) if spacing is None else float(spacing)
+    if not h > 0:
+        raise ParameterError(f"spacing must be > 0, got {spacing!r}")
+    dense = resample(np.asarray(poly, dtype=float), h / 8.0)
+    seg = np.linalg.norm(np.diff(dense, axis=0), axis=1)
+    arc = np.concatenate([[0.0], np.cumsum(seg)])
+    m = max(1, math.ceil(arc[-1] / h) - 1)
+    at = np.linspace(0.0, arc[-1], m + 2)[1:-1]
+    return np.column_stack([np.interp(at, arc, dense[:, j]) for j in range(3)])
+
+
+def without_band(scenario: Scenario) -> Scenario:
+    """The scenario without its altitude band (a corridor search that only needs the floor)."""
+    import dataclasses
+
+    return dataclasses.replace(scenario, agl_max=None, alt_max=None)
+
+
 def terrain_follow(scenario: Scenario, *, n_control: int = 5, rng: Any = None, max_iter: int | None = None,
                    time_limit: float | None = None, spacing: float | None = None, margin: float | None = None
                    ) -> PlannerOutput:
@@ -168,22 +193,12 @@ def terrain_follow(scenario: Scenario, *, n_control: int = 5, rng: Any = None, m
     deterministic). The returned control points are the string's points at that
     spacing, so the number of control points adapts to the track's length.
     """
-    from .constraints import resample
     from .planner import PlannerOutput
 
     poly = band_path(scenario, margin=margin)
-    dx = getattr(scenario.terrain, "dx", None)
-    h = (float(dx) if dx else 1.0) if spacing is None else float(spacing)
-    if not h > 0:
-        raise ParameterError(f"spacing must be > 0, got {spacing!r}")
-    dense = resample(poly, h / 8.0)
-    seg = np.linalg.norm(np.diff(dense, axis=0), axis=1)
-    arc = np.concatenate([[0.0], np.cumsum(seg)])
-    m = max(1, math.ceil(arc[-1] / h) - 1)
-    at = np.linspace(0.0, arc[-1], m + 2)[1:-1]
-    ctrl = np.column_stack([np.interp(at, arc, dense[:, j]) for j in range(3)])
+    ctrl = band_control_points(scenario, poly, spacing)
     return PlannerOutput(control_points=ctrl, path=poly, nfev=0,
-                         params={"spacing": h, "margin": margin, "bends": int(poly.shape[0] - 2)})
+                         params={"spacing": spacing, "margin": margin, "bends": int(poly.shape[0] - 2)})
 
 
 def _register() -> None:

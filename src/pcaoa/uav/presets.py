@@ -36,10 +36,11 @@ Real terrain (:data:`REAL_PRESETS`, geographic scenarios over a DEM, not in
 =============  ================================================================
 ``jacksboro``  the SRTM DEM that matplotlib ships as sample data (public domain;
                provenance in :mod:`pcaoa.uav.sample_dem`), Cumberland Mountains,
-               Tennessee/Kentucky, resampled at 90 m; a 7.7 km mission from the
-               valley at (36.56 N, 84.32 W) over ridges of 600-1000 m to
-               (36.61 N, 84.26 W), both 60 m above ground, inside the band
-               [30 m, 120 m] above ground. Needs matplotlib (``pcaoa[plot]``).
+               Tennessee/Kentucky, resampled at 90 m; a 7.7 km mission from
+               (36.56 N, 84.32 W, ground 495 m) over three ridges of 860-930 m
+               and valleys of 570-710 m to (36.61 N, 84.26 W), both 60 m above
+               ground, inside the band [30 m, 120 m] above ground. Needs
+               matplotlib (``pcaoa[plot]``).
 =============  ================================================================
 """
 

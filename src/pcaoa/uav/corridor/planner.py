@@ -26,6 +26,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ...errors import ParameterError
+from ..band_path import band_control_points, band_profile, has_band, without_band
 from ..constraints import certify
 from ..problem import scale_of
 from ..reference_geometry import segment_clearance_ok
@@ -33,7 +34,7 @@ from ..spline import smooth
 from .band import polyline_length
 from .fit import fit_adaptive, lift_control_points
 from .polish import check_refine, polish
-from .search import find_corridors
+from .search import Corridor, find_corridors
 
 __all__ = ["corridor_planner", "prove", "auto_control_points", "DEFAULT_REFINE", "CORRIDOR_PARAMS"]
 
@@ -156,10 +157,13 @@ def corridor_planner(scenario: Any, *, n_control: int | str | None = None, rng: 
     spacing, ds = 0.05 * scale, 0.5 * scale
     margin = float(p["margin"]) * scale
     stages: dict[str, Any] = {}
-    corridors, ginfo = find_corridors(scenario, scale=scale, n_routes=int(p["routes"]),
-                                      max_corridors=int(p["corridors"]), margin=margin,
+    banded = has_band(scenario)  # SPEC 9.8: search the floor only, then re-profile the tracks inside the band
+    corridors, ginfo = find_corridors(without_band(scenario) if banded else scenario, scale=scale,
+                                      n_routes=int(p["routes"]), max_corridors=int(p["corridors"]), margin=margin,
                                       threat_margin=margin + 1.5 * float(p["fit_tol"]) * scale,
                                       normal_margin=float(p["normal_margin"]) * float(p["fit_tol"]) * scale)
+    if banded:
+        corridors = band_corridors(scenario, corridors)
     stages["global"] = {"time_s": time.perf_counter() - t0, **ginfo,
                         "lengths": [c.length for c in corridors]}
     out_params: dict[str, Any] = {k: v for k, v in p.items()}
@@ -189,6 +193,8 @@ def corridor_planner(scenario: Any, *, n_control: int | str | None = None, rng: 
     # ---- polish the best ones
     t2 = time.perf_counter()
     cands: list[tuple[str, FloatArray, int]] = [(f"fit{f[2]}", f[1], f[2]) for f in fitted]
+    if banded:  # the band's taut strings with a control point per terrain cell, beside the fits
+        cands += [(f"band{k}", band_control_points(scenario, c.path), k) for k, c in enumerate(corridors)]
     nfev = 0
     pol: list[dict[str, Any]] = []
     if p["refine"] != "none":
@@ -243,3 +249,22 @@ def auto_control_points(scenario: Any, *, max_control: int = 40) -> int:
     _, info = fit_adaptive(scenario, corridors[0].path, tol=float(CORRIDOR_PARAMS["fit_tol"]) * scale,
                            max_control=max_control)
     return int(info["n_control"])
+
+
+def band_corridors(scenario: Any, corridors: list[Corridor]) -> list[Corridor]:
+    """Corridors (found without the band) re-profiled inside the band, plus the straight track's (SPEC 9.8)."""
+    out = []
+    tracks = [(c.path, c) for c in corridors]
+    ends = np.asarray([scenario.start, scenario.goal], dtype=float)
+    tracks.append((ends, None))
+    for k, (track, c) in enumerate(tracks):
+        try:
+            poly = band_profile(scenario, track)
+        except ParameterError:  # the band is empty somewhere on this ground track
+            continue
+        length = polyline_length(poly)
+        out.append(Corridor(path=poly, lattice_length=c.lattice_length if c else length,
+                            shortcut_length=c.shortcut_length if c else length, length=length,
+                            route=c.route if c else k, info={"band": True, **(c.info if c else {})}))
+    out.sort(key=lambda c: c.length)
+    return out
