@@ -93,3 +93,32 @@ def test_the_export_keeps_every_leg_in_the_band():
         agl = q[:, 2] - sc.terrain.height(q[:, 0], q[:, 1])
         assert agl.max() <= 60.0 + 1e-9 and agl.min() >= 1.0 - 1e-9
     assert m.report["max_leg_agl"] <= 60.0
+
+
+def test_vehicle_limits_are_proven_on_the_curve():
+    from pcaoa.uav.limits import prove_limits
+
+    goal = np.array([100.0, 100.0, 40.0])
+    gentle = np.array([1.0, 1.0, 1.0]) + np.array([0.25, 0.5, 0.75])[:, None] * (goal - [1, 1, 1])  # a 15.6 deg line
+    sc = scenario_from_dict(_doc(goal=goal.tolist(),
+                                 vehicle={"max_climb_deg": 20.0, "max_descent_deg": 5.0, "min_turn_radius": 10.0}))
+    lim = prove_limits(sc, gentle)
+    true_climb = np.degrees(np.arctan2(39.0, np.hypot(99, 99)))
+    assert lim["proven"] and true_climb - 1e-9 <= lim["max_climb_deg"] <= 20.0
+    assert lim["min_turn_radius"] > 1e12 and lim["max_descent_deg"] == 0.0  # a straight track: no turn
+    # the bound is an upper bound of the sampled climb angle, everywhere
+    from pcaoa.uav.spline import smooth
+
+    p = smooth(gentle, sc.start, sc.goal, ds=0.05)
+    d = np.diff(p, axis=0)
+    assert np.degrees(np.arctan2(d[:, 2], np.hypot(d[:, 0], d[:, 1]))).max() <= lim["max_climb_deg"] + 1e-9
+    assert lim["max_climb_deg"] == pytest.approx(true_climb)  # exact on a straight line
+    steep = scenario_from_dict(_doc(goal=goal.tolist(), vehicle={"max_climb_deg": 10.0}))
+    assert not prove_limits(steep, gentle)["proven"]
+    zig = np.array([[80, 5, 60.0], [5, 80, 70.0], [95, 60, 79.0]])
+    tight = scenario_from_dict(_doc(vehicle={"min_turn_radius": 40.0}))
+    res = prove_limits(tight, zig)
+    assert not res["proven"] and res["min_turn_radius"] < 40.0
+    cert = certify(sc, smooth(gentle, sc.start, sc.goal, ds=0.05), control_points=gentle, kind="bspline")
+    assert cert.to_dict()["limits"]["proven"]
+    assert prove_limits(scenario_from_dict(_doc(goal=goal.tolist())), gentle) is None  # no limits: nothing to prove

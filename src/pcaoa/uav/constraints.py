@@ -188,6 +188,10 @@ class Certification:
         ``[x, y, z]`` of the evaluated point of smallest margin.
     reason
         Why the path is not feasible (``None`` when it is).
+    limits
+        With climb / descent / turn-radius limits and a B-spline curve: their proven bounds over
+        the whole curve (:func:`pcaoa.uav.limits.prove_limits`; ``proven`` says whether every set
+        limit holds by them; ``feasible`` uses the dense samples).
     """
 
     feasible: bool
@@ -205,6 +209,7 @@ class Certification:
     n_refined: int = 0
     depth: int = 0
     proof: Proof | None = field(default=None, repr=False, compare=False)
+    limits: dict[str, Any] | None = None
 
     def to_dict(self) -> dict[str, Any]:
         def num(v: float) -> float | None:
@@ -215,7 +220,8 @@ class Certification:
                 "lower_bounds": {k: num(v) for k, v in self.lower_bounds.items()},
                 "sampled_margins": {k: num(v) for k, v in self.sampled_margins.items()},
                 "terms": dict(self.terms), "spacing": self.spacing, "n_checked": self.n_checked,
-                "n_refined": self.n_refined, "depth": self.depth, "worst": list(self.worst), "reason": self.reason}
+                "n_refined": self.n_refined, "depth": self.depth, "worst": list(self.worst), "reason": self.reason,
+                **({"limits": self.limits} if self.limits is not None else {})}
 
 
 def certify(scenario: Scenario, path: ArrayLike, spacing: float = 0.05, *,
@@ -254,7 +260,17 @@ def certify(scenario: Scenario, path: ArrayLike, spacing: float = 0.05, *,
     else:
         proof = v.prove_polyline(path, spacing=spacing, max_depth=max_depth, max_evals=max_evals)
         pts = resample(path, spacing)
-    return _certification(scenario, proof, pts, spacing, control_points, path)
+    cert = _certification(scenario, proof, pts, spacing, control_points, path)
+    if kind is not None and control_points is not None:
+        _add_limit_proof(cert, scenario, control_points, kind)
+    return cert
+
+
+def _add_limit_proof(cert: Certification, scenario: Scenario, control_points: ArrayLike, kind: SplineKind) -> None:
+    """Vehicle limits proven on the curve (SPEC 9.8, :func:`pcaoa.uav.limits.prove_limits`) into ``cert.limits``."""
+    from .limits import prove_limits
+
+    cert.limits = prove_limits(scenario, control_points, kind)
 
 
 def _certification(scenario: Scenario, proof: Proof, pts: NDArray[np.float64], spacing: float,

@@ -36,7 +36,7 @@ __all__ = ["Plan", "PlannerOutput", "plan", "register_planner", "list_planners",
            "scale_of", "PLANNER_MODULES"]
 
 #: modules that register planners when imported (missing ones are skipped)
-PLANNER_MODULES = ("aco", "reference", "ompl_planners", "band_path")
+PLANNER_MODULES = ("aco", "reference", "ompl_planners", "corridor", "band_path")
 
 
 @dataclass
