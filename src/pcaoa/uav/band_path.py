@@ -11,8 +11,9 @@ sample that set the one crossed.
 
 :func:`band_path` follows the straight ground track from start to goal inside a band
 shrunk by ``margin`` on both sides (room for the B-spline smoothing and for the
-Lipschitz proof between certification samples), and the ``terrain-follow`` planner
-returns its vertices, every ``spacing``, as the control points of the path. It is a
+proof between certification samples), and the ``terrain-follow`` planner
+(:mod:`pcaoa.uav.planners.terrain_follow`) returns its points, every ``spacing``, as the
+control points of the path; ``corridor`` re-profiles its corridors with :func:`band_profile`. It is a
 constructive feasible path for band scenarios (and the band-respecting upper bound of
 the reference), not an optimiser: it does not move the ground track.
 """
@@ -28,7 +29,7 @@ from numpy.typing import NDArray
 from ..errors import ParameterError
 
 if TYPE_CHECKING:
-    from .planner import PlannerOutput
+    from .planners.registry import PlannerOutput
     from .scenario import Scenario
 
 __all__ = ["taut_string", "band_tube", "band_profile", "band_path", "band_control_points", "without_band",
@@ -193,23 +194,12 @@ def terrain_follow(scenario: Scenario, *, n_control: int = 5, rng: Any = None, m
     deterministic). The returned control points are the string's points at that
     spacing, so the number of control points adapts to the track's length.
     """
-    from .planner import PlannerOutput
+    from .planners.registry import PlannerOutput
 
     poly = band_path(scenario, margin=margin)
     ctrl = band_control_points(scenario, poly, spacing)
     return PlannerOutput(control_points=ctrl, path=poly, nfev=0,
                          params={"spacing": spacing, "margin": margin, "bends": int(poly.shape[0] - 2)})
-
-
-def _register() -> None:
-    from .planner import register_planner
-
-    register_planner("terrain-follow", terrain_follow,
-                     "taut string inside the altitude band over the straight ground track (deterministic)",
-                     "pcaoa (SPEC 9.8); taut strings as in P. L. Davies and A. Kovac, Ann. Statist. 29(1), 2001")
-
-
-_register()
 
 
 # ------------------------------------------------------------------ the reference's upper bound with a band
