@@ -377,3 +377,16 @@ def test_export_files_writes_every_format(tmp_path):
     assert all(p.stat().st_size > 100 for p in paths)
     text = export_plan(_plan(), "qgc-plan", origin=ORIGIN, scenario=_scenario(), vehicle="quadrotor")
     assert json.loads(text)["mission"]["vehicleType"] == 2
+
+
+def test_the_vehicle_turn_radius_is_checked_at_every_waypoint():
+    corner = np.array([[0.0, 0.0, 50.0], [25.0, 0.0, 50.0], [50.0, 0.0, 50.0], [50.0, 25.0, 50.0],
+                       [50.0, 50.0, 50.0]])  # waypoints every 50: start, the 90 degree corner, end
+    plan = {"scenario": "hill", "feasible": True, "path": corner.tolist()}
+    tight = _scenario(vehicle=types.SimpleNamespace(min_turn_radius=30.0, cruise_speed=8.0))
+    with pytest.raises(ExportError, match="min_turn_radius 30"):  # R tan(45 deg) = 30 > 25, half of each leg
+        build_mission(plan, origin=ORIGIN, scenario=tight, spacing=50.0)
+    m = build_mission(plan, origin=ORIGIN, scenario=tight, spacing=50.0, force=True)
+    assert m.report["tight_turns"] == 1 and not m.report["legs_clear"] and m.cruise_speed == 8.0
+    easy = _scenario(vehicle=types.SimpleNamespace(min_turn_radius=20.0, cruise_speed=8.0))
+    assert build_mission(plan, origin=ORIGIN, scenario=easy, spacing=50.0).report["tight_turns"] == 0

@@ -279,6 +279,17 @@ def _turns(poly: NDArray[np.float64]) -> NDArray[np.float64]:
     return np.degrees(np.abs(np.arctan2(cross, np.einsum("kc,kc->k", a, b))))
 
 
+def _fillet_room(poly: NDArray[np.float64], radius: float) -> NDArray[np.float64]:
+    """At each interior vertex: half the shorter adjacent leg (horizontal) minus the
+    tangent length ``R tan(θ/2)`` a turn of radius ``R`` through heading change ``θ`` needs (>= 0: it fits)."""
+    if poly.shape[0] < 3:
+        return np.zeros(0)
+    theta = np.radians(_turns(poly))  # vertices 1..m-2 (the take-off point has no heading before it)
+    h = np.hypot(*np.diff(poly[:, :2], axis=0).T)
+    half = 0.5 * np.minimum(h[:-1], h[1:])
+    return np.asarray(half - radius * np.tan(np.minimum(theta, np.radians(179.0)) / 2.0), dtype=float)
+
+
 def _bad_legs(scenario: Any, poly: NDArray[np.float64], h: float) -> tuple[set[int], dict[str, Any]]:
     """Legs that are not clear, too steep, or end in a turn sharper than the limit, and the worst values."""
     legs = validity_of(scenario).leg_margins(poly, h)  # sampled and proven, per leg (SPEC 9.7)
@@ -290,12 +301,17 @@ def _bad_legs(scenario: Any, poly: NDArray[np.float64], h: float) -> tuple[set[i
         bad |= set(np.flatnonzero(ang > up + 1e-9).tolist())
     if down is not None:
         bad |= set(np.flatnonzero(-ang > down + 1e-9).tolist())
-    turn = _turns(poly)[1:] if poly.shape[0] > 2 else np.zeros(0)  # no heading before the take-off point
+    turn = _turns(poly) if poly.shape[0] > 2 else np.zeros(0)  # vertices 1..m-2
     max_turn = getattr(getattr(scenario, "limits", None), "max_turn_deg", None)
     if max_turn is not None:
-        for v in np.flatnonzero(turn > max_turn + 1e-9) + 2:  # vertex index in poly
+        for v in np.flatnonzero(turn > max_turn + 1e-9) + 1:  # vertex index in poly
             bad |= {int(v) - 1, int(v)}
+    radius = getattr(getattr(scenario, "vehicle", None), "min_turn_radius", None)
+    fillet = _fillet_room(poly, float(radius)) if radius is not None else np.zeros(0)
+    # a turn of that radius must fit in half of each adjacent leg (more waypoints do not help: checked, not fixed)
     worst = {"leg_g": leg_g, "min_leg_proven": float(np.min(legs.proven)),
+             "min_fillet_room": float(fillet.min()) if fillet.size else None,
+             "tight_turns": int(np.sum(fillet < -1e-9)),
              "min_leg_clearance": float(np.min(legs.clearance)), "max_leg_agl": float(np.max(legs.top)),
              "max_climb_deg": float(max(ang.max(), 0.0)), "max_descent_deg": float(max(-ang.min(), 0.0)),
              "max_turn_deg": float(turn.max()) if turn.size else 0.0}
@@ -433,6 +449,11 @@ def build_mission(
             raise ExportError(f"more than {MAX_MISSION_ITEMS} mission items would be needed to keep every leg "
                               "clear; the plan's path is too tight for a waypoint mission")
     leg_g = worst.pop("leg_g")
+    if worst["tight_turns"] and not force:
+        raise ExportError(
+            f"{worst['tight_turns']} waypoint turn(s) are tighter than the vehicle's min_turn_radius "
+            f"{scenario.vehicle.min_turn_radius:g} (short by {-worst['min_fillet_room']:.3g} of the legs' half "
+            "length); re-plan, use a larger --spacing, or export anyway with --force")
     worst_margin = float(np.min(leg_g))
     if bad and not force:
         raise ExportError(
@@ -450,7 +471,7 @@ def build_mission(
         "waypoints": int(wp.shape[0]), "inserted": int(inserted), "spacing": float(spacing),
         "length": length, "check_spacing": float(h), "min_waypoint_margin": float(point_g.min()),
         "min_leg_margin": worst_margin, **worst, "takeoff_z": float(poly[0, 2]),
-        "legs_proven": bool(worst["min_leg_proven"] >= -_TOL), "legs_clear": not bad,
+        "legs_proven": bool(worst["min_leg_proven"] >= -_TOL), "legs_clear": not bad and not worst["tight_turns"],
         "altitude": altitude, "frame": MAV_FRAME[altitude], "clearance": float(scenario.clearance),
         "agl_max": _band(scenario)[0], "alt_max": _band(scenario)[1], "end": end, "cruise_speed": speed,
         "terrain": "synthetic" if synthetic else "dem", "georef": geo.to_dict(),
