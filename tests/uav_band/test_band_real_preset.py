@@ -84,6 +84,9 @@ def test_cli_plans_and_exports_the_real_preset(tmp_path, capsys):
     assert "synthetic" not in capsys.readouterr().err
     assert json.loads((out / "plan.json").read_text())["flight"]["energy_wh"] > 0
     assert (out / "plan.plan").exists() and (out / "plan.waypoints").exists()
+    # plan.json carries the scenario (band included): pcaoa export rebuilds it and rechecks every leg
+    assert main(["export", str(out / "plan.json"), "-f", "kml", "-o", str(out / "again.kml")]) == 0
+    assert "end rtl" in capsys.readouterr().out and (out / "again.kml").stat().st_size > 0
 
 
 def test_without_matplotlib_the_error_names_the_extra(monkeypatch):
