@@ -34,15 +34,15 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from ..errors import PcaoaError
+from ..errors import ScenarioError
 
 __all__ = ["Vehicle", "VehicleError", "vehicle_from_dict", "VEHICLE_KEYS", "DEFAULT_VEHICLE", "BAND_KEYS",
            "band_from_doc", "band_to_doc", "band_endpoint_error", "climb_limits", "band_excess", "climb_excess",
            "radius_excess"]
 
 
-class VehicleError(PcaoaError, ValueError):
-    """A ``vehicle`` object of a scenario is invalid; the message names the field."""
+class VehicleError(ScenarioError):
+    """A ``vehicle`` object or an altitude band of a scenario is invalid; the message names the field."""
 
 
 @dataclass(frozen=True)

@@ -22,7 +22,6 @@ object sets the limits of :class:`~pcaoa.uav.fleet.deconflict.DeconflictionLimit
 from __future__ import annotations
 
 import copy
-import json
 import math
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -32,7 +31,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ...errors import ParameterError
-from ..scenario import Scenario, ScenarioError, scenario_from_dict
+from ..scenario import Scenario, ScenarioError, read_scenario_file, scenario_from_dict
 from .deconflict import DeconflictionLimits
 
 __all__ = ["Vehicle", "FleetScenario", "fleet_from_dict", "load_fleet", "is_fleet_doc", "fleet_doc_of",
@@ -250,8 +249,8 @@ def fleet_doc_of(name_or_path: str | Path) -> tuple[dict[str, Any], Path] | None
     path = Path(text)
     if path.is_file() and path.suffix == ".json":
         try:
-            doc = json.loads(path.read_text(encoding="utf-8"))
-        except (json.JSONDecodeError, UnicodeDecodeError):
+            doc = read_scenario_file(path)  # the scenario reader's strict JSON (huge numbers, deep nesting)
+        except ScenarioError:
             return None  # the single reader reports it
         if is_fleet_doc(doc):
             return doc, path.parent
