@@ -22,14 +22,15 @@ A plan (a :class:`~pcaoa.uav.planner.Plan`, or its ``plan.json`` document read w
    vehicle's, else 10 m/s). The return flight of RTL is the autopilot's own (at its
    RTL altitude) and is not checked here.
 4. **Leg check.** The autopilot flies straight legs (the first from the take-off
-   point), so every leg is sampled densely (``check_spacing``, default: the plan's
-   certification spacing, else 0.05) against terrain + clearance, threat cylinders and
-   the altitude band (``agl_max``, ``alt_max``), and its climb angle and the heading
-   change at its end against the scenario's limits. A leg that fails gets the
-   dense-path vertex nearest its middle as an extra waypoint, until every leg passes.
-   ``Mission.report["inserted"]`` says how many were added;
-   ``report["lipschitz_certified"]`` whether the sampled margins also prove clearance
-   between samples (margin >= K h / 2 with K = sqrt(slope_bound^2 + 1)).
+   point), so every leg is *proven* by the validity model
+   (:meth:`pcaoa.uav.validity.Validity.leg_margins`, SPEC §9.7: every point of the leg,
+   not only samples at ``check_spacing``, default the plan's certification spacing, else
+   0.05) against terrain + clearance, threat cylinders and the altitude band
+   (``agl_max``, ``alt_max``), and its climb angle and the heading change at its end are
+   checked against the scenario's limits. A leg that fails gets the dense-path vertex
+   nearest its middle as an extra waypoint, until every leg passes.
+   ``Mission.report["inserted"]`` says how many were added, ``report["legs_proven"]``
+   whether every leg's proven bound is non-negative.
 5. **Geofence** (``.plan``): the scenario box as an inclusion polygon (clockwise, as
    QGroundControl documents it) and each threat cylinder as an exclusion circle, except
    cylinders the mission flies over above their top (a geofence is 2-D; those are listed
