@@ -71,3 +71,19 @@ def test_same_seed_same_fleet_plan() -> None:
     for d in (a, b):
         d.pop("timings")
     assert a == b
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("method", ["negotiate", "prioritized"])
+def test_the_crossing_preset_meets_the_issue(method: str, monkeypatch: pytest.MonkeyPatch) -> None:
+    """Issue 15 on ``crossing`` (8 vehicles): proven separation, every vehicle proven, length within 3 %.
+
+    The time goal (under 10 s) is measured by benchmarks/fleet_deconfliction.py, not here. Uses the
+    user's reference cache (the vehicles' lb1 take about a minute to compute once).
+    """
+    monkeypatch.delenv("PCAOA_CACHE_DIR", raising=False)
+    fp = plan_fleet("crossing", method=method)
+    assert fp.proof.proven and fp.proof.min_separation >= fp.fleet.separation
+    assert all(v.proven for v in fp.vehicles) and fp.feasible
+    assert fp.total_length <= 1.03 * fp.lower_bound_total
+    assert plan_fleet("crossing", method="none").proof.proven is False  # the conflict is real
