@@ -10,7 +10,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from .uav import DPI, FIGSIZE, _circle, _figure, _grid, _save
+from .uav import _COLORS, DPI, FIGSIZE, _draw_3d, _draw_top, _figure, _save
 
 if TYPE_CHECKING:
     from ..uav.fleet.plan import FleetPlan
@@ -18,60 +18,34 @@ if TYPE_CHECKING:
 __all__ = ["plot_fleet_3d", "plot_fleet_topview", "plot_closest_pair", "write_fleet_figures"]
 
 
-def _color(i: int, n: int) -> Any:
-    from matplotlib import colormaps
-
-    return colormaps["tab20" if n > 10 else "tab10"](i % 20)
+def _paths(fp: FleetPlan) -> dict[str, Any]:
+    return {v.id: v.trajectory.path for v in fp.vehicles}
 
 
 def plot_fleet_3d(fp: FleetPlan, path: str | Path, *, dpi: int = DPI) -> Path:
     """Terrain surface with every vehicle's flown path, its start (circle) and goal (star)."""
-    sc = fp.fleet.world
     fig = _figure(FIGSIZE)
-    ax = fig.add_subplot(projection="3d")
-    X, Y, Z = _grid(sc, 55)
-    ax.plot_surface(X, Y, Z, cmap="terrain", linewidth=0, antialiased=False, alpha=0.6, rstride=1, cstride=1)
-    n = len(fp.vehicles)
+    ax = fig.add_subplot(projection="3d", computed_zorder=False)  # paths over the surface, not behind walls
+    _draw_3d(ax, fp.fleet.world, _paths(fp), endpoints=False, lw=1.6)
     for i, v in enumerate(fp.vehicles):
-        p, c = v.trajectory.path, _color(i, n)
-        ax.plot(p[:, 0], p[:, 1], p[:, 2], color=c, lw=1.6, label=v.id, zorder=10)
+        p, c = v.trajectory.path, _COLORS[i % len(_COLORS)]
         ax.scatter(*p[0], color=c, edgecolor="black", s=30, depthshade=False, zorder=11)
         ax.scatter(*p[-1], color=c, edgecolor="black", marker="*", s=80, depthshade=False, zorder=11)
-    b = np.asarray(sc.bounds, dtype=float)
-    ax.set_xlim(*b[0])
-    ax.set_ylim(*b[1])
-    ax.set_zlim(*b[2])
-    ax.set_xlabel("x")
-    ax.set_ylabel("y")
-    ax.set_zlabel("z")
-    ax.view_init(elev=35, azim=-125)
+    ax.view_init(elev=62, azim=-100)  # steeper than a single plan's view: walls hide less of the traffic
     ax.legend(loc="upper left", fontsize=7, ncol=2)
-    ax.set_title(f"{fp.fleet.name}: {n} vehicles, {fp.method}", fontsize=10)
+    ax.set_title(f"{fp.fleet.name}: {len(fp.vehicles)} vehicles, {fp.method}", fontsize=10)
     return _save(fig, path, dpi)
 
 
 def plot_fleet_topview(fp: FleetPlan, path: str | Path, *, dpi: int = DPI) -> Path:
     """Contours with every vehicle's ground track, start (circle) and goal (star)."""
-    sc = fp.fleet.world
     fig = _figure((7.0, 6.5))
     ax = fig.add_subplot()
-    X, Y, Z = _grid(sc)
-    cs = ax.contourf(X, Y, Z, levels=20, cmap="terrain")
-    ax.contour(X, Y, Z, levels=20, colors="k", linewidths=0.3, alpha=0.5)
-    for t in sc.threats:
-        ax.add_patch(_circle(t.x, t.y, t.radius))
-    n = len(fp.vehicles)
+    cs = _draw_top(ax, fp.fleet.world, _paths(fp), endpoints=False, lw=1.6)
     for i, v in enumerate(fp.vehicles):
-        p, c = v.trajectory.path, _color(i, n)
-        ax.plot(p[:, 0], p[:, 1], color=c, lw=1.6, label=v.id)
+        p, c = v.trajectory.path, _COLORS[i % len(_COLORS)]
         ax.plot(*p[0, :2], "o", color=c, mec="black", ms=6)
         ax.plot(*p[-1, :2], "*", color=c, mec="black", ms=11)
-    b = np.asarray(sc.bounds, dtype=float)
-    ax.set_xlim(*b[0])
-    ax.set_ylim(*b[1])
-    ax.set_aspect("equal")
-    ax.set_xlabel("x")
-    ax.set_ylabel("y")
     ax.legend(loc="lower right", fontsize=7, ncol=2)
     fig.colorbar(cs, ax=ax, label="terrain height")
     return _save(fig, path, dpi)

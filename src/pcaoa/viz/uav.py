@@ -61,14 +61,16 @@ def _paths_of(paths: Mapping[str, ArrayLike] | ArrayLike) -> dict[str, NDArray[n
     return {"path": np.asarray(paths, dtype=float)}
 
 
-def _draw_3d(ax: Any, scenario: Scenario, paths: dict[str, NDArray[np.float64]]) -> None:
+def _draw_3d(ax: Any, scenario: Scenario, paths: dict[str, NDArray[np.float64]], *, endpoints: bool = True,
+             lw: float = 2.0) -> None:
     X, Y, Z = _grid(scenario, 55)
     ax.plot_surface(X, Y, Z, cmap="terrain", linewidth=0, antialiased=False, alpha=0.75, rstride=1, cstride=1)
     for i, (name, p) in enumerate(paths.items()):
-        ax.plot(p[:, 0], p[:, 1], p[:, 2], color=_COLORS[i % len(_COLORS)], lw=2.0, label=name, zorder=10)
-    S, D = scenario.start, scenario.goal
-    ax.scatter(*S, color="lime", edgecolor="black", s=60, label="start", depthshade=False, zorder=11)
-    ax.scatter(*D, color="gold", edgecolor="black", marker="*", s=160, label="goal", depthshade=False, zorder=11)
+        ax.plot(p[:, 0], p[:, 1], p[:, 2], color=_COLORS[i % len(_COLORS)], lw=lw, label=name, zorder=10)
+    if endpoints:  # a fleet marks each vehicle's own start and goal instead
+        S, D = scenario.start, scenario.goal
+        ax.scatter(*S, color="lime", edgecolor="black", s=60, label="start", depthshade=False, zorder=11)
+        ax.scatter(*D, color="gold", edgecolor="black", marker="*", s=160, label="goal", depthshade=False, zorder=11)
     b = np.asarray(scenario.bounds, dtype=float)
     ax.set_xlim(*b[0])
     ax.set_ylim(*b[1])
@@ -80,16 +82,18 @@ def _draw_3d(ax: Any, scenario: Scenario, paths: dict[str, NDArray[np.float64]])
     ax.legend(loc="upper left", fontsize=8)
 
 
-def _draw_top(ax: Any, scenario: Scenario, paths: dict[str, NDArray[np.float64]]) -> Any:
+def _draw_top(ax: Any, scenario: Scenario, paths: dict[str, NDArray[np.float64]], *, endpoints: bool = True,
+              lw: float = 2.0) -> Any:
     X, Y, Z = _grid(scenario)
     cs = ax.contourf(X, Y, Z, levels=20, cmap="terrain")
     ax.contour(X, Y, Z, levels=20, colors="k", linewidths=0.3, alpha=0.5)
     for t in scenario.threats:
         ax.add_patch(_circle(t.x, t.y, t.radius))
     for i, (name, p) in enumerate(paths.items()):
-        ax.plot(p[:, 0], p[:, 1], color=_COLORS[i % len(_COLORS)], lw=2.0, label=name)
-    ax.plot(*scenario.start[:2], "o", color="lime", mec="black", ms=8, label="start")
-    ax.plot(*scenario.goal[:2], "*", color="gold", mec="black", ms=14, label="goal")
+        ax.plot(p[:, 0], p[:, 1], color=_COLORS[i % len(_COLORS)], lw=lw, label=name)
+    if endpoints:
+        ax.plot(*scenario.start[:2], "o", color="lime", mec="black", ms=8, label="start")
+        ax.plot(*scenario.goal[:2], "*", color="gold", mec="black", ms=14, label="goal")
     b = np.asarray(scenario.bounds, dtype=float)
     ax.set_xlim(*b[0])
     ax.set_ylim(*b[1])
