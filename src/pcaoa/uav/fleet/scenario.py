@@ -118,10 +118,16 @@ def is_fleet_doc(doc: Any) -> bool:
 
 
 def _relabel(exc: ScenarioError, prefix: str) -> ScenarioError:
+    """The single reader's message about ``start`` / ``goal``, naming the vehicle's field instead."""
     msg = str(exc)
-    for key in ("start", "goal"):
-        msg = msg.replace(f"scenario field '{key}", f"scenario field '{prefix}.{key}")
-    return ScenarioError(msg)
+    if "scenario field '" in msg:
+        for key in ("start", "goal"):
+            msg = msg.replace(f"scenario field '{key}", f"scenario field '{prefix}.{key}")
+        return ScenarioError(msg)
+    for key in ("start", "goal"):  # the geographic reader says "start is ... below terrain"
+        if msg.startswith(key):
+            return ScenarioError(f"scenario field '{prefix}.{key}': {msg}")
+    return ScenarioError(f"{prefix}: {msg}")
 
 
 def _check_threats(sc: Scenario, name: str) -> None:
@@ -206,6 +212,11 @@ def fleet_from_dict(doc: Any, base_dir: Path | str | None = None) -> FleetScenar
             raise _fail(f"{name}.goal", f"is only {float(np.linalg.norm(sc.goal - sc.start)):.4g} from the "
                                        "vehicle's start; a flight must be longer than the separation")
         vehicles.append(Vehicle(id=vid, scenario=sc, departure_s=dep, cruise_speed=speed))
+    b0 = np.asarray(vehicles[0].scenario.bounds, dtype=float)
+    for i, v in enumerate(vehicles[1:], start=1):
+        if not np.allclose(np.asarray(v.scenario.bounds, dtype=float), b0, rtol=0, atol=1e-9):
+            raise _fail(f"fleet[{i}]", "its box differs from fleet[0]'s (a geographic box derived from each "
+                                       "vehicle's own start and goal); give the shared 'bbox' explicitly")
     for key in ("start", "goal"):
         pts = np.array([getattr(v, key) for v in vehicles])
         d = np.linalg.norm(pts[:, None, :] - pts[None, :, :], axis=2)
