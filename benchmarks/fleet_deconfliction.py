@@ -11,7 +11,7 @@ vehicle's departure drawn uniformly in [0, 0.5] s (``numpy.random.default_rng(se
 plans do not depend on the departures, so for one size they are made once per seed and given to
 both methods (``plan_fleet(..., singles=...)``); the time of each row is that planning time plus
 the method's own deconfliction and proofs, so both methods are charged the same planning.
-Rows go to ``results/fleet/runs.jsonl`` as they finish; ``run`` skips rows already there.
+Rows go to ``benchmarks/results/fleet_runs.jsonl`` as they finish; ``run`` skips rows already there.
 Each row records ``uptime``'s 1-minute load.
 """
 
@@ -34,7 +34,8 @@ from pcaoa.uav.fleet.plan import plan_fleet  # noqa: E402
 from pcaoa.uav.fleet.presets import crossing_doc  # noqa: E402
 from pcaoa.uav.fleet.scenario import fleet_from_dict  # noqa: E402
 
-OUT = ROOT / "results" / "fleet"
+OUT = ROOT / "benchmarks" / "results"
+LOG = OUT / "fleet_runs.jsonl"
 METHODS = ("prioritized", "negotiate")
 
 
@@ -64,7 +65,7 @@ def _row(fp: Any, n: int, seed: int, plan_s: float) -> dict[str, Any]:
 
 def run(sizes: list[int], seeds: int) -> None:
     OUT.mkdir(parents=True, exist_ok=True)
-    log = OUT / "runs.jsonl"
+    log = LOG
     done = set()
     if log.is_file():
         for line in log.read_text().splitlines():
@@ -92,7 +93,7 @@ def _med(rows: list[dict[str, Any]], key: str) -> float:
 
 
 def report() -> str:
-    rows = [json.loads(line) for line in (OUT / "runs.jsonl").read_text().splitlines()]
+    rows = [json.loads(line) for line in LOG.read_text().splitlines()]
     out = ["| vehicles | method | instances | feasible | min sep. (proven) | gap to lower_bound_total % "
            "(median / worst) | makespan / longest single (median / worst) | total delay s (median) | "
            "time s (median / worst) | of which planning s | load |",
