@@ -22,11 +22,15 @@ def _paths(fp: FleetPlan) -> dict[str, Any]:
     return {v.id: v.trajectory.path for v in fp.vehicles}
 
 
+def _unproven(fp: FleetPlan) -> set[str]:
+    return {v.id for v in fp.vehicles if not v.proven}  # drawn dashed and tagged, as infeasible single plans
+
+
 def plot_fleet_3d(fp: FleetPlan, path: str | Path, *, dpi: int = DPI) -> Path:
     """Terrain surface with every vehicle's flown path, its start (circle) and goal (star)."""
     fig = _figure(FIGSIZE)
     ax = fig.add_subplot(projection="3d", computed_zorder=False)  # paths over the surface, not behind walls
-    _draw_3d(ax, fp.fleet.world, _paths(fp), endpoints=False, lw=1.6)
+    _draw_3d(ax, fp.fleet.world, _paths(fp), _unproven(fp), endpoints=False, lw=1.6)
     for i, v in enumerate(fp.vehicles):
         p, c = v.trajectory.path, _COLORS[i % len(_COLORS)]
         ax.scatter(*p[0], color=c, edgecolor="black", s=30, depthshade=False, zorder=11)
@@ -41,7 +45,7 @@ def plot_fleet_topview(fp: FleetPlan, path: str | Path, *, dpi: int = DPI) -> Pa
     """Contours with every vehicle's ground track, start (circle) and goal (star)."""
     fig = _figure((7.0, 6.5))
     ax = fig.add_subplot()
-    cs = _draw_top(ax, fp.fleet.world, _paths(fp), endpoints=False, lw=1.6)
+    cs = _draw_top(ax, fp.fleet.world, _paths(fp), _unproven(fp), endpoints=False, lw=1.6)
     for i, v in enumerate(fp.vehicles):
         p, c = v.trajectory.path, _COLORS[i % len(_COLORS)]
         ax.plot(*p[0, :2], "o", color=c, mec="black", ms=6)

@@ -19,7 +19,8 @@ def _register() -> None:
     register_planner(
         "corridor", corridor_planner,
         "default planner: distinct lattice corridors pulled taut, a B-spline with as many control points as the "
-        "corridor needs, lifted, polished by an optimizer in a trust region (-p refine=NAME), then checked",
+        "corridor needs, lifted to clear the terrain, optionally polished by any optimizer in a trust region "
+        "(-p refine=NAME), then proven",
         "this project, issue 12 (lattice search of SPEC 9.5, spline model of SPEC 9.3)",
     )
 
