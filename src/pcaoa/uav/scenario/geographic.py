@@ -51,7 +51,16 @@ class World:
 
 
 def dem_terrain(f: Field, base_dir: Path | str | None) -> DEMTerrain:
-    """The :class:`~pcaoa.uav.dem.DEMTerrain` of a ``terrain`` object with ``"kind": "dem"``."""
+    """The :class:`~pcaoa.uav.dem.DEMTerrain` of a ``terrain`` object with ``"kind": "dem"``.
+
+    ``{"kind": "dem", "sample": NAME, "resolution": metres}`` is a DEM shipped as a dependency's
+    sample data (:mod:`pcaoa.uav.sample_dem`, the real presets) instead of a file.
+    """
+    if f.is_object() and "sample" in f.value:
+        from ..sample_dem import sample_terrain
+
+        f.obj(("kind", "sample", "resolution"), ("kind", "sample"))
+        return sample_terrain(dict(f.value))
     obj = f.obj(_TERRAIN_KEYS, ("kind", "path"))
     text = obj.string("path", nonempty=True)
     fill = obj.string("fill", "nearest", choices=FILL_METHODS)
@@ -144,7 +153,12 @@ def read_world(top: Obj, clearance: float, base_dir: Path | str | None) -> World
     start, goal = _point(top["start"], terrain, geo), _point(top["goal"], terrain, geo)
     if np.isnan(bounds[2, 0]):
         tmin, tmax = terrain.range_over((bounds[0, 0], bounds[0, 1]), (bounds[1, 0], bounds[1, 1]))
-        bounds[2] = [math.floor(tmin), math.ceil(max(tmax + clearance + margin, start[2], goal[2]))]
+        ceiling = tmax + clearance + margin
+        for key, base in (("agl_max", tmax), ("alt_max", -geo.alt0)):  # no head room above the band (SPEC 9.8)
+            cap = top.data.get(key)
+            if isinstance(cap, int | float) and not isinstance(cap, bool) and math.isfinite(cap):
+                ceiling = min(ceiling, base + cap)
+        bounds[2] = [math.floor(tmin), math.ceil(max(ceiling, start[2], goal[2]))]
     return World(terrain=terrain, geo=geo, bounds=bounds, start=start, goal=goal)
 
 
