@@ -10,8 +10,9 @@ from _geo_synth import bump_lonlat, hgt_grid, write_geotiff, write_hgt
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from pcaoa.errors import PcaoaError
-from pcaoa.uav.dem import DEMError, DEMTerrain, fill_voids, read_hgt, terrain_from_dict
+from pcaoa.errors import PcaoaError, ScenarioError
+from pcaoa.uav.dem import DEMError, DEMTerrain, fill_voids, read_hgt
+from pcaoa.uav.scenario import terrain_from_dict
 
 pytest.importorskip("pyproj")
 
@@ -182,9 +183,9 @@ def test_geotiff_without_crs_needs_one(tmp_path):
 
 
 def test_terrain_spec_errors(tmp_path):
-    with pytest.raises(DEMError, match="unknown field"):
+    with pytest.raises(ScenarioError, match="'terrain.colour': unknown key"):
         terrain_from_dict({"kind": "dem", "path": "a.hgt", "colour": 1}, tmp_path)
-    with pytest.raises(DEMError, match="path"):
+    with pytest.raises(ScenarioError, match="'terrain.path': is required"):
         terrain_from_dict({"kind": "dem"}, tmp_path)
 
 
