@@ -86,8 +86,8 @@ def test_the_api_pages_list_the_core_objects() -> None:
 def test_docstring_matches_signature(name: str) -> None:
     obj = resolve(name)
     assert inspect.getdoc(obj), f"{name} has no docstring"
-    if inspect.isclass(obj) and issubclass(obj, BaseException):
-        return  # exceptions take a message
+    if inspect.isclass(obj) and (issubclass(obj, BaseException) or getattr(obj, "_is_protocol", False)):
+        return  # exceptions take a message; a Protocol is an interface, never constructed
     from pcaoa.optimizers.base import Optimizer
 
     if inspect.isclass(obj) and issubclass(obj, Optimizer):

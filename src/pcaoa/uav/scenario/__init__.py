@@ -42,6 +42,11 @@ def list_presets() -> list[str]:
 def get_preset(name: str) -> Scenario:
     """The built-in scenario ``name`` (see :mod:`pcaoa.uav.presets`).
 
+    Parameters
+    ----------
+    name
+        A preset name, as :func:`list_presets` gives them (``"paper"``, ``"ridge"``, ...).
+
     Raises
     ------
     ScenarioError

@@ -23,7 +23,17 @@ SCHEMA_VERSION = 1
 
 @dataclass(frozen=True)
 class Threat:
-    """A no-fly vertical cylinder centred at ``(x, y)``, from ``z = -inf`` up to ``top``."""
+    """A no-fly vertical cylinder centred at ``(x, y)``, from ``z = -inf`` up to ``top``.
+
+    Attributes
+    ----------
+    x, y
+        Centre of the cylinder's axis.
+    radius
+        Horizontal radius, > 0.
+    top
+        Height of the cylinder's top (``inf``: it reaches above the box).
+    """
 
     x: float
     y: float
