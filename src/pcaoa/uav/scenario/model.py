@@ -32,7 +32,7 @@ class Threat:
     radius
         Horizontal radius, > 0.
     top
-        Height of the cylinder's top (``inf``: it reaches above the box).
+        Height of the cylinder's top (required in scenario files).
     """
 
     x: float
