@@ -384,10 +384,12 @@ def plan_page(doc: dict[str, Any], scenario: Scenario | str | None = None, *, gr
         path = np.asarray(doc["path"], dtype=float)
         bad = frozenset() if doc.get("feasible", True) else frozenset({alg})
         cert = doc.get("certification") or {}
+        hist = doc.get("history") or {}
+        below = "the top view, the altitude profile" + (" and the convergence curve" if hist.get("nit") else "")
         sections = [
             Section("Summary and 3-D view", summary_table(summary_rows(doc, sc))
                     + "<p class=\"note\">Drag the 3-D view to turn it, scroll to zoom; click a legend entry to hide "
-                    "it. Below: the top view, the altitude profile and the convergence curve.</p>",
+                    f"it. Below: {below}.</p>",
                     [("fig3d", figure_3d(sc, {alg: path}, grid=grid, infeasible=bad), "tall")],
                     anchor="summary-section", side=True),
             Section("Top view", "", [("figtop", figure_top(sc, {alg: path}, grid=grid, infeasible=bad), "tall")],
@@ -395,7 +397,6 @@ def plan_page(doc: dict[str, Any], scenario: Scenario | str | None = None, *, gr
             Section("Altitude profile", "", [("figprofile", figure_profile(
                 sc, path, bound=cert.get("clearance_lower_bound")), "")], anchor="profile"),
         ]
-        hist = doc.get("history") or {}
         if hist.get("nit"):
             sections.append(Section("Convergence", "", [("figconv", figure_convergence({alg: hist}, infeasible=bad),
                                                          "small")], anchor="convergence"))
