@@ -475,7 +475,7 @@ class Validity:
         lo = {k: float(lower[i]) for i, k in enumerate(names)}
         sm = {k: float(sampled[i]) for i, k in enumerate(names)}
         if np.any(sampled < -tol):
-            i = int(np.argmin(sampled - np.where(sampled < -tol, 0.0, np.inf)))
+            i = int(np.argmin(sampled))  # the most violated term (every violated one is < -tol)
             status = "violated"
             reason = f"violated: sampled {names[i]} margin {sampled[i]:.6g} at {np.round(worst, 6).tolist()}"
         elif np.all(lower >= -tol):
