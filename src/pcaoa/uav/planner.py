@@ -36,7 +36,7 @@ from .planners.registry import (
     planner_spec,
     register_planner,
 )
-from .problem import UAVProblem
+from .problem import UAVProblem, check_n_control_cap
 from .scenario import Scenario, load_scenario
 from .spline import SplineKind, fit_control_points, smooth
 from .validity import scale_of
@@ -156,6 +156,7 @@ def resolve_n_control(scenario: Scenario, n_control: NControl, algorithm: str) -
         return auto_control_points(scenario)
     if isinstance(n_control, bool) or not isinstance(n_control, (int, np.integer)) or n_control < 1:
         raise ParameterError(f"n_control must be a positive integer or 'auto', got {n_control!r}")
+    check_n_control_cap(int(n_control))
     return int(n_control)
 
 

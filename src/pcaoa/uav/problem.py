@@ -16,7 +16,19 @@ from .scenario import Scenario, load_scenario
 from .spline import SplineKind, smooth
 from .validity import scale_of
 
-__all__ = ["UAVProblem", "scale_of"]
+__all__ = ["UAVProblem", "scale_of", "MAX_N_CONTROL", "check_n_control_cap"]
+
+
+#: largest number of interior control points (the basis matrices grow as samples x points; QA found
+#: ``-c 1000`` exhausting memory instead of failing)
+MAX_N_CONTROL = 200
+
+
+def check_n_control_cap(n_control: int) -> None:
+    """Raise :class:`~pcaoa.errors.ParameterError` if ``n_control`` exceeds :data:`MAX_N_CONTROL`."""
+    if n_control > MAX_N_CONTROL:
+        raise ParameterError(f"n_control = {n_control} is more control points than supported (at most "
+                             f"{MAX_N_CONTROL}); use fewer, or 'auto'")
 
 
 class UAVProblem(Problem):
@@ -61,6 +73,7 @@ class UAVProblem(Problem):
         sc = load_scenario(scenario) if not isinstance(scenario, Scenario) else scenario
         if isinstance(n_control, bool) or not isinstance(n_control, (int, np.integer)) or n_control < 1:
             raise ParameterError(f"n_control must be a positive integer, got {n_control!r}")
+        check_n_control_cap(int(n_control))
         if kind not in ("bspline", "interp"):
             raise ParameterError(f"kind must be 'bspline' or 'interp', got {kind!r}")
         self.scenario = sc

@@ -1,0 +1,37 @@
+"""QA regressions of the CLI: bad inputs give one line on stderr and exit 2, fast."""
+
+from __future__ import annotations
+
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+SRC = str(Path(__file__).resolve().parents[2] / "src")
+
+
+def _run(args: list[str], cwd: Path, timeout: float = 60) -> subprocess.CompletedProcess[str]:
+    env = dict(os.environ, PYTHONPATH=SRC)
+    return subprocess.run([sys.executable, "-m", "pcaoa", *args], capture_output=True, text=True, cwd=cwd,
+                          env=env, timeout=timeout)
+
+
+@pytest.mark.parametrize("algo", ["pcaoa", "corridor"])
+def test_huge_control_point_count_is_refused(tmp_path: Path, algo: str) -> None:
+    # QA: -c 1000000 raised numpy's ArrayMemoryError (a traceback), -c 1000 hung for minutes
+    p = _run(["plan", "-a", algo, "-c", "1000000", "-n", "2", "-o", "out", "--no-plots"], tmp_path)
+    assert p.returncode == 2, p.stderr
+    assert "Traceback" not in p.stderr
+    assert len(p.stderr.strip().splitlines()) == 1
+    assert "control points" in p.stderr
+    assert not (tmp_path / "out").exists()
+
+
+def test_library_refuses_huge_n_control() -> None:
+    from pcaoa.errors import ParameterError
+    from pcaoa.uav import UAVProblem
+
+    with pytest.raises(ParameterError, match="at most"):
+        UAVProblem("paper", n_control=10_000)
