@@ -242,7 +242,7 @@ def _table6(out: Path, runner: _Runner, runs: int, variants: list[str], referenc
         "",
         f"{runs} runs per row, {runner.iterations} iterations, {N_CONTROL} control points, run r seeded by "
         f"SeedSequence({runner.seed}, spawn key of (preset, r)) (paired across rows). Lengths are of the "
-        "certified smoothed path; *feasible* = the dense check (spacing 0.05) passed.",
+        "certified smoothed path; *feasible* = the curve is proven clear (SPEC 9.7).",
         "",
         "| algorithm | variant | mean length | std | best | feasible | mean length (feasible runs) "
         "| mean gap to ub | mean time (s) | mean FEs | paper length | paper time (s) |",

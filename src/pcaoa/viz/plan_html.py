@@ -335,8 +335,10 @@ def summary_rows(doc: dict[str, Any], scenario: Scenario) -> list[tuple[str, str
         d0 = float(np.linalg.norm(np.asarray(scenario.goal, float) - np.asarray(scenario.start, float)))
         rows.append(("length", "length", f"{_num(doc['length'])} (straight line {d0:.3f})"))
     if "feasible" in doc:
-        rows.append(("feasible", "feasible (dense check)",
-                     _yes(bool(doc["feasible"]), "yes", "NO") + f" at spacing {_num(cert.get('spacing'), 3)}"))
+        rows.append(("feasible", "feasible",
+                     _yes(bool(doc["feasible"]), "yes", "NO")
+                     + (" (proven over the whole curve)" if cert.get("proven") else
+                        f" (sampled at spacing {_num(cert.get('spacing'), 3)})")))
     if "min_clearance" in doc:
         rows.append(("min_clearance", "min clearance (sampled)",
                      f"{_num(doc['min_clearance'])} (required {float(scenario.clearance):g})"))
