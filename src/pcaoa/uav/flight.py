@@ -52,7 +52,19 @@ G = 9.80665  # m/s²
 
 @dataclass(frozen=True)
 class Flight:
-    """Flight time (s), energy (Wh), total climb and descent (m) of a path."""
+    """Flight time (s), energy (Wh), total climb and descent (m) of a path.
+
+    Attributes
+    ----------
+    time_s : float
+        Flight time along the whole path (s), the sum of the segment times.
+    energy_wh : float
+        Electrical energy of the flight (Wh), ``Σ P t / 3600``.
+    climb_m : float
+        Total height gained, the sum of the positive segment height changes (m).
+    descent_m : float
+        Total height lost, the sum of the negative segment height changes (m, positive).
+    """
 
     time_s: float
     energy_wh: float
@@ -98,6 +110,25 @@ def segment_times(path: ArrayLike, v: Vehicle = DEFAULT_VEHICLE) -> tuple[NDArra
 
 def flight_of(path: ArrayLike, vehicle: Vehicle | None = None) -> Flight:
     """Flight time and energy of a polyline flown by ``vehicle`` (see the module doc).
+
+    Parameters
+    ----------
+    path : array_like, shape (m, 3)
+        The polyline's vertices ``(x, y, z)`` in metres (scenario length units),
+        ``m >= 2``.
+    vehicle : Vehicle, optional
+        The vehicle flying it (speed, rate limits, power-model parameters); ``None``
+        uses :data:`~pcaoa.uav.vehicle.DEFAULT_VEHICLE`.
+
+    Returns
+    -------
+    Flight
+        Time, energy, total climb and descent of the path.
+
+    Raises
+    ------
+    ShapeError
+        ``path`` is not of shape ``(m, 3)`` with ``m >= 2``.
 
     Examples
     --------

@@ -497,6 +497,20 @@ class Validity:
 
 
 def validity_of(scenario: Scenario) -> Validity:
-    """The (cached) :class:`Validity` of a scenario with its own clearance."""
+    """The (cached) :class:`Validity` of a scenario with its own clearance.
+
+    Parameters
+    ----------
+    scenario : Scenario
+        The scenario to model. The :class:`Validity` built for it (with the scenario's
+        ``clearance`` and the default threat cap) is stored on the scenario object and
+        reused by later calls with the same scenario; when the scenario does not accept
+        the attribute, a fresh one is built each call.
+
+    Returns
+    -------
+    Validity
+        The validity model of ``scenario``.
+    """
     return cached_on(scenario, "_pcaoa_validity", lambda: Validity(scenario),
                      lambda c: isinstance(c, Validity) and c.scenario is scenario)

@@ -110,6 +110,21 @@ VEHICLE_KEYS = tuple(_RANGES)
 def vehicle_from_dict(doc: Any, name: str = "vehicle") -> Vehicle:
     """Validate a scenario's ``vehicle`` object (missing fields take the defaults).
 
+    Parameters
+    ----------
+    doc : dict or None
+        The ``vehicle`` object of a scenario document: a mapping from the keys in
+        :data:`VEHICLE_KEYS` to finite numbers (``null`` allowed for ``max_climb_deg``,
+        ``max_descent_deg`` and ``min_turn_radius``). ``None`` returns
+        :data:`DEFAULT_VEHICLE`.
+    name : str, default "vehicle"
+        The field name used in error messages (``'<name>.<key>'``).
+
+    Returns
+    -------
+    Vehicle
+        The validated vehicle.
+
     Raises
     ------
     VehicleError
