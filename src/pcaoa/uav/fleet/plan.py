@@ -66,7 +66,43 @@ class VehiclePlan:
 
 @dataclass
 class FleetPlan:
-    """A deconflicted, proven fleet plan. ``to_dict()`` is the fleet ``plan.json``."""
+    """A deconflicted, proven fleet plan. ``to_dict()`` is the fleet ``plan.json``.
+
+    Made by :func:`plan_fleet`.
+
+    Attributes
+    ----------
+    fleet : FleetScenario
+        The fleet that was planned.
+    algorithm : str
+        Name of the single-vehicle planner used for every vehicle.
+    method : str
+        Deconfliction method: ``"negotiate"``, ``"prioritized"`` or ``"none"``.
+    seed : int or None
+        Seed of the run (vehicle ``k``'s single plan used ``seed + k``; also the
+        deconfliction's seed).
+    vehicles : list of VehiclePlan
+        Per vehicle, in the fleet's order: its flown trajectory after deconfliction, the
+        length of its single plan, its lower bound ``lb1``, the proof of its own
+        feasibility and the deconfliction moves applied to it.
+    proof : SeparationProof
+        The separation proof of every pair of the deconflicted trajectories.
+    deconfliction : DeconflictionResult
+        What the deconfliction did: the trajectories, the moves and the conflicts left.
+    limits : DeconflictionLimits
+        The limits deconfliction was allowed to use.
+    longest_single_flight_s : float
+        Flight time (s) of the longest single plan flown at cruise speed, before
+        deconfliction.
+    scheduled_makespan_s : float
+        Makespan (s) of the single plans flown at cruise speed from their earliest
+        departures, before deconfliction (latest arrival minus earliest departure).
+    timings : dict of str to float
+        Wall-clock seconds of the stages: ``single_plans_s``, ``deconfliction_s``,
+        ``proofs_s``, ``reference_s`` and ``total_s``.
+    singles : list of Plan
+        The single-vehicle plans, one per vehicle (reusable as ``plan_fleet(singles=...)``).
+    """
 
     fleet: FleetScenario
     algorithm: str

@@ -271,6 +271,18 @@ def fleet_doc_of(name_or_path: str | Path) -> tuple[dict[str, Any], Path] | None
 def load_fleet(name_or_path: str | Path | FleetScenario) -> FleetScenario:
     """A fleet preset by name or a fleet JSON file by path.
 
+    Parameters
+    ----------
+    name_or_path : str, Path or FleetScenario
+        A fleet preset name (see :func:`~pcaoa.uav.fleet.presets.fleet_preset_names`), the
+        path of a ``.json`` fleet document (one with a ``fleet`` list; relative files it
+        names are resolved against its folder), or a :class:`FleetScenario`, returned as is.
+
+    Returns
+    -------
+    FleetScenario
+        The validated fleet.
+
     Raises
     ------
     ScenarioError

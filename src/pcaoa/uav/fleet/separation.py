@@ -171,7 +171,23 @@ def prove_pair(a: Trajectory, b: Trajectory, separation: float, *, tol: float | 
 
 
 def prove_separation(trajectories: Sequence[Trajectory], separation: float, **kw: Any) -> SeparationProof:
-    """:func:`prove_pair` for every pair."""
+    """:func:`prove_pair` for every pair.
+
+    Parameters
+    ----------
+    trajectories : sequence of Trajectory
+        The fleet's timed trajectories; every unordered pair ``(i, j)``, ``i < j``, is proven.
+    separation : float
+        Required distance between two airborne vehicles (scenario length units).
+    **kw
+        Passed to :func:`prove_pair`: ``tol``, ``max_eval``, ``min_width``.
+
+    Returns
+    -------
+    SeparationProof
+        ``separation`` and the :class:`PairProof` of each pair, in the order
+        ``(0, 1), (0, 2), ..., (1, 2), ...``.
+    """
     trs = list(trajectories)
     pairs = [prove_pair(trs[i], trs[j], separation, **kw) for i in range(len(trs)) for j in range(i + 1, len(trs))]
     return SeparationProof(float(separation), tuple(pairs))
