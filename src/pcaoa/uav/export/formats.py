@@ -60,7 +60,19 @@ FORMATS: dict[str, ExportFormat] = {}
 
 
 def register_format(fmt: ExportFormat) -> None:
-    """Add a format to :data:`FORMATS` (refuses a second format of the same name)."""
+    """Add a format to :data:`FORMATS` (refuses a second format of the same name).
+
+    Parameters
+    ----------
+    fmt : ExportFormat
+        The format; it is stored under ``fmt.name``, and from then on :func:`render`,
+        :func:`parse_formats` (and so ``--format`` / ``--export``) accept that name.
+
+    Raises
+    ------
+    ExportError
+        A format named ``fmt.name`` is already registered.
+    """
     if fmt.name in FORMATS:
         raise ExportError(f"an export format named {fmt.name!r} is already registered")
     FORMATS[fmt.name] = fmt

@@ -132,6 +132,17 @@ class Mission:
 def read_plan(path: str | Path) -> dict[str, Any]:
     """Read a ``plan.json`` written by ``pcaoa plan`` (or :meth:`Plan.to_dict`).
 
+    Parameters
+    ----------
+    path : str or Path
+        The ``plan.json`` file (UTF-8 JSON).
+
+    Returns
+    -------
+    dict
+        The plan document: a JSON object with at least a ``path`` key, as read (not
+        otherwise validated; :func:`build_mission` checks the rest).
+
     Raises
     ------
     ExportError
@@ -238,9 +249,34 @@ def preflight(scenario: Scenario, formats: Any = None, *, origin: Any = None, sp
     a ``spacing`` so small that even the straight line from start to goal (a lower bound of
     any path's length) would exceed the mission item limit.
 
+    Parameters
+    ----------
+    scenario : Scenario
+        The scenario that will be planned (its ``geo``, ``start`` and ``goal`` are read).
+    formats : str or list of str, optional
+        The export formats, as for :func:`~pcaoa.uav.export.formats.parse_formats`
+        (names, a comma-separated string, or ``"all"``); ``None`` skips the check.
+    origin : str or tuple of float, optional
+        ``(lat, lon, alt)`` or ``"LAT,LON,ALT"`` (degrees, degrees, metres AMSL) anchoring
+        an analytic scenario; required for one, refused for a georeferenced (DEM) scenario.
+    spacing : float, optional
+        Largest arc distance between waypoints (scenario units); must be positive and
+        large enough for the start-to-goal distance to fit in :data:`MAX_MISSION_ITEMS`.
+        ``None``: the export's default, not checked here.
+    altitude : str, default "amsl"
+        The altitude mode, one of :data:`ALTITUDE_MODES` (``"amsl"``, ``"relative"``,
+        ``"terrain"``).
+    end : str, default "rtl"
+        The item after the last waypoint, one of :data:`END_ITEMS` (``"rtl"``, ``"land"``,
+        ``"loiter"``, ``"none"``).
+    cruise_speed : float, optional
+        Speed to write into the mission (m/s); must be positive and finite. ``None``: the
+        export's default (the scenario vehicle's), not checked here.
+
     Raises
     ------
     ExportError
+        The first option refused, with the fix in the message.
     """
     if formats is not None:
         from .formats import parse_formats
