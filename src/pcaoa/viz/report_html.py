@@ -229,7 +229,28 @@ def _title_of(sec: Section, md: list[Path]) -> str:
 
 
 def write_report_html(folder: str | Path, out: str | Path | None = None) -> Path:
-    """Write ``report.html`` (default: inside ``folder``) and return its path."""
+    """Write ``report.html`` (default: inside ``folder``) and return its path.
+
+    Parameters
+    ----------
+    folder : str or Path
+        The ``--out`` folder of ``pcaoa reproduce`` or ``pcaoa bench``: its ``*.md``
+        reports, ``runs.sqlite`` and ``uav_runs.json`` make the page (see
+        :func:`report_page`).
+    out : str or Path, optional
+        The file to write (its parent folders are created); ``None`` writes
+        ``folder/report.html``. An existing file is overwritten.
+
+    Returns
+    -------
+    Path
+        The path written.
+
+    Raises
+    ------
+    ReportError
+        If ``folder`` does not exist or holds no report, ``runs.sqlite`` or ``uav_runs.json``.
+    """
     target = Path(out) if out is not None else Path(folder) / "report.html"
     text = report_page(folder)
     target.parent.mkdir(parents=True, exist_ok=True)
