@@ -12,7 +12,7 @@ from pcaoa.uav.planners.registry import PLANNER_MODULES, check_planner_params, p
 
 def test_builtin_planners_come_from_the_explicit_module_list():
     names = planner_names()
-    assert PLANNER_MODULES == ("aca", "reference", "ompl")
+    assert PLANNER_MODULES == ("aca", "reference", "ompl", "terrain_follow")
     assert {"aca", "reference", "ompl-rrtstar", "ompl-informed-rrtstar", "ompl-bitstar"} <= set(names)
     assert set(names) <= set(list_planners()) and "pcaoa" in list_planners()
 

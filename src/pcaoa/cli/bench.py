@@ -11,7 +11,18 @@ from pathlib import Path
 from typing import Any
 
 from ..experiments.runner import PROTOCOLS, TRANSFORMS
-from ._args import nonnegative_int, positive_int
+from ._args import (
+    add_algorithm,
+    add_evals,
+    add_iterations,
+    add_json,
+    add_out,
+    add_param,
+    add_quiet,
+    add_seed,
+    dask_address,
+    positive_int,
+)
 
 
 def _names(text: str) -> list[str]:
@@ -52,15 +63,17 @@ def add_parser(sub: Any) -> None:
     p.add_argument("--suite", choices=("classic", "bbob"), default="classic",
                    help="classic: the paper's F1-F23 (default); bbob: the 24 noiseless BBOB functions through "
                    "IOHexperimenter (pip install pcaoa[bbob]), fixed-target ECDF and ERT reports")
-    p.add_argument("--algorithms", type=_names, default=None,
-                   help="comma-separated registered names; NAME:authors picks the authors' variant "
-                   "(required for the classic suite; bbob default: every registered optimizer)")
-    p.add_argument("--variant", choices=("paper", "authors", "both"), default="paper",
-                   help="variant of every algorithm that has one (default paper)")
+    add_algorithm(p, None, many=True, type=_names, dest="algorithms",
+                  help="comma-separated registered names; NAME:authors picks the authors' variant "
+                  "(required for the classic suite; bbob default: every registered optimizer)")
+    p.add_argument("--variant", choices=("paper", "authors", "both"), default=None,
+                   help="variant of every algorithm that has one (default paper; the same as -p variant=...)")
+    add_param(p)
     p.add_argument("--functions", type=_functions, default=None,
                    help="e.g. F1,F5,F9 or F1-F13 (required for classic; bbob: F1-F24 are its f1-f24, default all)")
     p.add_argument("--dims", type=_dims, default=None,
-                   help="comma-separated dimensions (default 30; bbob: 2,5,10,20)")
+                   help="comma-separated dimensions of the scalable functions (default 30; bbob: 2,5,10,20); "
+                   "fixed-dimension functions (F14-F23) refuse other dimensions")
     p.add_argument("--instances", type=_dims, default=None,
                    help="bbob: comma-separated instances (default 1,2,3,4,5), one run each")
     p.add_argument("--evals-per-dim", type=positive_int, default=None,
@@ -69,18 +82,19 @@ def add_parser(sub: Any) -> None:
                    help=f"one or more of {', '.join(TRANSFORMS)} (default none)")
     p.add_argument("--protocol", choices=PROTOCOLS, default="paper",
                    help="paper: 500 iterations, FEs not matched; equal-fe: --evals FEs each (default paper)")
-    p.add_argument("--evals", type=positive_int, default=None, help="FE budget of equal-fe (default 10000·D)")
-    p.add_argument("--iterations", type=positive_int, default=None, help="iterations of the paper protocol (500)")
+    add_evals(p, "FE budget of equal-fe (default 10000·D)")
+    add_iterations(p, "iterations of the paper protocol (500)")
     p.add_argument("--runs", type=positive_int, default=None,
                    help="runs per cell (default 30; bbob: runs per instance, default 1)")
-    p.add_argument("--seed", type=nonnegative_int, default=0, help="master seed (default 0)")
+    add_seed(p, 0, "master seed")
     p.add_argument("--workers", type=positive_int, default=None, help="local worker processes (default: all cores)")
-    p.add_argument("--dask-scheduler", default=None, metavar="ADDR",
+    p.add_argument("--dask-scheduler", default=None, metavar="ADDR", type=dask_address,
                    help="send runs to a running Dask scheduler tcp://HOST:PORT (pip install pcaoa[distributed])")
     p.add_argument("--control", default=None, help="control algorithm of the Wilcoxon tests (default: the first)")
-    p.add_argument("--out", required=True, help="output folder")
+    add_out(p, None, "output folder (a re-run with the same folder resumes)", required=True)
     p.add_argument("--no-plots", action="store_true", help="skip the convergence plots")
-    p.add_argument("--quiet", action="store_true", help="no progress line")
+    add_json(p, "print the per-cell summary as JSON instead of the list of files")
+    add_quiet(p, "no progress line, no list of files")
     p.set_defaults(run=run)
 
 
@@ -98,7 +112,6 @@ def _run_bbob(args: argparse.Namespace) -> int:
     from ..experiments.bbob import BBOB_DIMS, BBOB_INSTANCES, DEFAULT_EVALS_PER_DIM, bbob_grid, bbob_problem
     from ..experiments.bbob_report import write_bbob_report
     from ..experiments.executors import run_experiment
-    from ..experiments.runner import parse_algorithms
     from ..experiments.store import ResultStore
     from ..registry import list_optimizers
 
@@ -110,7 +123,7 @@ def _run_bbob(args: argparse.Namespace) -> int:
         if not (name[:1] in "fF" and name[1:].isdigit() and 1 <= int(name[1:]) <= 24):
             raise ParameterError(f"--suite bbob functions are F1 ... F24, got {name!r}")
         fids.append(int(name[1:]))
-    specs = parse_algorithms(args.algorithms or list_optimizers(), args.variant)
+    specs = _specs(args, args.algorithms or list_optimizers())
     labels = [s.label for s in specs]
     if args.control is not None and args.control not in labels:
         raise ParameterError(f"--control {args.control!r} is not one of the algorithms run: {', '.join(labels)}")
@@ -149,6 +162,7 @@ def run(args: argparse.Namespace) -> int:
         raise ParameterError("the classic suite needs --algorithms NAME[,NAME...] and --functions F1[,F2...]")
     if args.instances is not None or args.evals_per_dim is not None:
         raise ParameterError("--instances and --evals-per-dim apply to --suite bbob only")
+    _check_dims(args.functions, args.dims)
     args.dims = args.dims or [30]
     args.runs = args.runs or 30
     from ..experiments.executors import run_experiment
@@ -161,25 +175,25 @@ def run(args: argparse.Namespace) -> int:
         write_summary_csv,
     )
     from ..experiments.reproduce import friedman_section
-    from ..experiments.runner import build_grid, parse_algorithms
+    from ..experiments.runner import build_grid
     from ..experiments.store import ResultStore
 
     for t in args.transform:
         if t not in TRANSFORMS:
             raise ParameterError(f"unknown transform {t!r}; use one of: {', '.join(TRANSFORMS)}")
-    specs = parse_algorithms(args.algorithms, args.variant)
+    specs = _specs(args, args.algorithms)
     grid = build_grid(specs, args.functions, args.dims, transforms=args.transform, runs=args.runs,
                       protocol=args.protocol, evals=args.evals, iterations=args.iterations, master=args.seed)
+    labels = [s.label for s in specs]
+    control = args.control or labels[0]
+    if control not in labels:
+        raise ParameterError(f"--control {control!r} is not one of the algorithms run: {', '.join(labels)}")
     out = Path(args.out)
     with ResultStore(out / "runs.sqlite") as store:
         run_experiment(grid, store, workers=args.workers, dask_scheduler=args.dask_scheduler, quiet=args.quiet,
                        label="bench")
         keys = {s.key for s in grid}
         rows = [r for r in store.rows() if r["run_key"] in keys]
-    labels = [s.label for s in specs]
-    control = args.control or labels[0]
-    if control not in labels:
-        raise ParameterError(f"--control {control!r} is not one of the algorithms run: {', '.join(labels)}")
     cells = summarize_rows(rows)
     written = [write_runs_csv(rows, out / "runs.csv"), write_summary_csv(cells, out / "summary.csv")]
     parts = ["# pcaoa bench", "", f"Command: `{_command()}`", "",
@@ -208,7 +222,56 @@ def run(args: argparse.Namespace) -> int:
     report = out / "report.md"
     report.write_text("\n".join(parts) + "\n", encoding="utf-8")
     written.append(report)
-    if not args.quiet:
+    if not args.no_plots:  # one interactive page of the whole folder (issue 16)
+        from .report import write_report_after
+
+        written += filter(None, [write_report_after(out, args.quiet)])
+    if args.json:
+        import dataclasses
+        import json
+
+        print(json.dumps({"files": [str(p) for p in written],
+                          "cells": [dataclasses.asdict(c) for c in cells.values()]}, default=str))
+    elif not args.quiet:
         for path in written:
             print(path)
     return 0
+
+
+def _specs(args: argparse.Namespace, names: list[str]) -> list[Any]:
+    """The algorithms with ``--variant`` / ``-p``, every parameter checked before any run."""
+    import dataclasses
+
+    from ..errors import ParameterError
+    from ..experiments.runner import parse_algorithms
+    from ..registry import get_optimizer
+
+    params = dict(args.param)
+    variant = params.pop("variant", None)
+    if variant is not None and args.variant is not None and variant != args.variant:
+        raise ParameterError(f"--variant {args.variant} and -p variant={variant} disagree; give one")
+    specs = parse_algorithms(names, str(variant or args.variant or "paper"))
+    if params:
+        specs = [dataclasses.replace(s, params=tuple(sorted(params.items()))) for s in specs]
+    for s in specs:
+        get_optimizer(s.name).validate_params(s.optimizer_params())
+    return specs
+
+
+def _check_dims(functions: list[str], dims: list[int] | None) -> None:
+    """Refuse an explicit ``--dims`` that a fixed-dimension function cannot run at (as ``optimize`` does)."""
+    from ..benchmarks import function_info
+    from ..errors import ParameterError, UnknownFunctionError
+
+    if dims is None:
+        return
+    for name in functions:
+        try:
+            info = function_info(name)
+        except UnknownFunctionError:
+            continue  # not a built-in benchmark function: build_grid judges it
+        if not info.get("scalable") and info.get("dim") not in dims:
+            raise ParameterError(
+                f"{name} is a fixed-dimension function (dim {info.get('dim')}), it cannot run at --dims "
+                f"{','.join(map(str, dims))}; drop --dims (fixed-dimension functions run at their own dimension) "
+                f"or bench {name} separately")

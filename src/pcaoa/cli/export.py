@@ -3,11 +3,13 @@
 from __future__ import annotations
 
 import argparse
+import json
 import sys
 from pathlib import Path
 from typing import Any
 
 from . import CliError
+from ._args import add_json, add_quiet
 
 
 def add_mission_options(p: argparse.ArgumentParser, *, prefix: str = "") -> None:
@@ -60,6 +62,8 @@ def add_parser(sub: Any) -> None:
     p.add_argument("--vehicle", default="quadrotor",
                    help=f"qgc-plan vehicleType: {', '.join(VEHICLE_TYPES)} (default quadrotor)")
     p.add_argument("--force", action="store_true", help="export even if the plan or a leg is not clear")
+    add_json(p, "print the export report (waypoints, clearances, files) as JSON")
+    add_quiet(p, "print nothing but errors (and --json)")
     p.set_defaults(run=run)
 
 
@@ -80,12 +84,15 @@ def summary(report: dict[str, Any]) -> str:
 
 
 def run(args: argparse.Namespace) -> int:
-    from ..uav.export import FORMATS, build_mission, parse_formats, read_plan, render
+    from ..uav.export import FIRMWARE, FORMATS, VEHICLE_TYPES, build_mission, parse_formats, read_plan, render
 
     plan_path = Path(args.plan)
-    formats = parse_formats(args.format)
+    formats = parse_formats(args.format)  # every option checked before the plan is read
     if args.out == "-" and len(formats) != 1:
         raise CliError("--out - (standard output) takes a single --format")
+    for flag, value, names in (("--firmware", args.firmware, FIRMWARE), ("--vehicle", args.vehicle, VEHICLE_TYPES)):
+        if value not in names:
+            raise CliError(f"{flag} {value!r} unknown: use one of {', '.join(names)}")
     plan = read_plan(plan_path)
     mission = build_mission(plan, force=args.force, base_dir=plan_path.parent, **mission_kwargs(args))
     opts = {"firmware": args.firmware, "vehicle": args.vehicle}
@@ -109,6 +116,10 @@ def run(args: argparse.Namespace) -> int:
         targets = [out / (plan_path.stem + FORMATS[f].extension) for f in formats]
     for (f, text), target in zip(texts, targets, strict=True):
         target.write_text(text, encoding="utf-8")
-        print(f"wrote {target} ({f})")
-    print(summary(rep))
+        if not (args.quiet or args.json):
+            print(f"wrote {target} ({f})")
+    if args.json:
+        print(json.dumps({"files": [str(t) for t in targets], "report": rep}, default=str))
+    elif not args.quiet:
+        print(summary(rep))
     return 0

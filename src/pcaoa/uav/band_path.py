@@ -1,0 +1,242 @@
+"""Terrain following inside the altitude band: the shortest altitude profile over a ground track (SPEC §9.8).
+
+For a fixed ground track ``(x(s), y(s))`` the altitude profile must stay between the
+floor ``T + clearance`` and the ceiling ``min(T + agl_max, alt_max)``. The shortest
+such profile is the *taut string* through that tube: the string pulled tight between
+the start and the goal heights, which bends only where it touches the floor (from
+above) or the ceiling (from below). :func:`taut_string` computes it on samples with
+the funnel method: from the last bend, keep the steepest slope to the floor samples and
+the flattest slope to the ceiling samples; when the two cross, the string bends at the
+sample that set the one crossed.
+
+:func:`band_path` follows the straight ground track from start to goal inside a band
+shrunk by ``margin`` on both sides (room for the B-spline smoothing and for the
+proof between certification samples), and the ``terrain-follow`` planner
+(:mod:`pcaoa.uav.planners.terrain_follow`) returns its points, every ``spacing``, as the
+control points of the path; ``corridor`` re-profiles its corridors with :func:`band_profile`. It is a
+constructive feasible path for band scenarios (and the band-respecting upper bound of
+the reference), not an optimiser: it does not move the ground track.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from ..errors import ParameterError
+
+if TYPE_CHECKING:
+    from .planners.registry import PlannerOutput
+    from .scenario import Scenario
+
+__all__ = ["taut_string", "band_tube", "band_profile", "band_path", "band_control_points", "without_band",
+           "terrain_follow", "band_ub", "has_band", "ignored_limits"]
+
+
+def taut_string(s: NDArray[np.float64], lower: NDArray[np.float64], upper: NDArray[np.float64],
+                z0: float, z1: float) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """The shortest polyline from ``(s[0], z0)`` to ``(s[-1], z1)`` with ``lower <= z <= upper`` at every sample.
+
+    Parameters
+    ----------
+    s
+        Increasing abscissae ``(n,)``.
+    lower, upper
+        The tube at ``s`` (``lower <= upper``; ``z0``, ``z1`` inside at the ends).
+
+    Returns
+    -------
+    s_bend, z_bend
+        The string's vertices (start, bends, end).
+    """
+    n = s.size
+    bs, bz = [float(s[0])], [float(z0)]
+    i = 0
+    while True:
+        ps, pz = bs[-1], bz[-1]
+        lo, lo_k, hi, hi_k = -math.inf, -1, math.inf, -1
+        bend = None
+        for k in range(i + 1, n):
+            ds = s[k] - ps
+            if k == n - 1:
+                end = (z1 - pz) / ds
+                if end < lo:
+                    bend = (lo_k, float(lower[lo_k]))
+                elif end > hi:
+                    bend = (hi_k, float(upper[hi_k]))
+                break
+            a, b = (lower[k] - pz) / ds, (upper[k] - pz) / ds
+            if a > hi:  # the floor rises above every line under the ceiling so far: bend under the ceiling
+                bend = (hi_k, float(upper[hi_k]))
+                break
+            if b < lo:  # the ceiling drops below every line over the floor so far: bend over the floor
+                bend = (lo_k, float(lower[lo_k]))
+                break
+            if a > lo:
+                lo, lo_k = a, k
+            if b < hi:
+                hi, hi_k = b, k
+        if bend is None:
+            bs.append(float(s[-1]))
+            bz.append(float(z1))
+            return np.array(bs), np.array(bz)
+        i = bend[0]
+        bs.append(float(s[i]))
+        bz.append(bend[1])
+
+
+def band_tube(scenario: Scenario, xy: NDArray[np.float64], margin: float) -> tuple[NDArray, NDArray]:
+    """Floor and ceiling of the band (shrunk by ``margin``, kept inside the box) at ground points ``(m, 2)``."""
+    ground = np.asarray(scenario.terrain.height(xy[:, 0], xy[:, 1]), dtype=float)
+    zlo, zhi = (float(v) for v in np.asarray(scenario.bounds, dtype=float)[2])
+    lower = np.maximum(ground + scenario.clearance + margin, zlo)
+    upper = np.full_like(ground, zhi)
+    if getattr(scenario, "agl_max", None) is not None:
+        upper = np.minimum(upper, ground + float(scenario.agl_max) - margin)
+    if getattr(scenario, "alt_max", None) is not None:
+        upper = np.minimum(upper, float(scenario.alt_max) - margin)
+    return lower, upper
+
+
+def band_profile(scenario: Scenario, track: NDArray[np.float64], *, margin: float | None = None,
+                 step: float | None = None) -> NDArray[np.float64]:
+    """The taut string in the band over a ground track from start to goal, ``(m, 3)``.
+
+    Parameters
+    ----------
+    track
+        Ground track ``(k, 2)`` (or ``(k, 3)``: the heights are ignored) from the start's
+        ``(x, y)`` to the goal's; the heights at its ends are the start's and the goal's.
+    margin
+        Distance kept from the floor and the ceiling (default: a fifth of the band's
+        width ``agl_max - clearance``, at most 20).
+    step
+        Sample spacing of the tube along the track (default: a third of the terrain grid
+        spacing for a DEM, else 0.5); the track's vertices are always samples.
+
+    Raises
+    ------
+    ParameterError
+        The shrunk band is empty somewhere on the track (raise ``agl_max``/``alt_max``,
+        lower the margin).
+    """
+    from .constraints import resample
+
+    start, goal = np.asarray(scenario.start, dtype=float), np.asarray(scenario.goal, dtype=float)
+    agl_max = getattr(scenario, "agl_max", None)
+    width = (float(agl_max) - scenario.clearance) if agl_max is not None else math.inf
+    margin = min(0.2 * width, 20.0) if margin is None else float(margin)
+    dx = getattr(scenario.terrain, "dx", None)
+    step = (float(dx) / 3.0 if dx else 0.5) if step is None else float(step)
+    tr = np.asarray(track, dtype=float)[:, :2]
+    if tr.shape[0] < 2 or not np.linalg.norm(np.diff(tr, axis=0), axis=1).sum() > 0:
+        raise ParameterError("a ground track needs at least two distinct points")
+    xy = resample(np.column_stack([tr, np.zeros(tr.shape[0])]), step)[:, :2]
+    sarc = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(xy, axis=0), axis=1))])
+    lower, upper = band_tube(scenario, xy, margin)
+    lower[0], upper[0] = min(lower[0], start[2]), max(upper[0], start[2])
+    lower[-1], upper[-1] = min(lower[-1], goal[2]), max(upper[-1], goal[2])
+    if np.any(lower > upper):
+        k = int(np.argmax(lower - upper))
+        raise ParameterError(f"the band shrunk by {margin:g} is empty at ({xy[k, 0]:.1f}, {xy[k, 1]:.1f}) on the "
+                             "ground track; widen the band or lower the margin")
+    sb, zb = taut_string(sarc, lower, upper, float(start[2]), float(goal[2]))
+    at = np.union1d(sb, _vertex_arcs(tr))  # the string's bends (track samples) and the track's corners
+    out = np.column_stack([np.interp(at, sarc, xy[:, 0]), np.interp(at, sarc, xy[:, 1]), np.interp(at, sb, zb)])
+    out[0], out[-1] = start, goal
+    return out
+
+
+def _vertex_arcs(track: NDArray[np.float64]) -> NDArray[np.float64]:
+    return np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(track, axis=0), axis=1))])
+
+
+def band_path(scenario: Scenario, *, margin: float | None = None, step: float | None = None) -> NDArray[np.float64]:
+    """:func:`band_profile` over the straight ground track from start to goal."""
+    ends = np.asarray([scenario.start, scenario.goal], dtype=float)
+    return band_profile(scenario, ends, margin=margin, step=step)
+
+
+def band_control_points(scenario: Scenario, poly: NDArray[np.float64], spacing: float | None = None
+                        ) -> NDArray[np.float64]:
+    """Interior control points along a polyline every ``spacing`` (default: the DEM grid spacing, else 1)."""
+    from .constraints import resample
+
+    dx = getattr(scenario.terrain, "dx", None)
+    h = (float(dx) if dx else 1.0) if spacing is None else float(spacing)
+    if not h > 0:
+        raise ParameterError(f"spacing must be > 0, got {spacing!r}")
+    dense = resample(np.asarray(poly, dtype=float), h / 8.0)
+    seg = np.linalg.norm(np.diff(dense, axis=0), axis=1)
+    arc = np.concatenate([[0.0], np.cumsum(seg)])
+    m = max(1, math.ceil(arc[-1] / h) - 1)
+    at = np.linspace(0.0, arc[-1], m + 2)[1:-1]
+    return np.column_stack([np.interp(at, arc, dense[:, j]) for j in range(3)])
+
+
+def without_band(scenario: Scenario) -> Scenario:
+    """The scenario without its altitude band (a corridor search that only needs the floor)."""
+    import dataclasses
+
+    return dataclasses.replace(scenario, agl_max=None, alt_max=None)
+
+
+def terrain_follow(scenario: Scenario, *, n_control: int = 5, rng: Any = None, max_iter: int | None = None,
+                   time_limit: float | None = None, spacing: float | None = None, margin: float | None = None
+                   ) -> PlannerOutput:
+    """Planner ``terrain-follow``: :func:`band_path`, resampled every ``spacing`` as control points.
+
+    ``spacing`` defaults to the terrain grid spacing (DEM) or 1 length unit;
+    ``n_control``, ``rng``, ``max_iter`` and ``time_limit`` are not used (the result is
+    deterministic). The returned control points are the string's points at that
+    spacing, so the number of control points adapts to the track's length.
+    """
+    from .planners.registry import PlannerOutput
+
+    poly = band_path(scenario, margin=margin)
+    ctrl = band_control_points(scenario, poly, spacing)
+    return PlannerOutput(control_points=ctrl, path=poly, nfev=0,
+                         params={"spacing": spacing, "margin": margin, "bends": int(poly.shape[0] - 2)})
+
+
+# ------------------------------------------------------------------ the reference's upper bound with a band
+
+
+def has_band(scenario: Any) -> bool:
+    """Whether the scenario sets ``agl_max`` or ``alt_max``."""
+    return getattr(scenario, "agl_max", None) is not None or getattr(scenario, "alt_max", None) is not None
+
+
+def band_ub(scenario: Any, path: NDArray[np.float64]) -> NDArray[np.float64]:
+    """The reference's ``ub`` path re-profiled inside the band: the taut string over its ground track.
+
+    The reference's path (SPEC §9.5) flies the upper convex hull of the terrain profile,
+    which ignores a ceiling; with a band the shortest profile over the same ground track is
+    the taut string in the band, kept ``10 %`` of the band's width (at most 10) off its
+    floor and ceiling so that the Lipschitz certificate between samples holds. ``lb1``
+    needs no change: it minimises over a superset of the band-feasible points of each
+    plane, so it stays a valid (if looser) lower bound.
+    """
+    agl_max = getattr(scenario, "agl_max", None)
+    width = (float(agl_max) - scenario.clearance) if agl_max is not None else 100.0
+    return band_profile(scenario, np.asarray(path, dtype=float), margin=min(0.1 * width, 10.0))
+
+
+def ignored_limits(scenario: Any) -> list[str]:
+    """The flight limits a scenario sets that the reference's ``ub`` does not enforce (turn angle, turn radius).
+
+    Climb and descent limits are not ignored: over a fixed ground track the taut string
+    (with no ceiling: the upper convex hull of the floor) minimises every convex function
+    of the slope at once, so its steepest climb and descent are the smallest any path over
+    that track can have; the reference's certificate checks them and ``ub`` is infinite
+    when they are broken.
+    """
+    out = []
+    if getattr(getattr(scenario, "limits", None), "max_turn_deg", None) is not None:
+        out.append("max_turn_deg")
+    if getattr(getattr(scenario, "vehicle", None), "min_turn_radius", None) is not None:
+        out.append("min_turn_radius")
+    return out
