@@ -35,3 +35,15 @@ def test_library_refuses_huge_n_control() -> None:
 
     with pytest.raises(ParameterError, match="at most"):
         UAVProblem("paper", n_control=10_000)
+
+
+def test_summary_says_proven_not_dense_check(tmp_path: Path) -> None:
+    # QA: the summary said "feasible True (dense check at spacing 0.05)" although feasible now means
+    # proven over the whole curve (SPEC 9.7); an infeasible plan printed no reason
+    p = _run(["plan", "-a", "pcaoa", "-n", "3", "-c", "2", "-o", "out", "--no-plots"], tmp_path, timeout=120)
+    assert p.returncode == 0, p.stderr
+    line = next(x for x in p.stdout.splitlines() if x.strip().startswith("feasible"))
+    assert "dense check" not in line
+    assert ("proven: clearance >=" in line) if "True" in line else ("proof:" in line)
+    if "False" in line:
+        assert "reason" in p.stdout

@@ -138,9 +138,13 @@ def run(args: argparse.Namespace) -> int:
     elif not args.quiet:
         print(f"{result.algorithm} on scenario {scenario.name!r} (seed {args.seed})")
         print(f"  length         {result.length:.3f}   (straight line {float(_dist(scenario)):.3f})")
-        print(f"  feasible       {result.feasible}   (dense check at spacing {result.certification.spacing:g})")
-        if result.extra.get("reason"):
-            print(f"  reason         {result.extra['reason']}")
+        cert = result.certification
+        how = (f"proven: clearance >= {cert.clearance_lower_bound:.3f} along the whole curve"
+               if cert.proven and cert.clearance_lower_bound is not None else f"proof: {cert.status}")
+        print(f"  feasible       {result.feasible}   ({how})")
+        reason = result.extra.get("reason") or (None if result.feasible else cert.reason)
+        if reason:
+            print(f"  reason         {reason}")
         print(f"  min clearance  {result.min_clearance:.3f}   (required {scenario.clearance:g})")
         print(f"  FEs            {result.nfev}")
         print(f"  time           {result.time_s:.2f} s")
