@@ -93,6 +93,11 @@ class Evaluator:
                 )
             vals = np.where(np.isnan(vals), np.inf, vals)
             i = int(vals.argmin())
+        if vals[i] == -np.inf:  # argmin finds a -inf if there is one
+            raise ObjectiveError(
+                f"{self.problem.name}: the objective returned -inf for candidate {X[i].tolist()!r}; a minimum "
+                "cannot be -inf: the objective is unbounded below or overflowed there"
+            )
         if k == n:
             y = vals.copy()  # never hand an objective's own buffer to an optimizer
         else:  # the budget cut this batch: the rows not evaluated are +inf

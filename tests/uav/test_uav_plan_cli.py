@@ -67,11 +67,13 @@ def test_cli_plan_without_arguments(tmp_path, monkeypatch, capsys):
     out = tmp_path / "pcaoa-out"
     names = ["plan.json", "plan.png", "topview.png", "profile.png", "convergence.png"]
     assert sorted(f.name for f in out.iterdir()) == sorted([*names, "plan.html"])
+    assert 1_000_000 < (out / "plan.html").stat().st_size < 10_000_000  # plotly inlined, decimated terrain
     for n in names[1:]:
         assert (out / n).stat().st_size > 5000
         assert png_size(out / n) == (800, 600)
     doc = json.loads((out / "plan.json").read_text())
-    assert doc["scenario"] == "paper" and doc["algorithm"] == "pcaoa" and doc["seed"] == 1
+    assert doc["scenario"] == "paper" and doc["algorithm"] == "corridor" and doc["seed"] == 1  # issue 12
+    assert doc["feasible"] and doc["certification"]["proven"]
     text = capsys.readouterr().out
     assert "length" in text and "feasible" in text and "plan.json" in text
 

@@ -22,6 +22,7 @@ from numpy.typing import NDArray
 from ..errors import ParameterError
 from .constraints import TERMS, path_terms, turn_term
 from .spline import SplineKind, grid_basis, sub_counts
+from .vehicle import climb_limits
 
 if TYPE_CHECKING:
     from .scenario import Scenario
@@ -57,13 +58,17 @@ def _groups(counts: NDArray[np.int64], min_group: int = 16, ratio: float = 1.3,
 
 
 def default_weights(scenario: Scenario) -> dict[str, float]:
-    """Term weights: terrain and box always 1; threat / climb / turn 1 only if the scenario has them."""
+    """Term weights: terrain and box always 1; threat / climb / turn / band / radius 1 only if the scenario has them."""
+    veh = getattr(scenario, "vehicle", None)
     return {
         "terrain": 1.0,
         "box": 1.0,
         "threat": 1.0 if scenario.threats else 0.0,
-        "climb": 1.0 if scenario.limits.max_climb_deg is not None else 0.0,
+        "climb": 1.0 if any(v is not None for v in climb_limits(scenario)) else 0.0,
         "turn": 1.0 if scenario.limits.max_turn_deg is not None else 0.0,
+        "band": 1.0 if getattr(scenario, "agl_max", None) is not None or getattr(scenario, "alt_max", None) is not None
+        else 0.0,
+        "radius": 1.0 if getattr(veh, "min_turn_radius", None) is not None else 0.0,
     }
 
 
@@ -75,6 +80,13 @@ def default_margin(scenario: Scenario, ds: float) -> float:
     is estimated as the base model's curvature bound plus that of the sharpest single
     peak (``2 |H| / min(sx, sy)²``), i.e. assuming peaks do not stack. This is a
     heuristic; the dense certification is what decides feasibility.
+
+    The margin never exceeds the terrain's total relief (the base model's oscillation
+    ``2 (|a| + 1 + |c| + |e| + |g|)`` plus the peaks' summed ``|H|``): no dip between
+    two samples can be deeper than that. This cap, and the computation in floating
+    point without division by a vanishing width, keep the margin finite for absurd
+    peak widths (``1e-200``) instead of raising ``ZeroDivisionError`` or turning the
+    cost into NaN.
     """
     t = scenario.terrain
     base = getattr(t, "base", None)
@@ -83,9 +95,16 @@ def default_margin(scenario: Scenario, ds: float) -> float:
         L = float(getattr(t, "slope_bound", 1.0))
         return min(0.5, 0.05 * L * ds)
     a, c, d, e, f, g = (abs(base[k]) for k in ("a", "c", "d", "e", "f", "g"))
-    kappa = a + 1.0 + g + c * d * d + e * f * f + max([2 * abs(p.height) / min(p.sx, p.sy) ** 2 for p in peaks],
-                                                       default=0.0)
-    return float(kappa * ds * ds / 8.0)
+    relief = 2.0 * (a + 1.0 + c + e + g) + sum(abs(p.height) for p in peaks)
+    with np.errstate(divide="ignore", over="ignore", invalid="ignore"):
+        widths = np.array([min(p.sx, p.sy) for p in peaks], dtype=float)
+        heights = np.array([abs(p.height) for p in peaks], dtype=float)
+        sharp = np.where(heights > 0, 2.0 * heights / np.square(widths), 0.0)
+        kappa = a + 1.0 + g + c * d * d + e * f * f + float(np.max(sharp, initial=0.0))
+        margin = kappa * ds * ds / 8.0
+    if not np.isfinite(margin) or margin > relief:
+        return float(relief)
+    return float(margin)
 
 
 @dataclass

@@ -7,10 +7,12 @@ Stages (each one's time and length are recorded in the plan's ``params["stages"]
 2. **fit**: each corridor fitted by the B-spline with as many control points as it needs to
    stay within ``fit_tol`` (:func:`~.fit.fit_adaptive`), then lifted to clear the terrain
    (:func:`~.fit.lift_control_points`);
-3. **polish**: the best fitted corridors' control points polished by the optimizer
-   ``refine`` in a trust region (:func:`~.polish.polish`), and lifted again;
-4. **proof**: every candidate is checked (:func:`prove`); the shortest one that passes is
-   returned; one that fails is lifted by twice the margin and checked again.
+3. **polish** (off by default, ``-p refine=NAME``): the best fitted corridor's control points
+   polished by the optimizer ``refine`` in a trust region (:func:`~.polish.polish`), and
+   lifted again;
+4. **proof**: the candidates are proven shortest first (:func:`prove`, the plan's own proof of
+   SPEC §9.7) and the first that passes is returned; one that fails is lifted by twice the
+   margin and proven again.
 
 When the lattice finds no route, the cut lower bound ``lb1`` of SPEC §9.5 decides: ``lb1 =
 inf`` proves that no feasible path exists, and the plan says so (``params["reason"]``).
@@ -26,21 +28,23 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ...errors import ParameterError
-from ..constraints import certify
+from ..band_path import band_control_points, band_profile, has_band, without_band
+from ..lift import prove_curve
 from ..problem import scale_of
 from ..spline import smooth
-from ..validity import validity_of
 from .band import polyline_length
 from .fit import fit_adaptive, lift_control_points
 from .polish import check_refine, polish
-from .search import find_corridors
+from .search import Corridor, find_corridors
 
 __all__ = ["corridor_planner", "prove", "auto_control_points", "DEFAULT_REFINE", "CORRIDOR_PARAMS"]
 
 FloatArray = NDArray[np.float64]
 
-#: the default polish optimizer (chosen by measurement, BENCHMARKS.md; core install: numpy + scipy)
-DEFAULT_REFINE = "de"
+#: the default polish optimizer: none. Measured (issue 12 report, BENCHMARKS.md): ``de``, ``pcaoa`` and
+#: ``cmaes`` at 800 evaluations left the median gap of the presets and 8 generated scenarios unchanged
+#: (0.225 %) and cost 0.5-15 s per plan; ``-p refine=NAME`` turns the polish on
+DEFAULT_REFINE = "none"
 
 #: the corridor planner's parameters and their defaults (``-p KEY=VALUE``)
 CORRIDOR_PARAMS: dict[str, Any] = {
@@ -59,33 +63,26 @@ CORRIDOR_PARAMS: dict[str, Any] = {
 
 
 def prove(scenario: Any, ctrl: FloatArray, *, spacing: float, ds: float) -> tuple[bool, float, dict[str, Any]]:
-    """Check a control net as the plan will: the curve and its ``ds`` polyline, densely and continuously.
+    """Prove a control net as the plan will: the curve itself and its ``ds`` polyline (SPEC §9.7).
 
-    The curve sampled at ``spacing`` and the polyline of its samples at ``ds`` are both
-    certified (:func:`pcaoa.uav.constraints.certify`), and every segment of the dense curve
-    polyline passes the continuous-safe segment test
-    (:func:`pcaoa.uav.validity.Validity.segments_ok`, local slope bounds).
+    Uses :func:`pcaoa.uav.lift.prove_curve` (the proof of :func:`pcaoa.uav.constraints.certify`).
 
     Returns
     -------
     ok : bool
+        Both proven (and within the flight limits).
     length : float
-        Length of the dense curve (Eq. 3).
+        Length of the curve sampled at ``spacing`` (Eq. 3).
     info : dict
-        ``min_clearance`` and ``continuous`` (the segment test's verdict).
+        ``min_clearance`` (sampled), ``clearance_lower_bound`` (proven, of ``z - T``) and ``reason``.
     """
-    S, G = scenario.start, scenario.goal
-    curve = smooth(ctrl, S, G, ds=spacing)
-    poly = smooth(ctrl, S, G, ds=ds)
-    c1 = certify(scenario, curve, spacing, control_points=ctrl)
-    c2 = certify(scenario, poly, spacing, control_points=ctrl)
-    length = polyline_length(curve)
-    ok = bool(c1.feasible and c2.feasible)
-    cont = False
-    if ok:
-        cont = bool(np.all(validity_of(scenario).segments_ok(curve[:-1], curve[1:])))
-        ok = cont
-    return ok, length, {"min_clearance": float(min(c1.min_clearance, c2.min_clearance)), "continuous": cont}
+    cert, poly, _ = prove_curve(scenario, ctrl, kind="bspline", ds=ds, spacing=spacing)
+    length = polyline_length(smooth(ctrl, scenario.start, scenario.goal, ds=spacing))
+    ok = bool(cert.feasible and poly.feasible)
+    lbs = [c.clearance_lower_bound for c in (cert, poly) if c.clearance_lower_bound is not None]
+    return ok, length, {"min_clearance": float(min(cert.min_clearance, poly.min_clearance)),
+                        "clearance_lower_bound": float(min(lbs)) if lbs else None,
+                        "reason": cert.reason or poly.reason}
 
 
 def _options(params: dict[str, Any]) -> dict[str, Any]:
@@ -156,10 +153,13 @@ def corridor_planner(scenario: Any, *, n_control: int | str | None = None, rng: 
     spacing, ds = 0.05 * scale, 0.5 * scale
     margin = float(p["margin"]) * scale
     stages: dict[str, Any] = {}
-    corridors, ginfo = find_corridors(scenario, scale=scale, n_routes=int(p["routes"]),
-                                      max_corridors=int(p["corridors"]), margin=margin,
+    banded = has_band(scenario)  # SPEC 9.8: search the floor only, then re-profile the tracks inside the band
+    corridors, ginfo = find_corridors(without_band(scenario) if banded else scenario, scale=scale,
+                                      n_routes=int(p["routes"]), max_corridors=int(p["corridors"]), margin=margin,
                                       threat_margin=margin + 1.5 * float(p["fit_tol"]) * scale,
                                       normal_margin=float(p["normal_margin"]) * float(p["fit_tol"]) * scale)
+    if banded:
+        corridors = band_corridors(scenario, corridors)
     stages["global"] = {"time_s": time.perf_counter() - t0, **ginfo,
                         "lengths": [c.length for c in corridors]}
     out_params: dict[str, Any] = {k: v for k, v in p.items()}
@@ -189,10 +189,12 @@ def corridor_planner(scenario: Any, *, n_control: int | str | None = None, rng: 
     # ---- polish the best ones
     t2 = time.perf_counter()
     cands: list[tuple[str, FloatArray, int]] = [(f"fit{f[2]}", f[1], f[2]) for f in fitted]
+    if banded:  # the band's taut strings with a control point per terrain cell, beside the fits
+        cands += [(f"band{k}", band_control_points(scenario, c.path), k) for k, c in enumerate(corridors)]
     nfev = 0
     pol: list[dict[str, Any]] = []
     if p["refine"] != "none":
-        for length, ctrl, k, _ in fitted[:int(p["refine_corridors"])]:
+        for _length, ctrl, k, _ in fitted[:int(p["refine_corridors"])]:
             best, pinfo = polish(scenario, ctrl, refine=p["refine"], radius=float(p["refine_radius"]) * scale,
                                  ds=0.25 * scale, margin=margin, max_evals=int(p["refine_evals"]),
                                  time_limit=time_limit, rng=rng, params=p["refine_params"], max_iter=max_iter)
@@ -208,7 +210,11 @@ def corridor_planner(scenario: Any, *, n_control: int | str | None = None, rng: 
     t3 = time.perf_counter()
     checked: list[dict[str, Any]] = []
     best_out: tuple[float, FloatArray, str, int] | None = None
-    for label, ctrl, k in cands:
+    order = sorted(cands, key=lambda c: polyline_length(smooth(c[1], scenario.start, scenario.goal, ds=spacing)))
+    for label, ctrl, k in order:  # shortest first: stop once the rest cannot beat a proven one
+        if best_out is not None and polyline_length(
+                smooth(ctrl, scenario.start, scenario.goal, ds=spacing)) >= best_out[0]:
+            break
         c = ctrl
         for attempt in range(4):
             ok, length, cinfo = prove(scenario, c, spacing=spacing, ds=ds)
@@ -224,7 +230,8 @@ def corridor_planner(scenario: Any, *, n_control: int | str | None = None, rng: 
     stages["proof"] = {"time_s": time.perf_counter() - t3, "checked": checked}
     if best_out is None:
         ctrl = cands[0][1] if cands else fit_adaptive(scenario, corridors[0].path, tol=1.0, n_control=fixed_n)[0]
-        out_params.update(stages=stages, reason="no candidate passed the proof", time_s=time.perf_counter() - t0)
+        out_params.update(stages=stages, warning="no candidate passed the proof (plan() lifts and proves it again)",
+                          time_s=time.perf_counter() - t0)
         return PlannerOutput(control_points=ctrl, path=corridors[0].path, nfev=nfev, params=out_params)
     length, ctrl, label, k = best_out
     out_params.update(stages=stages, chosen=label, length=length, n_control_used=int(ctrl.shape[0]),
@@ -243,3 +250,22 @@ def auto_control_points(scenario: Any, *, max_control: int = 40) -> int:
     _, info = fit_adaptive(scenario, corridors[0].path, tol=float(CORRIDOR_PARAMS["fit_tol"]) * scale,
                            max_control=max_control)
     return int(info["n_control"])
+
+
+def band_corridors(scenario: Any, corridors: list[Corridor]) -> list[Corridor]:
+    """Corridors (found without the band) re-profiled inside the band, plus the straight track's (SPEC 9.8)."""
+    out = []
+    tracks = [(c.path, c) for c in corridors]
+    ends = np.asarray([scenario.start, scenario.goal], dtype=float)
+    tracks.append((ends, None))
+    for k, (track, c) in enumerate(tracks):
+        try:
+            poly = band_profile(scenario, track)
+        except ParameterError:  # the band is empty somewhere on this ground track
+            continue
+        length = polyline_length(poly)
+        out.append(Corridor(path=poly, lattice_length=c.lattice_length if c else length,
+                            shortcut_length=c.shortcut_length if c else length, length=length,
+                            route=c.route if c else k, info={"band": True, **(c.info if c else {})}))
+    out.sort(key=lambda c: c.length)
+    return out
