@@ -14,6 +14,8 @@ from numpy.typing import NDArray
 
 from ...errors import PcaoaError
 from ..geo import Georef, enu_georef, parse_origin
+from ..validity import validity_of
+from ..vehicle import climb_limits
 
 if TYPE_CHECKING:
     from ..planner import Plan
@@ -76,7 +78,7 @@ class Mission:
         The terrain is analytic (placed at an ``origin``), not real ground.
     report
         ``waypoints``, ``inserted``, ``min_leg_clearance``, ``min_leg_margin``,
-        ``check_spacing``, ``lipschitz_certified``, ``spacing``, ``length``, ...
+        ``check_spacing``, ``legs_proven``, ``spacing``, ``length``, ...
     """
 
     local: NDArray[np.float64]
@@ -263,45 +265,6 @@ def _band(scenario: Any) -> tuple[float | None, float | None]:
     return getattr(scenario, "agl_max", None), getattr(scenario, "alt_max", None)
 
 
-def _margins(scenario: Any, pts: NDArray[np.float64]) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
-    """Margin of points (>= 0: clear of terrain + clearance, threats and the altitude band) and height above ground."""
-    ground = np.asarray(scenario.terrain.height(pts[:, 0], pts[:, 1]), dtype=float)
-    above = pts[:, 2] - ground
-    g = above - float(scenario.clearance)
-    for t in getattr(scenario, "threats", ()) or ():
-        d = np.hypot(pts[:, 0] - t.x, pts[:, 1] - t.y) - t.radius
-        g = np.minimum(g, np.maximum(d, pts[:, 2] - t.top))
-    agl_max, alt_max = _band(scenario)
-    if agl_max is not None:
-        g = np.minimum(g, float(agl_max) - above)
-    if alt_max is not None:
-        g = np.minimum(g, float(alt_max) - pts[:, 2])
-    return g, above
-
-
-def _leg_min_margins(scenario: Any, wp: NDArray[np.float64], h: float
-                     ) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]:
-    """Smallest margin on each straight leg (sampled at <= h, end points included), its clearance and largest AGL."""
-    seg = np.linalg.norm(np.diff(wp, axis=0), axis=1)
-    k = np.maximum(np.ceil(seg / h).astype(np.int64), 1)
-    idx = np.repeat(np.arange(seg.size), k + 1)
-    start = np.repeat(np.cumsum(k + 1) - (k + 1), k + 1)
-    frac = (np.arange(idx.size) - start) / np.repeat(k, k + 1)
-    pts = wp[idx] + frac[:, None] * (wp[idx + 1] - wp[idx])
-    g, above = _margins(scenario, pts)
-    offs = np.cumsum(k + 1) - (k + 1)
-    return np.minimum.reduceat(g, offs), np.minimum.reduceat(above, offs), np.maximum.reduceat(above, offs)
-
-
-def _climb_limits(scenario: Any) -> tuple[float | None, float | None]:
-    """Steepest climb and descent angle (degrees) from ``limits`` and ``vehicle`` (the stricter of both)."""
-    lim = getattr(getattr(scenario, "limits", None), "max_climb_deg", None)
-    veh = getattr(scenario, "vehicle", None)
-    up = [v for v in (lim, getattr(veh, "max_climb_deg", None)) if v is not None]
-    down = [v for v in (lim, getattr(veh, "max_descent_deg", None)) if v is not None]
-    return (min(up) if up else None), (min(down) if down else None)
-
-
 def _leg_angles(poly: NDArray[np.float64]) -> NDArray[np.float64]:
     """Climb angle of each leg in degrees (positive up)."""
     d = np.diff(poly, axis=0)
@@ -316,22 +279,40 @@ def _turns(poly: NDArray[np.float64]) -> NDArray[np.float64]:
     return np.degrees(np.abs(np.arctan2(cross, np.einsum("kc,kc->k", a, b))))
 
 
+def _fillet_room(poly: NDArray[np.float64], radius: float) -> NDArray[np.float64]:
+    """At each interior vertex: half the shorter adjacent leg (horizontal) minus the
+    tangent length ``R tan(θ/2)`` a turn of radius ``R`` through heading change ``θ`` needs (>= 0: it fits)."""
+    if poly.shape[0] < 3:
+        return np.zeros(0)
+    theta = np.radians(_turns(poly))  # vertices 1..m-2 (the take-off point has no heading before it)
+    h = np.hypot(*np.diff(poly[:, :2], axis=0).T)
+    half = 0.5 * np.minimum(h[:-1], h[1:])
+    return np.asarray(half - radius * np.tan(np.minimum(theta, np.radians(179.0)) / 2.0), dtype=float)
+
+
 def _bad_legs(scenario: Any, poly: NDArray[np.float64], h: float) -> tuple[set[int], dict[str, Any]]:
     """Legs that are not clear, too steep, or end in a turn sharper than the limit, and the worst values."""
-    leg_g, leg_clear, leg_top = _leg_min_margins(scenario, poly, h)
+    legs = validity_of(scenario).leg_margins(poly, h)  # sampled and proven, per leg (SPEC 9.7)
+    leg_g = np.minimum(legs.sampled, legs.proven)
     bad = set(np.flatnonzero(leg_g < -_TOL).tolist())
     ang = _leg_angles(poly)
-    up, down = _climb_limits(scenario)
+    up, down = climb_limits(scenario)
     if up is not None:
         bad |= set(np.flatnonzero(ang > up + 1e-9).tolist())
     if down is not None:
         bad |= set(np.flatnonzero(-ang > down + 1e-9).tolist())
-    turn = _turns(poly)[1:] if poly.shape[0] > 2 else np.zeros(0)  # no heading before the take-off point
+    turn = _turns(poly) if poly.shape[0] > 2 else np.zeros(0)  # vertices 1..m-2
     max_turn = getattr(getattr(scenario, "limits", None), "max_turn_deg", None)
     if max_turn is not None:
-        for v in np.flatnonzero(turn > max_turn + 1e-9) + 2:  # vertex index in poly
+        for v in np.flatnonzero(turn > max_turn + 1e-9) + 1:  # vertex index in poly
             bad |= {int(v) - 1, int(v)}
-    worst = {"leg_g": leg_g, "min_leg_clearance": float(np.min(leg_clear)), "max_leg_agl": float(np.max(leg_top)),
+    radius = getattr(getattr(scenario, "vehicle", None), "min_turn_radius", None)
+    fillet = _fillet_room(poly, float(radius)) if radius is not None else np.zeros(0)
+    # a turn of that radius must fit in half of each adjacent leg (more waypoints do not help: checked, not fixed)
+    worst = {"leg_g": leg_g, "min_leg_proven": float(np.min(legs.proven)),
+             "min_fillet_room": float(fillet.min()) if fillet.size else None,
+             "tight_turns": int(np.sum(fillet < -1e-9)),
+             "min_leg_clearance": float(np.min(legs.clearance)), "max_leg_agl": float(np.max(legs.top)),
              "max_climb_deg": float(max(ang.max(), 0.0)), "max_descent_deg": float(max(-ang.min(), 0.0)),
              "max_turn_deg": float(turn.max()) if turn.size else 0.0}
     return bad, worst
@@ -468,6 +449,11 @@ def build_mission(
             raise ExportError(f"more than {MAX_MISSION_ITEMS} mission items would be needed to keep every leg "
                               "clear; the plan's path is too tight for a waypoint mission")
     leg_g = worst.pop("leg_g")
+    if worst["tight_turns"] and not force:
+        raise ExportError(
+            f"{worst['tight_turns']} waypoint turn(s) are tighter than the vehicle's min_turn_radius "
+            f"{scenario.vehicle.min_turn_radius:g} (short by {-worst['min_fillet_room']:.3g} of the legs' half "
+            "length); re-plan, use a larger --spacing, or export anyway with --force")
     worst_margin = float(np.min(leg_g))
     if bad and not force:
         raise ExportError(
@@ -476,17 +462,16 @@ def build_mission(
             f"{worst['max_descent_deg']:.3g} deg, sharpest turn {worst['max_turn_deg']:.3g} deg); the plan's path "
             "is not feasible at the check spacing; re-plan, or export anyway with --force"
         )
-    point_g, _ = _margins(scenario, wp)
+    point_g = validity_of(scenario).margins(wp)
     ground_local = np.asarray(scenario.terrain.height(wp[:, 0], wp[:, 1]), dtype=float)
     lon, lat = geo.to_lonlat(wp[:, 0], wp[:, 1])
     home = (float(lat[0]), float(lon[0]), float(geo.amsl(ground_local[0])))
-    k_lip = math.sqrt(float(getattr(scenario.terrain, "slope_bound", math.inf)) ** 2 + 1.0)
     synthetic = getattr(scenario, "geo", None) is None
     report: dict[str, Any] = {
         "waypoints": int(wp.shape[0]), "inserted": int(inserted), "spacing": float(spacing),
         "length": length, "check_spacing": float(h), "min_waypoint_margin": float(point_g.min()),
         "min_leg_margin": worst_margin, **worst, "takeoff_z": float(poly[0, 2]),
-        "lipschitz_certified": bool(worst_margin >= k_lip * h / 2.0), "legs_clear": not bad,
+        "legs_proven": bool(worst["min_leg_proven"] >= -_TOL), "legs_clear": not bad and not worst["tight_turns"],
         "altitude": altitude, "frame": MAV_FRAME[altitude], "clearance": float(scenario.clearance),
         "agl_max": _band(scenario)[0], "alt_max": _band(scenario)[1], "end": end, "cruise_speed": speed,
         "terrain": "synthetic" if synthetic else "dem", "georef": geo.to_dict(),

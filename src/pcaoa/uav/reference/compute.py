@@ -40,8 +40,10 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 from numpy.typing import NDArray
 
+from ..band_path import band_ub, has_band, ignored_limits
 from ..constraints import certify
 from ..validity import scale_of
+from ..vehicle import climb_limits
 from .bound import cut_lower_bound
 from .hull import polyline_certificate, track_profile_path
 from .path import lattice_routes, refine_track, shortcut
@@ -340,6 +342,8 @@ def compute_reference(
     options = {"lattice_spacing": lattice_spacing, "opt_step": opt_step, "final_step": final_step,
                "max_vertices": max_vertices, "maxfev": maxfev, "n_routes": n_routes, "n_planes": n_planes,
                "two_planes": two_planes}
+    if has_band(scenario):  # the band's ub (band_path.band_ub) is another algorithm: another cache entry
+        options["band_ub"] = "taut-string-2"
     key = scenario_key(scenario, **options)
     cdir = Path(cache_dir) if cache_dir is not None else default_cache_dir()
     cfile = _cache_file(cdir, key)
@@ -360,12 +364,16 @@ def compute_reference(
     path, path_info = _ub_path(scenario, spacing=lattice_spacing * scale, opt_step=opt_step * scale,
                                final_step=final_step * scale, max_vertices=max_vertices, maxfev=maxfev,
                                n_routes=n_routes, scale=scale)
+    if has_band(scenario):  # the altitude band (SPEC 9.8): the same ground track, the taut string in the band
+        path = band_ub(scenario, path)
     t_ub = time.perf_counter() - t0
-    cert = polyline_certificate(scenario, path, spacing=0.05 * scale)
+    cert = polyline_certificate(scenario, path, spacing=0.05 * scale)  # the proof covers the band too
     core = _core_certificate(scenario, path)
     if core is not None:
         cert["core"] = core
         cert["limits_ok"] = bool(core["terms"].get("climb", 0.0) <= 1e-9 and core["terms"].get("turn", 0.0) <= 1e-9)
+        if any(v is not None for v in climb_limits(scenario)):  # climb limits are honoured by ub, not ignored
+            cert["feasible"] = bool(cert["feasible"] and core["terms"].get("climb", 0.0) <= 1e-9)
     ub = float(cert["length"])
     if cert["feasible"] and ub <= lb0 * (1 + 1e-12):  # the straight line is clear: the bracket is closed
         lb1, lb_info = lb0, {"plane": None, "plane_upper": lb0, "n_planes": 0}
@@ -388,7 +396,7 @@ def compute_reference(
         feasible=bool(cert["feasible"]),
         certificate=cert,
         info={"lb1": lb_info, "ub": path_info, "ub_s": t_ub, "lb1_s": elapsed - t_ub, "options": options,
-              "ignored_terms": ["max_climb_deg", "max_turn_deg"], "warning": warning},
+              **({"ignored_terms": ignored} if (ignored := ignored_limits(scenario)) else {}), "warning": warning},
         time_s=elapsed,
         key=key,
     )

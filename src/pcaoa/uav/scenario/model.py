@@ -14,6 +14,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ..terrain import Terrain
+from ..vehicle import DEFAULT_VEHICLE, Vehicle, band_to_doc
 
 __all__ = ["Threat", "Limits", "Scenario", "SCHEMA_VERSION"]
 
@@ -68,6 +69,11 @@ class Scenario:
         Georeference of a DEM scenario (defined by :mod:`pcaoa.uav.dem`), else ``None``.
     description
         Free text.
+    agl_max, alt_max
+        The altitude band (SPEC §9.8): largest height above the terrain and absolute
+        ceiling (local ``z``); ``None``: no limit.
+    vehicle
+        Flight limits and flight-model parameters (:mod:`pcaoa.uav.vehicle`).
     """
 
     name: str
@@ -80,6 +86,9 @@ class Scenario:
     limits: Limits = field(default_factory=Limits)
     geo: Any = None
     description: str = ""
+    agl_max: float | None = None
+    alt_max: float | None = None
+    vehicle: Vehicle = DEFAULT_VEHICLE
 
     def to_dict(self) -> dict[str, Any]:
         """The scenario as a JSON document (SPEC §9.2, ``"version": 1``)."""
@@ -96,6 +105,7 @@ class Scenario:
             "threats": [t.to_dict() for t in self.threats],
             "limits": self.limits.to_dict(),
         })
+        doc.update(band_to_doc(self.agl_max, self.alt_max, self.vehicle, getattr(self.geo, "alt0", 0.0)))
         if self.geo is not None and hasattr(self.geo, "to_dict"):
             doc["geo"] = self.geo.to_dict()
         return doc

@@ -29,6 +29,7 @@ from numpy.typing import NDArray
 
 from ...errors import ScenarioError
 from ..terrain import BASE_KEYS, AnalyticTerrain, Peak, Terrain
+from ..vehicle import BAND_KEYS, band_endpoint_error, band_from_doc
 from . import geographic
 from .fields import MIN_BOX_WIDTH, Field, Obj, check_depth, read_bounds, show
 from .model import SCHEMA_VERSION, Limits, Scenario, Threat
@@ -39,7 +40,7 @@ __all__ = ["scenario_from_dict", "terrain_from_dict", "MIN_BOX_WIDTH", "MIN_PEAK
 MIN_PEAK_WIDTH_RATIO = 1e-6
 
 _COMMON_KEYS = ("version", "name", "description", "bounds", "start", "goal", "terrain", "clearance", "threats",
-                "limits")
+                "limits", *BAND_KEYS)
 _ANALYTIC_KEYS = _COMMON_KEYS
 _DEM_KEYS = (*_COMMON_KEYS, "bbox", "z_margin", "geo")
 _TERRAIN_KEYS = ("kind", "combine", "base", "peaks")
@@ -92,7 +93,7 @@ def scenario_from_dict(doc: Any, base_dir: Path | str | None = None) -> Scenario
     clearance = top.number("clearance", 0.0, low=0.0)
     limits = _limits(top)
     if kind == "dem":
-        world = geographic.read_world(top, clearance, base_dir)
+        world = geographic.read_world(top, clearance, base_dir)  # alt_max is AMSL there
         name = top.string("name", Path(world.terrain.spec.get("path", "dem")).stem or "dem", nonempty=True)
         bounds, terrain, start, goal, geo = world.bounds, world.terrain, world.start, world.goal, world.geo
         threats = _threats(top, geographic.THREAT_KEYS, lambda t: geographic.threat_center(t, world.geo))
@@ -111,10 +112,16 @@ def scenario_from_dict(doc: Any, base_dir: Path | str | None = None) -> Scenario
     for key, p in (("start", start), ("goal", goal)):
         check_endpoint(top[key], p, bounds, terrain, clearance, threats)
     _check_distinct(top, start, goal, bounds)
+    agl_max, alt_max, vehicle = band_from_doc(doc, clearance, top_offset)  # SPEC 9.8
+    for key, p in (("start", start), ("goal", goal)):
+        why = band_endpoint_error(key, float(p[2]), float(terrain.height(p[0], p[1])), agl_max, alt_max)
+        if why is not None:
+            raise Field(None, f"{key}[2]").fail(why)
     for arr in (bounds, start, goal):
         arr.setflags(write=False)
     return Scenario(name=name, bounds=bounds, start=start, goal=goal, terrain=terrain, clearance=clearance,
-                    threats=threats, limits=limits, geo=geo, description=description)
+                    threats=threats, limits=limits, geo=geo, description=description, agl_max=agl_max,
+                    alt_max=alt_max, vehicle=vehicle)
 
 
 # ------------------------------------------------------------------- parts
