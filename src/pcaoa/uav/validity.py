@@ -62,14 +62,14 @@ MAX_EVALS = 2_000_000
 
 
 def scale_of(scenario: Scenario) -> float:
-    """Length scale of a scenario relative to the 100 × 100 presets (1 for them).
+    """Length scale of a scenario relative to the 100 × 100 presets (1 for them; below 1 for a smaller box).
 
     The default spacings (``ds = 0.5``, certification ``0.05``) are in preset units;
-    for a larger box (a DEM in metres) they are multiplied by this scale.
+    for a larger box (a DEM in metres) or a smaller one they are multiplied by this scale.
     """
     b = np.asarray(scenario.bounds, dtype=float)
     diag = float(np.hypot(b[0, 1] - b[0, 0], b[1, 1] - b[1, 0]))
-    return max(1.0, diag / (100.0 * math.sqrt(2.0)))
+    return diag / (100.0 * math.sqrt(2.0))
 
 
 @dataclass

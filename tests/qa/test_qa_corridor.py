@@ -1,0 +1,38 @@
+"""QA regressions of the default planner on hand-made scenarios (issue 12: proven feasible where a path exists)."""
+
+from __future__ import annotations
+
+import pytest
+
+from pcaoa.uav import get_preset, plan
+from pcaoa.uav.scenario import scenario_from_dict
+
+
+def _goal_on_summit() -> dict:
+    doc = get_preset("paper").to_dict()
+    sc = scenario_from_dict(doc)
+    pk = doc["terrain"]["peaks"][0]
+    h = float(sc.terrain.height(pk["x"], pk["y"]))
+    doc["goal"] = [pk["x"], pk["y"], h + 0.01]  # 0.01 above a summit, far below the box top: reachable from above
+    return doc
+
+
+@pytest.mark.xfail(reason="corridor returns a path that cuts the summit's flank (violated, margin -0.38) "
+                          "instead of descending onto a goal 0.01 above a peak", strict=True)
+def test_goal_just_above_a_summit_is_reached() -> None:
+    doc = _goal_on_summit()
+    assert doc["goal"][2] < doc["bounds"]["z"][1] - 10
+    res = plan(scenario_from_dict(doc), algorithm="corridor", seed=1)
+    assert res.feasible, res.certification.reason
+
+
+def test_a_unit_box_is_planned_at_its_own_scale() -> None:
+    # QA: scale_of was clamped to >= 1, so in a 1 x 1 x 1 box the corridor lattice and the sampling
+    # were 100x too coarse: 'scenario random --seed 7 --size 1' came back infeasible (violated)
+    from pcaoa.uav import random_scenario
+    from pcaoa.uav.validity import scale_of
+
+    sc = scenario_from_dict(random_scenario(7, size=1.0))
+    assert scale_of(sc) < 0.1
+    res = plan(sc, algorithm="corridor", seed=1)
+    assert res.feasible and res.certification.proven, res.certification.reason
