@@ -139,7 +139,7 @@ def run(args: argparse.Namespace) -> int:
         print(f"{result.algorithm} on scenario {scenario.name!r} (seed {args.seed})")
         print(f"  length         {result.length:.3f}   (straight line {float(_dist(scenario)):.3f})")
         cert = result.certification
-        how = (f"proven: clearance >= {cert.clearance_lower_bound:.3f} along the whole curve"
+        how = (f"proven: z - terrain >= {cert.clearance_lower_bound:.3f} along the whole curve"
                if cert.proven and cert.clearance_lower_bound is not None else f"proof: {cert.status}")
         print(f"  feasible       {result.feasible}   ({how})")
         reason = result.extra.get("reason") or (None if result.feasible else cert.reason)

@@ -10,6 +10,13 @@ candidates across), so one call scores a whole population.
 * ``climb``: ``Σ_k max(0, |climb angle_k| − max_climb) · |segment_k|`` (radians × length).
 * ``turn``: at each interior vertex of the control polygon (the waypoints), the
   horizontal heading change beyond ``max_turn`` (radians) times the shorter leg.
+* ``band``: the integral of the height above the altitude band (``agl_max`` above the
+  terrain, ``alt_max``), SPEC §9.8.
+* ``radius``: the turn-radius violation of the vehicle's ``min_turn_radius``
+  (:func:`pcaoa.uav.vehicle.radius_excess`).
+
+``climb`` uses the stricter of ``limits.max_climb_deg`` and the vehicle's
+``max_climb_deg`` (climbs) / ``max_descent_deg`` (descents).
 """
 
 from __future__ import annotations
@@ -25,6 +32,7 @@ from ..errors import ShapeError
 from .spline import SplineKind, control_net, smooth
 from .threats import threat_index_of
 from .validity import FEAS_TOL, MAX_DEPTH, MAX_EVALS, Proof, validity_of
+from .vehicle import band_excess, climb_excess, radius_excess
 
 if TYPE_CHECKING:
     from .scenario import Scenario
@@ -32,7 +40,7 @@ if TYPE_CHECKING:
 __all__ = ["Certification", "certify", "path_terms", "turn_term", "resample", "TERMS", "FEAS_TOL"]
 
 #: names of the violation terms, in report order
-TERMS = ("terrain", "box", "threat", "climb", "turn")
+TERMS = ("terrain", "box", "threat", "climb", "turn", "band", "radius")
 
 HeightFn = Callable[[NDArray[np.float64], NDArray[np.float64]], NDArray[np.float64]]
 
@@ -100,12 +108,12 @@ def path_terms(
         pen = index.penetration(x, y, z) if len(index) else np.zeros_like(x)
         viol["threat"] = _integrate(pen, seg)
     if "climb" in terms:
-        lim = scenario.limits.max_climb_deg
-        if lim is None:
-            viol["climb"] = np.zeros(x.shape[1])
-        else:
-            ang = np.arctan2(np.abs(dz), np.sqrt(dxy2))
-            viol["climb"] = (np.maximum(ang - np.radians(lim), 0.0) * seg).sum(axis=0)
+        viol["climb"] = climb_excess(dz, np.sqrt(dxy2), seg, scenario)
+    if "band" in terms:
+        viol["band"] = _integrate(band_excess(above, z, scenario), seg)
+    if "radius" in terms:
+        r = getattr(getattr(scenario, "vehicle", None), "min_turn_radius", None)
+        viol["radius"] = np.zeros(x.shape[1]) if r is None else radius_excess(dx, dy, float(r))
     return length, viol, above
 
 
@@ -180,6 +188,10 @@ class Certification:
         ``[x, y, z]`` of the evaluated point of smallest margin.
     reason
         Why the path is not feasible (``None`` when it is).
+    limits
+        With climb / descent / turn-radius limits and a B-spline curve: their proven bounds over
+        the whole curve (:func:`pcaoa.uav.limits.prove_limits`; ``proven`` says whether every set
+        limit holds by them; ``feasible`` uses the dense samples).
     """
 
     feasible: bool
@@ -197,6 +209,7 @@ class Certification:
     n_refined: int = 0
     depth: int = 0
     proof: Proof | None = field(default=None, repr=False, compare=False)
+    limits: dict[str, Any] | None = None
 
     def to_dict(self) -> dict[str, Any]:
         def num(v: float) -> float | None:
@@ -207,7 +220,8 @@ class Certification:
                 "lower_bounds": {k: num(v) for k, v in self.lower_bounds.items()},
                 "sampled_margins": {k: num(v) for k, v in self.sampled_margins.items()},
                 "terms": dict(self.terms), "spacing": self.spacing, "n_checked": self.n_checked,
-                "n_refined": self.n_refined, "depth": self.depth, "worst": list(self.worst), "reason": self.reason}
+                "n_refined": self.n_refined, "depth": self.depth, "worst": list(self.worst), "reason": self.reason,
+                **({"limits": self.limits} if self.limits is not None else {})}
 
 
 def certify(scenario: Scenario, path: ArrayLike, spacing: float = 0.05, *,
@@ -246,7 +260,17 @@ def certify(scenario: Scenario, path: ArrayLike, spacing: float = 0.05, *,
     else:
         proof = v.prove_polyline(path, spacing=spacing, max_depth=max_depth, max_evals=max_evals)
         pts = resample(path, spacing)
-    return _certification(scenario, proof, pts, spacing, control_points, path)
+    cert = _certification(scenario, proof, pts, spacing, control_points, path)
+    if kind is not None and control_points is not None:
+        _add_limit_proof(cert, scenario, control_points, kind)
+    return cert
+
+
+def _add_limit_proof(cert: Certification, scenario: Scenario, control_points: ArrayLike, kind: SplineKind) -> None:
+    """Vehicle limits proven on the curve (SPEC 9.8, :func:`pcaoa.uav.limits.prove_limits`) into ``cert.limits``."""
+    from .limits import prove_limits
+
+    cert.limits = prove_limits(scenario, control_points, kind)
 
 
 def _certification(scenario: Scenario, proof: Proof, pts: NDArray[np.float64], spacing: float,
@@ -257,10 +281,10 @@ def _certification(scenario: Scenario, proof: Proof, pts: NDArray[np.float64], s
     net = (control_net(control_points, scenario.start, scenario.goal) if control_points is not None
            else np.asarray(path, dtype=float))
     terms["turn"] = float(turn_term(net, scenario.limits.max_turn_deg)[0])
-    limits_ok = all(terms[k] <= FEAS_TOL for k in ("climb", "turn"))
+    limits_ok = all(terms[k] <= FEAS_TOL for k in ("climb", "turn", "radius"))
     reason = proof.reason
     if proof.proven and not limits_ok:
-        reason = "flight limits exceeded: " + ", ".join(f"{k} {terms[k]:.3g}" for k in ("climb", "turn")
+        reason = "flight limits exceeded: " + ", ".join(f"{k} {terms[k]:.3g}" for k in ("climb", "turn", "radius")
                                                         if terms[k] > FEAS_TOL)
     clear = float(scenario.clearance)
     return Certification(

@@ -74,7 +74,7 @@ class PlannerSpec:
 
 
 #: the built-in planner modules of :mod:`pcaoa.uav.planners`, imported on first use
-PLANNER_MODULES = ("aca", "reference", "ompl")
+PLANNER_MODULES = ("aca", "reference", "ompl", "terrain_follow")
 #: planner packages of :mod:`pcaoa.uav` imported when they exist (they register themselves)
 OPTIONAL_PLANNER_PACKAGES = ("corridor",)
 
@@ -106,7 +106,7 @@ def _ensure_loaded() -> None:
     if _loaded:
         return
     _loaded = True
-    from . import aca, ompl, reference  # noqa: F401  (PLANNER_MODULES: each registers its planners)
+    from . import aca, ompl, reference, terrain_follow  # noqa: F401  (PLANNER_MODULES: each registers its planners)
 
     root = __package__.rsplit(".", 1)[0]  # pcaoa.uav
     for pkg in OPTIONAL_PLANNER_PACKAGES:
