@@ -129,6 +129,9 @@ class Problem:
     needs_rng
         If true, ``fun`` is called as ``fun(X, rng)`` with the run's generator
         (used by the noisy F7).
+    dim
+        Dimension, needed only when ``bounds`` is one ``(low, high)`` pair for every
+        coordinate (see :func:`as_bounds`).
     meta
         Free-form, JSON-friendly metadata (e.g. the shift vector of a transform).
 

@@ -50,6 +50,11 @@ def _ensure_loaded() -> None:
 def get_optimizer(name: str) -> type[Optimizer]:
     """The optimizer class registered under ``name``.
 
+    Parameters
+    ----------
+    name
+        A name of :func:`list_optimizers` (``"pcaoa"``, ``"pso"``, ``"cmaes"``, ...).
+
     Raises
     ------
     UnknownAlgorithmError

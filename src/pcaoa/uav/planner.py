@@ -61,7 +61,48 @@ def list_planners() -> list[str]:
 
 @dataclass
 class Plan:
-    """A certified plan (SPEC §9.4). ``to_dict()`` gives the fields of ``plan.json``."""
+    """A certified plan (SPEC §9.4). ``to_dict()`` gives the fields of ``plan.json``.
+
+    Attributes
+    ----------
+    scenario
+        The :class:`~pcaoa.uav.scenario.Scenario` planned in.
+    algorithm
+        The optimizer or planner name.
+    params
+        The planner's parameters and diagnostics (``corridor``: every stage's lengths and times).
+    seed
+        The seed of the run (``None`` when none was given).
+    nfev
+        Cost evaluations (or collision checks) the planner spent.
+    time_s
+        Wall time of planning and proof, in seconds.
+    length
+        Length of the smoothed path.
+    feasible
+        Whether the path is proven clear of terrain + clearance, threats, the box and the altitude
+        band over the whole curve, and within the flight limits (SPEC §9.7).
+    min_clearance
+        Smallest height above the terrain at the sampled points.
+    terms
+        Violation of each constraint term (all 0 when feasible).
+    control_points
+        ``(n, 3)`` interior control points of the spline.
+    path
+        ``(m, 3)`` dense samples of the smoothed path, start to goal.
+    history
+        Convergence history of the optimizer, or ``None`` for planners without one.
+    cost
+        Value of the cost of Eq. (3) at the plan.
+    certification
+        The :class:`~pcaoa.uav.constraints.Certification` (proof status, proven bound, samples).
+    problem
+        The path-model options (control points, sample spacing, spline kind, penalty).
+    extra
+        Anything else worth keeping (a planner's polyline, the reason of infeasibility, lifts).
+    flight
+        Flight time and energy at the vehicle's cruise speed (:class:`~pcaoa.uav.flight.Flight`).
+    """
 
     scenario: Scenario
     algorithm: str
