@@ -143,7 +143,17 @@ def parse_algorithms(names: Iterable[str], variant: str = "paper") -> list[Algor
 # ---------------------------------------------------------------------- budget
 @dataclass(frozen=True)
 class Budget:
-    """A protocol's budget for one run: ``max_iter`` and/or ``max_evals``."""
+    """A protocol's budget for one run: ``max_iter`` and/or ``max_evals``.
+
+    Attributes
+    ----------
+    protocol
+        ``"paper"`` (iterations matched) or ``"equal-fe"`` (function evaluations matched).
+    max_iter
+        Iterations of the run (``paper``), else ``None``.
+    max_evals
+        Function evaluations of the run (``equal-fe``), else ``None``.
+    """
 
     protocol: str
     max_iter: int | None
@@ -156,6 +166,21 @@ def make_budget(protocol: str, dim: int, *, evals: int | None = None, iterations
     ``paper``: ``iterations`` (default 500) iterations, FEs not matched (each
     algorithm spends what it spends; they are recorded). ``equal-fe``: ``evals``
     FEs (default ``10000 * dim``), the schedules' ``T`` derived from it.
+
+    Parameters
+    ----------
+    protocol
+        ``"paper"`` or ``"equal-fe"``.
+    dim
+        Problem dimension (sets the ``equal-fe`` default).
+    evals
+        FE budget of ``equal-fe`` (refused with ``paper``).
+    iterations
+        Iterations of ``paper`` (refused with ``equal-fe``).
+
+    Returns
+    -------
+    Budget
     """
     if protocol == "paper":
         if evals is not None:
@@ -180,13 +205,43 @@ def _crc(name: str) -> int:
 
 
 def seed_keys(function: str, dim: int, transform: str, run: int) -> tuple[int, int, int, int]:
-    """The stable spawn key of a run; independent of the algorithm (SPEC §1)."""
+    """The stable spawn key of a run; independent of the algorithm (SPEC §1).
+
+    Parameters
+    ----------
+    function, dim, transform, run
+        The run's benchmark function, dimension, transform name and run index; the same four
+        give the same key, so paired runs of different algorithms share their problem instance.
+
+    Returns
+    -------
+    tuple of int
+        ``(crc32(function), dim, crc32(transform), run)``.
+    """
     return (_crc(function), int(dim), _crc(transform), int(run))
 
 
 @dataclass(frozen=True)
 class RunSpec:
-    """Everything needed to repeat one run exactly."""
+    """Everything needed to repeat one run exactly.
+
+    Attributes
+    ----------
+    algorithm
+        The :class:`AlgorithmSpec` (name, variant, parameters).
+    function
+        Benchmark function name (``"F1"``, ``"bbob-f3"``, ...).
+    dim
+        Dimension.
+    transform
+        Bias-control transform (``"none"``, ``"shifted"``, ...).
+    run
+        Run index within the cell.
+    budget
+        The run's :class:`Budget`.
+    master
+        Master seed of the experiment.
+    """
 
     algorithm: AlgorithmSpec
     function: str
@@ -283,6 +338,29 @@ def build_grid(
     Fixed-dimension functions (F14–F23) run once at their own dimension whatever
     ``dims`` says.
 
+    Parameters
+    ----------
+    algorithms
+        The algorithms (see :func:`parse_algorithms`).
+    functions
+        Benchmark function names.
+    dims
+        Dimensions of the scalable functions.
+    transforms
+        Bias-control transforms, one cell per transform.
+    runs
+        Runs per cell.
+    protocol, evals, iterations
+        The budget (see :func:`make_budget`).
+    master
+        Master seed: every run's seed is derived from it and the run's key.
+    factory
+        Problem factory (default: the benchmark functions).
+
+    Returns
+    -------
+    list of RunSpec
+
     Raises
     ------
     ParameterError, UnknownFunctionError
@@ -373,6 +451,13 @@ def execute_run(spec: RunSpec, factory: ProblemFactory | None = None) -> dict[st
 
     A problem with a ``trace()`` method (e.g. a BBOB problem of
     :mod:`pcaoa.experiments.bbob`) has its result stored under ``extra["trace"]``.
+
+    Parameters
+    ----------
+    spec
+        The run.
+    factory
+        Problem factory (default: the benchmark functions).
 
     Raises
     ------
