@@ -3,7 +3,9 @@ Compare planners on one scenario
 ================================
 
 Every planner goes through the same path model and the same proof of feasibility, so lengths and
-times compare directly. ``benchmarks/planners.py`` does this over many scenarios and seeds.
+times compare directly. ``corridor``, the default, searches a lattice for distinct corridors, fits
+each with as many control points as it needs and proves the result; the others optimise five
+control points. ``benchmarks/planners.py`` does this over many scenarios and seeds.
 """
 
 import matplotlib.pyplot as plt
@@ -13,7 +15,7 @@ from pcaoa.uav.planner import plan
 
 scenario = get_preset("ridge")
 rows = []
-for name in ("pcaoa", "aoa", "pso", "de"):
+for name in ("corridor", "pcaoa", "aoa", "pso", "de"):
     p = plan(scenario, name, seed=2)
     rows.append((name, p.length, p.time_s, p.feasible))
     print(f"{name:6s} length {p.length:8.2f}  time {p.time_s:5.2f} s  feasible {p.feasible}")

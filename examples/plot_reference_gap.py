@@ -9,14 +9,15 @@ to ``lb1`` is therefore an upper bound on how far it is from optimal.
 
 import matplotlib.pyplot as plt
 
+from pcaoa.uav import get_preset
 from pcaoa.uav.planner import plan
 from pcaoa.uav.reference import compute_reference
 
-ref = compute_reference(plan("paper", "reference", seed=1).scenario)
+ref = compute_reference(get_preset("paper"))
 print(f"lb0 = {ref.lb0:.3f} <= lb1 = {ref.lb1:.3f} <= optimum <= ub = {ref.ub:.3f}")
 
 lengths = {}
-for name in ("pcaoa", "pso"):
+for name in ("corridor", "pcaoa", "pso"):
     p = plan("paper", name, seed=1)
     lengths[name] = p.length
     print(f"{name:6s} length {p.length:.2f}, gap to lb1 <= {100 * (p.length / ref.lb1 - 1):.2f} %")
