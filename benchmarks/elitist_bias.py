@@ -29,7 +29,7 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "src"))
 
 from pcaoa.experiments import run_experiment  # noqa: E402
-from pcaoa.experiments.report import bias_table, fmt  # noqa: E402
+from pcaoa.experiments.report import bias_table, fmt, md_text  # noqa: E402
 from pcaoa.experiments.runner import AlgorithmSpec, build_grid  # noqa: E402
 from pcaoa.experiments.stats import ERROR_FLOOR, wilcoxon_holm  # noqa: E402
 from pcaoa.experiments.store import ResultStore  # noqa: E402
@@ -99,7 +99,7 @@ def render(rows: list[dict]) -> str:
     ]
     tally: dict[str, dict[str, int]] = {lb: {"+": 0, "=": 0, "\u2212": 0} for lb in labels[1:]}
     for t in MOVED + ["none"]:
-        parts += [f"**Transform `{t}`**", "", "| function | " + " | ".join(labels) + " |",
+        parts += [f"**Transform `{t}`**", "", "| function | " + " | ".join(map(md_text, labels)) + " |",
                   "|---|" + "---:|" * len(labels)]
         for fn in FUNCTIONS:
             if (CONTROL.label, fn, t) not in errs:
@@ -125,7 +125,8 @@ def render(rows: list[dict]) -> str:
               "|---|" + "---:|" * len(MOVED)]
     tables = {t: bias_table(rows, labels, transform=t) for t in MOVED}
     for lb in labels:
-        parts.append(f"| {lb} | " + " | ".join(fmt(tables[t].get(lb, {}).get("indicator")) for t in MOVED) + " |")
+        ind = [fmt(tables[t].get(lb, {}).get("indicator")) for t in MOVED]
+        parts.append(f"| {md_text(lb)} | " + " | ".join(ind) + " |")
     return "\n".join(parts) + "\n"
 
 

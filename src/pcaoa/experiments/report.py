@@ -145,9 +145,15 @@ def fmt(v: float | None, kind: str = "e") -> str:
     return f"{v:.2e}"
 
 
+def md_text(text: str) -> str:
+    """``text`` safe in a Markdown table: a label like ``pcaoa[elitist](rebuild=best)`` is not a link."""
+    return str(text).replace("](", "]\\(")
+
+
 def _md_table(header: Sequence[str], rows: Sequence[Sequence[str]], align_first: str = ":--") -> str:
-    lines = ["| " + " | ".join(header) + " |", "|" + "|".join([align_first] + ["--:"] * (len(header) - 1)) + "|"]
-    lines += ["| " + " | ".join(r) + " |" for r in rows]
+    lines = ["| " + " | ".join(map(md_text, header)) + " |",
+             "|" + "|".join([align_first] + ["--:"] * (len(header) - 1)) + "|"]
+    lines += ["| " + " | ".join(map(md_text, r)) + " |" for r in rows]
     return "\n".join(lines)
 
 
