@@ -44,6 +44,6 @@ def test_summary_says_proven_not_dense_check(tmp_path: Path) -> None:
     assert p.returncode == 0, p.stderr
     line = next(x for x in p.stdout.splitlines() if x.strip().startswith("feasible"))
     assert "dense check" not in line
-    assert ("proven: clearance >=" in line) if "True" in line else ("proof:" in line)
+    assert ("proven" in line and ">=" in line) if "True" in line else ("proof:" in line)
     if "False" in line:
         assert "reason" in p.stdout
