@@ -36,3 +36,24 @@ def test_a_unit_box_is_planned_at_its_own_scale() -> None:
     assert scale_of(sc) < 0.1
     res = plan(sc, algorithm="corridor", seed=1)
     assert res.feasible and res.certification.proven, res.certification.reason
+
+
+#: lb1 of random_scenario(113, peaks=25), measured with `pcaoa reference -s FILE` (certified lower bound)
+_LB1_113 = 85.07630046968625
+
+
+@pytest.mark.xfail(reason="corridor's global polyline (extra.polyline, 84.60) runs 10 below the terrain along the "
+                          "x = 100 face of the box, so the fitted, lifted spline ends 15.3 % above lb1 (98.12)",
+                   strict=True)
+def test_global_corridor_is_valid_and_the_plan_is_near_lb1() -> None:
+    import numpy as np
+
+    from pcaoa.uav import random_scenario
+    from pcaoa.uav.validity import Validity
+
+    sc = scenario_from_dict(random_scenario(113, peaks=25))
+    res = plan(sc, algorithm="corridor", seed=1)
+    assert res.feasible
+    poly = np.asarray(res.extra["polyline"], dtype=float)
+    assert Validity(sc).prove_polyline(poly).status != "violated"
+    assert res.length <= 1.015 * _LB1_113
