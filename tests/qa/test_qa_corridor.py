@@ -42,9 +42,10 @@ def test_a_unit_box_is_planned_at_its_own_scale() -> None:
 _LB1_113 = 85.07630046968625
 
 
-@pytest.mark.xfail(reason="corridor's global polyline (extra.polyline, 84.60) runs 10 below the terrain along the "
-                          "x = 100 face of the box, so the fitted, lifted spline ends 15.3 % above lb1 (98.12)",
-                   strict=True)
+@pytest.mark.xfail(reason="corridor/band.py tighten() turns the proven shortcut polylines into violated ones "
+                          "(terrain bound 0.118 -> -16.3, vertices pushed onto the x = 100 face); the global "
+                          "polyline (extra.polyline, 84.60) is 10 below the terrain and the fitted, lifted spline "
+                          "ends 15.3 % above lb1 (98.12)", strict=True)
 def test_global_corridor_is_valid_and_the_plan_is_near_lb1() -> None:
     import numpy as np
 
