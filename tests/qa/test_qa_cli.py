@@ -47,3 +47,18 @@ def test_summary_says_proven_not_dense_check(tmp_path: Path) -> None:
     assert ("proven: z - terrain >=" in line) if "True" in line else ("proof:" in line)
     if "False" in line:
         assert "reason" in p.stdout
+
+
+def test_duplicate_key_in_a_scenario_is_refused(tmp_path: Path) -> None:
+    # QA: {"clearance": 0, ..., "clearance": 2} was read silently with the last value
+    import json
+
+    from pcaoa.uav import get_preset
+
+    text = json.dumps(get_preset("paper").to_dict())[:-1] + ', "clearance": 2}'
+    (tmp_path / "dup.json").write_text(text)
+    p = _run(["plan", "-s", "dup.json", "-o", "out", "--no-plots"], tmp_path)
+    assert p.returncode == 2
+    assert "Traceback" not in p.stderr and len(p.stderr.strip().splitlines()) == 1
+    assert "'clearance' appears twice" in p.stderr
+    assert not (tmp_path / "out").exists()

@@ -76,6 +76,15 @@ def _parse_constant(text: str) -> float:
     return float(text)  # NaN, Infinity, -Infinity: refused by Field.number with the field's name
 
 
+def _no_duplicates(pairs: list[tuple[str, Any]]) -> dict[str, Any]:
+    out: dict[str, Any] = {}
+    for key, value in pairs:
+        if key in out:  # json's default keeps the last one silently: a hand-edited file may mean either
+            raise ScenarioError(f"key {key!r} appears twice in the same object; keep one")
+        out[key] = value
+    return out
+
+
 def check_depth(doc: Any, limit: int = MAX_DEPTH) -> None:
     """Refuse a document nested deeper than ``limit`` (iteratively: no recursion)."""
     stack: list[tuple[Any, int]] = [(doc, 1)]
@@ -99,11 +108,12 @@ def loads(text: str) -> Any:
     Raises
     ------
     ScenarioError
-        Not JSON, or nested deeper than :data:`MAX_DEPTH`. Numbers no float can hold
+        Not JSON, a key twice in one object, or nested deeper than :data:`MAX_DEPTH`. Numbers no float can hold
         and ``NaN``/``Infinity`` are parsed into values that :class:`Field` refuses.
     """
     try:
-        doc = json.loads(text, parse_float=_parse_float, parse_int=_parse_int, parse_constant=_parse_constant)
+        doc = json.loads(text, parse_float=_parse_float, parse_int=_parse_int, parse_constant=_parse_constant,
+                         object_pairs_hook=_no_duplicates)
     except json.JSONDecodeError as exc:
         raise ScenarioError(f"not valid JSON (line {exc.lineno}, column {exc.colno}: {exc.msg})") from None
     except RecursionError:
