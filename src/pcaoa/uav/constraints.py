@@ -165,7 +165,10 @@ class Certification:
     ----------
     feasible
         The path is **proven** valid (every point of the curve, not only samples: inside the box, at
-        least ``clearance`` above the terrain, outside every threat) and within the flight limits.
+        least ``clearance`` above the terrain, outside every threat, inside the band) and within the
+        flight limits: for a B-spline curve every set climb, descent and turn-radius limit is proven
+        by :attr:`limits`; ``max_turn_deg`` (on the control polygon, exact) and a polyline's limits
+        are checked on the dense samples.
     proven
         The proof succeeded (``status == "proven"``).
     status
@@ -197,7 +200,8 @@ class Certification:
     limits
         With climb / descent / turn-radius limits and a B-spline curve: their proven bounds over
         the whole curve (:func:`pcaoa.uav.limits.prove_limits`; ``proven`` says whether every set
-        limit holds by them; ``feasible`` uses the dense samples).
+        limit holds by them). ``feasible`` requires it: a curve whose limit bound fails is not
+        feasible even when the dense samples pass (``reason`` names the limit).
     """
 
     feasible: bool
@@ -276,7 +280,14 @@ def _add_limit_proof(cert: Certification, scenario: Scenario, control_points: Ar
     """Vehicle limits proven on the curve (SPEC 9.8, :func:`pcaoa.uav.limits.prove_limits`) into ``cert.limits``."""
     from .limits import prove_limits
 
-    cert.limits = prove_limits(scenario, control_points, kind)
+    cert.limits = lim = prove_limits(scenario, control_points, kind)
+    if lim is None or lim["proven"]:
+        return
+    if cert.feasible:  # proven clear of terrain, threats, box and band, but a vehicle limit is not proven
+        sampled = "the dense samples pass" if all(cert.terms.get(k, 0.0) <= FEAS_TOL for k in ("climb", "radius")) \
+            else "the dense samples break it too"
+        cert.reason = f"vehicle limit not proven on the curve ({'; '.join(lim['unproven'])}; {sampled})"
+    cert.feasible = False
 
 
 def _certification(scenario: Scenario, proof: Proof, pts: NDArray[np.float64], spacing: float,

@@ -16,7 +16,10 @@ direction of the span's mean hodograph and ``a_i = Q_i,xy · e``:
   at least its inverse (infinite on a straight ground track, whatever the speed does).
 
 Both are sufficient conditions (a span that fails them is *unproven*, not violated): they
-are tight for gentle spans and loose where the path turns or climbs sharply within one span.
+are tight for gentle spans and loose where the path turns or climbs sharply within one span,
+so a failing span is bisected (the same bounds on the Bézier form of the derivative on each
+half, whose hull shrinks onto the curve) up to :data:`MAX_SPLIT` times before the limit is
+reported unproven.
 Only the B-spline path model is covered (for ``kind="interp"`` the limits stay sampled).
 """
 
@@ -26,9 +29,9 @@ import math
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
-from numpy.typing import ArrayLike
+from numpy.typing import ArrayLike, NDArray
 
-from .spline import control_net, derivative_tools, speed_matrix
+from .spline import control_net, derivative_tools
 from .vehicle import climb_limits
 
 if TYPE_CHECKING:
@@ -37,53 +40,96 @@ if TYPE_CHECKING:
 __all__ = ["prove_limits"]
 
 
-def prove_limits(scenario: Scenario, control_points: ArrayLike, kind: str = "bspline") -> dict[str, Any] | None:
+#: deepest bisection of a knot span when its bound fails (2**MAX_SPLIT pieces per span at most)
+MAX_SPLIT = 6
+
+
+def _piece_bounds(d1: Any, net: NDArray[np.float64], u0: NDArray[np.float64], u1: NDArray[np.float64]
+                  ) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]:
+    """Climb / descent tangents (upper bounds) and turn radius (lower bound) on pieces ``[u0, u1]`` of knot spans.
+
+    On a piece inside one knot span the derivative is a quadratic polynomial: its Bézier control
+    vectors ``B0 = C'(u0)``, ``B2 = C'(u1)``, ``B1 = 2 C'(u_mid) - (B0 + B2) / 2`` hold it in their
+    convex hull, and ``C''`` (linear) is ``2 (B1 - B0) / h`` and ``2 (B2 - B1) / h`` at the ends.
+    """
+    h = u1 - u0
+    B0 = np.asarray(d1(u0)) @ net
+    B2 = np.asarray(d1(u1)) @ net
+    B1 = 2.0 * (np.asarray(d1(0.5 * (u0 + u1))) @ net) - 0.5 * (B0 + B2)
+    q = np.stack([B0, B1, B2], axis=1)  # (P, 3, 3)
+    mean = q[:, :, :2].sum(axis=1)
+    norm = np.hypot(mean[:, 0], mean[:, 1])
+    ok = norm > 0
+    e = np.where(ok[:, None], mean / np.where(ok, norm, 1.0)[:, None], 0.0)
+    perp = np.stack([-e[:, 1], e[:, 0]], axis=1)
+    a = np.einsum("pic,pc->pi", q[:, :, :2], e)
+    amin = a.min(axis=1)
+    good = ok & (amin > 0)
+    safe = np.where(good, amin, 1.0)[:, None]
+    up = np.where(good, np.maximum((q[:, :, 2] / np.where(good[:, None], a, 1.0)).max(axis=1), 0.0), np.inf)
+    down = np.where(good, np.maximum((-q[:, :, 2] / np.where(good[:, None], a, 1.0)).max(axis=1), 0.0), np.inf)
+    ends = np.stack([B1 - B0, B2 - B1], axis=1)[:, :, :2] * (2.0 / h)[:, None, None]  # (x'', y'') at the ends
+    cross = (np.abs(a).max(axis=1) * np.abs(np.einsum("pic,pc->pi", ends, perp)).max(axis=1)
+             + np.abs(np.einsum("pic,pc->pi", q[:, :, :2], perp)).max(axis=1)
+             * np.abs(np.einsum("pic,pc->pi", ends, e)).max(axis=1))
+    with np.errstate(divide="ignore"):
+        radius = np.where(cross > 0, safe[:, 0] ** 3 / np.where(cross > 0, cross, 1.0), np.inf)
+    return up, down, np.where(good, radius, 0.0)
+
+
+def prove_limits(scenario: Scenario, control_points: ArrayLike, kind: str = "bspline",
+                 max_split: int = MAX_SPLIT) -> dict[str, Any] | None:
     """Rigorous bounds of the climb, descent angle and turn radius of a B-spline path.
+
+    Each knot span is bounded as in the module docstring; a span whose bound breaks a set limit is
+    bisected (the Bézier hull of each half is tighter) up to ``max_split`` times.
 
     Returns
     -------
     dict or None
         ``None`` when the scenario sets none of these limits or the path is not a B-spline;
         else ``max_climb_deg``, ``max_descent_deg`` (upper bounds over the whole curve; ``90``
-        where a span cannot be bounded), ``min_turn_radius`` (a lower bound; ``0`` likewise),
-        ``proven`` (every set limit holds by these bounds) and ``unproven`` (what does not).
+        where a piece cannot be bounded), ``min_turn_radius`` (a lower bound; ``0`` likewise),
+        ``proven`` (every set limit holds by these bounds), ``unproven`` (what does not) and
+        ``pieces`` (how many pieces were bounded in the end).
     """
-    up, down = climb_limits(scenario)
+    up_lim, down_lim = climb_limits(scenario)
     radius = getattr(getattr(scenario, "vehicle", None), "min_turn_radius", None)
-    if kind != "bspline" or (up is None and down is None and radius is None):
+    if kind != "bspline" or (up_lim is None and down_lim is None and radius is None):
         return None
     ctrl = np.asarray(control_points, dtype=float).reshape(-1, 3)
     net = control_net(ctrl, scenario.start, scenario.goal)
-    n = ctrl.shape[0]
-    Q = speed_matrix(n, kind) @ net  # hodograph control vectors
-    _, knots, D2 = derivative_tools(n, kind)
-    C2 = np.einsum("sqm,mc->sqc", D2, net)[..., :2]  # (x'', y'') at the knots, left and right
-    spans = knots.size - 1
-    climb = descent = 0.0
-    rmin = math.inf
-    for s in range(spans):
-        q = Q[s:s + 3]
-        mean = q[:, :2].sum(axis=0)
-        norm = float(np.hypot(*mean))
-        a = q[:, :2] @ (mean / norm) if norm > 0 else np.zeros(3)
-        amin = float(a.min())
-        if amin <= 0:  # the ground track may stop or turn back on this span: nothing can be bounded
-            climb, descent, rmin = 90.0, 90.0, 0.0
-            continue
-        climb = max(climb, math.degrees(math.atan(max(float((q[:, 2] / a).max()), 0.0))))
-        descent = max(descent, math.degrees(math.atan(max(float((-q[:, 2] / a).max()), 0.0))))
-        e = mean / norm
-        perp = np.array([-e[1], e[0]])
-        ends = np.vstack([C2[1, s], C2[0, s + 1]])  # (x'', y'') at the span's two ends
-        cross = (float(np.abs(a).max()) * float(np.abs(ends @ perp).max())
-                 + float(np.abs(q[:, :2] @ perp).max()) * float(np.abs(ends @ e).max()))
-        rmin = min(rmin, amin**3 / cross if cross > 0 else math.inf)
+    d1, knots, _ = derivative_tools(ctrl.shape[0], kind)
+    tol = 1e-9
+    t_up = math.tan(math.radians(up_lim)) if up_lim is not None else math.inf
+    t_down = math.tan(math.radians(down_lim)) if down_lim is not None else math.inf
+    r_lim = float(radius) if radius is not None else 0.0
+    u0, u1 = knots[:-1].copy(), knots[1:].copy()
+    done_up: list[NDArray[np.float64]] = []
+    done_down: list[NDArray[np.float64]] = []
+    done_r: list[NDArray[np.float64]] = []
+    pieces = 0
+    for level in range(max_split + 1):
+        up, down, rad = _piece_bounds(d1, net, u0, u1)
+        fail = (up > t_up * (1 + tol) + tol) | (down > t_down * (1 + tol) + tol) | (rad < r_lim * (1 - tol) - tol)
+        keep = ~fail if level < max_split else np.ones_like(fail)
+        done_up.append(up[keep])
+        done_down.append(down[keep])
+        done_r.append(rad[keep])
+        pieces += int(keep.sum())
+        if keep.all():
+            break
+        mid = 0.5 * (u0[~keep] + u1[~keep])
+        u0, u1 = np.concatenate([u0[~keep], mid]), np.concatenate([mid, u1[~keep]])
+    climb = math.degrees(math.atan(float(np.concatenate(done_up).max(initial=0.0))))
+    descent = math.degrees(math.atan(float(np.concatenate(done_down).max(initial=0.0))))
+    rmin = float(np.concatenate(done_r).min(initial=math.inf))
     unproven = []
-    if up is not None and climb > up + 1e-9:
-        unproven.append(f"climb: bound {climb:.3g} deg > {up:g}")
-    if down is not None and descent > down + 1e-9:
-        unproven.append(f"descent: bound {descent:.3g} deg > {down:g}")
-    if radius is not None and rmin < radius - 1e-9:
+    if up_lim is not None and climb > up_lim + 1e-7:
+        unproven.append(f"climb: bound {climb:.3g} deg > {up_lim:g}")
+    if down_lim is not None and descent > down_lim + 1e-7:
+        unproven.append(f"descent: bound {descent:.3g} deg > {down_lim:g}")
+    if radius is not None and rmin < radius * (1 - 1e-7):
         unproven.append(f"turn radius: bound {rmin:.3g} < {radius:g}")
     return {"max_climb_deg": climb, "max_descent_deg": descent, "min_turn_radius": rmin, "proven": not unproven,
-            "unproven": unproven}
+            "unproven": unproven, "pieces": pieces}
