@@ -4,8 +4,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from pcaoa.uav.band_path import band_path, ignored_limits, taut_string
-from pcaoa.uav.constraints import certify
+from pcaoa.uav.band_path import band_path, taut_string
+from pcaoa.uav.constraints import certify, turn_term
 from pcaoa.uav.planner import plan
 from pcaoa.uav.random_scenarios import random_scenario
 from pcaoa.uav.reference import compute_reference
@@ -60,7 +60,9 @@ def test_ub_satisfies_the_band_and_lb1_stays_below_band_feasible_plans(tmp_path)
     assert tf.certification.terms["climb"] == 0.0
     assert "ignored_terms" not in ref.info  # climb limits are honoured by ub, and nothing else is set
     turny = scenario_from_dict(sc.to_dict() | {"limits": {"max_climb_deg": None, "max_turn_deg": 30.0}})
-    assert ignored_limits(turny) == ["max_turn_deg"]  # what compute_reference records as info["ignored_terms"]
+    rt = compute_reference(turny, cache_dir=tmp_path, **CHEAP)  # the turn limit is honoured by a rounded track
+    assert "ignored_terms" not in rt.info and rt.feasible and rt.certificate["max_turn_deg"] <= 30.0 + 1e-9
+    assert turn_term(np.asarray(rt.path)[None], 30.0)[0] == 0.0 and rt.lb1 <= rt.ub
 
 
 def test_band_path_stays_in_the_shrunk_band():

@@ -33,7 +33,7 @@ if TYPE_CHECKING:
     from .scenario import Scenario
 
 __all__ = ["taut_string", "band_tube", "band_profile", "band_path", "band_control_points", "without_band",
-           "terrain_follow", "band_ub", "has_band", "ignored_limits"]
+           "terrain_follow", "band_ub", "has_band"]
 
 
 def taut_string(s: NDArray[np.float64], lower: NDArray[np.float64], upper: NDArray[np.float64],
@@ -223,20 +223,3 @@ def band_ub(scenario: Any, path: NDArray[np.float64]) -> NDArray[np.float64]:
     agl_max = getattr(scenario, "agl_max", None)
     width = (float(agl_max) - scenario.clearance) if agl_max is not None else 100.0
     return band_profile(scenario, np.asarray(path, dtype=float), margin=min(0.1 * width, 10.0))
-
-
-def ignored_limits(scenario: Any) -> list[str]:
-    """The flight limits a scenario sets that the reference's ``ub`` does not enforce (turn angle, turn radius).
-
-    Climb and descent limits are not ignored: over a fixed ground track the taut string
-    (with no ceiling: the upper convex hull of the floor) minimises every convex function
-    of the slope at once, so its steepest climb and descent are the smallest any path over
-    that track can have; the reference's certificate checks them and ``ub`` is infinite
-    when they are broken.
-    """
-    out = []
-    if getattr(getattr(scenario, "limits", None), "max_turn_deg", None) is not None:
-        out.append("max_turn_deg")
-    if getattr(getattr(scenario, "vehicle", None), "min_turn_radius", None) is not None:
-        out.append("min_turn_radius")
-    return out

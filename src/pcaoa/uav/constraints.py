@@ -13,7 +13,9 @@ candidates across), so one call scores a whole population.
 * ``band``: the integral of the height above the altitude band (``agl_max`` above the
   terrain, ``alt_max``), SPEC §9.8.
 * ``radius``: the turn-radius violation of the vehicle's ``min_turn_radius``
-  (:func:`pcaoa.uav.vehicle.radius_excess`).
+  (:func:`pcaoa.uav.vehicle.radius_excess`); :func:`certify` measures a polyline's at its
+  own turning vertices (:func:`pcaoa.uav.fillet.ground_vertices`), not at the resampled
+  points, which would split its legs.
 
 ``climb`` uses the stricter of ``limits.max_climb_deg`` and the vehicle's
 ``max_climb_deg`` (climbs) / ``max_descent_deg`` (descents).
@@ -29,6 +31,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from ..errors import ShapeError
+from .fillet import ground_vertices
 from .spline import SplineKind, control_net, smooth
 from .threats import threat_index_of
 from .validity import FEAS_TOL, MAX_DEPTH, MAX_EVALS, Proof, validity_of
@@ -270,8 +273,9 @@ def certify(scenario: Scenario, path: ArrayLike, spacing: float = 0.05, *,
     else:
         proof = v.prove_polyline(path, spacing=spacing, max_depth=max_depth, max_evals=max_evals)
         pts = resample(path, spacing)
-    cert = _certification(scenario, proof, pts, spacing, control_points, path)
-    if kind is not None and control_points is not None:
+    curve = kind is not None and control_points is not None
+    cert = _certification(scenario, proof, pts, spacing, control_points, path, polyline=not curve)
+    if curve:
         _add_limit_proof(cert, scenario, control_points, kind)
     return cert
 
@@ -283,21 +287,26 @@ def _add_limit_proof(cert: Certification, scenario: Scenario, control_points: Ar
     cert.limits = lim = prove_limits(scenario, control_points, kind)
     if lim is None or lim["proven"]:
         return
+    why = f"vehicle limit not proven on the curve ({'; '.join(lim['unproven'])})"
     if cert.feasible:  # proven clear of terrain, threats, box and band, but a vehicle limit is not proven
-        sampled = "the dense samples pass" if all(cert.terms.get(k, 0.0) <= FEAS_TOL for k in ("climb", "radius")) \
-            else "the dense samples break it too"
-        cert.reason = f"vehicle limit not proven on the curve ({'; '.join(lim['unproven'])}; {sampled})"
+        cert.reason = why[:-1] + "; the dense samples pass)"
+    else:
+        cert.reason = f"{cert.reason}; {why}" if cert.reason else why
     cert.feasible = False
 
 
 def _certification(scenario: Scenario, proof: Proof, pts: NDArray[np.float64], spacing: float,
-                   control_points: ArrayLike | None, path: ArrayLike) -> Certification:
+                   control_points: ArrayLike | None, path: ArrayLike, polyline: bool) -> Certification:
     x, y, z = pts[:, 0:1], pts[:, 1:2], pts[:, 2:3]
     _, viol, above = path_terms(x, y, z, scenario)
     terms = {k: float(v[0]) for k, v in viol.items()}
     net = (control_net(control_points, scenario.start, scenario.goal) if control_points is not None
            else np.asarray(path, dtype=float))
     terms["turn"] = float(turn_term(net, scenario.limits.max_turn_deg)[0])
+    radius = getattr(getattr(scenario, "vehicle", None), "min_turn_radius", None)
+    if polyline and radius is not None:  # the turns of a polyline are at its vertices, between whole legs
+        d = np.diff(ground_vertices(path), axis=0)
+        terms["radius"] = float(radius_excess(d[:, 0:1], d[:, 1:2], float(radius))[0])
     limits_ok = all(terms[k] <= FEAS_TOL for k in ("climb", "turn", "radius"))
     reason = proof.reason
     if proof.proven and not limits_ok:

@@ -37,8 +37,8 @@ from numpy.typing import NDArray
 from ..errors import ScenarioError
 
 __all__ = ["Vehicle", "VehicleError", "vehicle_from_dict", "VEHICLE_KEYS", "DEFAULT_VEHICLE", "BAND_KEYS",
-           "band_from_doc", "band_to_doc", "band_endpoint_error", "climb_limits", "band_excess", "climb_excess",
-           "radius_excess"]
+           "band_from_doc", "band_to_doc", "band_endpoint_error", "climb_limits", "turn_limits", "band_excess",
+           "climb_excess", "radius_excess"]
 
 
 class VehicleError(ScenarioError):
@@ -227,6 +227,12 @@ def climb_limits(scenario: Any) -> tuple[float | None, float | None]:
     up = [v for v in (lim, getattr(veh, "max_climb_deg", None)) if v is not None]
     down = [v for v in (lim, getattr(veh, "max_descent_deg", None)) if v is not None]
     return (min(up) if up else None), (min(down) if down else None)
+
+
+def turn_limits(scenario: Any) -> tuple[float | None, float | None]:
+    """The vehicle's ``min_turn_radius`` and the scenario's ``limits.max_turn_deg`` (``None`` when unset)."""
+    return (getattr(getattr(scenario, "vehicle", None), "min_turn_radius", None),
+            getattr(getattr(scenario, "limits", None), "max_turn_deg", None))
 
 
 def band_excess(above: NDArray[np.float64], z: NDArray[np.float64], scenario: Any) -> NDArray[np.float64]:

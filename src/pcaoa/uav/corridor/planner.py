@@ -29,15 +29,22 @@ from numpy.typing import NDArray
 
 from ...errors import ParameterError
 from ..band_path import band_control_points, band_profile, has_band, without_band
+from ..fillet import fillet_track
 from ..lift import prove_curve
 from ..problem import scale_of
 from ..spline import smooth
+from ..vehicle import turn_limits
 from .band import polyline_length
 from .fit import fit_adaptive, lift_control_points
 from .polish import check_refine, polish
 from .search import Corridor, find_corridors
 
-__all__ = ["corridor_planner", "prove", "auto_control_points", "DEFAULT_REFINE", "CORRIDOR_PARAMS"]
+__all__ = ["corridor_planner", "prove", "auto_control_points", "round_corridors", "DEFAULT_REFINE",
+           "CORRIDOR_PARAMS"]
+
+#: fillet radius of the corridors' corners, times ``min_turn_radius``: the fitted spline deviates from its
+#: corridor by up to ``fit_tol``, so the corners are rounded with room to spare
+FILLET_FACTOR = 1.5
 
 FloatArray = NDArray[np.float64]
 
@@ -158,6 +165,9 @@ def corridor_planner(scenario: Any, *, n_control: int | str | None = None, rng: 
                                       n_routes=int(p["routes"]), max_corridors=int(p["corridors"]), margin=margin,
                                       threat_margin=margin + 1.5 * float(p["fit_tol"]) * scale,
                                       normal_margin=float(p["normal_margin"]) * float(p["fit_tol"]) * scale)
+    turn = turn_limits(scenario)
+    if turn[0] is not None or turn[1] is not None:  # SPEC 9.8: corners rounded for the turn limits
+        corridors = round_corridors(scenario, corridors, scale=scale)
     if banded:
         corridors = band_corridors(scenario, corridors)
     stages["global"] = {"time_s": time.perf_counter() - t0, **ginfo,
@@ -267,5 +277,24 @@ def band_corridors(scenario: Any, corridors: list[Corridor]) -> list[Corridor]:
         out.append(Corridor(path=poly, lattice_length=c.lattice_length if c else length,
                             shortcut_length=c.shortcut_length if c else length, length=length,
                             route=c.route if c else k, info={"band": True, **(c.info if c else {})}))
+    out.sort(key=lambda c: c.length)
+    return out
+
+
+def round_corridors(scenario: Any, corridors: list[Corridor], *, scale: float) -> list[Corridor]:
+    """Corridors with their corners rounded by fillets of ``FILLET_FACTOR`` times ``min_turn_radius`` (SPEC 9.8).
+
+    A corner turning by ``θ`` becomes an arc of that radius sampled every ``0.25`` (times the
+    scale), also at most ``max_turn_deg`` per vertex; the fit then follows a track whose
+    curvature is within the limit, and the proof (:func:`prove`) checks the curve.
+    """
+    radius, max_turn = turn_limits(scenario)
+    r = FILLET_FACTOR * float(radius) if radius is not None else 0.5 * scale
+    out = []
+    for c in corridors:
+        track, smallest = fillet_track(c.path, r, step=0.25 * scale, max_turn_deg=max_turn)
+        out.append(Corridor(path=track, lattice_length=c.lattice_length, shortcut_length=c.shortcut_length,
+                            length=polyline_length(track), route=c.route,
+                            info={**c.info, "fillet_radius": r, "smallest_fillet": smallest}))
     out.sort(key=lambda c: c.length)
     return out

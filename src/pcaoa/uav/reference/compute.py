@@ -20,10 +20,14 @@ What the reference honours and ignores
 --------------------------------------
 Honoured: the box, terrain + clearance, threat cylinders (obstacles in the lattice, exact
 segment-cylinder tests in every check, raised floor in the altitude profile and in ``lb1``).
-Ignored: the flight limits ``max_climb_deg`` and ``max_turn_deg`` (neither the lattice nor the hull
-profile model them): ``ub`` is the shortest path without them, so with limits it is a lower
-estimate of the constrained optimum and ``lb1`` stays a valid (looser) bound. The certificate of
-``ub`` reports its largest climb and turn angles so a reader can see whether the limits hold.
+Climb and descent limits: the hull profile has the smallest steepest slopes over its ground track;
+the certificate checks them and ``ub`` is infinite when they are broken. Turn limits
+(``min_turn_radius``, ``max_turn_deg``): the ground track's corners are rounded by fillets of the
+radius (:func:`pcaoa.uav.fillet.fillet_track`, sampled finely enough for ``max_turn_deg``), the
+profile is recomputed over the rounded track and the certificate checks the track's discrete
+turn radius and heading changes (:func:`pcaoa.uav.fillet.track_turn_radius`). The rounded track
+is a feasible, not the shortest, turn-limited path: ``ub`` stays an upper bound of the limited
+optimum, and ``lb1`` (which ignores every flight limit) a valid, looser lower bound.
 """
 
 from __future__ import annotations
@@ -40,10 +44,11 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 from numpy.typing import NDArray
 
-from ..band_path import band_ub, has_band, ignored_limits
+from ..band_path import band_ub, has_band
 from ..constraints import certify
+from ..fillet import fillet_track, track_turn_radius
 from ..validity import scale_of
-from ..vehicle import climb_limits
+from ..vehicle import climb_limits, turn_limits
 from .bound import cut_lower_bound
 from .hull import polyline_certificate, track_profile_path
 from .path import lattice_routes, refine_track, shortcut
@@ -278,6 +283,26 @@ def _ub_path(scenario: Scenario, *, spacing: float, opt_step: float, final_step:
     return candidates[0][1], {"routes": notes, "lattice_s": t_lattice}
 
 
+def _rounded_ub(scenario: Scenario, path: FloatArray, *, final_step: float, scale: float
+                ) -> tuple[FloatArray, dict[str, Any]]:
+    """The ``ub`` path with its ground track's corners rounded for the turn limits, re-profiled and certified."""
+    radius, max_turn = turn_limits(scenario)
+    r = 1.02 * float(radius) if radius is not None else 0.5 * scale  # 2 %: the chords of a sampled arc
+    track, smallest = fillet_track(path, r, step=0.04 * scale, max_turn_deg=max_turn)
+    info: dict[str, Any] = {"radius": r, "smallest_radius": smallest, "n_track": int(track.shape[0])}
+    lift = 1e-4 * scale
+    out = track
+    for _ in range(8):
+        _, out = track_profile_path(scenario, track[:, :2], step=final_step, lift=lift)
+        if has_band(scenario):
+            out = band_ub(scenario, out)
+        if polyline_certificate(scenario, out, spacing=0.05 * scale)["feasible"]:
+            info["lift"] = lift
+            break
+        lift *= 4.0
+    return out, info
+
+
 def _core_certificate(scenario: Scenario, path: FloatArray) -> dict[str, Any] | None:
     """The UAV core's certification of ``path`` (all flight terms); ``None`` for a scenario without limits."""
     if getattr(scenario, "limits", None) is None:  # a duck-typed scenario (tests): no flight terms to check
@@ -346,6 +371,8 @@ def compute_reference(
                "two_planes": two_planes}
     if has_band(scenario):  # the band's ub (band_path.band_ub) is another algorithm: another cache entry
         options["band_ub"] = "taut-string-2"
+    if any(v is not None for v in turn_limits(scenario)):  # the rounded track (_rounded_ub): another entry
+        options["turn_ub"] = "fillet-1"
     key = scenario_key(scenario, **options)
     cdir = Path(cache_dir) if cache_dir is not None else default_cache_dir()
     cfile = _cache_file(cdir, key)
@@ -368,6 +395,9 @@ def compute_reference(
                                n_routes=n_routes, scale=scale)
     if has_band(scenario):  # the altitude band (SPEC 9.8): the same ground track, the taut string in the band
         path = band_ub(scenario, path)
+    radius, max_turn = turn_limits(scenario)
+    if radius is not None or max_turn is not None:  # turn limits (SPEC 9.8): round the track's corners
+        path, path_info["rounded"] = _rounded_ub(scenario, path, final_step=final_step * scale, scale=scale)
     t_ub = time.perf_counter() - t0
     cert = polyline_certificate(scenario, path, spacing=0.05 * scale)  # the proof covers the band too
     core = _core_certificate(scenario, path)
@@ -376,6 +406,11 @@ def compute_reference(
         cert["limits_ok"] = bool(core["terms"].get("climb", 0.0) <= 1e-9 and core["terms"].get("turn", 0.0) <= 1e-9)
         if any(v is not None for v in climb_limits(scenario)):  # climb limits are honoured by ub, not ignored
             cert["feasible"] = bool(cert["feasible"] and core["terms"].get("climb", 0.0) <= 1e-9)
+        if radius is not None or max_turn is not None:  # so are the turn limits, on the rounded track
+            r_min, turn_max = track_turn_radius(path)
+            cert["turn_radius"], cert["max_turn_deg"] = r_min, turn_max
+            cert["feasible"] = bool(cert["feasible"] and (radius is None or r_min >= radius * (1 - 1e-9))
+                                    and (max_turn is None or turn_max <= max_turn + 1e-9))
     ub = float(cert["length"])
     if cert["feasible"] and ub <= lb0 * (1 + 1e-12):  # the straight line is clear: the bracket is closed
         lb1, lb_info = lb0, {"plane": None, "plane_upper": lb0, "n_planes": 0}
@@ -398,7 +433,7 @@ def compute_reference(
         feasible=bool(cert["feasible"]),
         certificate=cert,
         info={"lb1": lb_info, "ub": path_info, "ub_s": t_ub, "lb1_s": elapsed - t_ub, "options": options,
-              **({"ignored_terms": ignored} if (ignored := ignored_limits(scenario)) else {}), "warning": warning},
+              "warning": warning},
         time_s=elapsed,
         key=key,
     )
