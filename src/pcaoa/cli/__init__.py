@@ -31,14 +31,8 @@ class _Parser(argparse.ArgumentParser):
 
 
 def _modules() -> list[object]:
-    mods = []
-    for name in COMMANDS:
-        try:
-            mods.append(importlib.import_module(f"{__name__}.{name}"))
-        except ModuleNotFoundError as exc:
-            if exc.name != f"{__name__}.{name}":
-                raise
-    return mods
+    # every command module ships with the package: a failing import is a bug, never skipped
+    return [importlib.import_module(f"{__name__}.{name}") for name in COMMANDS]
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -68,6 +62,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     except PcaoaError as exc:
         print(f"pcaoa: error: {_one_line(str(exc))}", file=sys.stderr)
         return 2
+    except BrokenPipeError:  # the reader went away (`pcaoa list | head`): nothing to report
+        sys.stderr.close()
+        return 0
     except OSError as exc:  # a path the user gave: missing, a directory, read-only, under a file, disk full
         where = f": {exc.filename}" if exc.filename else ""
         print(f"pcaoa: error: {exc.strerror or exc}{where}", file=sys.stderr)

@@ -17,10 +17,8 @@ def add_parser(sub: Any) -> None:
 
 
 def _planners() -> list[dict[str, Any]]:
-    try:
-        from ..uav.planner import describe_planners
-    except ImportError:
-        return []
+    from ..uav.planner import describe_planners
+
     return list(describe_planners())
 
 
