@@ -453,7 +453,7 @@ def attach_reference(plan_dict: dict[str, Any], reference: Reference) -> dict[st
     """Add ``reference: {lb0, lb1, ub}``, ``gap_to_ub`` and ``gap_bound`` to a plan document.
 
     ``gap_to_ub = (L - ub) / ub`` (negative when the plan beats the reference path, which can happen
-    when the scenario has climb / turn limits, which ``ub`` ignores, or by a hair because a plan is
+    with turn limits, where ``ub``'s filleted track is feasible but not the shortest, or by a hair because a plan is
     certified on samples while ``ub`` and ``lb1`` treat the constraint continuously) and
     ``gap_bound = (L - lb1) / lb1``, a certified upper bound on the plan's relative excess over the
     optimum. Both are ``None`` when the plan has no finite ``length`` (or the reference proved the
