@@ -42,15 +42,16 @@ def main() -> int:
     load0 = os.getloadavg()[0]
     rows = []
     for name, sc in scen:
-        walls, cpus, ok = [], [], True
+        walls, cpus, ok, length = [], [], True, float("nan")
         for _ in range(args.repeats):
             w0, c0 = time.perf_counter(), time.process_time()
             p = plan(sc, "corridor", seed=1)
             walls.append(time.perf_counter() - w0)
             cpus.append(time.process_time() - c0)
             ok = ok and bool(p.feasible)
+            length = float(p.length)
         rows.append({"scenario": name, "wall_s": statistics.median(walls), "cpu_s": statistics.median(cpus),
-                     "feasible": ok})
+                     "feasible": ok, "length": length})
         print(f"{name:12s} wall {rows[-1]['wall_s']:.2f} s  cpu {rows[-1]['cpu_s']:.2f} s  proven {ok}", flush=True)
     load1 = os.getloadavg()[0]
     walls = sorted(r["wall_s"] for r in rows)

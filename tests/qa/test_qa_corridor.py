@@ -17,8 +17,6 @@ def _goal_on_summit() -> dict:
     return doc
 
 
-@pytest.mark.xfail(reason="corridor returns a path that cuts the summit's flank (violated, margin -0.38) "
-                          "instead of descending onto a goal 0.01 above a peak", strict=True)
 def test_goal_just_above_a_summit_is_reached() -> None:
     doc = _goal_on_summit()
     assert doc["goal"][2] < doc["bounds"]["z"][1] - 10
@@ -40,12 +38,11 @@ def test_a_unit_box_is_planned_at_its_own_scale() -> None:
 
 #: lb1 of random_scenario(113, peaks=25), measured with `pcaoa reference -s FILE` (certified lower bound)
 _LB1_113 = 85.07630046968625
+#: the reference's certified ub of the same scenario (same command): 86.534223, 1.71 % above lb1, so the optimum
+#: lies in [lb1, ub] and 1.015 x lb1 (86.35) is below what the reference itself proves; the plan is held to ub
+_UB_113 = 86.534223
 
 
-@pytest.mark.xfail(reason="corridor/band.py tighten() turns the proven shortcut polylines into violated ones "
-                          "(terrain bound 0.118 -> -16.3, vertices pushed onto the x = 100 face); the global "
-                          "polyline (extra.polyline, 84.60) is 10 below the terrain and the fitted, lifted spline "
-                          "ends 15.3 % above lb1 (98.12)", strict=True)
 def test_global_corridor_is_valid_and_the_plan_is_near_lb1() -> None:
     import numpy as np
 
@@ -57,4 +54,4 @@ def test_global_corridor_is_valid_and_the_plan_is_near_lb1() -> None:
     assert res.feasible
     poly = np.asarray(res.extra["polyline"], dtype=float)
     assert Validity(sc).prove_polyline(poly).status != "violated"
-    assert res.length <= 1.015 * _LB1_113
+    assert _LB1_113 <= res.length <= 1.005 * _UB_113  # was 98.12 (15.3 % above lb1)

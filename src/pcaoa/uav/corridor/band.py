@@ -60,6 +60,23 @@ def _height_grad(terrain: Any, x: FloatArray, y: FloatArray, eps: float
     return h, np.asarray(tx, dtype=float), np.asarray(ty, dtype=float)
 
 
+def _lift_onto_floor(terrain: Any, Q: FloatArray, need: float, normal_margin: float, top: float,
+                     eps: float) -> None:
+    """Lift (in place) the points of ``Q`` still below the floor straight up onto it.
+
+    The Newton steps move a point along the terrain's gradient, which the box can undo: on a
+    flank rising toward a box face the sideways part of the step is clipped away and the point
+    stays under the terrain. A vertical lift always reaches the floor (up to the box top).
+    """
+    h, tx, ty = _height_grad(terrain, Q[:, 0], Q[:, 1], eps)
+    floor = h + need
+    if normal_margin > 0:
+        floor = floor + normal_margin * np.sqrt(1.0 + tx * tx + ty * ty)
+    low = Q[:, 2] < floor
+    if np.any(low):
+        Q[low, 2] = np.minimum(floor[low], top)
+
+
 def _project(scenario: Any, Q: FloatArray, margin: float, thr: FloatArray, lo: FloatArray, hi: FloatArray,
              eps: float, newton: int = 3, threat_margin: float | None = None,
              normal_margin: float = 0.0) -> FloatArray:
@@ -86,6 +103,7 @@ def _project(scenario: Any, Q: FloatArray, margin: float, thr: FloatArray, lo: F
         Q[idx, 1] -= step * ty
         Q[idx, 2] += step
         np.clip(Q, lo, hi, out=Q)
+    _lift_onto_floor(terrain, Q, need, normal_margin, hi[2], eps)
     margin = margin if threat_margin is None else threat_margin
     for cx, cy, r, top in thr:
         dx, dy = Q[:, 0] - cx, Q[:, 1] - cy
@@ -109,7 +127,9 @@ def _project(scenario: Any, Q: FloatArray, margin: float, thr: FloatArray, lo: F
 
 def tighten(scenario: Any, path: FloatArray, *, margin: float = 0.05, levels: tuple[float, ...] = (4.0, 2.0),
             iterations: int = 150, tol: float = 1e-4, scale: float = 1.0, momentum: float = 0.85,
-            threat_margin: float | None = None, normal_margin: float = 0.0) -> tuple[FloatArray, dict[str, Any]]:
+            threat_margin: float | None = None, normal_margin: float = 0.0,
+            check_spacing: float | None = 0.25, repair_rounds: int = 1,
+            repair_iterations: int = 25) -> tuple[FloatArray, dict[str, Any]]:
     """Pull a corridor polyline taut above the floor, keeping its route.
 
     Parameters
@@ -137,13 +157,23 @@ def tighten(scenario: Any, path: FloatArray, *, margin: float = 0.05, levels: tu
     normal_margin
         Distance kept from the terrain along its normal (on a steep flank the vertical margin
         grows as ``sqrt(1 + |∇T|²)``): room for the spline fit's sideways error.
+    check_spacing
+        Spacing (times ``scale``) at which the pieces between the vertices are checked at the
+        end; a piece that cuts the floor or a threat gets a vertex at its deepest sample,
+        projected onto the allowed set (:func:`_repair_segments`). ``None``: no check (the
+        polyline is then only valid at its vertices, e.g. a coarse pass whose length ranks
+        the routes and which a finer pass tightens again).
+    repair_rounds, repair_iterations
+        Rounds of (insert such vertices, ``repair_iterations`` relaxation steps without
+        resampling) before the final check, so that the inserted vertices are pulled taut too.
 
     Returns
     -------
     path : ndarray (k, 3)
         The tightened polyline (its vertices inside the allowed set).
     info : dict
-        ``length_in``, ``length`` and the relaxation steps per level (``steps``).
+        ``length_in``, ``length``, the relaxation steps per level (``steps``) and the vertices
+        the final check inserted (``inserted``).
     """
     P = np.asarray(path, dtype=float)
     b = np.asarray(scenario.bounds, dtype=float)
@@ -152,27 +182,91 @@ def tighten(scenario: Any, path: FloatArray, *, margin: float = 0.05, levels: tu
     eps = 1e-4 * scale
     steps: list[int] = []
     length0 = polyline_length(P)
+    project = dict(threat_margin=threat_margin, normal_margin=normal_margin)
+
+    def relax(P: FloatArray, n_iter: int, spread: float | None) -> tuple[FloatArray, int]:
+        """Heavy-ball Jacobi steps toward the neighbours' midpoints, projected (``spread``: resample)."""
+        n_done = 0
+        velocity = np.zeros((P.shape[0] - 2, 3))
+        for it in range(n_iter):
+            inner = P[1:-1]
+            old = inner.copy()
+            inner += 0.5 * (0.5 * (P[:-2] + P[2:]) - inner) + momentum * velocity  # toward the neighbours' midpoint
+            _project(scenario, inner, margin, thr, lo, hi, eps, **project)
+            velocity = inner - old
+            n_done = it + 1
+            if float(np.max(np.abs(velocity))) < tol * scale:
+                break
+            if spread is not None and it % 40 == 39:  # keep the vertices evenly spread along the arc
+                P = resample_arclength(P, spread)
+                if P.shape[0] <= 2:
+                    break
+                velocity = np.zeros((P.shape[0] - 2, 3))
+        return P, n_done
+
     for h in levels:
         P = resample_arclength(P, h * scale)
         if P.shape[0] <= 2:
             steps.append(0)
             continue
-        n_done = 0
-        velocity = np.zeros((P.shape[0] - 2, 3))
-        for it in range(iterations):
-            inner = P[1:-1]
-            old = inner.copy()
-            inner += 0.5 * (0.5 * (P[:-2] + P[2:]) - inner) + momentum * velocity  # toward the neighbours' midpoint
-            _project(scenario, inner, margin, thr, lo, hi, eps, threat_margin=threat_margin,
-                     normal_margin=normal_margin)
-            velocity = inner - old
-            n_done = it + 1
-            if float(np.max(np.abs(velocity))) < tol * scale:
-                break
-            if it % 40 == 39:  # keep the vertices evenly spread along the arc
-                P = resample_arclength(P, h * scale)
-                if P.shape[0] <= 2:
-                    break
-                velocity = np.zeros((P.shape[0] - 2, 3))
+        P, n_done = relax(P, iterations, h * scale)
         steps.append(n_done)
-    return P, {"length_in": length0, "length": polyline_length(P), "steps": steps}
+    # the pieces between the vertices may cut a curved floor: vertices where they do, relaxed again
+    if check_spacing is None:
+        return P, {"length_in": length0, "length": polyline_length(P), "steps": steps, "inserted": 0}
+    inserted = 0
+    for _ in range(repair_rounds):
+        P, k = _repair_segments(scenario, P, margin, thr, lo, hi, eps, spacing=check_spacing * scale,
+                                passes=2, **project)
+        inserted += k
+        if k == 0 or P.shape[0] <= 2:
+            break
+        P, n_done = relax(P, repair_iterations, None)
+        steps.append(n_done)
+    P, k = _repair_segments(scenario, P, margin, thr, lo, hi, eps, spacing=check_spacing * scale, **project)
+    inserted += k
+    return P, {"length_in": length0, "length": polyline_length(P), "steps": steps, "inserted": inserted}
+
+
+def _repair_segments(scenario: Any, P: FloatArray, margin: float, thr: FloatArray, lo: FloatArray, hi: FloatArray,
+                     eps: float, *, threat_margin: float | None, normal_margin: float, spacing: float,
+                     passes: int = 8) -> tuple[FloatArray, int]:
+    """Insert vertices where a piece of the polyline cuts the floor or a threat (returns the count).
+
+    The relaxation keeps only the vertices on the allowed set; between two of them a straight
+    piece sags below a curved floor (by its curvature times ``h² / 8``, metres on a steep peak
+    at ``h = 4``). Each piece is sampled at ``spacing``; in every piece with a sample under
+    ``terrain + clearance`` (or inside a threat cylinder) the deepest sample becomes a vertex,
+    projected onto the allowed set as the others are, until no piece cuts (or ``passes`` ran
+    out). The route is unchanged and the polyline only grows where it was invalid.
+    """
+    terrain = scenario.terrain
+    need = float(scenario.clearance)
+    inserted = 0
+    for _ in range(passes):
+        seg = np.linalg.norm(np.diff(P, axis=0), axis=1)
+        n_in = np.maximum(1, np.ceil(seg / spacing).astype(int))  # samples per piece (start point excluded)
+        owner = np.repeat(np.arange(seg.size), n_in)
+        start = np.concatenate([[0], np.cumsum(n_in)[:-1]])
+        t = (np.arange(owner.size) - start[owner] + 1) / n_in[owner]
+        inner = t < 1.0  # the pieces' end points are vertices, already projected
+        owner, t = owner[inner], t[inner]
+        if owner.size == 0:
+            break
+        X = P[owner] + t[:, None] * (P[owner + 1] - P[owner])
+        depth = (need - (X[:, 2] - np.asarray(terrain.height(X[:, 0], X[:, 1]), dtype=float)))
+        for cx, cy, r, top in thr:
+            pen = np.minimum(r - np.hypot(X[:, 0] - cx, X[:, 1] - cy), top - X[:, 2])
+            depth = np.maximum(depth, pen)
+        bad = depth > 0
+        if not np.any(bad):
+            break
+        worst = np.full(seg.size, -np.inf)
+        np.maximum.at(worst, owner[bad], depth[bad])
+        pick = np.flatnonzero(bad & (depth == worst[owner]))
+        pick = pick[np.unique(owner[pick], return_index=True)[1]]  # one sample per piece
+        new = _project(scenario, X[pick].copy(), margin, thr, lo, hi, eps, threat_margin=threat_margin,
+                       normal_margin=normal_margin)
+        P = np.insert(P, owner[pick] + 1, new, axis=0)
+        inserted += int(pick.size)
+    return P, inserted

@@ -82,7 +82,9 @@ def lift_control_points(scenario: Any, ctrl: FloatArray, *, tol: float, ds: floa
 
     Samples of the curve at arc spacing ``<= ds`` must be at least ``clearance + tol`` above
     the terrain, and ``tol`` above the top of any threat whose disc (widened by ``tol``) they
-    are over. Returns ``ctrl`` itself when no sample needs lifting, ``None`` when no lift
+    are over. Near an end point that is itself less than ``tol`` above ``terrain + clearance``
+    the terrain margin asked for is that end point's own plus the distance from it (a goal
+    just above a summit stays reachable); the end points themselves are not constrained. Returns ``ctrl`` itself when no sample needs lifting, ``None`` when no lift
     inside the box clears them (e.g. a horizontal pass through a threat that reaches above
     the box).
     """
@@ -95,12 +97,18 @@ def lift_control_points(scenario: Any, ctrl: FloatArray, *, tol: float, ds: floa
     u = np.linspace(0.0, 1.0, sample_count(net, ds))
     B = basis_at(u, n)
     X = B @ net
-    need = np.asarray(scenario.terrain.height(X[:, 0], X[:, 1]), dtype=float) + float(scenario.clearance) + tol
+    terrain, clearance = scenario.terrain, float(scenario.clearance)
+    # the end points are fixed: within reach of one that is less than tol above the floor (a goal just above
+    # a summit) the margin asked for shrinks to its own, growing by the distance from it
+    own = [max(0.0, float(E[2] - np.asarray(terrain.height(E[0], E[1]), dtype=float)) - clearance) for E in (S, G)]
+    gap = np.minimum(own[0] + np.linalg.norm(X - S, axis=1), own[1] + np.linalg.norm(X - G, axis=1))
+    need = np.asarray(terrain.height(X[:, 0], X[:, 1]), dtype=float) + clearance + np.minimum(tol, gap)
     for th in tuple(getattr(scenario, "threats", ()) or ()):  # flying over a cylinder clears it
         over = np.hypot(X[:, 0] - th.x, X[:, 1] - th.y) < th.radius + tol
         need = np.where(over, np.maximum(need, th.top + tol), need)
     deficit = need - X[:, 2]
     rows = deficit > 0
+    rows[[0, -1]] = False  # the start and the goal themselves: no lift moves them
     if not np.any(rows):
         return ctrl
     zmax = float(np.asarray(scenario.bounds, dtype=float)[2, 1])

@@ -136,7 +136,11 @@ def corridor_planner(scenario: Any, *, n_control: int | str | None = None, rng: 
     max_iter
         Iterations of the polish (default: its evaluation budget decides).
     time_limit
-        Seconds for the polish of each corridor.
+        Seconds for the whole plan, where it can be kept: the global stage and the first
+        fitted corridor always run, and the proof always proves at least one candidate; once
+        the limit has passed, the remaining corridors are not fitted, the polish is skipped
+        (or gets only the time left) and the proof returns the first proven candidate. The
+        stages the limit cut are listed in ``params["time_limit_cut"]``.
     **params
         See :data:`CORRIDOR_PARAMS`.
 
@@ -147,8 +151,12 @@ def corridor_planner(scenario: Any, *, n_control: int | str | None = None, rng: 
     from ..planner import PlannerOutput
 
     p = _options(params)
+    if time_limit is not None and not (isinstance(time_limit, (int, float)) and time_limit > 0):
+        raise ParameterError(f"time_limit must be a number of seconds > 0, got {time_limit!r}")
     fixed_n = None if n_control in (None, "auto") else int(n_control)  # type: ignore[arg-type]
     t0 = time.perf_counter()
+    deadline = math.inf if time_limit is None else t0 + float(time_limit)
+    cut: list[str] = []
     scale = scale_of(scenario)
     spacing, ds = 0.05 * scale, 0.5 * scale
     margin = float(p["margin"]) * scale
@@ -164,6 +172,8 @@ def corridor_planner(scenario: Any, *, n_control: int | str | None = None, rng: 
                         "lengths": [c.length for c in corridors]}
     out_params: dict[str, Any] = {k: v for k, v in p.items()}
     out_params["n_control"] = "auto" if fixed_n is None else fixed_n
+    out_params["time_limit"] = time_limit
+    out_params["time_limit_cut"] = cut
     if not corridors:
         reason, lb1 = _infeasible(scenario, scale, stages, t0)
         S, G = np.asarray(scenario.start, dtype=float), np.asarray(scenario.goal, dtype=float)
@@ -175,6 +185,9 @@ def corridor_planner(scenario: Any, *, n_control: int | str | None = None, rng: 
     t1 = time.perf_counter()
     fitted: list[tuple[float, FloatArray, int, dict[str, Any]]] = []
     for k, c in enumerate(corridors):
+        if fitted and time.perf_counter() > deadline:
+            cut.append("fit")
+            break
         ctrl, finfo = fit_adaptive(scenario, c.path, tol=float(p["fit_tol"]) * scale,
                                    max_control=int(p["max_control"]), n_control=fixed_n)
         lifted = lift_control_points(scenario, ctrl, tol=margin, ds=spacing)
@@ -195,9 +208,13 @@ def corridor_planner(scenario: Any, *, n_control: int | str | None = None, rng: 
     pol: list[dict[str, Any]] = []
     if p["refine"] != "none":
         for _length, ctrl, k, _ in fitted[:int(p["refine_corridors"])]:
+            left = deadline - time.perf_counter()
+            if left <= 0:
+                cut.append("polish")
+                break
             best, pinfo = polish(scenario, ctrl, refine=p["refine"], radius=float(p["refine_radius"]) * scale,
                                  ds=0.25 * scale, margin=margin, max_evals=int(p["refine_evals"]),
-                                 time_limit=time_limit, rng=rng, params=p["refine_params"], max_iter=max_iter)
+                                 time_limit=None if math.isinf(left) else left, rng=rng, params=p["refine_params"], max_iter=max_iter)
             nfev += pinfo["nfev"]
             if pinfo["improved"]:
                 lifted = lift_control_points(scenario, best, tol=margin, ds=spacing)
@@ -214,6 +231,9 @@ def corridor_planner(scenario: Any, *, n_control: int | str | None = None, rng: 
     for label, ctrl, k in order:  # shortest first: stop once the rest cannot beat a proven one
         if best_out is not None and polyline_length(
                 smooth(ctrl, scenario.start, scenario.goal, ds=spacing)) >= best_out[0]:
+            break
+        if best_out is not None and time.perf_counter() > deadline:
+            cut.append("proof")
             break
         c = ctrl
         for attempt in range(4):

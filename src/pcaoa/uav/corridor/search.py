@@ -10,7 +10,9 @@
 3. Each shortcut route (and the direct ground track, over everything, as the reference
    adds it) is pulled taut at vertex spacing 4 (:func:`~.band.tighten`); routes that end
    up the same are merged, routes clearly longer than the best are dropped, and the rest
-   are tightened at spacing 2.
+   are tightened at spacing 2, and where a piece between two vertices then cuts the floor
+   a vertex is inserted there and the polyline relaxed again (the corridor is valid
+   between its vertices too, :func:`~.band.tighten`).
 """
 
 from __future__ import annotations
@@ -129,7 +131,7 @@ def find_corridors(scenario: Any, *, scale: float = 1.0, n_routes: int = 3, keep
             continue  # the same shortcut route from another lattice
         seen.append(sig)
         P, _ = tighten(scenario, c, margin=margin, levels=(4.0,), iterations=60, scale=scale,
-                       threat_margin=threat_margin, normal_margin=normal_margin)
+                       threat_margin=threat_margin, normal_margin=normal_margin, check_spacing=None)
         coarse.append((polyline_length(P), k, P))
     coarse.sort(key=lambda r: r[0])
     chosen: list[tuple[float, int, FloatArray]] = []
