@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-import pytest
-
 from pcaoa.uav import get_preset, plan
 from pcaoa.uav.scenario import scenario_from_dict
 

@@ -12,9 +12,12 @@ the nearer of its rim or its top) and inside the box. The spacing is halved leve
 The result touches the floor (plus ``margin``) where the shortest path does and is straight
 in between, to within the spacing.
 
-The vertices are feasible; the pieces between them may cut the floor by the terrain's
-curvature times ``h² / 8`` (hence the margin). The spline fit that follows is checked and
-lifted on its own (:mod:`pcaoa.uav.corridor.fit`).
+The vertices are feasible (Newton steps, then a vertical lift for those the box kept low);
+the pieces between them may cut the floor by the terrain's curvature times ``h² / 8``
+(metres at ``h = 4`` on a steep peak), so at the end every piece is sampled and the deepest
+sample of each piece that cuts the floor or a threat becomes a vertex, projected, and the
+polyline is relaxed again (:func:`_repair_segments`). The spline fit that follows is checked
+and lifted on its own (:mod:`pcaoa.uav.corridor.fit`).
 """
 
 from __future__ import annotations
@@ -60,27 +63,17 @@ def _height_grad(terrain: Any, x: FloatArray, y: FloatArray, eps: float
     return h, np.asarray(tx, dtype=float), np.asarray(ty, dtype=float)
 
 
-def _lift_onto_floor(terrain: Any, Q: FloatArray, need: float, normal_margin: float, top: float,
-                     eps: float) -> None:
-    """Lift (in place) the points of ``Q`` still below the floor straight up onto it.
-
-    The Newton steps move a point along the terrain's gradient, which the box can undo: on a
-    flank rising toward a box face the sideways part of the step is clipped away and the point
-    stays under the terrain. A vertical lift always reaches the floor (up to the box top).
-    """
-    h, tx, ty = _height_grad(terrain, Q[:, 0], Q[:, 1], eps)
-    floor = h + need
-    if normal_margin > 0:
-        floor = floor + normal_margin * np.sqrt(1.0 + tx * tx + ty * ty)
-    low = Q[:, 2] < floor
-    if np.any(low):
-        Q[low, 2] = np.minimum(floor[low], top)
-
-
 def _project(scenario: Any, Q: FloatArray, margin: float, thr: FloatArray, lo: FloatArray, hi: FloatArray,
-             eps: float, newton: int = 3, threat_margin: float | None = None,
+             eps: float, newton: int = 2, threat_margin: float | None = None,
              normal_margin: float = 0.0) -> FloatArray:
     """Move points ``Q`` (k, 3) onto the allowed set (in place, returned).
+
+    ``newton`` Newton steps along the gradient of ``z - T``, then the points still low are
+    lifted straight up to ``margin`` above ``terrain + clearance`` (without the normal margin,
+    which is room for a sideways error the box face there rules out): the box can undo a
+    Newton step (on a flank rising toward a box face its sideways part is clipped away and
+    the point stays under the terrain), a vertical lift always reaches the floor (up to the
+    box top).
 
     A point must be ``margin + normal_margin · sqrt(1 + |∇T|²)`` above ``terrain + clearance``:
     ``normal_margin`` is (to first order) a distance from the terrain along its normal, so a
@@ -89,7 +82,7 @@ def _project(scenario: Any, Q: FloatArray, margin: float, thr: FloatArray, lo: F
     terrain = scenario.terrain
     need = float(scenario.clearance) + margin
     idx = np.arange(Q.shape[0])
-    for _ in range(newton):
+    for it in range(newton + 1):
         h, tx, ty = _height_grad(terrain, Q[idx, 0], Q[idx, 1], eps)
         g = Q[idx, 2] - h - need
         if normal_margin > 0:
@@ -97,13 +90,16 @@ def _project(scenario: Any, Q: FloatArray, margin: float, thr: FloatArray, lo: F
         low = g < 0
         if not np.any(low):
             break
+        if it == newton:  # the steps ran out (the box may have clipped them): straight up onto the floor
+            sel = idx[low]
+            Q[sel, 2] = np.minimum(np.maximum(Q[sel, 2], h[low] + need), hi[2])
+            break
         idx, g, tx, ty = idx[low], g[low], tx[low], ty[low]
         step = -g / (1.0 + tx * tx + ty * ty)  # Newton step on g(p) = z - T(x, y) - need along grad g
         Q[idx, 0] -= step * tx
         Q[idx, 1] -= step * ty
         Q[idx, 2] += step
         np.clip(Q, lo, hi, out=Q)
-    _lift_onto_floor(terrain, Q, need, normal_margin, hi[2], eps)
     margin = margin if threat_margin is None else threat_margin
     for cx, cy, r, top in thr:
         dx, dy = Q[:, 0] - cx, Q[:, 1] - cy
@@ -172,8 +168,9 @@ def tighten(scenario: Any, path: FloatArray, *, margin: float = 0.05, levels: tu
     path : ndarray (k, 3)
         The tightened polyline (its vertices inside the allowed set).
     info : dict
-        ``length_in``, ``length``, the relaxation steps per level (``steps``) and the vertices
-        the final check inserted (``inserted``).
+        ``length_in``, ``length``, the relaxation steps per level (``steps``), the vertices
+        the final check inserted (``inserted``) and, when it inserted any, the polyline
+        before (``unrepaired``: shorter, valid at its vertices only).
     """
     P = np.asarray(path, dtype=float)
     b = np.asarray(scenario.bounds, dtype=float)
@@ -214,7 +211,7 @@ def tighten(scenario: Any, path: FloatArray, *, margin: float = 0.05, levels: tu
     # the pieces between the vertices may cut a curved floor: vertices where they do, relaxed again
     if check_spacing is None:
         return P, {"length_in": length0, "length": polyline_length(P), "steps": steps, "inserted": 0}
-    inserted = 0
+    inserted, before = 0, P
     for _ in range(repair_rounds):
         P, k = _repair_segments(scenario, P, margin, thr, lo, hi, eps, spacing=check_spacing * scale,
                                 passes=2, **project)
@@ -225,7 +222,10 @@ def tighten(scenario: Any, path: FloatArray, *, margin: float = 0.05, levels: tu
         steps.append(n_done)
     P, k = _repair_segments(scenario, P, margin, thr, lo, hi, eps, spacing=check_spacing * scale, **project)
     inserted += k
-    return P, {"length_in": length0, "length": polyline_length(P), "steps": steps, "inserted": inserted}
+    out: dict[str, Any] = {"length_in": length0, "length": polyline_length(P), "steps": steps, "inserted": inserted}
+    if inserted:
+        out["unrepaired"] = before
+    return P, out
 
 
 def _repair_segments(scenario: Any, P: FloatArray, margin: float, thr: FloatArray, lo: FloatArray, hi: FloatArray,

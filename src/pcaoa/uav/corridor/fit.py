@@ -84,8 +84,9 @@ def lift_control_points(scenario: Any, ctrl: FloatArray, *, tol: float, ds: floa
     the terrain, and ``tol`` above the top of any threat whose disc (widened by ``tol``) they
     are over. Near an end point that is itself less than ``tol`` above ``terrain + clearance``
     the terrain margin asked for is that end point's own plus the distance from it (a goal
-    just above a summit stays reachable); the end points themselves are not constrained. Returns ``ctrl`` itself when no sample needs lifting, ``None`` when no lift
-    inside the box clears them (e.g. a horizontal pass through a threat that reaches above
+    just above a summit stays reachable); the end points themselves are not constrained.
+    Returns ``ctrl`` itself when no sample needs lifting, ``None`` when no lift inside the
+    box clears them (e.g. a horizontal pass through a threat that reaches above
     the box).
     """
     from scipy.optimize import linprog

@@ -184,12 +184,17 @@ def corridor_planner(scenario: Any, *, n_control: int | str | None = None, rng: 
     # ---- fit: adaptive control points, lifted
     t1 = time.perf_counter()
     fitted: list[tuple[float, FloatArray, int, dict[str, Any]]] = []
-    for k, c in enumerate(corridors):
+    # each corridor, and where the tightening inserted vertices to make its pieces valid, also the polyline
+    # before (shorter; its fit is lifted and proven like the others, and only the proof decides)
+    tracks = [(k, f"fit{k}", c.path) for k, c in enumerate(corridors)]
+    tracks += [(k, f"fit{k}u", c.info["unrepaired"]) for k, c in enumerate(corridors) if "unrepaired" in c.info]
+    for k, label, track in tracks:
         if fitted and time.perf_counter() > deadline:
             cut.append("fit")
             break
-        ctrl, finfo = fit_adaptive(scenario, c.path, tol=float(p["fit_tol"]) * scale,
+        ctrl, finfo = fit_adaptive(scenario, track, tol=float(p["fit_tol"]) * scale,
                                    max_control=int(p["max_control"]), n_control=fixed_n)
+        finfo["candidate"] = label
         lifted = lift_control_points(scenario, ctrl, tol=margin, ds=spacing)
         if lifted is None:
             finfo["lift"] = "failed"
@@ -201,7 +206,7 @@ def corridor_planner(scenario: Any, *, n_control: int | str | None = None, rng: 
     stages["fit"] = {"time_s": time.perf_counter() - t1, "corridors": [f[3] for f in fitted]}
     # ---- polish the best ones
     t2 = time.perf_counter()
-    cands: list[tuple[str, FloatArray, int]] = [(f"fit{f[2]}", f[1], f[2]) for f in fitted]
+    cands: list[tuple[str, FloatArray, int]] = [(f[3]["candidate"], f[1], f[2]) for f in fitted]
     if banded:  # the band's taut strings with a control point per terrain cell, beside the fits
         cands += [(f"band{k}", band_control_points(scenario, c.path), k) for k, c in enumerate(corridors)]
     nfev = 0
@@ -214,7 +219,8 @@ def corridor_planner(scenario: Any, *, n_control: int | str | None = None, rng: 
                 break
             best, pinfo = polish(scenario, ctrl, refine=p["refine"], radius=float(p["refine_radius"]) * scale,
                                  ds=0.25 * scale, margin=margin, max_evals=int(p["refine_evals"]),
-                                 time_limit=None if math.isinf(left) else left, rng=rng, params=p["refine_params"], max_iter=max_iter)
+                                 time_limit=None if math.isinf(left) else left, rng=rng,
+                                 params=p["refine_params"], max_iter=max_iter)
             nfev += pinfo["nfev"]
             if pinfo["improved"]:
                 lifted = lift_control_points(scenario, best, tol=margin, ds=spacing)
@@ -286,6 +292,8 @@ def band_corridors(scenario: Any, corridors: list[Corridor]) -> list[Corridor]:
         length = polyline_length(poly)
         out.append(Corridor(path=poly, lattice_length=c.lattice_length if c else length,
                             shortcut_length=c.shortcut_length if c else length, length=length,
-                            route=c.route if c else k, info={"band": True, **(c.info if c else {})}))
+                            route=c.route if c else k,
+                            info={"band": True, **({k2: v for k2, v in c.info.items() if k2 != "unrepaired"}
+                                                   if c else {})}))
     out.sort(key=lambda c: c.length)
     return out

@@ -152,7 +152,8 @@ def find_corridors(scenario: Any, *, scale: float = 1.0, n_routes: int = 3, keep
                               threat_margin=threat_margin, normal_margin=normal_margin)
         out.append(Corridor(path=fine, lattice_length=polyline_length(routes[k]),
                             shortcut_length=polyline_length(cut[k]), length=polyline_length(fine), route=k,
-                            info={"tighten_steps": tinfo["steps"]}))
+                            info={"tighten_steps": tinfo["steps"], "inserted": tinfo["inserted"],
+                                  **({"unrepaired": tinfo["unrepaired"]} if "unrepaired" in tinfo else {})}))
     out.sort(key=lambda c: c.length)
     info["tighten_s"] = time.perf_counter() - t2
     info["routes"] = [{"route": k, "lattice_length": polyline_length(routes[k]),
