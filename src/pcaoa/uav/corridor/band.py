@@ -211,17 +211,19 @@ def tighten(scenario: Any, path: FloatArray, *, margin: float = 0.05, levels: tu
     # the pieces between the vertices may cut a curved floor: vertices where they do, relaxed again
     if check_spacing is None:
         return P, {"length_in": length0, "length": polyline_length(P), "steps": steps, "inserted": 0}
-    inserted, before = 0, P
+    inserted, before, clean = 0, P, False
     for _ in range(repair_rounds):
         P, k = _repair_segments(scenario, P, margin, thr, lo, hi, eps, spacing=check_spacing * scale,
                                 passes=2, **project)
         inserted += k
         if k == 0 or P.shape[0] <= 2:
+            clean = True  # nothing cut (or nothing left to relax): the final check would find the same
             break
         P, n_done = relax(P, repair_iterations, None)
         steps.append(n_done)
-    P, k = _repair_segments(scenario, P, margin, thr, lo, hi, eps, spacing=check_spacing * scale, **project)
-    inserted += k
+    if not clean:
+        P, k = _repair_segments(scenario, P, margin, thr, lo, hi, eps, spacing=check_spacing * scale, **project)
+        inserted += k
     out: dict[str, Any] = {"length_in": length0, "length": polyline_length(P), "steps": steps, "inserted": inserted}
     if inserted:
         out["unrepaired"] = before
