@@ -12,9 +12,12 @@ the nearer of its rim or its top) and inside the box. The spacing is halved leve
 The result touches the floor (plus ``margin``) where the shortest path does and is straight
 in between, to within the spacing.
 
-The vertices are feasible; the pieces between them may cut the floor by the terrain's
-curvature times ``h² / 8`` (hence the margin). The spline fit that follows is checked and
-lifted on its own (:mod:`pcaoa.uav.corridor.fit`).
+The vertices are feasible (Newton steps, then a vertical lift for those the box kept low);
+the pieces between them may cut the floor by the terrain's curvature times ``h² / 8``
+(metres at ``h = 4`` on a steep peak), so at the end every piece is sampled and the deepest
+sample of each piece that cuts the floor or a threat becomes a vertex, projected, and the
+polyline is relaxed again (:func:`_repair_segments`). The spline fit that follows is checked
+and lifted on its own (:mod:`pcaoa.uav.corridor.fit`).
 """
 
 from __future__ import annotations
@@ -61,9 +64,16 @@ def _height_grad(terrain: Any, x: FloatArray, y: FloatArray, eps: float
 
 
 def _project(scenario: Any, Q: FloatArray, margin: float, thr: FloatArray, lo: FloatArray, hi: FloatArray,
-             eps: float, newton: int = 3, threat_margin: float | None = None,
+             eps: float, newton: int = 2, threat_margin: float | None = None,
              normal_margin: float = 0.0) -> FloatArray:
     """Move points ``Q`` (k, 3) onto the allowed set (in place, returned).
+
+    ``newton`` Newton steps along the gradient of ``z - T``, then the points still low are
+    lifted straight up to ``margin`` above ``terrain + clearance`` (without the normal margin,
+    which is room for a sideways error the box face there rules out): the box can undo a
+    Newton step (on a flank rising toward a box face its sideways part is clipped away and
+    the point stays under the terrain), a vertical lift always reaches the floor (up to the
+    box top).
 
     A point must be ``margin + normal_margin · sqrt(1 + |∇T|²)`` above ``terrain + clearance``:
     ``normal_margin`` is (to first order) a distance from the terrain along its normal, so a
@@ -72,13 +82,17 @@ def _project(scenario: Any, Q: FloatArray, margin: float, thr: FloatArray, lo: F
     terrain = scenario.terrain
     need = float(scenario.clearance) + margin
     idx = np.arange(Q.shape[0])
-    for _ in range(newton):
+    for it in range(newton + 1):
         h, tx, ty = _height_grad(terrain, Q[idx, 0], Q[idx, 1], eps)
         g = Q[idx, 2] - h - need
         if normal_margin > 0:
             g = g - normal_margin * np.sqrt(1.0 + tx * tx + ty * ty)
         low = g < 0
         if not np.any(low):
+            break
+        if it == newton:  # the steps ran out (the box may have clipped them): straight up onto the floor
+            sel = idx[low]
+            Q[sel, 2] = np.minimum(np.maximum(Q[sel, 2], h[low] + need), hi[2])
             break
         idx, g, tx, ty = idx[low], g[low], tx[low], ty[low]
         step = -g / (1.0 + tx * tx + ty * ty)  # Newton step on g(p) = z - T(x, y) - need along grad g
@@ -109,7 +123,9 @@ def _project(scenario: Any, Q: FloatArray, margin: float, thr: FloatArray, lo: F
 
 def tighten(scenario: Any, path: FloatArray, *, margin: float = 0.05, levels: tuple[float, ...] = (4.0, 2.0),
             iterations: int = 150, tol: float = 1e-4, scale: float = 1.0, momentum: float = 0.85,
-            threat_margin: float | None = None, normal_margin: float = 0.0) -> tuple[FloatArray, dict[str, Any]]:
+            threat_margin: float | None = None, normal_margin: float = 0.0,
+            check_spacing: float | None = 0.25, repair_rounds: int = 1,
+            repair_iterations: int = 25) -> tuple[FloatArray, dict[str, Any]]:
     """Pull a corridor polyline taut above the floor, keeping its route.
 
     Parameters
@@ -137,13 +153,24 @@ def tighten(scenario: Any, path: FloatArray, *, margin: float = 0.05, levels: tu
     normal_margin
         Distance kept from the terrain along its normal (on a steep flank the vertical margin
         grows as ``sqrt(1 + |∇T|²)``): room for the spline fit's sideways error.
+    check_spacing
+        Spacing (times ``scale``) at which the pieces between the vertices are checked at the
+        end; a piece that cuts the floor or a threat gets a vertex at its deepest sample,
+        projected onto the allowed set (:func:`_repair_segments`). ``None``: no check (the
+        polyline is then only valid at its vertices, e.g. a coarse pass whose length ranks
+        the routes and which a finer pass tightens again).
+    repair_rounds, repair_iterations
+        Rounds of (insert such vertices, ``repair_iterations`` relaxation steps without
+        resampling) before the final check, so that the inserted vertices are pulled taut too.
 
     Returns
     -------
     path : ndarray (k, 3)
         The tightened polyline (its vertices inside the allowed set).
     info : dict
-        ``length_in``, ``length`` and the relaxation steps per level (``steps``).
+        ``length_in``, ``length``, the relaxation steps per level (``steps``), the vertices
+        the final check inserted (``inserted``) and, when it inserted any, the polyline
+        before (``unrepaired``: shorter, valid at its vertices only).
     """
     P = np.asarray(path, dtype=float)
     b = np.asarray(scenario.bounds, dtype=float)
@@ -152,27 +179,96 @@ def tighten(scenario: Any, path: FloatArray, *, margin: float = 0.05, levels: tu
     eps = 1e-4 * scale
     steps: list[int] = []
     length0 = polyline_length(P)
+    project = dict(threat_margin=threat_margin, normal_margin=normal_margin)
+
+    def relax(P: FloatArray, n_iter: int, spread: float | None) -> tuple[FloatArray, int]:
+        """Heavy-ball Jacobi steps toward the neighbours' midpoints, projected (``spread``: resample)."""
+        n_done = 0
+        velocity = np.zeros((P.shape[0] - 2, 3))
+        for it in range(n_iter):
+            inner = P[1:-1]
+            old = inner.copy()
+            inner += 0.5 * (0.5 * (P[:-2] + P[2:]) - inner) + momentum * velocity  # toward the neighbours' midpoint
+            _project(scenario, inner, margin, thr, lo, hi, eps, **project)
+            velocity = inner - old
+            n_done = it + 1
+            if float(np.max(np.abs(velocity))) < tol * scale:
+                break
+            if spread is not None and it % 40 == 39:  # keep the vertices evenly spread along the arc
+                P = resample_arclength(P, spread)
+                if P.shape[0] <= 2:
+                    break
+                velocity = np.zeros((P.shape[0] - 2, 3))
+        return P, n_done
+
     for h in levels:
         P = resample_arclength(P, h * scale)
         if P.shape[0] <= 2:
             steps.append(0)
             continue
-        n_done = 0
-        velocity = np.zeros((P.shape[0] - 2, 3))
-        for it in range(iterations):
-            inner = P[1:-1]
-            old = inner.copy()
-            inner += 0.5 * (0.5 * (P[:-2] + P[2:]) - inner) + momentum * velocity  # toward the neighbours' midpoint
-            _project(scenario, inner, margin, thr, lo, hi, eps, threat_margin=threat_margin,
-                     normal_margin=normal_margin)
-            velocity = inner - old
-            n_done = it + 1
-            if float(np.max(np.abs(velocity))) < tol * scale:
-                break
-            if it % 40 == 39:  # keep the vertices evenly spread along the arc
-                P = resample_arclength(P, h * scale)
-                if P.shape[0] <= 2:
-                    break
-                velocity = np.zeros((P.shape[0] - 2, 3))
+        P, n_done = relax(P, iterations, h * scale)
         steps.append(n_done)
-    return P, {"length_in": length0, "length": polyline_length(P), "steps": steps}
+    # the pieces between the vertices may cut a curved floor: vertices where they do, relaxed again
+    if check_spacing is None:
+        return P, {"length_in": length0, "length": polyline_length(P), "steps": steps, "inserted": 0}
+    inserted, before, clean = 0, P, False
+    for _ in range(repair_rounds):
+        P, k = _repair_segments(scenario, P, margin, thr, lo, hi, eps, spacing=check_spacing * scale,
+                                passes=2, **project)
+        inserted += k
+        if k == 0 or P.shape[0] <= 2:
+            clean = True  # nothing cut (or nothing left to relax): the final check would find the same
+            break
+        P, n_done = relax(P, repair_iterations, None)
+        steps.append(n_done)
+    if not clean:
+        P, k = _repair_segments(scenario, P, margin, thr, lo, hi, eps, spacing=check_spacing * scale, **project)
+        inserted += k
+    out: dict[str, Any] = {"length_in": length0, "length": polyline_length(P), "steps": steps, "inserted": inserted}
+    if inserted:
+        out["unrepaired"] = before
+    return P, out
+
+
+def _repair_segments(scenario: Any, P: FloatArray, margin: float, thr: FloatArray, lo: FloatArray, hi: FloatArray,
+                     eps: float, *, threat_margin: float | None, normal_margin: float, spacing: float,
+                     passes: int = 8) -> tuple[FloatArray, int]:
+    """Insert vertices where a piece of the polyline cuts the floor or a threat (returns the count).
+
+    The relaxation keeps only the vertices on the allowed set; between two of them a straight
+    piece sags below a curved floor (by its curvature times ``h² / 8``, metres on a steep peak
+    at ``h = 4``). Each piece is sampled at ``spacing``; in every piece with a sample under
+    ``terrain + clearance`` (or inside a threat cylinder) the deepest sample becomes a vertex,
+    projected onto the allowed set as the others are, until no piece cuts (or ``passes`` ran
+    out). The route is unchanged and the polyline only grows where it was invalid.
+    """
+    terrain = scenario.terrain
+    need = float(scenario.clearance)
+    inserted = 0
+    for _ in range(passes):
+        seg = np.linalg.norm(np.diff(P, axis=0), axis=1)
+        n_in = np.maximum(1, np.ceil(seg / spacing).astype(int))  # samples per piece (start point excluded)
+        owner = np.repeat(np.arange(seg.size), n_in)
+        start = np.concatenate([[0], np.cumsum(n_in)[:-1]])
+        t = (np.arange(owner.size) - start[owner] + 1) / n_in[owner]
+        inner = t < 1.0  # the pieces' end points are vertices, already projected
+        owner, t = owner[inner], t[inner]
+        if owner.size == 0:
+            break
+        X = P[owner] + t[:, None] * (P[owner + 1] - P[owner])
+        depth = (need - (X[:, 2] - np.asarray(terrain.height(X[:, 0], X[:, 1]), dtype=float)))
+        for cx, cy, r, top in thr:
+            pen = np.minimum(r - np.hypot(X[:, 0] - cx, X[:, 1] - cy), top - X[:, 2])
+            depth = np.maximum(depth, pen)
+        bad = depth > 0
+        if not np.any(bad):
+            break
+        worst = np.full(seg.size, -np.inf)
+        np.maximum.at(worst, owner[bad], depth[bad])
+        pick = np.flatnonzero(bad & (depth == worst[owner]))
+        pick = pick[np.unique(owner[pick], return_index=True)[1]]  # one sample per piece
+        new = _project(scenario, X[pick].copy(), margin, thr, lo, hi, eps, threat_margin=threat_margin,
+                       normal_margin=normal_margin)
+        P = np.insert(P, owner[pick] + 1, new, axis=0)
+        inserted += int(pick.size)
+    return P, inserted
