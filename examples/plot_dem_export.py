@@ -27,8 +27,10 @@ lat = np.linspace(46.2, 46.0, 241)                     # north-up: first row is 
 LON, LAT = np.meshgrid(lon, lat)
 heights = 600 + 300 * (LON - 7.0) + 800 * np.exp(-(((LON - 7.1) / 0.03) ** 2) - ((LAT - 46.1) / 0.025) ** 2)
 tif = work / "hill.tif"
+cell = 0.2 / 240                                        # degrees between samples
+transform = from_origin(7.0 - cell / 2, 46.2 + cell / 2, cell, cell)   # pixel edges, half a cell out
 with rasterio.open(tif, "w", driver="GTiff", height=241, width=241, count=1, dtype="float32",
-                   crs="EPSG:4326", transform=from_origin(7.0 - 0.2 / 480, 46.2 + 0.2 / 480, 0.2 / 240, 0.2 / 240)) as ds:
+                   crs="EPSG:4326", transform=transform) as ds:
     ds.write(heights.astype("float32"), 1)
 
 doc = {"version": 1, "name": "synthetic hill", "terrain": {"kind": "dem", "path": str(tif), "resolution": 100.0},

@@ -21,7 +21,7 @@ print(p.summary())
 out = Path(tempfile.mkdtemp())
 files = write_plan_figures(p, out)
 fig, axes = plt.subplots(1, 2, figsize=(10, 4.5))
-for ax, name in zip(axes, ("plan.png", "profile.png")):
+for ax, name in zip(axes, ("plan.png", "profile.png"), strict=True):
     ax.imshow(mpimg.imread(out / name))
     ax.set_axis_off()
 fig.tight_layout()
