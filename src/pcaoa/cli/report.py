@@ -5,6 +5,8 @@ from __future__ import annotations
 import argparse
 from typing import Any
 
+from ._args import add_out, add_quiet
+
 
 def add_parser(sub: Any) -> None:
     p = sub.add_parser(
@@ -13,8 +15,8 @@ def add_parser(sub: Any) -> None:
         "paper's with verdict colours, interactive convergence curves per function, the bias table, Table 6 with "
         "the paths of Fig. 6. One self-contained file that opens offline; nothing is recomputed.")
     p.add_argument("dir", help="the --out folder of pcaoa reproduce or pcaoa bench")
-    p.add_argument("--out", "-o", default=None, help="output file (default: DIR/report.html)")
-    p.add_argument("--quiet", "-q", action="store_true", help="print nothing but errors")
+    add_out(p, None, "output file (default: DIR/report.html)", folder=False)
+    add_quiet(p, "print nothing but errors")
     p.set_defaults(run=run)
 
 

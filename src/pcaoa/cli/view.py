@@ -5,6 +5,8 @@ from __future__ import annotations
 import argparse
 from typing import Any
 
+from ._args import add_out, add_quiet
+
 
 def add_parser(sub: Any) -> None:
     p = sub.add_parser(
@@ -13,10 +15,10 @@ def add_parser(sub: Any) -> None:
         "altitude band, a top view, the altitude profile, the convergence curve and a summary; fleet plans get a "
         "time slider. One self-contained file that opens offline. The scenario is rebuilt from plan.json.")
     p.add_argument("plan", help="the plan.json file")
-    p.add_argument("--out", "-o", default=None, help="output file (default: plan.html beside plan.json)")
+    add_out(p, None, "output file (default: plan.html beside plan.json)", folder=False)
     p.add_argument("--scenario", "-s", default=None,
                    help="preset name or scenario JSON file, if the one recorded in plan.json cannot be rebuilt")
-    p.add_argument("--quiet", "-q", action="store_true", help="print nothing but errors")
+    add_quiet(p, "print nothing but errors")
     p.set_defaults(run=run)
 
 
