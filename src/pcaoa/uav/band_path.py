@@ -32,8 +32,19 @@ if TYPE_CHECKING:
     from .planners.registry import PlannerOutput
     from .scenario import Scenario
 
-__all__ = ["taut_string", "band_tube", "band_profile", "band_path", "band_control_points", "without_band",
-           "terrain_follow", "band_ub", "has_band"]
+__all__ = ["taut_string", "slope_envelope", "band_tube", "band_profile", "band_path", "band_control_points",
+           "without_band", "terrain_follow", "band_ub", "has_band", "SlopeError"]
+
+
+class SlopeError(ParameterError):
+    """No altitude profile within the climb / descent limits fits between the floor and the ceiling of a track.
+
+    ``at`` is the ground point ``(x, y)`` where the tube closes (``None`` when unknown).
+    """
+
+    def __init__(self, message: str, at: tuple[float, float] | None = None) -> None:
+        super().__init__(message)
+        self.at = at
 
 
 def taut_string(s: NDArray[np.float64], lower: NDArray[np.float64], upper: NDArray[np.float64],
@@ -88,6 +99,55 @@ def taut_string(s: NDArray[np.float64], lower: NDArray[np.float64], upper: NDArr
         bz.append(bend[1])
 
 
+def _reach(s: NDArray[np.float64], bound: NDArray[np.float64], rate: float, sign: float) -> NDArray[np.float64]:
+    """``sign · max_{j <= k} (sign · bound_j - rate (s_k - s_j))`` at every ``k`` (a forward pass)."""
+    if math.isinf(rate):
+        return bound.copy()
+    v = sign * bound + rate * s
+    return sign * (np.maximum.accumulate(v) - rate * s)
+
+
+def slope_envelope(s: NDArray[np.float64], lower: NDArray[np.float64], upper: NDArray[np.float64],
+                   z0: float, z1: float, up: float | None, down: float | None
+                   ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """The tube of the profiles within the climb / descent limits from ``(s[0], z0)`` to ``(s[-1], z1)``.
+
+    A profile ``z`` with ``lower <= z <= upper`` at the samples and slopes in ``[-tan(down),
+    tan(up)]`` must also satisfy ``z_k >= lower_j - tan(up) (s_j - s_k)`` for every sample ``j``
+    ahead (it must still climb over ``lower_j``) and ``z_k >= lower_j - tan(down) (s_k - s_j)``
+    for every ``j`` behind (it cannot have descended faster); the ceiling likewise from above.
+    The tightened bounds ``L`` (the smallest such profile) and ``U`` (the largest) come from one
+    forward and one backward pass each (running maxima). Both are themselves within the slope
+    limits, so the tube is non-empty (``L <= U``) exactly when a slope-feasible profile exists at
+    the samples, and the taut string inside ``[L, U]`` (:func:`taut_string`) is then the
+    shortest one: it minimises every convex function of the slope along with the length, so it
+    keeps the slopes of ``L`` and ``U`` within the limits.
+
+    Parameters
+    ----------
+    s, lower, upper
+        Increasing abscissae (horizontal arc length) and the tube at them.
+    z0, z1
+        Heights at the two ends (the tube is pinned there).
+    up, down
+        Steepest climb / descent angle in degrees (``None``: unlimited).
+
+    Returns
+    -------
+    L, U
+        The tightened tube (``L <= U`` is not checked: :func:`band_profile` reports where it fails).
+    """
+    tu = math.tan(math.radians(up)) if up is not None and up < 90.0 else math.inf
+    td = math.tan(math.radians(down)) if down is not None and down < 90.0 else math.inf
+    lo, hi = np.asarray(lower, dtype=float).copy(), np.asarray(upper, dtype=float).copy()
+    lo[0] = hi[0] = z0
+    lo[-1] = hi[-1] = z1
+    r = s[-1] - s[::-1]  # the same passes backwards
+    L = np.maximum(_reach(s, lo, td, 1.0), _reach(r, lo[::-1], tu, 1.0)[::-1])
+    U = np.minimum(_reach(s, hi, tu, -1.0), _reach(r, hi[::-1], td, -1.0)[::-1])
+    return L, U
+
+
 def band_tube(scenario: Scenario, xy: NDArray[np.float64], margin: float) -> tuple[NDArray, NDArray]:
     """Floor and ceiling of the band (shrunk by ``margin``, kept inside the box) at ground points ``(m, 2)``."""
     ground = np.asarray(scenario.terrain.height(xy[:, 0], xy[:, 1]), dtype=float)
@@ -102,7 +162,8 @@ def band_tube(scenario: Scenario, xy: NDArray[np.float64], margin: float) -> tup
 
 
 def band_profile(scenario: Scenario, track: NDArray[np.float64], *, margin: float | None = None,
-                 step: float | None = None) -> NDArray[np.float64]:
+                 step: float | None = None, slopes: tuple[float | None, float | None] | None = None
+                 ) -> NDArray[np.float64]:
     """The taut string in the band over a ground track from start to goal, ``(m, 3)``.
 
     Parameters
@@ -143,6 +204,18 @@ def band_profile(scenario: Scenario, track: NDArray[np.float64], *, margin: floa
         k = int(np.argmax(lower - upper))
         raise ParameterError(f"the band shrunk by {margin:g} is empty at ({xy[k, 0]:.1f}, {xy[k, 1]:.1f}) on the "
                              "ground track; widen the band or lower the margin")
+    if slopes is not None and any(v is not None for v in slopes):
+        lower, upper = slope_envelope(sarc, lower, upper, float(start[2]), float(goal[2]), *slopes)
+        gap = lower - upper
+        if np.any(gap > 1e-9):
+            k = int(np.argmax(gap))
+            up, down = (f"{v:g} deg" if v is not None else "unlimited" for v in slopes)
+            raise SlopeError(
+                f"no altitude profile within the climb limit ({up}) and the descent limit ({down}) fits on this "
+                f"ground track: at ({xy[k, 0]:.1f}, {xy[k, 1]:.1f}) it must be at least {lower[k]:.4g} high to clear "
+                f"the floor (+ {margin:g}) nearby and at most {upper[k]:.4g} to stay under the ceiling and reach the "
+                "start and goal heights", at=(float(xy[k, 0]), float(xy[k, 1])))
+        upper = np.maximum(upper, lower)  # rounding: the two may cross by a hair where they touch
     sb, zb = taut_string(sarc, lower, upper, float(start[2]), float(goal[2]))
     at = np.union1d(sb, _vertex_arcs(tr))  # the string's bends (track samples) and the track's corners
     out = np.column_stack([np.interp(at, sarc, xy[:, 0]), np.interp(at, sarc, xy[:, 1]), np.interp(at, sb, zb)])

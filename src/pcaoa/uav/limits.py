@@ -37,11 +37,23 @@ from .vehicle import climb_limits
 if TYPE_CHECKING:
     from .scenario import Scenario
 
-__all__ = ["prove_limits"]
+__all__ = ["prove_limits", "hodograph_rows"]
 
 
 #: deepest bisection of a knot span when its bound fails (2**MAX_SPLIT pieces per span at most)
 MAX_SPLIT = 6
+
+
+def hodograph_rows(d1: Any, u0: NDArray[np.float64], u1: NDArray[np.float64]) -> NDArray[np.float64]:
+    """The derivative's Bézier control vectors on pieces ``[u0, u1]`` of knot spans, as rows ``(P, 3, m)``.
+
+    ``rows @ net`` gives ``B0 = C'(u0)``, ``B1 = 2 C'(u_mid) - (B0 + B2) / 2`` and ``B2 = C'(u1)``:
+    linear in the control net, so a bound on them is a linear condition on it
+    (:mod:`pcaoa.uav.corridor.climb`).
+    """
+    D0, D2 = np.asarray(d1(u0)), np.asarray(d1(u1))
+    D1 = 2.0 * np.asarray(d1(0.5 * (u0 + u1))) - 0.5 * (D0 + D2)
+    return np.stack([D0, D1, D2], axis=1)
 
 
 def _piece_bounds(d1: Any, net: NDArray[np.float64], u0: NDArray[np.float64], u1: NDArray[np.float64]
@@ -53,10 +65,8 @@ def _piece_bounds(d1: Any, net: NDArray[np.float64], u0: NDArray[np.float64], u1
     convex hull, and ``C''`` (linear) is ``2 (B1 - B0) / h`` and ``2 (B2 - B1) / h`` at the ends.
     """
     h = u1 - u0
-    B0 = np.asarray(d1(u0)) @ net
-    B2 = np.asarray(d1(u1)) @ net
-    B1 = 2.0 * (np.asarray(d1(0.5 * (u0 + u1))) @ net) - 0.5 * (B0 + B2)
-    q = np.stack([B0, B1, B2], axis=1)  # (P, 3, 3)
+    q = hodograph_rows(d1, u0, u1) @ net  # (P, 3, 3): B0, B1, B2
+    B0, B1, B2 = q[:, 0], q[:, 1], q[:, 2]
     mean = q[:, :, :2].sum(axis=1)
     norm = np.hypot(mean[:, 0], mean[:, 1])
     ok = norm > 0

@@ -20,7 +20,7 @@ from numpy.typing import NDArray
 
 from ..spline import basis_at, control_net, fit_control_points, sample_count
 
-__all__ = ["fit_adaptive", "lift_control_points", "fit_deviation", "CONTROL_LADDER"]
+__all__ = ["fit_adaptive", "lift_control_points", "sample_floor", "fit_deviation", "CONTROL_LADDER"]
 
 FloatArray = NDArray[np.float64]
 
@@ -77,6 +77,24 @@ def fit_adaptive(scenario: Any, path: FloatArray, *, tol: float, max_control: in
     return ctrl, {"n_control": int(ctrl.shape[0]), "deviation": tried[-1][1], "tried": tried}
 
 
+def sample_floor(scenario: Any, X: FloatArray, tol: float) -> FloatArray:
+    """The lowest allowed height of curve samples ``X`` (k, 3): ``tol`` above ``terrain + clearance`` and above
+    the top of every threat whose disc (widened by ``tol``) they are over.
+
+    The end points are fixed: within reach of one that is less than ``tol`` above the floor (a goal
+    just above a summit) the margin asked for shrinks to its own, growing by the distance from it.
+    """
+    S, G = np.asarray(scenario.start, dtype=float), np.asarray(scenario.goal, dtype=float)
+    terrain, clearance = scenario.terrain, float(scenario.clearance)
+    own = [max(0.0, float(E[2] - np.asarray(terrain.height(E[0], E[1]), dtype=float)) - clearance) for E in (S, G)]
+    gap = np.minimum(own[0] + np.linalg.norm(X - S, axis=1), own[1] + np.linalg.norm(X - G, axis=1))
+    need = np.asarray(terrain.height(X[:, 0], X[:, 1]), dtype=float) + clearance + np.minimum(tol, gap)
+    for th in tuple(getattr(scenario, "threats", ()) or ()):  # flying over a cylinder clears it
+        over = np.hypot(X[:, 0] - th.x, X[:, 1] - th.y) < th.radius + tol
+        need = np.where(over, np.maximum(need, th.top + tol), need)
+    return need
+
+
 def lift_control_points(scenario: Any, ctrl: FloatArray, *, tol: float, ds: float) -> FloatArray | None:
     """The control points with the smallest total altitude lift that clears the samples.
 
@@ -98,16 +116,7 @@ def lift_control_points(scenario: Any, ctrl: FloatArray, *, tol: float, ds: floa
     u = np.linspace(0.0, 1.0, sample_count(net, ds))
     B = basis_at(u, n)
     X = B @ net
-    terrain, clearance = scenario.terrain, float(scenario.clearance)
-    # the end points are fixed: within reach of one that is less than tol above the floor (a goal just above
-    # a summit) the margin asked for shrinks to its own, growing by the distance from it
-    own = [max(0.0, float(E[2] - np.asarray(terrain.height(E[0], E[1]), dtype=float)) - clearance) for E in (S, G)]
-    gap = np.minimum(own[0] + np.linalg.norm(X - S, axis=1), own[1] + np.linalg.norm(X - G, axis=1))
-    need = np.asarray(terrain.height(X[:, 0], X[:, 1]), dtype=float) + clearance + np.minimum(tol, gap)
-    for th in tuple(getattr(scenario, "threats", ()) or ()):  # flying over a cylinder clears it
-        over = np.hypot(X[:, 0] - th.x, X[:, 1] - th.y) < th.radius + tol
-        need = np.where(over, np.maximum(need, th.top + tol), need)
-    deficit = need - X[:, 2]
+    deficit = sample_floor(scenario, X, tol) - X[:, 2]
     rows = deficit > 0
     rows[[0, -1]] = False  # the start and the goal themselves: no lift moves them
     if not np.any(rows):

@@ -33,9 +33,10 @@ from ..fillet import fillet_track
 from ..lift import prove_curve
 from ..problem import scale_of
 from ..spline import smooth
-from ..vehicle import turn_limits
+from ..vehicle import climb_limits, turn_limits
 from .band import polyline_length
-from .fit import fit_adaptive, lift_control_points
+from .climb import has_climb_limits, shape_profile
+from .fit import CONTROL_LADDER, fit_adaptive, lift_control_points
 from .polish import check_refine, polish
 from .search import Corridor, find_corridors
 
@@ -169,6 +170,7 @@ def corridor_planner(scenario: Any, *, n_control: int | str | None = None, rng: 
     margin = float(p["margin"]) * scale
     stages: dict[str, Any] = {}
     banded = has_band(scenario)  # SPEC 9.8: search the floor only, then re-profile the tracks inside the band
+    sloped = has_climb_limits(scenario)  # SPEC 9.8: the profiles, then the fitted curves, keep the climb limits
     corridors, ginfo = find_corridors(without_band(scenario) if banded else scenario, scale=scale,
                                       n_routes=int(p["routes"]), max_corridors=int(p["corridors"]), margin=margin,
                                       threat_margin=margin + 1.5 * float(p["fit_tol"]) * scale,
@@ -176,10 +178,17 @@ def corridor_planner(scenario: Any, *, n_control: int | str | None = None, rng: 
     turn = turn_limits(scenario)
     if turn[0] is not None or turn[1] is not None:  # SPEC 9.8: corners rounded for the turn limits
         corridors = round_corridors(scenario, corridors, scale=scale)
-    if banded:
-        corridors = band_corridors(scenario, corridors)
+    dropped: list[str] = []
+    if banded or sloped:
+        found = len(corridors)
+        corridors, dropped = band_corridors(
+            scenario, corridors, slopes=climb_limits(scenario) if sloped else None,
+            floor_margin=(float(p["margin"]) + float(p["normal_margin"]) * float(p["fit_tol"])) * scale)
+        if found and not corridors and sloped:
+            stages["global"] = {"time_s": time.perf_counter() - t0, **ginfo, "dropped": dropped}
+            return _no_profile(scenario, dropped, stages, p, fixed_n, time_limit, cut, t0)
     stages["global"] = {"time_s": time.perf_counter() - t0, **ginfo,
-                        "lengths": [c.length for c in corridors]}
+                        "lengths": [c.length for c in corridors], **({"dropped": dropped} if dropped else {})}
     out_params: dict[str, Any] = {k: v for k, v in p.items()}
     out_params["n_control"] = "auto" if fixed_n is None else fixed_n
     out_params["time_limit"] = time_limit
@@ -191,8 +200,15 @@ def corridor_planner(scenario: Any, *, n_control: int | str | None = None, rng: 
         ctrl = S + np.linspace(0.0, 1.0, n + 2)[1:-1, None] * (G - S)
         out_params.update(stages=stages, reason=reason, lb1=lb1, time_s=time.perf_counter() - t0)
         return PlannerOutput(control_points=ctrl, path=None, nfev=0, params=out_params)
-    # ---- fit: adaptive control points, lifted
+    # ---- fit: adaptive control points, lifted (with climb limits: shaped to keep them, refitted finer if need be)
     t1 = time.perf_counter()
+
+    def repair(ctrl: FloatArray, tol: float) -> FloatArray | None:
+        """Clear the samples by ``tol``: the smallest lift, or with climb limits the smallest reshaping."""
+        if sloped:
+            return shape_profile(scenario, ctrl, tol=tol, ds=spacing)[0]
+        return lift_control_points(scenario, ctrl, tol=tol, ds=spacing)
+
     fitted: list[tuple[float, FloatArray, int, dict[str, Any]]] = []
     # each corridor, and where the tightening inserted vertices to make its pieces valid, also the polyline
     # before (shorter; its fit is lifted and proven like the others, and only the proof decides)
@@ -205,7 +221,10 @@ def corridor_planner(scenario: Any, *, n_control: int | str | None = None, rng: 
         ctrl, finfo = fit_adaptive(scenario, track, tol=float(p["fit_tol"]) * scale,
                                    max_control=int(p["max_control"]), n_control=fixed_n)
         finfo["candidate"] = label
-        lifted = lift_control_points(scenario, ctrl, tol=margin, ds=spacing)
+        lifted = repair(ctrl, margin)
+        if lifted is None and sloped and fixed_n is None:  # more control points follow the profile closer
+            lifted, finfo["refit"] = _refit_shaped(scenario, track, finfo["n_control"], int(p["max_control"]),
+                                                   tol=margin, ds=spacing)
         if lifted is None:
             finfo["lift"] = "failed"
             continue
@@ -218,7 +237,11 @@ def corridor_planner(scenario: Any, *, n_control: int | str | None = None, rng: 
     t2 = time.perf_counter()
     cands: list[tuple[str, FloatArray, int]] = [(f[3]["candidate"], f[1], f[2]) for f in fitted]
     if banded:  # the band's taut strings with a control point per terrain cell, beside the fits
-        cands += [(f"band{k}", band_control_points(scenario, c.path), k) for k, c in enumerate(corridors)]
+        for k, c in enumerate(corridors):
+            bc = band_control_points(scenario, c.path)
+            bc = repair(bc, margin) if sloped else bc
+            if bc is not None:
+                cands.append((f"band{k}", bc, k))
     nfev = 0
     pol: list[dict[str, Any]] = []
     if p["refine"] != "none":
@@ -233,7 +256,7 @@ def corridor_planner(scenario: Any, *, n_control: int | str | None = None, rng: 
                                  params=p["refine_params"], max_iter=max_iter)
             nfev += pinfo["nfev"]
             if pinfo["improved"]:
-                lifted = lift_control_points(scenario, best, tol=margin, ds=spacing)
+                lifted = repair(best, margin)
                 if lifted is not None:
                     pinfo["length"] = polyline_length(smooth(lifted, scenario.start, scenario.goal, ds=spacing))
                     cands.insert(0, (f"polish{k}", lifted, k))
@@ -259,7 +282,7 @@ def corridor_planner(scenario: Any, *, n_control: int | str | None = None, rng: 
                 if best_out is None or length < best_out[0]:
                     best_out = (length, c, label, k)
                 break
-            lifted = lift_control_points(scenario, ctrl, tol=margin * 2.0 ** (attempt + 1), ds=spacing)
+            lifted = repair(ctrl, margin * 2.0 ** (attempt + 1))
             if lifted is None:
                 break
             c = lifted
@@ -288,16 +311,30 @@ def auto_control_points(scenario: Any, *, max_control: int = 40) -> int:
     return int(info["n_control"])
 
 
-def band_corridors(scenario: Any, corridors: list[Corridor]) -> list[Corridor]:
-    """Corridors (found without the band) re-profiled inside the band, plus the straight track's (SPEC 9.8)."""
-    out = []
+def band_corridors(scenario: Any, corridors: list[Corridor], *,
+                   slopes: tuple[float | None, float | None] | None = None,
+                   floor_margin: float | None = None) -> tuple[list[Corridor], list[str]]:
+    """Corridors (found without the band) re-profiled inside the band, plus the straight track's (SPEC 9.8).
+
+    With ``slopes`` (climb, descent limits in degrees) the profile is the shortest one within
+    them (:func:`~pcaoa.uav.band_path.band_profile`), inside the band shrunk by ``floor_margin``
+    only, and without a band it is re-profiled above the floor (``floor_margin`` above
+    ``terrain + clearance``, under the box top). Returns the corridors and why the others were
+    dropped.
+    """
+    out, dropped = [], []
     tracks = [(c.path, c) for c in corridors]
     ends = np.asarray([scenario.start, scenario.goal], dtype=float)
     tracks.append((ends, None))
+    # band_profile's default margin (a fifth of the band's width, at most 20) is room for the fit; with climb
+    # limits the shaping keeps the floor and the ceiling at the curve's samples, so the tube is only shrunk by
+    # floor_margin (a wider margin would only shorten the slope-limited tube and lengthen the string)
+    margin = floor_margin if slopes or not has_band(scenario) else None
     for k, (track, c) in enumerate(tracks):
         try:
-            poly = band_profile(scenario, track)
-        except ParameterError:  # the band is empty somewhere on this ground track
+            poly = band_profile(scenario, track, margin=margin, slopes=slopes)
+        except ParameterError as e:  # the band (or the slope-limited tube) is empty somewhere on this track
+            dropped.append(f"{'corridor ' + str(k) if c is not None else 'straight track'}: {e}")
             continue
         length = polyline_length(poly)
         out.append(Corridor(path=poly, lattice_length=c.lattice_length if c else length,
@@ -306,7 +343,35 @@ def band_corridors(scenario: Any, corridors: list[Corridor]) -> list[Corridor]:
                             info={"band": True, **({k2: v for k2, v in c.info.items() if k2 != "unrepaired"}
                                                    if c else {})}))
     out.sort(key=lambda c: c.length)
-    return out
+    return out, dropped
+
+
+def _refit_shaped(scenario: Any, track: FloatArray, n_fit: int, max_control: int, *, tol: float, ds: float
+                  ) -> tuple[FloatArray | None, list[int]]:
+    """Fit ``track`` with the next numbers of control points of the ladder until :func:`shape_profile` succeeds."""
+    tried: list[int] = []
+    for n in [m for m in CONTROL_LADDER if n_fit < m <= max_control][:3]:
+        ctrl, _ = fit_adaptive(scenario, track, tol=0.0, n_control=n)
+        tried.append(n)
+        shaped, _ = shape_profile(scenario, ctrl, tol=tol, ds=ds)
+        if shaped is not None:
+            return shaped, tried
+    return None, tried
+
+
+def _no_profile(scenario: Any, dropped: list[str], stages: dict[str, Any], p: dict[str, Any], fixed_n: int | None,
+                time_limit: float | None, cut: list[str], t0: float) -> Any:
+    """The plan when no corridor's ground track has an altitude profile within the climb limits."""
+    from ..planner import PlannerOutput
+
+    S, G = np.asarray(scenario.start, dtype=float), np.asarray(scenario.goal, dtype=float)
+    n = fixed_n or 5
+    ctrl = S + np.linspace(0.0, 1.0, n + 2)[1:-1, None] * (G - S)
+    reason = (f"no altitude profile within the climb / descent limits fits on any of the {len(dropped)} ground "
+              f"tracks tried (the corridors and the straight track), so corridor found no path; {dropped[0]}")
+    params = {**p, "n_control": "auto" if fixed_n is None else fixed_n, "time_limit": time_limit,
+              "time_limit_cut": cut, "stages": stages, "reason": reason, "time_s": time.perf_counter() - t0}
+    return PlannerOutput(control_points=ctrl, path=None, nfev=0, params=params)
 
 
 def round_corridors(scenario: Any, corridors: list[Corridor], *, scale: float) -> list[Corridor]:

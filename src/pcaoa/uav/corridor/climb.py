@@ -1,0 +1,192 @@
+"""Climb and descent limits kept by the fitted curve: an altitude profile the proof accepts (SPEC §9.8).
+
+The corridor's profile is the slope-limited taut string over its ground track
+(:func:`pcaoa.uav.band_path.band_profile` with ``slopes``), but the B-spline fitted to it
+rounds the string's bends and may overshoot the limit there. With the ground track of the
+control points fixed, every condition the limit proof (:func:`pcaoa.uav.limits.prove_limits`)
+checks is *linear* in the control points' altitudes: on a piece of a knot span the
+derivative's Bézier control vectors ``B_i`` are linear in the control net, the unit
+direction ``e`` and ``a_i = B_i,xy · e`` depend on the ground track only, and the climb
+bound holds when ``B_i,z <= tan(max_climb) a_i`` (descent: ``-B_i,z <= tan(max_descent)
+a_i``). So are the clearance of the curve's samples (``z >= T + clearance + tol``, above
+the threats they fly over) and the ceiling of the band (``z <= min(T + agl_max, alt_max) -
+tol``). :func:`shape_profile` solves the linear programme that keeps all of them, with a
+slope margin, and moves the altitudes as little as possible (the L1 distance to the fitted
+ones): the result's climb and descent are proven by construction on the pieces it used
+(the knot spans halved, the proof's first bisection), its clearance at the samples.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from ..limits import hodograph_rows
+from ..spline import basis_at, control_net, derivative_tools, sample_count
+from ..vehicle import climb_limits
+from .fit import sample_floor
+
+__all__ = ["shape_profile", "has_climb_limits", "SLOPE_MARGIN"]
+
+FloatArray = NDArray[np.float64]
+
+#: relative margin kept below the climb / descent tangents by :func:`shape_profile`
+SLOPE_MARGIN = 0.02
+
+
+def has_climb_limits(scenario: Any) -> bool:
+    """Whether the scenario limits the climb or the descent angle."""
+    return any(v is not None for v in climb_limits(scenario))
+
+
+def _pieces(n: int, levels: int) -> tuple[FloatArray, FloatArray]:
+    """The knot spans of a net with ``n`` interior control points, each cut in ``2**levels`` equal pieces."""
+    _, knots, _ = derivative_tools(n, "bspline")
+    k = 2 ** levels
+    frac = np.linspace(0.0, 1.0, k + 1)
+    edges = knots[:-1, None] + (knots[1:] - knots[:-1])[:, None] * frac[None, :]
+    return edges[:, :-1].ravel(), edges[:, 1:].ravel()
+
+
+def _slope_rows(scenario: Any, net: FloatArray, levels: int, margin: float
+                ) -> tuple[FloatArray, FloatArray, int]:
+    """``A z_net <= b`` rows of the climb / descent conditions on the pieces, and how many pieces cannot hold them.
+
+    A piece whose ground-track hodograph is not inside an open half-plane (``min a_i <= 0``: a
+    sharp turn inside it) is cut again, up to two more levels; one that still fails is left
+    out (its bound depends on the ground track only, which no altitude fixes).
+    """
+    up, down = climb_limits(scenario)
+    tu = math.tan(math.radians(up)) * (1.0 - margin) if up is not None else None
+    td = math.tan(math.radians(down)) * (1.0 - margin) if down is not None else None
+    n = net.shape[0] - 2
+    d1, _, _ = derivative_tools(n, "bspline")
+    u0, u1 = _pieces(n, levels)
+    rows_a: list[FloatArray] = []
+    rows_b: list[FloatArray] = []
+    bad = 0
+    for extra in range(3):
+        R = hodograph_rows(d1, u0, u1)  # (P, 3, m)
+        q = R @ net[:, :2]  # (P, 3, 2)
+        mean = q.sum(axis=1)
+        norm = np.hypot(mean[:, 0], mean[:, 1])
+        e = mean / np.where(norm > 0, norm, 1.0)[:, None]
+        a = np.einsum("pic,pc->pi", q, e)
+        good = (norm > 0) & (a.min(axis=1) > 0)
+        Rg, ag = R[good].reshape(-1, R.shape[2]), a[good].ravel()
+        if tu is not None:
+            rows_a.append(Rg)
+            rows_b.append(tu * ag)
+        if td is not None:
+            rows_a.append(-Rg)
+            rows_b.append(td * ag)
+        if good.all():
+            break
+        if extra == 2:
+            bad = int((~good).sum())
+            break
+        mid = 0.5 * (u0[~good] + u1[~good])
+        u0, u1 = np.concatenate([u0[~good], mid]), np.concatenate([mid, u1[~good]])
+    if not rows_a:
+        return np.zeros((0, net.shape[0])), np.zeros(0), bad
+    return np.vstack(rows_a), np.concatenate(rows_b), bad
+
+
+def _ceiling(scenario: Any, X: FloatArray) -> FloatArray | None:
+    """The band's ceiling ``min(T + agl_max, alt_max)`` at points ``X`` (``None`` without a band)."""
+    agl_max, alt_max = getattr(scenario, "agl_max", None), getattr(scenario, "alt_max", None)
+    if agl_max is None and alt_max is None:
+        return None
+    top = np.full(X.shape[0], math.inf)
+    if agl_max is not None:
+        top = np.minimum(top, np.asarray(scenario.terrain.height(X[:, 0], X[:, 1]), dtype=float) + float(agl_max))
+    if alt_max is not None:
+        top = np.minimum(top, float(alt_max))
+    return top
+
+
+def shape_profile(scenario: Any, ctrl: FloatArray, *, tol: float, ds: float, slope_margin: float = SLOPE_MARGIN,
+                  levels: int = 1) -> tuple[FloatArray | None, dict[str, Any]]:
+    """The control points' altitudes moved as little as possible so that the curve keeps the climb limits.
+
+    Parameters
+    ----------
+    scenario
+        The scenario (terrain, clearance, threats, box, band, vehicle).
+    ctrl
+        Interior control points ``(n, 3)``; their ground coordinates are kept.
+    tol
+        Height kept above ``terrain + clearance`` (and over the threats flown over) at the curve's
+        samples, and below the band's ceiling. Near an end point closer than ``tol`` to the floor
+        or the ceiling, the margin asked for is that end point's own plus the distance from it.
+    ds
+        Largest arc spacing of those samples.
+    slope_margin
+        Relative margin below the climb and descent tangents (room for the proof's tolerance).
+    levels
+        Each knot span is cut in ``2**levels`` pieces for the slope conditions (``1``: halves,
+        which the proof reaches at its first bisection).
+
+    Returns
+    -------
+    ctrl : ndarray (n, 3) or None
+        ``None`` when no altitudes inside the box satisfy every condition.
+    info : dict
+        ``status`` (``"kept"``: nothing needed moving, ``"shaped"``, ``"infeasible"``),
+        ``moved`` (largest altitude change), ``unbounded_pieces`` (pieces whose turn no altitude
+        can fix) and ``rows``.
+    """
+    from scipy.optimize import linprog
+
+    ctrl = np.asarray(ctrl, dtype=float)
+    n = ctrl.shape[0]
+    S, G = np.asarray(scenario.start, dtype=float), np.asarray(scenario.goal, dtype=float)
+    net = control_net(ctrl, S, G)
+    A_s, b_s, bad = _slope_rows(scenario, net, levels, slope_margin)
+    u = np.linspace(0.0, 1.0, sample_count(net, ds))
+    B = basis_at(u, n)
+    X = B @ net
+    need = sample_floor(scenario, X, tol)
+    top = _ceiling(scenario, X)
+    inner = np.ones(u.size, dtype=bool)
+    inner[[0, -1]] = False  # the start and the goal themselves: no altitude moves them
+    z_net = net[:, 2]
+    slope_ok = bool(np.all(A_s @ z_net <= b_s + 1e-12))
+    clear_ok = bool(np.all(X[inner, 2] >= need[inner] - 1e-12))
+    if top is not None:  # the same room below the ceiling, shrunk near an end point close to it
+        d_S, d_G = np.linalg.norm(X - S, axis=1), np.linalg.norm(X - G, axis=1)
+        room = [max(0.0, float(_ceiling(scenario, E[None])[0]) - float(E[2])) for E in (S, G)]  # type: ignore[index]
+        cap = top - np.minimum(tol, np.minimum(room[0] + d_S, room[1] + d_G))
+        clear_ok = clear_ok and bool(np.all(X[inner, 2] <= cap[inner] + 1e-12))
+    info: dict[str, Any] = {"unbounded_pieces": bad, "rows": int(A_s.shape[0] + inner.sum())}
+    if slope_ok and clear_ok:
+        return ctrl, {**info, "status": "kept", "moved": 0.0}
+    # variables: z (n), t (n) with t >= |z - z_fit|; minimise sum t
+    fixed = np.array([net[0, 2], net[-1, 2]])
+    Ai = A_s[:, 1:-1]
+    bi = b_s - A_s[:, 0] * fixed[0] - A_s[:, -1] * fixed[1]
+    Bi = B[inner][:, 1:-1]
+    base = B[inner][:, 0] * fixed[0] + B[inner][:, -1] * fixed[1]
+    blocks_a = [Ai, -Bi]
+    blocks_b = [bi, -(need[inner] - base)]
+    if top is not None:
+        blocks_a.append(Bi)
+        blocks_b.append(cap[inner] - base)
+    A = np.vstack(blocks_a)
+    b = np.concatenate(blocks_b)
+    eye = np.eye(n)
+    A_ub = np.vstack([np.hstack([A, np.zeros((A.shape[0], n))]),
+                      np.hstack([eye, -eye]), np.hstack([-eye, -eye])])
+    zf = ctrl[:, 2]
+    b_ub = np.concatenate([b, zf, -zf])
+    zlo, zhi = (float(v) for v in np.asarray(scenario.bounds, dtype=float)[2])
+    bounds = [(zlo, zhi)] * n + [(0.0, None)] * n
+    res = linprog(np.r_[np.zeros(n), np.ones(n)], A_ub=A_ub, b_ub=b_ub, bounds=bounds, method="highs")
+    if res.status != 0:
+        return None, {**info, "status": "infeasible", "moved": math.nan}
+    out = ctrl.copy()
+    out[:, 2] = np.clip(np.asarray(res.x[:n]), zlo, zhi)
+    return out, {**info, "status": "shaped", "moved": float(np.max(np.abs(out[:, 2] - zf)))}
