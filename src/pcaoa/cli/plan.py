@@ -142,6 +142,10 @@ def run(args: argparse.Namespace) -> int:
         how = (f"proven: z - terrain >= {cert.clearance_lower_bound:.3f} along the whole curve"
                if cert.proven and cert.clearance_lower_bound is not None else f"proof: {cert.status}")
         print(f"  feasible       {result.feasible}   ({how})")
+        if cert.limits is not None:  # the vehicle limits' own proof (feasible needs it too)
+            lim = cert.limits
+            print(f"  limits proven  {cert.limits_proven}   (climb <= {lim['max_climb_deg']:.2f} deg, descent <= "
+                  f"{lim['max_descent_deg']:.2f} deg, turn radius >= {lim['min_turn_radius']:.4g})")
         reason = result.extra.get("reason") or (None if result.feasible else cert.reason)
         if reason:
             print(f"  reason         {reason}")

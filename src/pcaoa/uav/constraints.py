@@ -173,7 +173,9 @@ class Certification:
         by :attr:`limits`; ``max_turn_deg`` (on the control polygon, exact) and a polyline's limits
         are checked on the dense samples.
     proven
-        The proof succeeded (``status == "proven"``).
+        The proof of SPEC §9.7 succeeded (``status == "proven"``): terrain + clearance, threats, the
+        box and the band over the whole curve. It does not cover the vehicle limits, which
+        :attr:`limits_proven` reports; ``feasible`` needs both.
     status
         ``"proven"``, ``"violated"`` (a sampled point is invalid) or ``"unproven"`` (the proof hit its
         depth / work limit with a negative bound).
@@ -205,6 +207,10 @@ class Certification:
         the whole curve (:func:`pcaoa.uav.limits.prove_limits`; ``proven`` says whether every set
         limit holds by them). ``feasible`` requires it: a curve whose limit bound fails is not
         feasible even when the dense samples pass (``reason`` names the limit).
+    limits_proven
+        ``limits["proven"]``: whether every set climb, descent and turn-radius limit is proven on
+        the curve; ``None`` when there is no such proof (no limit set, or a polyline, whose limits
+        are checked on its vertices by ``terms``).
     """
 
     feasible: bool
@@ -224,11 +230,17 @@ class Certification:
     proof: Proof | None = field(default=None, repr=False, compare=False)
     limits: dict[str, Any] | None = None
 
+    @property
+    def limits_proven(self) -> bool | None:
+        """Whether the vehicle limits are proven on the curve (``None``: no such proof, see the class doc)."""
+        return None if self.limits is None else bool(self.limits.get("proven"))
+
     def to_dict(self) -> dict[str, Any]:
         def num(v: float) -> float | None:
             return float(v) if np.isfinite(v) else None
 
-        return {"feasible": self.feasible, "proven": self.proven, "status": self.status,
+        return {"feasible": self.feasible, "proven": self.proven, "limits_proven": self.limits_proven,
+                "status": self.status,
                 "min_clearance": self.min_clearance, "clearance_lower_bound": self.clearance_lower_bound,
                 "lower_bounds": {k: num(v) for k, v in self.lower_bounds.items()},
                 "sampled_margins": {k: num(v) for k, v in self.sampled_margins.items()},
