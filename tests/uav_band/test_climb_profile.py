@@ -157,3 +157,34 @@ def test_limits_proven_is_null_without_limits():
     sc = scenario_from_dict(random_scenario(2, peaks=6, clearance=1.0))
     cert = plan(sc, "corridor", seed=1).certification
     assert cert.limits_proven is None and cert.to_dict()["limits_proven"] is None and cert.proven
+
+
+@pytest.mark.parametrize(("seed", "agl_max"), [(3, None), (6, 40.0)])
+def test_fillets_do_not_cut_into_a_threat_the_corridor_passes_beside(seed, agl_max):
+    """A turn radius wider than a threat cylinder the corridor hugs: rounded around a virtual cylinder instead."""
+    from pcaoa.uav.corridor.rounding import round_corridors
+    from pcaoa.uav.corridor.search import find_corridors
+    from pcaoa.uav.fillet import fillet_track
+
+    doc = random_scenario(seed, peaks=6, clearance=1.0, threats=2)
+    doc["vehicle"] = {"min_turn_radius": RADIUS}
+    if agl_max is not None:
+        doc["agl_max"] = agl_max
+    sc = scenario_from_dict(doc)
+    corridors, _ = find_corridors(sc, margin=0.02, threat_margin=0.245, normal_margin=0.15)
+    cut = [c for c in corridors if any(
+        np.min(np.hypot(*(fillet_track(c.path, 1.5 * RADIUS, step=0.25)[0][:, :2] - (t.x, t.y)).T)) < t.radius
+        for t in sc.threats)]
+    assert cut  # plain fillets cut into a cylinder here
+    rounded = round_corridors(sc, cut, scale=1.0, margin=0.02, threat_margin=0.245, normal_margin=0.15)
+    for c in rounded:
+        assert c.info["virtual_threats"] >= 1
+        for t in sc.threats:
+            assert np.min(np.hypot(c.path[:, 0] - t.x, c.path[:, 1] - t.y)) >= t.radius
+    p = plan(sc, "corridor", seed=1)
+    assert p.feasible and p.certification.limits_proven, p.certification.reason
+    curve = smooth(p.control_points, sc.start, sc.goal, ds=0.01)
+    for t in sc.threats:  # outside every cylinder, or above it
+        inside = np.hypot(curve[:, 0] - t.x, curve[:, 1] - t.y) < t.radius
+        assert np.all(curve[inside, 2] >= t.top)
+    assert _dense_check(sc, p.control_points)["radius"] >= RADIUS * (1 - 1e-3)

@@ -162,8 +162,8 @@ def band_tube(scenario: Scenario, xy: NDArray[np.float64], margin: float) -> tup
 
 
 def band_profile(scenario: Scenario, track: NDArray[np.float64], *, margin: float | None = None,
-                 step: float | None = None, slopes: tuple[float | None, float | None] | None = None
-                 ) -> NDArray[np.float64]:
+                 step: float | None = None, slopes: tuple[float | None, float | None] | None = None,
+                 threats: bool = False) -> NDArray[np.float64]:
     """The taut string in the band over a ground track from start to goal, ``(m, 3)``.
 
     Parameters
@@ -177,12 +177,22 @@ def band_profile(scenario: Scenario, track: NDArray[np.float64], *, margin: floa
     step
         Sample spacing of the tube along the track (default: a third of the terrain grid
         spacing for a DEM, else 0.5); the track's vertices are always samples.
+    slopes
+        Steepest climb and descent angles in degrees (``None`` in either: unlimited); with
+        them the tube is first tightened by :func:`slope_envelope`, and the string is the
+        shortest profile within those limits.
+    threats
+        Also raise the floor to ``margin`` above the top of every threat cylinder whose disc
+        (widened by ``margin``) the track crosses: the profile flies over them (a track that
+        passes beside them is unchanged).
 
     Raises
     ------
     ParameterError
         The shrunk band is empty somewhere on the track (raise ``agl_max``/``alt_max``,
         lower the margin).
+    SlopeError
+        With ``slopes``: no profile within them fits in the shrunk band (the message says where).
     """
     from .constraints import resample
 
@@ -198,6 +208,10 @@ def band_profile(scenario: Scenario, track: NDArray[np.float64], *, margin: floa
     xy = resample(np.column_stack([tr, np.zeros(tr.shape[0])]), step)[:, :2]
     sarc = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(xy, axis=0), axis=1))])
     lower, upper = band_tube(scenario, xy, margin)
+    if threats:
+        for th in tuple(getattr(scenario, "threats", ()) or ()):
+            over = np.hypot(xy[:, 0] - th.x, xy[:, 1] - th.y) < th.radius + margin
+            lower = np.where(over, np.maximum(lower, float(th.top) + margin), lower)
     lower[0], upper[0] = min(lower[0], start[2]), max(upper[0], start[2])
     lower[-1], upper[-1] = min(lower[-1], goal[2]), max(upper[-1], goal[2])
     if np.any(lower > upper):

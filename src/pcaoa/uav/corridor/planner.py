@@ -29,7 +29,6 @@ from numpy.typing import NDArray
 
 from ...errors import ParameterError
 from ..band_path import band_control_points, band_profile, has_band, without_band
-from ..fillet import fillet_track
 from ..lift import prove_curve
 from ..problem import scale_of
 from ..spline import smooth
@@ -38,14 +37,11 @@ from .band import polyline_length
 from .climb import has_climb_limits, shape_profile
 from .fit import CONTROL_LADDER, fit_adaptive, lift_control_points
 from .polish import check_refine, polish
+from .rounding import FILLET_FACTOR, round_corridors
 from .search import Corridor, find_corridors
 
-__all__ = ["corridor_planner", "prove", "auto_control_points", "round_corridors", "DEFAULT_REFINE",
+__all__ = ["corridor_planner", "prove", "auto_control_points", "round_corridors", "FILLET_FACTOR", "DEFAULT_REFINE",
            "CORRIDOR_PARAMS"]
-
-#: fillet radius of the corridors' corners, times ``min_turn_radius``: the fitted spline deviates from its
-#: corridor by up to ``fit_tol``, so the corners are rounded with room to spare
-FILLET_FACTOR = 1.5
 
 FloatArray = NDArray[np.float64]
 
@@ -176,14 +172,18 @@ def corridor_planner(scenario: Any, *, n_control: int | str | None = None, rng: 
                                       threat_margin=margin + 1.5 * float(p["fit_tol"]) * scale,
                                       normal_margin=float(p["normal_margin"]) * float(p["fit_tol"]) * scale)
     turn = turn_limits(scenario)
-    if turn[0] is not None or turn[1] is not None:  # SPEC 9.8: corners rounded for the turn limits
-        corridors = round_corridors(scenario, corridors, scale=scale)
+    rounded = turn[0] is not None or turn[1] is not None
+    if rounded:  # SPEC 9.8: corners rounded for the turn limits
+        corridors = round_corridors(scenario, corridors, scale=scale, margin=margin,
+                                    threat_margin=margin + 1.5 * float(p["fit_tol"]) * scale,
+                                    normal_margin=float(p["normal_margin"]) * float(p["fit_tol"]) * scale)
     dropped: list[str] = []
-    if banded or sloped:
+    if banded or sloped or rounded:  # the rounded tracks moved sideways: their profiles are made again too
         found = len(corridors)
         corridors, dropped = band_corridors(
             scenario, corridors, slopes=climb_limits(scenario) if sloped else None,
-            floor_margin=(float(p["margin"]) + float(p["normal_margin"]) * float(p["fit_tol"])) * scale)
+            floor_margin=(float(p["margin"]) + float(p["normal_margin"]) * float(p["fit_tol"])) * scale,
+            limited=sloped or rounded)
         if found and not corridors and sloped:
             stages["global"] = {"time_s": time.perf_counter() - t0, **ginfo, "dropped": dropped}
             return _no_profile(scenario, dropped, stages, p, fixed_n, time_limit, cut, t0)
@@ -313,26 +313,28 @@ def auto_control_points(scenario: Any, *, max_control: int = 40) -> int:
 
 def band_corridors(scenario: Any, corridors: list[Corridor], *,
                    slopes: tuple[float | None, float | None] | None = None,
-                   floor_margin: float | None = None) -> tuple[list[Corridor], list[str]]:
+                   floor_margin: float | None = None, limited: bool = False) -> tuple[list[Corridor], list[str]]:
     """Corridors (found without the band) re-profiled inside the band, plus the straight track's (SPEC 9.8).
 
     With ``slopes`` (climb, descent limits in degrees) the profile is the shortest one within
     them (:func:`~pcaoa.uav.band_path.band_profile`), inside the band shrunk by ``floor_margin``
     only, and without a band it is re-profiled above the floor (``floor_margin`` above
     ``terrain + clearance``, under the box top). Returns the corridors and why the others were
-    dropped.
+    dropped. ``limited`` (vehicle limits set): the floor also rises over the threat cylinders
+    a track crosses, and the band is shrunk by ``floor_margin`` only (see below).
     """
     out, dropped = [], []
     tracks = [(c.path, c) for c in corridors]
     ends = np.asarray([scenario.start, scenario.goal], dtype=float)
     tracks.append((ends, None))
-    # band_profile's default margin (a fifth of the band's width, at most 20) is room for the fit; with climb
-    # limits the shaping keeps the floor and the ceiling at the curve's samples, so the tube is only shrunk by
-    # floor_margin (a wider margin would only shorten the slope-limited tube and lengthen the string)
-    margin = floor_margin if slopes or not has_band(scenario) else None
+    # band_profile's default margin (a fifth of the band's width, at most 20) is room for the fit; with vehicle
+    # limits the shaping (or the lift and the proof's retries) keep the floor and the ceiling at the curve's
+    # samples, so the tube is only shrunk by floor_margin (a wider one would lengthen the string, and with climb
+    # limits shorten the slope-limited tube)
+    margin = floor_margin if limited or not has_band(scenario) else None
     for k, (track, c) in enumerate(tracks):
         try:
-            poly = band_profile(scenario, track, margin=margin, slopes=slopes)
+            poly = band_profile(scenario, track, margin=margin, slopes=slopes, threats=limited)
         except ParameterError as e:  # the band (or the slope-limited tube) is empty somewhere on this track
             dropped.append(f"{'corridor ' + str(k) if c is not None else 'straight track'}: {e}")
             continue
@@ -372,22 +374,3 @@ def _no_profile(scenario: Any, dropped: list[str], stages: dict[str, Any], p: di
     params = {**p, "n_control": "auto" if fixed_n is None else fixed_n, "time_limit": time_limit,
               "time_limit_cut": cut, "stages": stages, "reason": reason, "time_s": time.perf_counter() - t0}
     return PlannerOutput(control_points=ctrl, path=None, nfev=0, params=params)
-
-
-def round_corridors(scenario: Any, corridors: list[Corridor], *, scale: float) -> list[Corridor]:
-    """Corridors with their corners rounded by fillets of ``FILLET_FACTOR`` times ``min_turn_radius`` (SPEC 9.8).
-
-    A corner turning by ``θ`` becomes an arc of that radius sampled every ``0.25`` (times the
-    scale), also at most ``max_turn_deg`` per vertex; the fit then follows a track whose
-    curvature is within the limit, and the proof (:func:`prove`) checks the curve.
-    """
-    radius, max_turn = turn_limits(scenario)
-    r = FILLET_FACTOR * float(radius) if radius is not None else 0.5 * scale
-    out = []
-    for c in corridors:
-        track, smallest = fillet_track(c.path, r, step=0.25 * scale, max_turn_deg=max_turn)
-        out.append(Corridor(path=track, lattice_length=c.lattice_length, shortcut_length=c.shortcut_length,
-                            length=polyline_length(track), route=c.route,
-                            info={**c.info, "fillet_radius": r, "smallest_fillet": smallest}))
-    out.sort(key=lambda c: c.length)
-    return out
