@@ -1,9 +1,11 @@
 """The ``corridor`` planner: global corridors, adaptive B-spline, local polish, proof (issue 12).
 
 Modules: :mod:`~.search` (global stage: coarse-to-fine lattice corridors, shortcut),
-:mod:`~.band` (corridors pulled taut), :mod:`~.fit` (adaptive number of control
-points, lift), :mod:`~.polish` (trust-region polish with any registered optimizer),
-:mod:`~.planner` (the planner function, registered as ``corridor``).
+:mod:`~.band` (corridors pulled taut), :mod:`~.rounding` (corners rounded for the turn
+limits, clear of the threats), :mod:`~.fit` (adaptive number of control points, lift),
+:mod:`~.climb` (altitudes reshaped for the climb / descent limits), :mod:`~.polish`
+(trust-region polish with any registered optimizer), :mod:`~.planner` (the planner
+function, registered as ``corridor``).
 """
 
 from __future__ import annotations

@@ -3,10 +3,16 @@
 Stages (each one's time and length are recorded in the plan's ``params["stages"]``):
 
 1. **global**: distinct corridors from the coarse-to-fine lattice, shortcut and pulled taut
-   (:func:`~.search.find_corridors`);
+   (:func:`~.search.find_corridors`); with turn limits their corners are rounded
+   (:func:`~.rounding.round_corridors`), and with a band or vehicle limits their ground tracks
+   (and the straight one) are re-profiled (:func:`band_corridors`): the taut string inside the
+   band, with climb / descent limits the shortest profile within them
+   (:func:`~pcaoa.uav.band_path.slope_envelope`);
 2. **fit**: each corridor fitted by the B-spline with as many control points as it needs to
    stay within ``fit_tol`` (:func:`~.fit.fit_adaptive`), then lifted to clear the terrain
-   (:func:`~.fit.lift_control_points`);
+   (:func:`~.fit.lift_control_points`); with climb / descent limits instead reshaped so that
+   the limit proof holds, with the floor and the ceiling kept (:func:`~.climb.shape_profile`;
+   more control points when that fails);
 3. **polish** (off by default, ``-p refine=NAME``): the best fitted corridor's control points
    polished by the optimizer ``refine`` in a trust region (:func:`~.polish.polish`), and
    lifted again;
@@ -15,7 +21,10 @@ Stages (each one's time and length are recorded in the plan's ``params["stages"]
    margin and proven again.
 
 When the lattice finds no route, the cut lower bound ``lb1`` of SPEC §9.5 decides: ``lb1 =
-inf`` proves that no feasible path exists, and the plan says so (``params["reason"]``).
+inf`` proves that no feasible path exists, and the plan says so (``params["reason"]``). When
+no ground track it tried has a profile within the climb / descent limits, ``reason`` says so
+and where the slope-limited tube closes (not a proof that no path exists: the corridors are
+searched without those limits).
 """
 
 from __future__ import annotations
