@@ -27,6 +27,7 @@ from pathlib import Path
 import numpy as np
 
 import pcaoa.uav.corridor  # noqa: F401  (registers the corridor planner)
+from pcaoa.uav.limits import sampled_limits
 from pcaoa.uav.planner import plan
 from pcaoa.uav.random_scenarios import random_scenario
 from pcaoa.uav.reference import compute_reference
@@ -37,15 +38,7 @@ FLAVOURS = {"p10c0": (10, 0.0), "p6c1": (6, 1.0)}
 
 
 def _dense(sc, ctrl: np.ndarray) -> tuple[float, float, float]:
-    p = smooth(np.asarray(ctrl), sc.start, sc.goal, ds=0.01)
-    d = np.diff(p, axis=0)
-    ang = np.degrees(np.arctan2(d[:, 2], np.hypot(d[:, 0], d[:, 1])))
-    a, b, c = p[:-2, :2], p[1:-1, :2], p[2:, :2]
-    ab, bc, ca = (np.linalg.norm(b - a, axis=1), np.linalg.norm(c - b, axis=1), np.linalg.norm(a - c, axis=1))
-    cross = np.abs((b - a)[:, 0] * (c - a)[:, 1] - (b - a)[:, 1] * (c - a)[:, 0])
-    with np.errstate(divide="ignore", invalid="ignore"):
-        circum = np.where(cross > 1e-15, ab * bc * ca / (2 * cross), np.inf)
-    return float(ang.max()), float(-ang.min()), float(circum.min())
+    return sampled_limits(smooth(np.asarray(ctrl), sc.start, sc.goal, ds=0.01))
 
 
 def main(out: str) -> None:

@@ -12,7 +12,7 @@ from hypothesis import strategies as st
 import pcaoa.uav.corridor  # noqa: F401  (registers the corridor planner)
 from pcaoa.uav.band_path import SlopeError, band_profile, slope_envelope, taut_string
 from pcaoa.uav.corridor.climb import shape_profile
-from pcaoa.uav.limits import prove_limits
+from pcaoa.uav.limits import prove_limits, sampled_limits
 from pcaoa.uav.planner import plan
 from pcaoa.uav.random_scenarios import random_scenario
 from pcaoa.uav.scenario import scenario_from_dict
@@ -34,15 +34,9 @@ def _scenario(seed: int, climb: float, agl_max: float | None, *, peaks: int = 6,
 def _dense_check(sc, ctrl: np.ndarray) -> dict[str, float]:
     """Climb, descent (degrees), three-point turn radius, clearance and height above ground of the curve at 0.01."""
     p = smooth(np.asarray(ctrl), sc.start, sc.goal, ds=0.01)
-    d = np.diff(p, axis=0)
-    ang = np.degrees(np.arctan2(d[:, 2], np.hypot(d[:, 0], d[:, 1])))
-    a, b, c = p[:-2, :2], p[1:-1, :2], p[2:, :2]
-    ab, bc, ca = (np.linalg.norm(b - a, axis=1), np.linalg.norm(c - b, axis=1), np.linalg.norm(a - c, axis=1))
-    cross = np.abs((b - a)[:, 0] * (c - a)[:, 1] - (b - a)[:, 1] * (c - a)[:, 0])
-    with np.errstate(divide="ignore", invalid="ignore"):
-        circum = np.where(cross > 1e-15, ab * bc * ca / (2 * cross), np.inf)
+    climb, descent, radius = sampled_limits(p)
     agl = p[:, 2] - sc.terrain.height(p[:, 0], p[:, 1])
-    return {"climb": float(ang.max()), "descent": float(-ang.min()), "radius": float(circum.min()),
+    return {"climb": climb, "descent": descent, "radius": radius,
             "agl_min": float(agl.min()), "agl_max": float(agl.max())}
 
 

@@ -37,7 +37,7 @@ from .vehicle import climb_limits
 if TYPE_CHECKING:
     from .scenario import Scenario
 
-__all__ = ["prove_limits", "hodograph_rows"]
+__all__ = ["prove_limits", "hodograph_rows", "sampled_limits"]
 
 
 #: deepest bisection of a knot span when its bound fails (2**MAX_SPLIT pieces per span at most)
@@ -143,3 +143,21 @@ def prove_limits(scenario: Scenario, control_points: ArrayLike, kind: str = "bsp
         unproven.append(f"turn radius: bound {rmin:.3g} < {radius:g}")
     return {"max_climb_deg": climb, "max_descent_deg": descent, "min_turn_radius": rmin, "proven": not unproven,
             "unproven": unproven, "pieces": pieces}
+
+
+def sampled_limits(points: ArrayLike) -> tuple[float, float, float]:
+    """Steepest climb, steepest descent (degrees) and smallest turn radius of dense samples ``(m, 3)``.
+
+    A check of a curve at its samples, independent of :func:`prove_limits`: the angle of each
+    chord, and the radius of the circle through each three consecutive ground points
+    (``inf`` where they are collinear). Sampled densely, these approach the curve's own values.
+    """
+    p = np.asarray(points, dtype=float)
+    d = np.diff(p, axis=0)
+    ang = np.degrees(np.arctan2(d[:, 2], np.hypot(d[:, 0], d[:, 1])))
+    a, b, c = p[:-2, :2], p[1:-1, :2], p[2:, :2]
+    ab, bc, ca = (np.linalg.norm(b - a, axis=1), np.linalg.norm(c - b, axis=1), np.linalg.norm(a - c, axis=1))
+    cross = np.abs((b - a)[:, 0] * (c - a)[:, 1] - (b - a)[:, 1] * (c - a)[:, 0])
+    with np.errstate(divide="ignore", invalid="ignore"):
+        circum = np.where(cross > 1e-15, ab * bc * ca / (2 * cross), np.inf)  # circumradius of three samples
+    return float(ang.max()), float(-ang.min()), float(circum.min(initial=math.inf))
