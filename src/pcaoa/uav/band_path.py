@@ -227,7 +227,7 @@ def band_profile(scenario: Scenario, track: NDArray[np.float64], *, margin: floa
             raise SlopeError(
                 f"no altitude profile within the climb limit ({up}) and the descent limit ({down}) fits on this "
                 f"ground track: at ({xy[k, 0]:.1f}, {xy[k, 1]:.1f}) it must be at least {lower[k]:.4g} high to clear "
-                f"the floor (+ {margin:g}) nearby and at most {upper[k]:.4g} to stay under the ceiling and reach the "
+                f"the floor (+ {margin:.3g}) nearby and at most {upper[k]:.4g} to stay under the ceiling and reach the "
                 "start and goal heights", at=(float(xy[k, 0]), float(xy[k, 1])))
         upper = np.maximum(upper, lower)  # rounding: the two may cross by a hair where they touch
     sb, zb = taut_string(sarc, lower, upper, float(start[2]), float(goal[2]))
