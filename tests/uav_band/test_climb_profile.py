@@ -140,11 +140,20 @@ def test_corridor_on_steep_generated_terrain_with_a_60_degree_vehicle():
 
 
 def test_no_slope_feasible_profile_is_a_clear_reason():
-    sc = _scenario(1, 15.0, 40.0, peaks=10, clearance=0.0, radius=None)
+    sc = _scenario(1, 3.0, 40.0, peaks=10, clearance=0.0, radius=None)  # 3 degrees: the lattice has no route
     p = plan(sc, "corridor", seed=1)
     assert not p.feasible
     assert "no altitude profile within the climb / descent limits" in p.certification.reason
-    assert "climb limit (15 deg)" in p.certification.reason
+    assert "climb limit (3 deg)" in p.certification.reason
+    assert "slope-limited lattice" in "; ".join(p.params["stages"]["global"]["dropped"])
+
+
+def test_a_slope_limited_lattice_route_when_no_corridor_keeps_the_limits():
+    """Seed 1 (10 peaks) at 35 degrees in the band [0, 40]: the goal sits on a flank no corridor can climb."""
+    sc = _scenario(1, 35.0, 40.0, peaks=10, clearance=0.0, radius=None)
+    p = plan(sc, "corridor", seed=1)
+    _assert_honoured(sc, p, 35.0, None)
+    assert p.params["stages"]["global"]["slope_lattice_s"] > 0
 
 
 def test_limits_proven_is_null_without_limits():

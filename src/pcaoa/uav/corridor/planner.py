@@ -48,6 +48,7 @@ from .fit import CONTROL_LADDER, fit_adaptive, lift_control_points
 from .polish import check_refine, polish
 from .rounding import FILLET_FACTOR, round_corridors
 from .search import Corridor, find_corridors
+from .steep import pull_track, slope_route
 
 __all__ = ["corridor_planner", "prove", "auto_control_points", "round_corridors", "FILLET_FACTOR", "DEFAULT_REFINE",
            "CORRIDOR_PARAMS"]
@@ -187,12 +188,31 @@ def corridor_planner(scenario: Any, *, n_control: int | str | None = None, rng: 
                                     threat_margin=margin + 1.5 * float(p["fit_tol"]) * scale,
                                     normal_margin=float(p["normal_margin"]) * float(p["fit_tol"]) * scale)
     dropped: list[str] = []
+    floor_margin = (float(p["margin"]) + float(p["normal_margin"]) * float(p["fit_tol"])) * scale
+    slopes = climb_limits(scenario) if sloped else None
     if banded or sloped or rounded:  # the rounded tracks moved sideways: their profiles are made again too
         found = len(corridors)
-        corridors, dropped = band_corridors(
-            scenario, corridors, slopes=climb_limits(scenario) if sloped else None,
-            floor_margin=(float(p["margin"]) + float(p["normal_margin"]) * float(p["fit_tol"])) * scale,
-            limited=sloped or rounded)
+        corridors, dropped = band_corridors(scenario, corridors, slopes=slopes, floor_margin=floor_margin,
+                                            limited=sloped or rounded)
+        if found and not corridors and sloped:  # no track keeps the climb limits: a lattice whose edges do
+            t_lat = time.perf_counter()
+            route = slope_route(scenario, spacing=4.0 * scale, z_spacing=2.0 * scale, margin=0.5 * scale)
+            if route is not None:
+                route = pull_track(scenario, route, margin=floor_margin)
+            ginfo["slope_lattice_s"] = time.perf_counter() - t_lat
+            if route is None:
+                dropped.append("slope-limited lattice (spacing 4, vertical 2): no route from start to goal")
+            else:
+                length = polyline_length(route)
+                steep = [Corridor(path=route, lattice_length=length, shortcut_length=length, length=length,
+                                  route=len(dropped), info={"slope_lattice": True})]
+                if rounded:
+                    steep = round_corridors(scenario, steep, scale=scale, margin=margin,
+                                            threat_margin=margin + 1.5 * float(p["fit_tol"]) * scale,
+                                            normal_margin=float(p["normal_margin"]) * float(p["fit_tol"]) * scale)
+                corridors, more = band_corridors(scenario, steep, slopes=slopes, floor_margin=floor_margin,
+                                                 limited=True, straight=False)
+                dropped += [f"slope-limited lattice route: {m.split(': ', 1)[1]}" for m in more]
         if found and not corridors and sloped:
             stages["global"] = {"time_s": time.perf_counter() - t0, **ginfo, "dropped": dropped}
             return _no_profile(scenario, dropped, stages, p, fixed_n, time_limit, cut, t0)
@@ -322,7 +342,8 @@ def auto_control_points(scenario: Any, *, max_control: int = 40) -> int:
 
 def band_corridors(scenario: Any, corridors: list[Corridor], *,
                    slopes: tuple[float | None, float | None] | None = None,
-                   floor_margin: float | None = None, limited: bool = False) -> tuple[list[Corridor], list[str]]:
+                   floor_margin: float | None = None, limited: bool = False, straight: bool = True
+                   ) -> tuple[list[Corridor], list[str]]:
     """Corridors (found without the band) re-profiled inside the band, plus the straight track's (SPEC 9.8).
 
     With ``slopes`` (climb, descent limits in degrees) the profile is the shortest one within
@@ -330,12 +351,14 @@ def band_corridors(scenario: Any, corridors: list[Corridor], *,
     only, and without a band it is re-profiled above the floor (``floor_margin`` above
     ``terrain + clearance``, under the box top). Returns the corridors and why the others were
     dropped. ``limited`` (vehicle limits set): the floor also rises over the threat cylinders
-    a track crosses, and the band is shrunk by ``floor_margin`` only (see below).
+    a track crosses, and the band is shrunk by ``floor_margin`` only (see below). ``straight``:
+    add the straight ground track from start to goal.
     """
     out, dropped = [], []
     tracks = [(c.path, c) for c in corridors]
     ends = np.asarray([scenario.start, scenario.goal], dtype=float)
-    tracks.append((ends, None))
+    if straight:
+        tracks.append((ends, None))
     # band_profile's default margin (a fifth of the band's width, at most 20) is room for the fit; with vehicle
     # limits the shaping (or the lift and the proof's retries) keep the floor and the ceiling at the curve's
     # samples, so the tube is only shrunk by floor_margin (a wider one would lengthen the string, and with climb
@@ -379,7 +402,8 @@ def _no_profile(scenario: Any, dropped: list[str], stages: dict[str, Any], p: di
     n = fixed_n or 5
     ctrl = S + np.linspace(0.0, 1.0, n + 2)[1:-1, None] * (G - S)
     reason = (f"no altitude profile within the climb / descent limits fits on any of the {len(dropped)} ground "
-              f"tracks tried (the corridors and the straight track), so corridor found no path; {dropped[0]}")
+              "tracks tried (the corridors, the straight track and a slope-limited lattice route), so corridor "
+              f"found no path; {dropped[0]}")
     params = {**p, "n_control": "auto" if fixed_n is None else fixed_n, "time_limit": time_limit,
               "time_limit_cut": cut, "stages": stages, "reason": reason, "time_s": time.perf_counter() - t0}
     return PlannerOutput(control_points=ctrl, path=None, nfev=0, params=params)
