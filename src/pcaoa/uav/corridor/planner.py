@@ -196,12 +196,15 @@ def corridor_planner(scenario: Any, *, n_control: int | str | None = None, rng: 
                                             limited=sloped or rounded)
         if found and not corridors and sloped:  # no track keeps the climb limits: a lattice whose edges do
             t_lat = time.perf_counter()
-            route = slope_route(scenario, spacing=4.0 * scale, z_spacing=2.0 * scale, margin=0.5 * scale)
+            agl_max = getattr(scenario, "agl_max", None)  # a few levels inside the band, however wide the box
+            hz = min(2.0 * scale, 0.25 * (float(agl_max) - float(scenario.clearance))) if agl_max else 2.0 * scale
+            route = slope_route(scenario, spacing=4.0 * scale, z_spacing=hz, margin=min(0.5 * scale, 0.5 * hz))
             if route is not None:
                 route = pull_track(scenario, route, margin=floor_margin)
             ginfo["slope_lattice_s"] = time.perf_counter() - t_lat
             if route is None:
-                dropped.append("slope-limited lattice (spacing 4, vertical 2): no route from start to goal")
+                dropped.append(f"slope-limited lattice (spacing {4.0 * scale:.3g}, vertical {hz:.3g}): no route from "
+                               "start to goal")
             else:
                 length = polyline_length(route)
                 steep = [Corridor(path=route, lattice_length=length, shortcut_length=length, length=length,
