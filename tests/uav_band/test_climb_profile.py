@@ -191,3 +191,21 @@ def test_fillets_do_not_cut_into_a_threat_the_corridor_passes_beside(seed, agl_m
         inside = np.hypot(curve[:, 0] - t.x, curve[:, 1] - t.y) < t.radius
         assert np.all(curve[inside, 2] >= t.top)
     assert _dense_check(sc, p.control_points)["radius"] >= RADIUS * (1 - 1e-3)
+
+
+@pytest.mark.parametrize("climb", [20.0, 10.0])
+def test_real_preset_with_climb_limits(climb):
+    """``jacksboro`` (band [30, 120] m): 20 degrees on the corridors, 10 degrees on the slope-limited lattice route."""
+    pytest.importorskip("matplotlib")
+    from pcaoa.uav.scenario import load_scenario
+
+    doc = load_scenario("jacksboro").to_dict()
+    doc["vehicle"] = {**(doc.get("vehicle") or {}), "max_climb_deg": climb, "max_descent_deg": climb}
+    sc = scenario_from_dict(doc)
+    p = plan(sc, "corridor", seed=1)
+    assert p.feasible and p.certification.limits_proven, p.certification.reason
+    curve = smooth(p.control_points, sc.start, sc.goal, ds=1.0)  # metres
+    up, down, _ = sampled_limits(curve)
+    assert up <= climb and down <= climb
+    agl = curve[:, 2] - sc.terrain.height(curve[:, 0], curve[:, 1])
+    assert agl.min() >= sc.clearance - 1e-6 and agl.max() <= sc.agl_max + 1e-6
