@@ -19,6 +19,10 @@ References
 
 from __future__ import annotations
 
+import importlib
+import importlib.util
+import os
+from types import ModuleType
 from typing import Any, ClassVar
 
 import numpy as np
@@ -28,8 +32,8 @@ from scipy.special import erf, erfinv
 from .base import Optimizer, Step
 from .params import Float, Int, Param
 
-__all__ = ["COMPACT_PARAMS", "ParallelCompact", "init_pv", "merge_pools", "sample_pv", "to_box", "to_unit",
-           "update_pv"]
+__all__ = ["COMPACT_PARAMS", "ParallelCompact", "compiled_kernels", "init_pv", "merge_pools", "sample_pv", "to_box",
+           "to_unit", "update_pv"]
 
 #: parameters of the compact machinery (SPEC §3)
 COMPACT_PARAMS: dict[str, Param] = {
@@ -48,6 +52,26 @@ _SQRT2 = np.array(np.sqrt(2.0))
 _LO = np.array(np.nextafter(-1.0, 0.0))
 _HI = np.array(np.nextafter(1.0, 0.0))
 _ONE, _MINUS_ONE = np.array(1.0), np.array(-1.0)
+
+
+_KERNELS: ModuleType | bool | None = None  # None: not looked for yet; False: numba is not installed
+
+
+def compiled_kernels() -> ModuleType | None:
+    """The numba kernels (:mod:`pcaoa.optimizers.kernels`), or None for the NumPy path.
+
+    None when numba is not installed (it is the optional ``fast`` extra) or the
+    environment variable ``PCAOA_NUMBA`` is ``0``. Both paths give the same results
+    bit for bit; the kernels are only faster. numba is imported on the first call,
+    not with :mod:`pcaoa`.
+    """
+    global _KERNELS
+    if os.environ.get("PCAOA_NUMBA", "1") == "0":
+        return None
+    if _KERNELS is None:
+        _KERNELS = (importlib.import_module(".kernels", __package__)
+                    if importlib.util.find_spec("numba") is not None else False)
+    return _KERNELS or None
 
 
 def init_pv(shape: tuple[int, ...], lam: float = 10.0) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
@@ -235,7 +259,9 @@ class ParallelCompact(Optimizer):
         self.elite_f = np.asarray((yield self.elite), dtype=float).copy()
         self._update_global()
 
-    def _update_global(self) -> None:
-        g = int(self.elite_f.argmin())
+    def _update_global(self, g: int | None = None) -> None:
+        """Take the best elite as the global best if it is better (``g``: its index, if known)."""
+        if g is None:
+            g = int(self.elite_f.argmin())
         if self.best_x is None or self.elite_f[g] < self.best_f:
             self.best_x, self.best_f = self.elite[g].copy(), float(self.elite_f[g])

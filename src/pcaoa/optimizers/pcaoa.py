@@ -12,11 +12,22 @@ from ..registry import register
 from .aoa import AOA_PARAMS, check_moa, resolve_phase_rule
 from .base import Step
 from .caoa import COMPACT_VARIANT, elitist_pair
-from .compact import COMPACT_PARAMS, PARALLEL_PARAMS, ParallelCompact, merge_pools, sample_pv, update_pv
+from .compact import (
+    COMPACT_PARAMS,
+    PARALLEL_PARAMS,
+    ParallelCompact,
+    compiled_kernels,
+    merge_pools,
+    sample_pv,
+    update_pv,
+)
 from .operators import aoa_move, moa, mop
 from .params import Choice, Float, Param
 
 __all__ = ["PCAOA"]
+
+# the reinforced strategy merges pool 0 with pool 1 (of its two modules)
+_FIRST, _SECOND = np.zeros(1, dtype=np.intp), np.ones(1, dtype=np.intp)
 
 
 @register
@@ -121,29 +132,41 @@ class PCAOA(ParallelCompact):
         self._step = np.tile((self.upper - self.lower) * p["mu"] + self.lower, (self.G, 1))
         self._n_p = np.array(float(p["n_p"]))
         self._rule, self._elitist = resolve_phase_rule(p), p["variant"] == "elitist"
+        # the numba kernels (the ``fast`` extra) or None: the same values either way, bit for bit
+        kern = compiled_kernels()
+        self._kernels = kern if kern is not None and 2 * (self.K + 1) <= kern.MAX_POOL else None
 
     # ------------------------------------------------------------ iteration
     def _iterate(self, t: int) -> Step:
         p, G = self.p, self.G
         # 1. one CAOA step per module, all modules in one batch: the PV samples' draws, then r1, r2, r3
         R = self.rng.random((4, G, self.dim))
-        x1 = self._box(sample_pv(self.m, self.s, R[0]))  # Eq. (14)-(15)
         moa_t, mop_t = moa(t, self.max_iter, p["moa_min"], p["moa_max"]), mop(t, self.max_iter, p["alpha"])
-        x2 = self.clip(aoa_move(self.elite, self.lower, self.upper, moa_t, mop_t, R[1], R[2], R[3],
-                                phase_rule=self._rule, step=self._step))  # Eq. (5)-(8)
-        f = yield np.concatenate([x1, x2])
-        f1, f2 = f[:G], f[G:]
-        first = (f1 <= f2)[:, None]
-        win, lose = np.where(first, x1, x2), np.where(first, x2, x1)
-        f_win = np.minimum(f1, f2)
-        if self._elitist:  # SPEC §5.5: the PV learns from (better of the two, elite)
-            win, lose, f_win = elitist_pair(win, lose, f_win, self.elite, self.elite_f)
-        self.m, self.s = update_pv(self.m, self.s, self._unit(win), self._unit(lose), self._n_p)  # Eq. (12)-(13)
-        improved = f_win < self.elite_f
-        self.elite = np.where(improved[:, None], win, self.elite)
-        self.elite_f = np.where(improved, f_win, self.elite_f)
-        # 2. global best
-        self._update_global()
+        kern = self._kernels
+        if kern is not None:  # the same step in two compiled calls
+            X = kern.pcaoa_ask(self.m, self.s, R, self.elite, self._half_g, self._mid_g, self._lower_g,
+                               self._upper_g, self._step, float(moa_t), float(mop_t), self._rule == "paper")
+            f = yield X
+            g = kern.pcaoa_tell(X, f, self.m, self.s, self.elite, self.elite_f, self._half_g, self._mid_g,
+                                float(p["n_p"]), self._elitist)  # Eq. (12)-(13), in place
+            self._update_global(g)
+        else:
+            x1 = self._box(sample_pv(self.m, self.s, R[0]))  # Eq. (14)-(15)
+            x2 = self.clip(aoa_move(self.elite, self.lower, self.upper, moa_t, mop_t, R[1], R[2], R[3],
+                                    phase_rule=self._rule, step=self._step))  # Eq. (5)-(8)
+            f = yield np.concatenate([x1, x2])
+            f1, f2 = f[:G], f[G:]
+            first = (f1 <= f2)[:, None]
+            win, lose = np.where(first, x1, x2), np.where(first, x2, x1)
+            f_win = np.minimum(f1, f2)
+            if self._elitist:  # SPEC §5.5: the PV learns from (better of the two, elite)
+                win, lose, f_win = elitist_pair(win, lose, f_win, self.elite, self.elite_f)
+            self.m, self.s = update_pv(self.m, self.s, self._unit(win), self._unit(lose), self._n_p)  # Eq. (12)-(13)
+            improved = f_win < self.elite_f
+            self.elite = np.where(improved[:, None], win, self.elite)
+            self.elite_f = np.where(improved, f_win, self.elite_f)
+            # 2. global best
+            self._update_global()
         # 3. communication strategy
         if t % p["t_c"] == 0:
             yield from self._communicate()
@@ -157,33 +180,61 @@ class PCAOA(ParallelCompact):
                 self.elite[worst], self.elite_f[worst] = self.best_x, self.best_f
 
     def _pool(self, modules: NDArray[np.intp]) -> Step:
-        """Evaluate ``K`` fresh samples of each listed module; return (U, F) pools of shape (len, K+1, d)."""
-        S = self._samples(self.m[modules], self.s[modules], self.K)  # (len, K, d)
-        fs = yield self._box(S).reshape(-1, self.dim)
-        fs = np.asarray(fs).reshape(len(modules), self.K)
+        """Evaluate ``K`` fresh samples of each listed module.
+
+        Returns ``S, fs``: the samples in ``[-1, 1]`` space, shape ``(len, K, d)``,
+        and their values, shape ``(len, K)``.
+        """
+        n, kern = len(modules), self._kernels
+        if kern is not None:
+            r = self.rng.random((n, self.K, self.dim))  # the draws of _samples
+            S, X = kern.pool_sample(self.m, self.s, modules, r, self._half, self._mid)  # Eq. (14)-(15)
+        else:
+            S = self._samples(self.m[modules], self.s[modules], self.K)  # (len, K, d)
+            X = self._box(S).reshape(-1, self.dim)
+        fs = yield X
+        return S, np.asarray(fs).reshape(n, self.K)  # type: ignore[return-value]
+
+    def _merge(self, modules: NDArray[np.intp], S: NDArray[np.float64], fs: NDArray[np.float64],
+               first: NDArray[np.intp], second: NDArray[np.intp]) -> tuple[NDArray[np.float64], ...]:
+        """:func:`merge_pools` of the pools ``(first[p], second[p])`` side by side.
+
+        A module's pool is its elite (in ``[-1, 1]`` space) followed by its samples
+        ``S`` (values: its elite's, then ``fs``). ``first`` is either every module in
+        order (a communication) or :data:`_FIRST` with ``second`` :data:`_SECOND` (the
+        reinforced strategy). Returns ``m, s`` of the rebuilt modules, their elites in
+        the box and the elites' values, one row per pair.
+        """
+        kern = self._kernels
+        if kern is not None:
+            return kern.pool_merge(S, fs, self.elite, self.elite_f, modules, first, second, self._half,  # type: ignore[no-any-return]
+                                   self._mid, float(self.p["s_min"]), self.p["rebuild"] == "best")
         U = np.concatenate([self._unit(self.elite[modules])[:, None, :], S], axis=1)
         F = np.concatenate([self.elite_f[modules][:, None], fs], axis=1)
-        return U, F  # type: ignore[return-value]
+        if first is _FIRST:  # the reinforced strategy: its two pools as one
+            U, F = U.reshape(1, -1, self.dim), F.reshape(1, -1)
+        else:  # a communication: pools (a, b_a) side by side, a = first
+            U, F = np.concatenate([U, U[second]], axis=1), np.concatenate([F, F[second]], axis=1)
+        m, s, u, fu = merge_pools(U, F, self.p["s_min"], self.p["rebuild"])
+        return m, s, self._box(u), fu.copy()
 
     def _communicate(self) -> Step:
         G = self.G
-        U, F = yield from self._pool(np.arange(G))
+        modules = np.arange(G)
+        S, fs = yield from self._pool(modules)
         b = self.rng.integers(G - 1, size=G)  # the same draws as G scalar integers(G - 1) calls
-        b += b >= np.arange(G)  # for each module a, a random module other than a
+        b += b >= modules  # for each module a, a random module other than a
         # every module is rebuilt from the event's snapshot: pools (a, b_a) side by side
-        m, s, u, fu = merge_pools(np.concatenate([U, U[b]], axis=1), np.concatenate([F, F[b]], axis=1),
-                                  self.p["s_min"], self.p["rebuild"])
-        self.m, self.s = m, s
-        self.elite, self.elite_f = self._box(u), fu.copy()
+        self.m, self.s, self.elite, self.elite_f = self._merge(modules, S, fs, modules, b)
 
     def _reinforce(self, t: int) -> Step:
         pair = self.rng.choice(self.G, size=2, replace=False)
-        U, F = yield from self._pool(pair)
-        m, s, u, fu = merge_pools(U.reshape(1, -1, self.dim), F.reshape(1, -1), self.p["s_min"], self.p["rebuild"])
+        S, fs = yield from self._pool(pair)
+        m, s, e, fu = self._merge(pair, S, fs, _FIRST, _SECOND)  # the two pools as one
         pert = 0.1 * (1.0 - t / self.max_iter)
         m = np.clip(m[0] + self.rng.normal(0.0, 1.0, self.dim) * pert, -1.0, 1.0)
         s = np.maximum(s[0], pert)
         worse = int(pair[np.argmax(self.elite_f[pair])])
         self.m[worse], self.s[worse] = m, s
-        self.elite[worse] = self._box(u[0])
+        self.elite[worse] = e[0]
         self.elite_f[worse] = fu[0]
