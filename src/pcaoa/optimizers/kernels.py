@@ -35,7 +35,7 @@ from llvmlite import binding as _llvm
 from numba import types
 from numba.extending import get_cython_function_address
 
-__all__ = ["MAX_POOL", "pcaoa_ask", "pcaoa_tell", "pool_sample", "pool_merge"]
+__all__ = ["ERF_ONE", "MAX_POOL", "pcaoa_ask", "pcaoa_tell", "pool_sample", "pool_merge"]
 
 # SciPy's erf / erfinv (double versions of the fused cython_special functions), linked by name
 # so that the cached machine code finds them again in a new process
@@ -51,6 +51,19 @@ _HI = float(np.nextafter(1.0, 0.0))
 _EPS = float(np.finfo(float).eps)
 
 _jit = numba.njit(cache=True, nogil=True)
+#: ``erf(x)`` is exactly ``1.0`` for every ``x >= 6`` (and ``-1.0`` for ``x <= -6``): SciPy's
+#: value there is ``1 - erfc(x)`` with ``erfc(x) < 2**-54``, checked on a dense grid in the tests
+ERF_ONE = 6.0
+
+
+@_jit
+def _erf_d(x: float) -> float:
+    """SciPy's ``erf(x)``, without the call where its value is exactly ``±1.0``."""
+    if x >= ERF_ONE:
+        return 1.0
+    if x <= -ERF_ONE:
+        return -1.0
+    return _erf(x, 0)
 
 
 @_jit
@@ -101,7 +114,7 @@ def _np_sum(a: np.ndarray, n: int) -> float:
 def _pv_sample(m: float, s: float, r: float) -> float:
     """:func:`pcaoa.optimizers.compact.sample_pv` for one coordinate.  # Eq. (14)"""
     k = _SQRT2 * s
-    return _pv_invert(m, k, _erf((m + 1.0) / k, 0), _erf((m - 1.0) / k, 0), r)
+    return _pv_invert(m, k, _erf_d((m + 1.0) / k), _erf_d((m - 1.0) / k), r)
 
 
 @_jit
@@ -191,7 +204,7 @@ def pool_sample(m, s, rows, r, half, mid):  # noqa: ANN001, ANN201
         g = rows[i]
         for j in range(d):  # a module's samples share m, s and so the two erf values
             mu, kk = m[g, j], _SQRT2 * s[g, j]
-            e_hi, e_lo = _erf((mu + 1.0) / kk, 0), _erf((mu - 1.0) / kk, 0)
+            e_hi, e_lo = _erf_d((mu + 1.0) / kk), _erf_d((mu - 1.0) / kk)
             for k in range(K):
                 u = _pv_invert(mu, kk, e_hi, e_lo, r[i, k, j])  # Eq. (14)
                 S[i, k, j] = u

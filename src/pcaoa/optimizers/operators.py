@@ -25,9 +25,15 @@ def moa(t: int | NDArray[np.float64], T: int, moa_min: float = 0.2, moa_max: flo
     return moa_min + t * (moa_max - moa_min) / T  # Eq. (5)
 
 
-def mop(t: int | NDArray[np.float64], T: int, alpha: float | NDArray[np.float64] = 5.0) -> NDArray[np.float64] | float:
-    """Math Optimizer Probability, from ~1 down to 0 at ``t = T``."""
-    return 1.0 - np.power(t, 1.0 / alpha) / np.power(T, 1.0 / alpha)  # Eq. (8)
+def mop(t: int | NDArray[np.float64], T: int, alpha: float | NDArray[np.float64] = 5.0, *,
+        T_root: float | NDArray[np.float64] | None = None) -> NDArray[np.float64] | float:
+    """Math Optimizer Probability, from ~1 down to 0 at ``t = T``.
+
+    ``T_root`` is ``np.power(T, 1.0 / alpha)`` if the caller has it already (a loop
+    that calls this every iteration keeps it; the same value either way).
+    """
+    e = 1.0 / alpha
+    return 1.0 - np.power(t, e) / (np.power(T, e) if T_root is None else T_root)  # Eq. (8)
 
 
 def aoa_move(

@@ -135,21 +135,26 @@ class PCAOA(ParallelCompact):
         # the numba kernels (the ``fast`` extra) or None: the same values either way, bit for bit
         kern = compiled_kernels()
         self._kernels = kern if kern is not None and 2 * (self.K + 1) <= kern.MAX_POOL else None
+        # per-run constants of the loop: MOP's denominator, the kernels' scalar arguments
+        self._T_root = np.power(self.max_iter, 1.0 / p["alpha"])
+        self._paper_rule, self._n_p_float = self._rule == "paper", float(p["n_p"])
 
     # ------------------------------------------------------------ iteration
     def _iterate(self, t: int) -> Step:
         p, G = self.p, self.G
         # 1. one CAOA step per module, all modules in one batch: the PV samples' draws, then r1, r2, r3
         R = self.rng.random((4, G, self.dim))
-        moa_t, mop_t = moa(t, self.max_iter, p["moa_min"], p["moa_max"]), mop(t, self.max_iter, p["alpha"])
+        moa_t = moa(t, self.max_iter, p["moa_min"], p["moa_max"])
+        mop_t = mop(t, self.max_iter, p["alpha"], T_root=self._T_root)
         kern = self._kernels
         if kern is not None:  # the same step in two compiled calls
             X = kern.pcaoa_ask(self.m, self.s, R, self.elite, self._half_g, self._mid_g, self._lower_g,
-                               self._upper_g, self._step, float(moa_t), float(mop_t), self._rule == "paper")
+                               self._upper_g, self._step, float(moa_t), float(mop_t), self._paper_rule)
             f = yield X
             g = kern.pcaoa_tell(X, f, self.m, self.s, self.elite, self.elite_f, self._half_g, self._mid_g,
-                                float(p["n_p"]), self._elitist)  # Eq. (12)-(13), in place
-            self._update_global(g)
+                                self._n_p_float, self._elitist)  # Eq. (12)-(13), in place
+            if self.elite_f[g] < self.best_f:  # _update_global with the index at hand
+                self.best_x, self.best_f = self.elite[g].copy(), float(self.elite_f[g])
         else:
             x1 = self._box(sample_pv(self.m, self.s, R[0]))  # Eq. (14)-(15)
             x2 = self.clip(aoa_move(self.elite, self.lower, self.upper, moa_t, mop_t, R[1], R[2], R[3],
