@@ -50,7 +50,8 @@ PEERS = {
     "pso": ("PSO", "OriginalPSO", {"c1": 2.0, "c2": 2.0, "w": 0.9}, {"w": 0.9}),
     "ssa": ("SSO", "OriginalSSO", {}, {}),  # mealpy's salp swarm is SSO; its SSA is another algorithm
 }
-OURS_ONLY = ["caoa", "pcaoa", "pcaoa:elitist"]
+#: ``@numpy``: the same optimizer with the numba kernels turned off (``PCAOA_NUMBA=0``), timed in this run too
+OURS_ONLY = ["caoa", "pcaoa", "pcaoa@numpy", "pcaoa:elitist", "pcaoa:elitist@numpy"]
 
 CHILD = r"""
 import json, sys, time, statistics
@@ -93,22 +94,51 @@ def time_ours(names: list[str], runs: int) -> dict[str, dict]:
 
     out = {}
     for label in names:
-        name, _, variant = label.partition(":")
+        spec, _, path = label.partition("@")
+        name, _, variant = spec.partition(":")
         if name not in pcaoa.list_optimizers():
             continue
         params = dict(PEERS[name][3]) if name in PEERS else {}
         if variant:
             params["variant"] = variant
-        pcaoa.minimize(sphere, [(-100, 100)] * DIM, algorithm=name, max_iter=5, rng=0, **params)  # warm-up
-        times, cpu, fes = [], [], 0
-        for seed in range(runs):
-            t0, c0 = time.perf_counter(), time.process_time()
-            res = pcaoa.minimize(sphere, [(-100, 100)] * DIM, algorithm=name, max_iter=ITER, rng=seed, **params)
-            times.append(time.perf_counter() - t0)
-            cpu.append(time.process_time() - c0)
-            fes = res.nfev
+        saved = os.environ.pop("PCAOA_NUMBA", None)
+        if path == "numpy":
+            os.environ["PCAOA_NUMBA"] = "0"
+        try:
+            # warm-up (30 iterations: every compiled kernel is loaded, communications included)
+            pcaoa.minimize(sphere, [(-100, 100)] * DIM, algorithm=name, max_iter=30, rng=0, **params)
+            times, cpu, fes, values = [], [], 0, []
+            for seed in range(runs):
+                t0, c0 = time.perf_counter(), time.process_time()
+                res = pcaoa.minimize(sphere, [(-100, 100)] * DIM, algorithm=name, max_iter=ITER, rng=seed, **params)
+                times.append(time.perf_counter() - t0)
+                cpu.append(time.process_time() - c0)
+                fes = res.nfev
+                values.append(float(res.fun).hex())
+        finally:
+            os.environ.pop("PCAOA_NUMBA", None)
+            if saved is not None:
+                os.environ["PCAOA_NUMBA"] = saved
         out[label] = {"median_s": statistics.median(times), "median_cpu_s": statistics.median(cpu),
-                      "times": times, "nfev": fes}
+                      "times": times, "cpu": cpu, "nfev": fes, "values": values}
+    return out
+
+
+def first_use() -> dict[str, float]:
+    """CPU seconds of a new process's first PCAOA run (30-D, 30 iterations), with and without numba.
+
+    With numba the kernels come from numba's on-disk cache (compiled by the runs above);
+    the cost is importing numba and loading them. Measured in child processes.
+    """
+    code = ("import time, numpy as np; c = time.process_time(); import pcaoa; "
+            "pcaoa.minimize(lambda X: np.sum(X * X, axis=1), [(-100, 100)] * 30, algorithm='pcaoa', "
+            "max_iter=30, rng=0); print(time.process_time() - c)")
+    out = {}
+    for label, flag in (("numba", "1"), ("numpy", "0")):
+        env = dict(os.environ, PCAOA_NUMBA=flag, PYTHONPATH=str(ROOT / "src"))
+        runs = [float(subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=env,
+                                     check=True).stdout.split()[-1]) for _ in range(3)]
+        out[label] = statistics.median(runs)
     return out
 
 
@@ -127,7 +157,8 @@ def state_sizes() -> list[tuple[str, int, int]]:
     return rows
 
 
-def render(ours: dict, peers: dict, sizes: list, runs: int, load: tuple[float, float]) -> str:
+def render(ours: dict, peers: dict, sizes: list, runs: int, load: tuple[float, float],
+           first: dict[str, float] | None = None) -> str:
     lines = [
         f"Per-run time, 30-D sphere, {ITER} iterations, population 40, median of {runs} runs, "
         "measured by `python benchmarks/speed.py` in one invocation (mealpy 3.0.3 in its own venv, timed by a "
@@ -152,6 +183,21 @@ def render(ours: dict, peers: dict, sizes: list, runs: int, load: tuple[float, f
     if "pcaoa" in ours and "aoa" in ours:
         ratio = ours["pcaoa"]["median_cpu_s"] / ours["aoa"]["median_cpu_s"]
         lines += ["", f"PCAOA / AOA per-run CPU time in this invocation: {ratio:.2f}."]
+    try:
+        import numba
+
+        kernels = f"numba {numba.__version__}"
+    except ImportError:  # numba is the optional 'fast' extra
+        kernels = "none (numba is not installed: the @numpy rows equal the others)"
+    same = all(ours[f"{k}@numpy"]["values"] == ours[k]["values"] for k in ("pcaoa", "pcaoa:elitist")
+               if k in ours and f"{k}@numpy" in ours)
+    lines += ["", f"Compiled kernels: {kernels}. `@numpy` rows: the same optimizer with `PCAOA_NUMBA=0` (the "
+              "NumPy path); the best values of every seed are "
+              + ("identical bit for bit on both paths." if same else "**not** identical on both paths.")]
+    if first:
+        lines += [f"First PCAOA run in a new process (30 iterations, import of pcaoa included, CPU, median "
+                  f"of 3): {first['numba']:.2f} s with numba (its import and the cached kernels), "
+                  f"{first['numpy']:.2f} s without."]
     lines += ["", "State held by the optimizer after initialisation (bytes of NumPy arrays):", "",
               "| algorithm | d = 10 | d = 100 | d = 1000 |", "|---|---:|---:|---:|"]
     by = {}
@@ -192,7 +238,8 @@ def main() -> None:
         if out.returncode != 0:
             sys.exit(f"mealpy child failed:\n{out.stderr}")
         peers = json.loads(out.stdout.strip().splitlines()[-1])
-    text = render(ours, peers, state_sizes(), args.runs, (load0, os.getloadavg()[0]))
+    first = first_use()
+    text = render(ours, peers, state_sizes(), args.runs, (load0, os.getloadavg()[0]), first)
     print(text)
     if args.write:
         write_section(text)
