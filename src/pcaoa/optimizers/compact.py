@@ -9,7 +9,8 @@ modules) and broadcast against the uniform draws.
 PCSCA): ``G`` modules held as one ``(G, d)`` array of means, one of standard
 deviations and one of elites, so that a step of every module is a handful of
 NumPy calls; :func:`merge_pools` rebuilds many modules from pooled individuals at
-once (SPEC §5.3).
+once (SPEC §5.3). :func:`compiled_kernels` gives PCAOA the numba versions of these
+steps when the optional ``fast`` extra is installed (same values, bit for bit).
 
 References
 ----------

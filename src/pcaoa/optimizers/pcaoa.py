@@ -74,6 +74,12 @@ class PCAOA(ParallelCompact):
     every module is rebuilt from that snapshot. The reinforced strategy draws fresh
     individuals from the two (already communicated) modules it merges.
 
+    With numba installed (the ``fast`` extra) the step and the merges run as compiled
+    kernels (:mod:`pcaoa.optimizers.kernels`): the same draws in the same order and
+    the same floating-point operations, so a seed gives the same result bit for bit
+    on both paths. ``PCAOA_NUMBA=0`` selects the NumPy path; pools of more than 128
+    individuals (``n_p // modules > 64``) always take it.
+
     References
     ----------
     .. [1] W. Wang et al., "UAV path planning in mountain areas based on a hybrid
@@ -133,7 +139,7 @@ class PCAOA(ParallelCompact):
         self._n_p = np.array(float(p["n_p"]))
         self._rule, self._elitist = resolve_phase_rule(p), p["variant"] == "elitist"
         # the numba kernels (the ``fast`` extra) or None: the same values either way, bit for bit
-        kern = compiled_kernels()
+        kern = compiled_kernels() if p["variant"] != "authors" else None  # the authors' port has its own loop
         self._kernels = kern if kern is not None and 2 * (self.K + 1) <= kern.MAX_POOL else None
         # per-run constants of the loop: MOP's denominator, the kernels' scalar arguments
         self._T_root = np.power(self.max_iter, 1.0 / p["alpha"])
