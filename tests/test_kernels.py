@@ -191,3 +191,17 @@ def test_pool_sample_is_sample_pv():
     expected = sample_pv(m[rows][:, None, :], s[rows][:, None, :], r)
     assert S.tobytes() == expected.tobytes()
     assert X.tobytes() == (expected * half + mid).reshape(-1, d).tobytes()
+
+
+def test_an_optimizer_not_yet_started_pickles_and_runs_the_same():
+    import pickle
+
+    p = pcaoa.Problem(shifted, [(-10, 10)] * 4)
+    a = pcaoa.get_optimizer("pcaoa")(p, max_iter=30, rng=2)
+    b = pickle.loads(pickle.dumps(a))
+    assert (b._kernels is None) == (a._kernels is None)
+    for opt in (a, b):
+        while not opt.stop():
+            X = opt.ask()
+            opt.tell(X, p(X))
+    assert a.best_x.tobytes() == b.best_x.tobytes() and a.best_f == b.best_f

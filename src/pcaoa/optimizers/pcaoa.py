@@ -139,11 +139,26 @@ class PCAOA(ParallelCompact):
         self._n_p = np.array(float(p["n_p"]))
         self._rule, self._elitist = resolve_phase_rule(p), p["variant"] == "elitist"
         # the numba kernels (the ``fast`` extra) or None: the same values either way, bit for bit
-        kern = compiled_kernels() if p["variant"] != "authors" else None  # the authors' port has its own loop
-        self._kernels = kern if kern is not None and 2 * (self.K + 1) <= kern.MAX_POOL else None
+        self._kernels = self._select_kernels()
         # per-run constants of the loop: MOP's denominator, the kernels' scalar arguments
         self._T_root = np.power(self.max_iter, 1.0 / p["alpha"])
         self._paper_rule, self._n_p_float = self._rule == "paper", float(p["n_p"])
+
+    def _select_kernels(self) -> Any:
+        """The numba kernels if they apply (see the class notes), else None."""
+        if self.p["variant"] == "authors":  # the authors' port has its own loop
+            return None
+        kern = compiled_kernels()
+        return kern if kern is not None and 2 * (self.K + 1) <= kern.MAX_POOL else None
+
+    def __getstate__(self) -> dict[str, Any]:
+        state = dict(self.__dict__)
+        state["_kernels"] = None  # a module does not pickle; chosen again on unpickling
+        return state
+
+    def __setstate__(self, state: dict[str, Any]) -> None:
+        self.__dict__.update(state)
+        self._kernels = self._select_kernels()
 
     # ------------------------------------------------------------ iteration
     def _iterate(self, t: int) -> Step:
