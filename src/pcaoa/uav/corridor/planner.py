@@ -184,9 +184,7 @@ def corridor_planner(scenario: Any, *, n_control: int | str | None = None, rng: 
     turn = turn_limits(scenario)
     rounded = turn[0] is not None or turn[1] is not None
     if rounded:  # SPEC 9.8: corners rounded for the turn limits
-        corridors = round_corridors(scenario, corridors, scale=scale, margin=margin,
-                                    threat_margin=margin + 1.5 * float(p["fit_tol"]) * scale,
-                                    normal_margin=float(p["normal_margin"]) * float(p["fit_tol"]) * scale)
+        corridors = _rounded(scenario, corridors, p, scale=scale, margin=margin)
     dropped: list[str] = []
     floor_margin = (float(p["margin"]) + float(p["normal_margin"]) * float(p["fit_tol"])) * scale
     slopes = climb_limits(scenario) if sloped else None
@@ -195,27 +193,8 @@ def corridor_planner(scenario: Any, *, n_control: int | str | None = None, rng: 
         corridors, dropped = band_corridors(scenario, corridors, slopes=slopes, floor_margin=floor_margin,
                                             limited=sloped or rounded)
         if found and not corridors and sloped:  # no track keeps the climb limits: a lattice whose edges do
-            t_lat = time.perf_counter()
-            agl_max = getattr(scenario, "agl_max", None)  # a few levels inside the band, however wide the box
-            hz = min(2.0 * scale, 0.25 * (float(agl_max) - float(scenario.clearance))) if agl_max else 2.0 * scale
-            route = slope_route(scenario, spacing=4.0 * scale, z_spacing=hz, margin=min(0.5 * scale, 0.5 * hz))
-            if route is not None:
-                route = pull_track(scenario, route, margin=floor_margin)
-            ginfo["slope_lattice_s"] = time.perf_counter() - t_lat
-            if route is None:
-                dropped.append(f"slope-limited lattice (spacing {4.0 * scale:.3g}, vertical {hz:.3g}): no route from "
-                               "start to goal")
-            else:
-                length = polyline_length(route)
-                steep = [Corridor(path=route, lattice_length=length, shortcut_length=length, length=length,
-                                  route=len(dropped), info={"slope_lattice": True})]
-                if rounded:
-                    steep = round_corridors(scenario, steep, scale=scale, margin=margin,
-                                            threat_margin=margin + 1.5 * float(p["fit_tol"]) * scale,
-                                            normal_margin=float(p["normal_margin"]) * float(p["fit_tol"]) * scale)
-                corridors, more = band_corridors(scenario, steep, slopes=slopes, floor_margin=floor_margin,
-                                                 limited=True, straight=False)
-                dropped += [f"slope-limited lattice route: {m.split(': ', 1)[1]}" for m in more]
+            corridors = _lattice_corridors(scenario, p, scale=scale, margin=margin, floor_margin=floor_margin,
+                                           rounded=rounded, dropped=dropped, info=ginfo)
         if found and not corridors and sloped:
             stages["global"] = {"time_s": time.perf_counter() - t0, **ginfo, "dropped": dropped}
             return _no_profile(scenario, dropped, stages, p, fixed_n, time_limit, cut, t0)
@@ -381,6 +360,42 @@ def band_corridors(scenario: Any, corridors: list[Corridor], *,
                                                    if c else {})}))
     out.sort(key=lambda c: c.length)
     return out, dropped
+
+
+def _rounded(scenario: Any, corridors: list[Corridor], p: dict[str, Any], *, scale: float, margin: float
+             ) -> list[Corridor]:
+    """:func:`~.rounding.round_corridors` with the tightening margins of the corridor search."""
+    fit_tol = float(p["fit_tol"]) * scale
+    return round_corridors(scenario, corridors, scale=scale, margin=margin, threat_margin=margin + 1.5 * fit_tol,
+                           normal_margin=float(p["normal_margin"]) * fit_tol)
+
+
+def _lattice_corridors(scenario: Any, p: dict[str, Any], *, scale: float, margin: float, floor_margin: float,
+                       rounded: bool, dropped: list[str], info: dict[str, Any]) -> list[Corridor]:
+    """The slope-limited lattice route (:mod:`~.steep`) as a corridor, rounded and re-profiled (or none).
+
+    Why it fails is appended to ``dropped``; its time goes into ``info["slope_lattice_s"]``.
+    """
+    t = time.perf_counter()
+    agl_max = getattr(scenario, "agl_max", None)  # a few levels inside the band, however wide the box
+    hz = min(2.0 * scale, 0.25 * (float(agl_max) - float(scenario.clearance))) if agl_max else 2.0 * scale
+    route = slope_route(scenario, spacing=4.0 * scale, z_spacing=hz, margin=min(0.5 * scale, 0.5 * hz))
+    if route is not None:
+        route = pull_track(scenario, route, margin=floor_margin)
+    info["slope_lattice_s"] = time.perf_counter() - t
+    if route is None:
+        dropped.append(f"slope-limited lattice (spacing {4.0 * scale:.3g}, vertical {hz:.3g}): no route from start "
+                       "to goal")
+        return []
+    length = polyline_length(route)
+    steep = [Corridor(path=route, lattice_length=length, shortcut_length=length, length=length, route=len(dropped),
+                      info={"slope_lattice": True})]
+    if rounded:
+        steep = _rounded(scenario, steep, p, scale=scale, margin=margin)
+    out, more = band_corridors(scenario, steep, slopes=climb_limits(scenario), floor_margin=floor_margin,
+                               limited=True, straight=False)
+    dropped += [f"slope-limited lattice route: {m.split(': ', 1)[1]}" for m in more]
+    return out
 
 
 def _refit_shaped(scenario: Any, track: FloatArray, n_fit: int, max_control: int, *, tol: float, ds: float
