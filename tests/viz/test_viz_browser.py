@@ -70,6 +70,17 @@ def test_plan_html_in_chromium(browser, doc, tmp_path):
     assert f"{doc['length']:.3f}" in v.page.inner_text("#summary-length")
     share, colours = _not_blank(v.page.locator("#fig3d").screenshot())
     assert share > 0.2 and colours > 100, (share, colours)
+    # the partial plotly.js, WebGL at the screen's pixel ratio, the top view's terrain picture drawn, every figure timed
+    more = v.page.evaluate("""() => { const gd = document.getElementById('fig3d');
+        const img = document.querySelector('#figtop .layer-below image, #figtop image');
+        return {gen: document.querySelector('meta[name=generator]').content, ratio: gd._context.plotGlPixelRatio,
+                dpr: window.devicePixelRatio, href: img ? img.getAttribute('href') : null,
+                times: Object.keys(window.pcaoaTimes.figs)}; }""")
+    assert "plotly-gl3d.min.js" in more["gen"] and more["ratio"] == more["dpr"] == 1
+    assert more["href"].startswith("data:image/png;base64,")
+    assert more["times"] == ["fig3d", "figtop", "figprofile", "figconv"]
+    share, colours = _not_blank(v.page.locator("#figtop").screenshot())
+    assert share > 0.5 and colours > 100, (share, colours)
 
 
 def test_fleet_slider_moves_the_vehicles(browser, doc, tmp_path):

@@ -13,7 +13,7 @@ from hypothesis import strategies as st
 
 from pcaoa.cli import main
 from pcaoa.viz.fleet_html import FRAMES, min_separation_over_time, positions_at
-from pcaoa.viz.html import display_range, markdown_to_html, verdict_class
+from pcaoa.viz.html import display_range, markdown_to_html, page, plotly_bundle, verdict_class
 from pcaoa.viz.plan_html import PlanViewError, plan_page, write_plan_html
 from pcaoa.viz.report_html import ReportError, report_page
 
@@ -34,16 +34,22 @@ def _figures(text):
 def test_plan_page_is_self_contained_and_carries_the_plan(doc, tmp_path):
     out = write_plan_html(doc, tmp_path / "plan.html")
     text = out.read_text(encoding="utf-8")
-    from plotly.offline import get_plotlyjs
-
-    ours = text.replace(get_plotlyjs(), "")  # the inlined library (the browser test checks it loads nothing)
-    assert len(ours) < len(text) - 4_000_000
+    name, js = plotly_bundle({"scatter", "scatter3d", "surface"})
+    assert name.startswith("plotly-gl3d.min.js") and f"<script>{js}</script>" in text  # the partial bundle, once
+    ours = text.replace(js, "")  # the inlined library (the browser test checks it loads nothing)
+    assert len(ours) < len(text) - 1_500_000
     # nothing of ours loads from elsewhere: no src= / href= to a host, no <link>, no import
     assert not re.search(r"""(src|href)\s*=\s*["']?(https?:)?//""", ours)
     assert "<link" not in ours and "@import" not in ours and "<script src" not in ours
-    assert out.stat().st_size < 10_000_000
+    assert out.stat().st_size < 3_000_000  # the goal is 10 MB; the partial plotly.js keeps it near 2 MB
     figs = dict((k, v) for k, v in _figures(text))
     assert set(figs) == {"fig3d", "figtop", "figprofile", "figconv"}
+    # the top view's terrain is a picture drawn here (a PNG data URI, nothing fetched) under contour lines
+    top = figs["figtop"]
+    assert {t.get("type", "scatter") for t in top["data"]} == {"scatter"}
+    (img,) = top["layout"]["images"]
+    assert img["source"].startswith("data:image/png;base64,") and img["layer"] == "below"
+    assert any(t.get("name") == "contours" and len(t["x"]) > 500 for t in top["data"])
     traces = figs["fig3d"]["data"]
     assert traces[0]["type"] == "surface" and traces[0]["name"] == "terrain"
     path = next(t for t in traces if t.get("meta") == "pcaoa")
@@ -134,3 +140,26 @@ def test_report_of_an_empty_folder_is_an_error(tmp_path, capsys):
         report_page(tmp_path)
     assert main(["report", str(tmp_path / "missing")]) == 2
     assert "not a folder" in capsys.readouterr().err
+
+
+def test_smallest_plotly_bundle_that_draws_the_page(monkeypatch, tmp_path):
+    from plotly.offline import get_plotlyjs
+
+    from pcaoa.viz import html as H
+
+    full = get_plotlyjs()
+    gl3d, js = plotly_bundle({"scatter", "surface", "scatter3d"})
+    assert gl3d.startswith("plotly-gl3d.min.js") and 1_000_000 < len(js) < len(full) / 2
+    assert plotly_bundle({"scatter", "bar"})[1] == full  # a bar chart needs the full bundle
+    assert plotly_bundle({"scatter"}, full=True)[1] == full
+    go = pytest.importorskip("plotly.graph_objects")
+    from pcaoa.viz.html import Section
+
+    assert f"<script>{full}</script>" in page("b", [Section("", "", [("f", go.Figure(go.Bar(y=[1, 2])), "")])])
+    assert f"<script>{js}</script>" in page("s", [Section("", "", [("f", go.Figure(go.Scatter(y=[1])), "")])])
+    # a partial bundle of another major version than the plotly package's is not used
+    (tmp_path / "plotly-gl3d.min.js").write_text("/**\n* plotly.js (gl3d - minified) v1.0.0\n*/", encoding="utf-8")
+    monkeypatch.setattr(H, "_JS_DIR", tmp_path)
+    assert plotly_bundle({"scatter"})[1] == full
+    monkeypatch.setattr(H, "_JS_DIR", tmp_path / "missing")  # and without the folder: the full bundle
+    assert plotly_bundle({"scatter"})[1] == full

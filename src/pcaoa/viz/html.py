@@ -1,11 +1,16 @@
 """Self-contained HTML pages with interactive Plotly figures (``pip install pcaoa[plot]``).
 
-Every page written here opens offline: the plotly.js bundle that ships with the
-``plotly`` Python package is inlined once per page, figures are embedded as JSON and
-drawn by an inline script in page order, and nothing refers to another file or host.
+Every page written here opens offline: one plotly.js bundle is inlined per page, figures
+are embedded as JSON and drawn by an inline script in page order, and nothing refers to
+another file or host. The bundle is the smallest that draws every trace of the page
+(:func:`plotly_bundle`): the partial ``gl3d`` bundle shipped in ``pcaoa/viz/js`` (1.75 MB;
+scatter, 3-D and surface traces, which is all a plan page uses) or else the full one of
+the ``plotly`` Python package (4.8 MB). WebGL figures are rendered at the screen's pixel
+ratio (Plotly's default is twice that, four times the pixels for software WebGL to fill).
 Once every figure is drawn the page sets ``document.body.dataset.ready = "1"`` (the
-browser tests and the open-time benchmark wait for it); ``window.pcaoaTimes`` holds
-when the first and the last figure were drawn (ms since navigation).
+browser tests and the open-time benchmark wait for it); ``window.pcaoaTimes`` holds when
+the inline drawing script started (``script``: plotly.js is parsed by then), when each
+figure (``figs[div id]``), the first and the last were drawn (ms since navigation).
 
 The small Markdown renderer :func:`markdown_to_html` covers the subset the
 experiment reports write (headings, paragraphs, lists, pipe tables, code spans,
@@ -17,16 +22,18 @@ from __future__ import annotations
 import html
 import json
 import re
-from collections.abc import Mapping, Sequence
+from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass
+from pathlib import Path
 from typing import Any
 
 import numpy as np
 
 from ..errors import MissingDependencyError
 
-__all__ = ["Section", "plotly_modules", "figure_json", "page", "markdown_to_html", "VERDICT_CLASSES",
-           "rounded", "display_range", "verdict_class", "summary_table", "escape_cells"]
+__all__ = ["Section", "plotly_modules", "plotly_bundle", "PARTIAL_BUNDLES", "trace_types", "figure_dict",
+           "figure_json", "page", "markdown_to_html", "VERDICT_CLASSES", "rounded", "display_range", "verdict_class",
+           "summary_table", "escape_cells"]
 
 #: cell text (or its first word) → CSS class of the verdict colour
 VERDICT_CLASSES: dict[str, str] = {
@@ -89,12 +96,59 @@ def plotly_modules() -> tuple[Any, Any]:
     return go, sp
 
 
-def _plotly_js() -> str:
+#: partial plotly.js bundles in ``pcaoa/viz/js`` (npm's ``plotly.js-*-dist-min``, unmodified): file → trace types
+PARTIAL_BUNDLES: dict[str, frozenset[str]] = {
+    "plotly-gl3d.min.js": frozenset({"scatter", "scatter3d", "surface", "mesh3d", "cone", "streamtube", "isosurface",
+                                     "volume"}),
+}
+_JS_DIR = Path(__file__).with_name("js")
+_VERSION = re.compile(r"plotly\.js[^\n]*?v(\d+)\.(\d+)\.(\d+)")
+
+
+def _full_plotly_js() -> tuple[str, str]:
     try:
-        from plotly.offline import get_plotlyjs
+        from plotly.offline import get_plotlyjs, get_plotlyjs_version
     except ImportError:
         raise MissingDependencyError("interactive HTML pages need plotly: pip install pcaoa[plot]") from None
-    return get_plotlyjs()
+    return f"plotly.min.js {get_plotlyjs_version()} (plotly package)", get_plotlyjs()
+
+
+def plotly_bundle(types: Iterable[str], *, full: bool = False) -> tuple[str, str]:
+    """``(name, JavaScript)`` of the smallest plotly.js bundle that draws every trace type given.
+
+    A partial bundle of :data:`PARTIAL_BUNDLES` is used when it holds every type and has
+    the major version of the full bundle the installed ``plotly`` package ships (the
+    figures are that package's JSON); otherwise, or with ``full``, the full bundle.
+
+    Parameters
+    ----------
+    types
+        Plotly trace types (``"scatter"``, ``"surface"``, …) the page draws.
+    full
+        Always the full bundle.
+    """
+    name, js = _full_plotly_js()
+    if full:
+        return name, js
+    want = set(types)
+    m = _VERSION.search(js[:400])
+    for fname, types in PARTIAL_BUNDLES.items():
+        p = _JS_DIR / fname
+        if not want <= types or not p.is_file():
+            continue
+        text = p.read_text(encoding="utf-8")
+        v = _VERSION.search(text[:400])
+        if m is not None and v is not None and v.group(1) == m.group(1):
+            return f"{fname} {'.'.join(v.groups())} (pcaoa/viz/js)", text
+    return name, js
+
+
+def trace_types(fig: Mapping[str, Any]) -> set[str]:
+    """Trace types of a figure dict, its animation frames included (a trace without ``type`` is a scatter)."""
+    traces = list(fig.get("data") or [])
+    for fr in fig.get("frames") or []:
+        traces += list(fr.get("data") or [])
+    return {str(t.get("type", "scatter")) for t in traces}
 
 
 def rounded(a: Any, decimals: int = 4) -> list[Any]:
@@ -105,9 +159,14 @@ def rounded(a: Any, decimals: int = 4) -> list[Any]:
     return out.tolist()
 
 
+def figure_dict(fig: Any) -> dict[str, Any]:
+    """A Plotly figure as its dict (a dict is returned as it is)."""
+    return fig.to_plotly_json() if hasattr(fig, "to_plotly_json") else dict(fig)
+
+
 def figure_json(fig: Any) -> str:
     """A figure (or its dict) as compact JSON safe to place inside ``<script>``."""
-    d = fig.to_plotly_json() if hasattr(fig, "to_plotly_json") else dict(fig)
+    d = figure_dict(fig)
     text = json.dumps(d, separators=(",", ":"), default=_json_default, allow_nan=False)
     return text.replace("</", "<\\/")
 
@@ -159,7 +218,7 @@ def display_range(values: Sequence[Any], head: float = 0.02, headroom: float = 1
 
 
 # ------------------------------------------------------------------ page
-def page(title: str, sections: Sequence[Section], *, subtitle: str = "") -> str:
+def page(title: str, sections: Sequence[Section], *, subtitle: str = "", full_bundle: bool = False) -> str:
     """A whole HTML document: inline plotly.js once, then each section with its figures.
 
     Parameters
@@ -170,15 +229,18 @@ def page(title: str, sections: Sequence[Section], *, subtitle: str = "") -> str:
         The parts, in order.
     subtitle
         HTML shown under the title.
+    full_bundle
+        Inline the full plotly.js even where a partial bundle draws every figure (see :func:`plotly_bundle`).
     """
-    js = _plotly_js()
+    figs = [(div_id, figure_dict(fig)) for sec in sections for div_id, fig, _ in sec.figures]
+    bundle, js = plotly_bundle(set().union(*(trace_types(d) for _, d in figs)), full=full_bundle)
     parts = ["<!DOCTYPE html>", "<html lang=\"en\"><head><meta charset=\"utf-8\">",
              "<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">",
+             f"<meta name=\"generator\" content=\"pcaoa; {html.escape(bundle)}\">",
              f"<title>{html.escape(title)}</title><style>{_CSS}</style>",
              f"<script>{js}</script></head><body>", f"<h1>{html.escape(title)}</h1>"]
     if subtitle:
         parts.append(f"<p class=\"note\">{subtitle}</p>")
-    calls = []
     for sec in sections:
         anchor = f" id=\"{html.escape(sec.anchor)}\"" if sec.anchor else ""
         parts.append(f"<section{anchor}>")
@@ -190,17 +252,19 @@ def page(title: str, sections: Sequence[Section], *, subtitle: str = "") -> str:
             parts.append(sec.body)
         if sec.side:
             parts.append("</div><div>")
-        for div_id, fig, css in sec.figures:
+        for div_id, _, css in sec.figures:
             parts.append(f"<div id=\"{html.escape(div_id)}\" class=\"fig {html.escape(css)}\"></div>")
-            calls.append(f"[{json.dumps(div_id)},{figure_json(fig)}]")
         parts.append("</div></div></section>" if sec.side else "</section>")
+    calls = [f"[{json.dumps(div_id)},{figure_json(d)}]" for div_id, d in figs]
     # draw the figures in page order (the first one is what a reader sees first), note when the first
     # and the last were drawn (ms since navigation), then flag the page as ready; errors go to the console
     parts.append("<script>(function(){var figs=[" + ",".join(calls) + "];"
-                 "var cfg={responsive:true,displaylogo:false,showLink:false};window.pcaoaTimes={};"
+                 "var cfg={responsive:true,displaylogo:false,showLink:false,"
+                 "plotGlPixelRatio:Math.max(1,Math.min(2,window.devicePixelRatio||1))};"
+                 "var T=window.pcaoaTimes={script:performance.now(),figs:{}};"
                  "figs.reduce(function(p,f,i){return p.then(function(){var d=f[1];"
                  "return Plotly.newPlot(f[0],d.data,d.layout||{},cfg).then(function(gd){"
-                 "if(i===0){window.pcaoaTimes.first=performance.now();}"
+                 "T.figs[f[0]]=performance.now();if(i===0){T.first=T.figs[f[0]];}"
                  "if(d.frames&&d.frames.length){return Plotly.addFrames(gd,d.frames);}});});},Promise.resolve())"
                  ".then(function(){window.pcaoaTimes.all=performance.now();document.body.dataset.ready='1';},"
                  "function(e){console.error('pcaoa: a figure failed: '+e);document.body.dataset.ready='error';});"

@@ -21,6 +21,7 @@ from numpy.typing import NDArray
 
 from ..errors import PcaoaError
 from .html import Section, display_range, page, plotly_modules, rounded, summary_table
+from .terrain2d import colorize, contour_lines, nice_levels, png_data_uri
 
 if TYPE_CHECKING:
     from ..uav.scenario import Scenario
@@ -30,6 +31,8 @@ __all__ = ["PlanViewError", "load_plan_doc", "scenario_of", "plan_page", "write_
 
 #: the terrain surface is sampled on at most this many points per axis (a 120 × 120 grid ≈ 0.2 MB of JSON)
 GRID_MAX = 120
+#: colour scale of the terrain (3-D surface and top view)
+TERRAIN_COLORSCALE = "Earth"
 COLORS = ["#d62728", "#1f77b4", "#2ca02c", "#ff7f0e", "#9467bd", "#8c564b", "#e377c2", "#17becf", "#bcbd22",
           "#000000"]
 
@@ -123,7 +126,7 @@ def figure_3d(scenario: Scenario, paths: dict[str, NDArray[np.float64]], *, grid
     go, _ = plotly_modules()
     x, y, Z = grid
     b = np.asarray(scenario.bounds, dtype=float)
-    data = [go.Surface(x=rounded(x, 3), y=rounded(y, 3), z=rounded(Z, 2), colorscale="Earth", name="terrain",
+    data = [go.Surface(x=rounded(x, 3), y=rounded(y, 3), z=rounded(Z, 2), colorscale=TERRAIN_COLORSCALE, name="terrain",
                        showscale=False, opacity=0.92, showlegend=True,
                        hovertemplate="x %{x:.2f}<br>y %{y:.2f}<br>terrain %{z:.2f}<extra></extra>")]
     agl, alt = _band(scenario)
@@ -175,14 +178,18 @@ def figure_top(scenario: Scenario, paths: dict[str, NDArray[np.float64]], *, gri
     go, _ = plotly_modules()
     x, y, Z = grid
     b = np.asarray(scenario.bounds, dtype=float)
-    X, Y, Zr = rounded(x, 3), rounded(y, 3), rounded(Z, 2)
-    # a heatmap under contour lines draws 3-4x faster than a filled contour plot, and looks the same
-    data = [go.Heatmap(x=X, y=Y, z=Zr, colorscale="Earth", name="terrain", zsmooth="best",
-                       colorbar={"title": {"text": "terrain"}, "len": 0.8},
-                       hovertemplate="x %{x:.2f}<br>y %{y:.2f}<br>terrain %{z:.2f}<extra></extra>"),
-            go.Contour(x=X, y=Y, z=Zr, ncontours=20, contours={"coloring": "none"}, showscale=False,
-                       line={"width": 0.6, "color": "rgba(0,0,0,0.35)"}, hoverinfo="skip", name="contours",
-                       showlegend=False)]
+    # the terrain is drawn ahead of time (pcaoa.viz.terrain2d): a PNG under contour lines computed here
+    # opens 0.3-0.7 s sooner in software-rendered Chromium than a heatmap and a contour trace, and looks the same
+    scale = go.Surface(colorscale=TERRAIN_COLORSCALE).colorscale
+    lo, hi = float(np.nanmin(Z)), float(np.nanmax(Z))
+    levels = nice_levels(lo, hi, 20)
+    cx, cy, cl = contour_lines(x, y, Z, levels)
+    data = [go.Scatter(x=[None], y=[None], mode="markers", name="terrain", showlegend=False, hoverinfo="skip",
+                       marker={"color": [lo], "colorscale": scale, "cmin": lo, "cmax": hi, "showscale": True,
+                               "colorbar": {"title": {"text": "terrain"}, "len": 0.8}}),
+            go.Scatter(x=rounded(cx, 3), y=rounded(cy, 3), customdata=rounded(cl, 4), mode="lines", name="contours",
+                       showlegend=False, line={"width": 0.6, "color": "rgba(0,0,0,0.35)"},
+                       hovertemplate="x %{x:.2f}<br>y %{y:.2f}<br>contour %{customdata:.4g}<extra></extra>")]
     a = np.linspace(0, 2 * np.pi, 73)
     for k, t in enumerate(scenario.threats):
         data.append(go.Scatter(x=rounded(t.x + t.radius * np.cos(a), 3), y=rounded(t.y + t.radius * np.sin(a), 3),
@@ -204,11 +211,27 @@ def figure_top(scenario: Scenario, paths: dict[str, NDArray[np.float64]], *, gri
                                    "line": {"color": "black", "width": 1}}))
     fig = go.Figure(data)
     fig.update_layout(title=title or None, margin={"l": 50, "r": 10, "t": 40 if title else 10, "b": 40},
-                      xaxis={"title": "x", "range": b[0].tolist(), "constrain": "domain"},
+                      xaxis={"title": "x", "range": b[0].tolist(), "constrain": "domain", "showgrid": False,
+                             "zeroline": False},
                       yaxis={"title": "y", "range": b[1].tolist(), "scaleanchor": "x", "scaleratio": 1,
-                             "constrain": "domain"},
-                      legend={"orientation": "h", "y": -0.12})
+                             "constrain": "domain", "showgrid": False, "zeroline": False},
+                      legend={"orientation": "h", "y": -0.12},
+                      images=[terrain_image(x, y, Z, scale, lo, hi)])
     return fig
+
+
+def terrain_image(x: Any, y: Any, Z: Any, colorscale: Any, lo: float, hi: float) -> dict[str, Any]:
+    """A layout image of the heights ``Z`` (``Z[i, j]`` at ``(x[j], y[i])``) placed on the x/y axes.
+
+    Each pixel is centred on its grid point (the image reaches half a cell past the
+    grid; the plot area clips it), as a heatmap's cells are.
+    """
+    x, y = np.asarray(x, dtype=float), np.asarray(y, dtype=float)
+    dx, dy = (x[-1] - x[0]) / max(1, len(x) - 1), (y[-1] - y[0]) / max(1, len(y) - 1)
+    return {"source": png_data_uri(colorize(np.asarray(Z, float)[::-1], colorscale, lo, hi)), "xref": "x",
+            "yref": "y", "x": float(x[0] - dx / 2), "y": float(y[-1] + dy / 2), "sizex": float(x[-1] - x[0] + dx),
+            "sizey": float(y[-1] - y[0] + dy), "xanchor": "left", "yanchor": "top", "sizing": "stretch",
+            "layer": "below", "name": "terrain"}
 
 
 def figure_profile(scenario: Scenario, p: NDArray[np.float64], *, bound: float | None = None) -> Any:
