@@ -10,7 +10,8 @@ ratio (Plotly's default is twice that, four times the pixels for software WebGL 
 Once every figure is drawn the page sets ``document.body.dataset.ready = "1"`` (the
 browser tests and the open-time benchmark wait for it); ``window.pcaoaTimes`` holds when
 the inline drawing script started (``script``: plotly.js is parsed by then), when each
-figure (``figs[div id]``), the first and the last were drawn (ms since navigation).
+figure (``figs[div id]``), the first and the last (``drawn``) were drawn, and when a frame
+was painted after them (``all``, when the page is flagged ready), in ms since navigation.
 
 The small Markdown renderer :func:`markdown_to_html` covers the subset the
 experiment reports write (headings, paragraphs, lists, pipe tables, code spans,
@@ -256,8 +257,10 @@ def page(title: str, sections: Sequence[Section], *, subtitle: str = "", full_bu
             parts.append(f"<div id=\"{html.escape(div_id)}\" class=\"fig {html.escape(css)}\"></div>")
         parts.append("</div></div></section>" if sec.side else "</section>")
     calls = [f"[{json.dumps(div_id)},{figure_json(d)}]" for div_id, d in figs]
-    # draw the figures in page order (the first one is what a reader sees first), note when the first
-    # and the last were drawn (ms since navigation), then flag the page as ready; errors go to the console
+    # draw every figure in page order at once (none waits to be scrolled into view), note when each was drawn
+    # (ms since navigation), then wait for a frame to be painted (WebGL renders the 3-D views then: software
+    # WebGL spends most of its time there) before the page is flagged ready; errors go to the console.
+    # Yielding to the browser between figures (to paint the first view sooner) made the whole page slower.
     parts.append("<script>(function(){var figs=[" + ",".join(calls) + "];"
                  "var cfg={responsive:true,displaylogo:false,showLink:false,"
                  "plotGlPixelRatio:Math.max(1,Math.min(2,window.devicePixelRatio||1))};"
@@ -266,7 +269,9 @@ def page(title: str, sections: Sequence[Section], *, subtitle: str = "", full_bu
                  "return Plotly.newPlot(f[0],d.data,d.layout||{},cfg).then(function(gd){"
                  "T.figs[f[0]]=performance.now();if(i===0){T.first=T.figs[f[0]];}"
                  "if(d.frames&&d.frames.length){return Plotly.addFrames(gd,d.frames);}});});},Promise.resolve())"
-                 ".then(function(){window.pcaoaTimes.all=performance.now();document.body.dataset.ready='1';},"
+                 ".then(function(){T.drawn=performance.now();return new Promise(function(r){"
+                 "requestAnimationFrame(function(){setTimeout(r,0);});});})"
+                 ".then(function(){T.all=performance.now();document.body.dataset.ready='1';},"
                  "function(e){console.error('pcaoa: a figure failed: '+e);document.body.dataset.ready='error';});"
                  "})();</script>")
     parts.append("</body></html>")

@@ -395,8 +395,13 @@ def summary_rows(doc: dict[str, Any], scenario: Scenario) -> list[tuple[str, str
 
 
 # ---------------------------------------------------------------------- page
-def plan_page(doc: dict[str, Any], scenario: Scenario | str | None = None, *, grid_max: int = GRID_MAX) -> str:
-    """The whole ``plan.html`` document of a plan (or fleet plan) document."""
+def plan_page(doc: dict[str, Any], scenario: Scenario | str | None = None, *, grid_max: int = GRID_MAX,
+              full_bundle: bool = False) -> str:
+    """The whole ``plan.html`` document of a plan (or fleet plan) document.
+
+    ``full_bundle`` inlines the full plotly.js instead of the partial one that draws
+    every figure of a plan (for comparison; see :func:`pcaoa.viz.html.plotly_bundle`).
+    """
     sc = scenario_of(doc, scenario)
     grid = terrain_grid(sc, grid_max)
     alg = str(doc.get("algorithm", "plan"))
@@ -426,7 +431,7 @@ def plan_page(doc: dict[str, Any], scenario: Scenario | str | None = None, *, gr
             sections.append(Section("Convergence", "", [("figconv", figure_convergence({alg: hist}, infeasible=bad),
                                                          "small")], anchor="convergence"))
     sub = html.escape(str(sc.description)) if sc.description else ""
-    return page(title, sections, subtitle=sub)
+    return page(title, sections, subtitle=sub, full_bundle=full_bundle)
 
 
 def write_plan_html(doc: dict[str, Any] | str | Path, out: str | Path | None = None, *,
