@@ -75,10 +75,13 @@ def test_plan_html_in_chromium(browser, doc, tmp_path):
         const img = document.querySelector('#figtop .layer-below image, #figtop image');
         return {gen: document.querySelector('meta[name=generator]').content, ratio: gd._context.plotGlPixelRatio,
                 dpr: window.devicePixelRatio, href: img ? img.getAttribute('href') : null,
-                times: Object.keys(window.pcaoaTimes.figs)}; }""")
+                times: Object.keys(window.pcaoaTimes.figs), t: window.pcaoaTimes}; }""")
     assert "plotly-gl3d.min.js" in more["gen"] and more["ratio"] == more["dpr"] == 1
     assert more["href"].startswith("data:image/png;base64,")
     assert more["times"] == ["fig3d", "figtop", "figprofile", "figconv"]
+    t = more["t"]  # ready only after every figure was drawn and a frame painted
+    assert t["script"] <= t["first"] <= t["figs"]["figconv"] <= t["drawn"] <= t["all"]
+    assert v.first_s * 1000 == pytest.approx(t["first"]) and v.all_s * 1000 == pytest.approx(t["all"])
     share, colours = _not_blank(v.page.locator("#figtop").screenshot())
     assert share > 0.5 and colours > 100, (share, colours)
 

@@ -5,6 +5,8 @@
 * :mod:`pcaoa.viz.plan_html` — ``plan.html``: one offline interactive page of a plan
   (:mod:`pcaoa.viz.fleet_html` adds fleets with a time slider).
 * :mod:`pcaoa.viz.report_html` — ``report.html`` of a ``pcaoa reproduce`` / ``pcaoa bench`` folder.
-* :mod:`pcaoa.viz.html` — the page builder and Markdown renderer both use;
+* :mod:`pcaoa.viz.html` — the page builder and Markdown renderer both use (it inlines the partial
+  plotly.js of ``pcaoa/viz/js`` where it suffices); :mod:`pcaoa.viz.terrain2d` draws the top
+  view's terrain ahead of time;
   :mod:`pcaoa.viz.browser` opens the pages in headless Chromium (tests, benchmark).
 """

@@ -55,9 +55,11 @@ class Visit:
     blocked
         Requests to the network that were aborted.
     seconds
-        From the navigation call until every figure was drawn (``document.body.dataset.ready``).
+        From the navigation call until the page has loaded and every figure was drawn and painted
+        (``document.body.dataset.ready``).
     first_s, all_s
-        The page's own clock (since navigation start): first figure drawn, every figure drawn.
+        The page's own clock (since navigation start): first figure drawn; every figure drawn and a
+        frame painted after them (see :mod:`pcaoa.viz.html`).
     """
 
     page: Any
