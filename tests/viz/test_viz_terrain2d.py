@@ -44,6 +44,8 @@ def test_nice_levels_are_round_and_inside(lo, span, n):
         assert np.allclose(step, step[0], rtol=1e-6)
         mant = step[0] / 10.0 ** np.floor(np.log10(step[0]))
         assert any(np.isclose(mant, m, rtol=1e-6) for m in (1.0, 2.0, 2.5, 5.0, 10.0))
+    assert nice_levels(0.0, 100.0, 20).tolist() == list(range(5, 100, 5))
+    assert nice_levels(64.0, 64.001, 2).size >= 1 and nice_levels(1.0, 1.0).size == 0
 
 
 def test_contour_lines_lie_on_their_level():
@@ -56,3 +58,7 @@ def test_contour_lines_lie_on_their_level():
     assert np.allclose(2 * xs[ok] + ys[ok], lv[ok], atol=1e-9)
     assert set(np.unique(lv[ok])) == {3.0, 11.0, 20.0}
     assert [a.size for a in contour_lines(x, y, Z, [100.0])] == [0, 0, 0]  # a level outside the terrain
+    Z[5:9, 10:20] = np.nan  # a hole in a DEM: the lines stop at it and stay on their level elsewhere
+    xs, ys, lv = contour_lines(x, y, Z, [11.0])
+    ok = np.isfinite(xs)
+    assert ok.sum() > 5 and np.allclose(2 * xs[ok] + ys[ok], 11.0, atol=1e-9)

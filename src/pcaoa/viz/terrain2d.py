@@ -27,12 +27,16 @@ def nice_levels(lo: float, hi: float, n: int = 20) -> NDArray[np.float64]:
     """About ``n`` round contour levels strictly inside ``(lo, hi)`` (steps of 1, 2, 2.5 or 5 × 10^k)."""
     if not (math.isfinite(lo) and math.isfinite(hi)) or hi <= lo:
         return np.zeros(0)
-    raw = (hi - lo) / max(1, n)
+    raw = (hi - lo) / max(1, n) * (1 - 1e-9)
     mag = 10.0 ** math.floor(math.log10(raw))
-    step = next(m * mag for m in (1.0, 2.0, 2.5, 5.0, 10.0) if m * mag >= raw)
-    first = math.floor(lo / step) * step + step
-    levels = np.arange(first, hi, step)
-    return levels[(levels > lo) & (levels < hi)]
+    steps = [m * mag for m in (0.1, 0.2, 0.25, 0.5, 1.0, 2.0, 2.5, 5.0, 10.0)]
+    k = next(i for i, st in enumerate(steps) if st >= raw)
+    for step in reversed(steps[:k + 1]):  # the first round step, or a finer one if none falls inside
+        levels = np.arange(math.floor(lo / step) * step, hi + step, step)
+        levels = levels[(levels > lo) & (levels < hi)]
+        if levels.size:
+            return levels
+    return np.array([(lo + hi) / 2])
 
 
 def contour_lines(x: Any, y: Any, Z: Any, levels: Sequence[float] | NDArray[np.float64]
