@@ -49,7 +49,8 @@ from ..constraints import certify
 from ..fillet import fillet_track, track_turn_radius
 from ..validity import scale_of
 from ..vehicle import climb_limits, turn_limits
-from .bound import cut_lower_bound
+from .bound import CutPlane, cut_lower_bound
+from .chain import chain_lower_bound, grow_chain
 from .hull import polyline_certificate, track_profile_path
 from .path import lattice_routes, refine_track, shortcut
 
@@ -67,7 +68,7 @@ __all__ = [
 ]
 
 #: bump when the computation changes so that cached results are recomputed
-ALGORITHM_VERSION = "reference-3"
+ALGORITHM_VERSION = "reference-4"
 
 FloatArray = NDArray[np.float64]
 
@@ -325,6 +326,8 @@ def compute_reference(
     n_routes: int = 3,
     n_planes: int = 120,
     two_planes: bool = True,
+    chain: int = 6,
+    chain_threshold: float = 0.005,
 ) -> Reference:
     """Compute (or read from the cache) ``lb0 <= lb1 <= ub`` for a scenario.
 
@@ -351,6 +354,11 @@ def compute_reference(
     n_planes, two_planes
         Cut bound: number of plane positions along ``SG`` in the coarse search (times 13 angles),
         and whether ordered pairs of planes are tried too.
+    chain, chain_threshold
+        When the bracket ``(ub - lb1) / lb1`` is still above ``chain_threshold``, up to ``chain``
+        more planes are added to the best pair (:func:`pcaoa.uav.reference.chain.grow_chain`) and the
+        chain's minimum is certified (:func:`pcaoa.uav.reference.chain.chain_lower_bound`); ``0``
+        turns this off.
 
     Returns
     -------
@@ -368,7 +376,7 @@ def compute_reference(
     """
     options = {"lattice_spacing": lattice_spacing, "opt_step": opt_step, "final_step": final_step,
                "max_vertices": max_vertices, "maxfev": maxfev, "n_routes": n_routes, "n_planes": n_planes,
-               "two_planes": two_planes}
+               "two_planes": two_planes, "chain": chain, "chain_threshold": chain_threshold}
     if has_band(scenario):  # the band's ub (band_path.band_ub) is another algorithm: another cache entry
         options["band_ub"] = "taut-string-2"
     if any(v is not None for v in turn_limits(scenario)):  # the rounded track (_rounded_ub): another entry
@@ -417,6 +425,8 @@ def compute_reference(
         ub = lb0
     else:
         lb1, lb_info = cut_lower_bound(scenario, scale=scale, n_t=n_planes, two_planes=two_planes)
+        if chain > 0 and cert["feasible"] and ub - lb1 > chain_threshold * lb1:
+            lb1, lb_info = _chain_stage(scenario, lb1, lb_info, ub, n_add=chain, scale=scale)
     warning = None
     if cert["feasible"] and lb1 > ub:  # impossible for a valid bound beyond rounding
         if lb1 - ub <= 1e-9 * ub:
@@ -446,6 +456,29 @@ def compute_reference(
         except OSError:
             pass  # a read-only cache is not an error
     return ref
+
+
+def _chain_stage(scenario: Scenario, lb1: float, lb_info: dict[str, Any], ub: float, *, n_add: int,
+                 scale: float) -> tuple[float, dict[str, Any]]:
+    """Raise ``lb1`` with a chain of planes grown from the cut bound's plane(s) (SPEC §9.5)."""
+    t0 = time.perf_counter()
+    base = [CutPlane(tuple(lb_info[k]["point"]), tuple(lb_info[k]["direction"]))  # type: ignore[arg-type]
+            for k in ("plane", "plane2") if lb_info.get(k)]
+    planes, estimate = grow_chain(scenario, base, upper=ub, n_add=n_add, scale=scale, target=ub / 1.002,
+                                  time_limit=60.0)
+    info = dict(lb_info)
+    chain_info: dict[str, Any] = {"n_planes": len(planes), "estimate": float(estimate)}
+    if len(planes) > len(base):
+        lo, up, extra = chain_lower_bound(scenario, planes, upper=ub, w0=2.0 * scale, h0=2.0 * scale, tol=1e-3,
+                                          max_levels=16, max_states=16_000, time_limit=60.0)
+        chain_info.update({"lower": float(lo), "upper": float(up), "levels": extra["levels"],
+                           "planes": [p.to_dict() for p in planes]})
+        if lo > lb1:
+            info["kind"] = "chain"
+            lb1 = float(lo)
+    chain_info["time_s"] = time.perf_counter() - t0
+    info["chain"] = chain_info
+    return lb1, info
 
 
 # ------------------------------------------------------------------------------------------ gaps
