@@ -155,7 +155,7 @@ def test_cache_hit_returns_identical_values_without_recomputing(tmp_path, monkey
 
 def _defaults() -> dict:
     return {"lattice_spacing": 2.0, "opt_step": 0.25, "final_step": 0.02, "max_vertices": 11, "maxfev": 3000,
-            "n_routes": 3, "n_planes": 120, "two_planes": True}
+            "n_routes": 3, "n_planes": 120, "two_planes": True, "chain": 6, "chain_threshold": 0.005}
 
 
 def test_cache_dir_from_environment(tmp_path, monkeypatch):

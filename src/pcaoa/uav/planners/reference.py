@@ -153,6 +153,8 @@ REFERENCE_PARAMS: dict[str, Param] = {
     "n_routes": Int(3, "distinct lattice routes refined", low=1),
     "n_planes": Int(120, "cut-plane positions of the lower bound's coarse search", low=1),
     "two_planes": Bool(True, "strengthen the lower bound with ordered pairs of planes"),
+    "chain": Int(6, "planes added to the pair where the bracket stays above chain_threshold (0: off)", low=0),
+    "chain_threshold": Float(0.005, "bracket (ub - lb1) / lb1 above which the chain of planes is grown", low=0.0),
 }
 
 register_planner(

@@ -8,7 +8,9 @@ For a scenario (start ``S``, goal ``G``, terrain, box, clearance, threats) this 
   largest certified value over many planes. It is strengthened by ordered *pairs* of planes: a path
   crosses the first at ``p1`` before it first reaches the second at ``p2``, so
   ``L >= min |S p1| + |p1 p2| + |p2 G|`` (on the ``paper`` preset this closes the bracket from
-  about 0.13 % with one plane to under 0.01 %);
+  about 0.13 % with one plane to under 0.01 %). Where the bracket is still above 0.5 % (routes that
+  twist between several obstacles), more planes are inserted one at a time into an ordered chain
+  (:mod:`pcaoa.uav.reference.chain`), whose certified minimum bounds ``L`` the same way;
 * ``ub``, the length of a feasible near-optimal polyline (:mod:`pcaoa.uav.reference.path`): lattice
   shortest paths of distinct routes, shortcut, then ground-track refinement with the exact
   altitude profile (upper convex hull of the floor profile); certified by a continuous-safe check.
