@@ -55,7 +55,7 @@ def add_parser(sub: Any) -> None:
     p.add_argument("--no-plots", action="store_true", help="write plan.json only (no PNGs, no plan.html)")
     p.add_argument("--reference", action="store_true",
                    help="add the certified reference bounds and the plan's optimality gap (SPEC 9.5; cached; "
-                   "10-30 s the first time per scenario)")
+                   "10 s to a few minutes the first time per scenario)")
     p.add_argument("--export", default=None, metavar="FORMATS",
                    help="also write mission files: qgc-plan, wpl, geojson, kml (comma-separated) or all; "
                    "analytic scenarios need --origin")
@@ -110,7 +110,8 @@ def run(args: argparse.Namespace) -> int:
     if args.reference:
         from ..uav.reference import attach_reference, compute_reference
 
-        with ticker("computing the reference bounds (10-30 s the first time, cached after)", quiet=args.quiet):
+        with ticker("computing the reference bounds (10 s to a few minutes the first time, cached after)",
+                    quiet=args.quiet):
             attach_reference(doc, compute_reference(scenario))
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)

@@ -18,7 +18,8 @@ def add_parser(sub: Any) -> None:
         description="Compute lb0 = |SG|, the certified cut lower bound lb1 and the length ub of a certified "
         "feasible near-optimal path, so that lb0 <= lb1 <= optimum <= ub. Results are cached per "
         "scenario (cache directory: $PCAOA_CACHE_DIR, else $XDG_CACHE_HOME/pcaoa, else ~/.cache/pcaoa). "
-        "The first computation of a preset takes 10-30 s.",
+        "The first computation of a preset takes 10-30 s; where routes twist between obstacles and a "
+        "chain of planes is grown, up to about 3 min.",
     )
     add_scenario(p)
     add_json(p, "print JSON (with the ub path) instead of text")
@@ -35,7 +36,7 @@ def run(args: argparse.Namespace) -> int:
 
     scenario = load_scenario(args.scenario)
     t0 = time.perf_counter()
-    with ticker(f"reference of {scenario.name!r} (10-30 s the first time, cached after)",
+    with ticker(f"reference of {scenario.name!r} (10 s to a few minutes the first time, cached after)",
                 quiet=args.quiet or args.json):
         ref = compute_reference(scenario, cache_dir=args.cache_dir, use_cache=not args.no_cache)
     wall = time.perf_counter() - t0
