@@ -319,6 +319,29 @@ def grow_chain(scenario: Scenario, planes: list[CutPlane], *, upper: float, n_ad
     Growth stops after ``n_add`` planes, when no candidate raises the estimate by 0.01 %, when the
     estimate reaches ``target`` or after ``time_limit`` seconds.
 
+    Parameters
+    ----------
+    scenario
+        The scenario (bounds, start, goal, terrain with a slope bound, clearance, threats).
+    planes
+        The ordered chain to grow (possibly empty), e.g. the cut bound's best pair.
+    upper
+        An upper value of the chain minimum (the length of a feasible path), used for pruning.
+    n_add
+        Largest number of planes added.
+    n_t, n_theta, max_theta
+        Candidate planes: crossing fractions of ``SG`` and angles in ``[-max_theta, max_theta]``.
+    est_levels
+        Refinement levels of each estimate.
+    scale
+        Length scale of the scenario (:func:`pcaoa.uav.validity.scale_of`) for the initial states.
+    target
+        Stop once the estimate reaches it (e.g. just below ``upper``).
+    time_limit
+        Seconds after which no further plane is added.
+    progress
+        Optional callable ``progress(n_planes, estimate)``.
+
     Returns
     -------
     planes : list of CutPlane
