@@ -6,6 +6,7 @@ Without numba only the NumPy path and its stored regression values are checked.
 from __future__ import annotations
 
 import hashlib
+import warnings
 
 import numpy as np
 import pytest
@@ -205,3 +206,23 @@ def test_an_optimizer_not_yet_started_pickles_and_runs_the_same():
             X = opt.ask()
             opt.tell(X, p(X))
     assert a.best_x.tobytes() == b.best_x.tobytes() and a.best_f == b.best_f
+
+
+def test_kernels_that_cannot_be_built_fall_back_to_numpy_with_a_warning(monkeypatch):
+    """A numba that is installed but cannot build the kernels must not break PCAOA (same results on NumPy)."""
+    monkeypatch.delenv("PCAOA_NUMBA", raising=False)
+    monkeypatch.setattr(compact, "_KERNELS", None)
+    monkeypatch.setattr(compact.importlib.util, "find_spec", lambda name: object())
+
+    def broken(name, package=None):
+        raise RuntimeError("LLVM cannot link erfinv")
+
+    monkeypatch.setattr(compact.importlib, "import_module", broken)
+    with pytest.warns(RuntimeWarning, match="NumPy path"):
+        assert compiled_kernels() is None
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # decided once: no second attempt, no second warning
+        assert compiled_kernels() is None
+    monkeypatch.setenv("PCAOA_NUMBA", "0")
+    p = pcaoa.Problem(shifted, [(-1, 1)] * 3)
+    assert pcaoa.get_optimizer("pcaoa")(p, max_iter=5, rng=0)._kernels is None

@@ -23,6 +23,7 @@ from __future__ import annotations
 import importlib
 import importlib.util
 import os
+import warnings
 from types import ModuleType
 from typing import Any, ClassVar
 
@@ -70,8 +71,14 @@ def compiled_kernels() -> ModuleType | None:
     if os.environ.get("PCAOA_NUMBA", "1") == "0":
         return None
     if _KERNELS is None:
-        _KERNELS = (importlib.import_module(".kernels", __package__)
-                    if importlib.util.find_spec("numba") is not None else False)
+        _KERNELS = False
+        if importlib.util.find_spec("numba") is not None:
+            try:
+                _KERNELS = importlib.import_module(".kernels", __package__)
+            except Exception as exc:  # a numba/llvmlite that cannot build the kernels: same results on NumPy
+                warnings.warn(f"the compiled PCAOA kernels are unavailable ({type(exc).__name__}: {exc}); "
+                              "using the NumPy path, which gives the same results (set PCAOA_NUMBA=0 to "
+                              "skip the attempt)", RuntimeWarning, stacklevel=2)
     return _KERNELS or None
 
 
