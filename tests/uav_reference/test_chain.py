@@ -42,7 +42,7 @@ def _cylinder_scenario(r: float = 8.0):
 def test_one_plane_chain_is_below_the_finely_sampled_plane_minimum(t, theta, seed, analytic):
     sc = random_analytic_scenario(seed) if analytic else random_scenario(seed)
     plane = _plane(sc, t, theta)
-    lo, up, _ = chain_lower_bound(sc, [plane], w0=1.0, h0=1.0, max_levels=6)
+    lo, up, _ = chain_lower_bound(sc, [plane], w0=1.0, h0=1.0, max_levels=12)
     c, v = np.asarray(plane.point), np.asarray(plane.direction)
     s = np.linspace(-80, 80, 200_001)
     inside = np.all((c + s[:, None] * v >= 0) & (c + s[:, None] * v <= 40), axis=1)
@@ -63,7 +63,7 @@ def test_two_plane_chain_agrees_with_the_pair_bound(t1, t2, th1, th2, seed):
         with pytest.raises(ValueError, match="not ordered"):
             chain_lower_bound(sc, [p1, p2])
         return
-    lo, up, _ = chain_lower_bound(sc, [p1, p2], w0=1.0, h0=1.0, max_levels=8, max_states=20_000)
+    lo, up, _ = chain_lower_bound(sc, [p1, p2], w0=1.0, h0=1.0, max_levels=16, max_states=20_000)
     assert lo <= pair_min_estimate(sc, p1, p2, 0.1) + 1e-9
     plo, pup = pair_lower_bound(sc, p1, p2, h0=1.0, max_levels=8, max_pairs=100_000)
     assert lo <= pup + 1e-9 and plo <= up + 1e-9
@@ -72,10 +72,10 @@ def test_two_plane_chain_agrees_with_the_pair_bound(t1, t2, th1, th2, seed):
 def test_chain_around_a_cylinder_is_valid_and_tight():
     """A hand-computed optimum: the chain's bound never exceeds it and, grown, comes within 1 %."""
     sc, exact = _cylinder_scenario()
-    one_lo, _, _ = chain_lower_bound(sc, [_plane(sc, 0.5, 0.0)], w0=0.5, h0=0.5, max_levels=10)
+    one_lo, _, _ = chain_lower_bound(sc, [_plane(sc, 0.5, 0.0)], w0=0.5, h0=0.5, max_levels=20)
     chain, est = grow_chain(sc, [], upper=exact, n_add=4, n_t=13, n_theta=5)
     assert len(chain) >= 3 and all(separates(sc, p) for p in chain)
-    lo, up, info = chain_lower_bound(sc, chain, upper=exact, w0=1.0, h0=1.0, tol=1e-3, max_levels=12,
+    lo, up, info = chain_lower_bound(sc, chain, upper=exact, w0=1.0, h0=1.0, tol=1e-3, max_levels=24,
                                      max_states=6_000)
     assert lo <= exact + 1e-9
     assert lo > one_lo + 0.5  # more planes see more of the detour than one plane across the middle
@@ -87,7 +87,7 @@ def test_a_plane_without_feasible_points_gives_an_infinite_bound():
     sc = hill_scenario(peaks=tuple((20.0, y, 200.0, 2.0) for y in np.linspace(-4, 44, 25)))
     wall = type(_plane(sc, 0.5, 0.0))((20.0, 20.0), (0.0, 1.0))  # along the wall's crest
     assert separates(sc, wall)
-    lo, up, _ = chain_lower_bound(sc, [wall], w0=1.0, h0=1.0, max_levels=8, max_states=500_000)
+    lo, up, _ = chain_lower_bound(sc, [wall], w0=1.0, h0=1.0, max_levels=16, max_states=500_000)
     assert lo == math.inf and up == math.inf
 
 

@@ -19,8 +19,9 @@ component by component (:func:`_edge_lb`), so the shortest chain of states is a 
 the chain minimum; chains through representative feasible points give an upper value. States
 whose best chain through them (forward + backward lower bounds) exceeds the upper value cannot
 hold the minimum and are dropped, as are states too far from ``S`` and ``G`` for any chain
-shorter than it; the rest are split in four, until the bracket closes, a state budget is spent or
-a time limit passes. The bound reached at any level is valid.
+shorter than it; the rest are split in two, along the ground line and in altitude by turns
+(measured: as tight as splitting both at once, in about half the time), until the bracket closes,
+a state budget is spent or a time limit passes. The bound reached at any level is valid.
 """
 
 from __future__ import annotations
@@ -227,7 +228,8 @@ def chain_lower_bound(scenario: Scenario, planes: list[CutPlane], *, upper: floa
     tol
         Stop when ``upper - lower <= tol * upper``.
     max_levels, max_states
-        Refinement levels, and the largest number of live states on any plane (refinement stops
+        Refinement levels (each halves the pieces or the altitude intervals, by turns), and the
+        largest number of live states on any plane (refinement stops
         before exceeding it; the bound of the current states stays valid).
     time_limit
         Seconds after which no further level is started (the bound reached so far is returned).
@@ -286,13 +288,14 @@ def chain_lower_bound(scenario: Scenario, planes: list[CutPlane], *, upper: floa
         if time_limit is not None and time.perf_counter() - t0 > time_limit:
             break
         live = [f + bk <= best_upper * (1 + 1e-12) for f, bk in zip(F, B, strict=True)]
-        if 4 * max(int(k.sum()) for k in live) > max_states:
+        along = level % 2 == 0  # split in two, along the ground line and in altitude by turns
+        if 2 * max(int(k.sum()) for k in live) > max_states:
             break
         new: list[_Layer] = []
         for layer, keep in zip(layers, live, strict=True):
-            w, h = 0.5 * layer.w, 0.5 * layer.h
-            ds = np.array([-w, -w, w, w])
-            dz = np.array([-h, h, -h, h])
+            w, h = (0.5 * layer.w, layer.h) if along else (layer.w, 0.5 * layer.h)
+            ds = np.array([-w, w]) if along else np.zeros(2)
+            dz = np.zeros(2) if along else np.array([-h, h])
             s = (layer.s[keep, None] + ds).ravel()
             zc = (layer.zc[keep, None] + dz).ravel()
             new.append(_make_layer(scenario, layer.c, layer.v, s, zc, w, h, thr, zmin, zmax, (S, G, best_upper)))
@@ -307,7 +310,7 @@ def _ordered(scenario: Scenario, chain: list[CutPlane]) -> bool:
 
 
 def grow_chain(scenario: Scenario, planes: list[CutPlane], *, upper: float, n_add: int = 4, n_t: int = 17,
-               n_theta: int = 7, max_theta: float = 1.2, est_levels: int = 3, scale: float = 1.0,
+               n_theta: int = 7, max_theta: float = 1.2, est_levels: int = 6, scale: float = 1.0,
                target: float = math.inf, time_limit: float | None = None,
                progress: Any = None) -> tuple[list[CutPlane], float]:
     """Greedily insert planes into an ordered chain where they raise its (estimated) minimum most.

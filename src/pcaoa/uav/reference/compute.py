@@ -70,7 +70,7 @@ __all__ = [
 ]
 
 #: bump when the computation changes so that cached results are recomputed
-ALGORITHM_VERSION = "reference-6"
+ALGORITHM_VERSION = "reference-7"
 
 FloatArray = NDArray[np.float64]
 
@@ -472,7 +472,7 @@ def _chain_stage(scenario: Scenario, lb1: float, lb_info: dict[str, Any], ub: fl
     chain_info: dict[str, Any] = {"n_planes": len(planes), "estimate": float(estimate)}
     if len(planes) > len(base):
         lo, up, extra = chain_lower_bound(scenario, planes, upper=ub, w0=2.0 * scale, h0=2.0 * scale, tol=2e-4,
-                                          max_levels=16, max_states=40_000, time_limit=60.0)
+                                          max_levels=40, max_states=40_000, time_limit=60.0)
         chain_info.update({"lower": float(lo), "upper": float(up), "levels": extra["levels"],
                            "planes": [p.to_dict() for p in planes]})
         if lo > lb1:
