@@ -81,6 +81,11 @@ class _Layer:
     def normal(self) -> FloatArray:
         return np.array([-self.v[1], self.v[0]])
 
+    def take(self, keep: NDArray[np.bool_]) -> _Layer:
+        """The states where ``keep`` is true."""
+        return _Layer(self.c, self.v, self.s[keep], self.zc[keep], self.w, self.h, self.zlo[keep], self.zhi[keep],
+                      self.rep[keep])
+
 
 def _make_layer(scenario: Scenario, c: FloatArray, v: FloatArray, s: FloatArray, zc: FloatArray, w: float,
                 h: float, thr: FloatArray, zmin: float, zmax: float, ends: tuple[FloatArray, FloatArray, float]
@@ -94,12 +99,10 @@ def _make_layer(scenario: Scenario, c: FloatArray, v: FloatArray, s: FloatArray,
     m = _piece_floor_lb(scenario, c, v, s, w, thr)  # rigorous floor lower bound over each piece
     zlo = np.maximum(np.maximum(zc - h, m), zmin)
     zhi = np.minimum(zc + h, zmax)
-    ok = zlo <= zhi
-    layer = _Layer(c, v, s[ok], zc[ok], w, h, zlo[ok], zhi[ok], np.empty((0, 3)))
+    layer = _Layer(c, v, s, zc, w, h, zlo, zhi, np.empty((s.size, 3))).take(zlo <= zhi)
     S, G, upper = ends
     if math.isfinite(upper):
-        near = _endpoint_lb(S, layer) + _endpoint_lb(G, layer) <= upper * (1 + 1e-12)
-        layer = _Layer(c, v, layer.s[near], layer.zc[near], w, h, layer.zlo[near], layer.zhi[near], layer.rep)
+        layer = layer.take(_endpoint_lb(S, layer) + _endpoint_lb(G, layer) <= upper * (1 + 1e-12))
     xy = c + layer.s[:, None] * v
     f = np.maximum(validity_of(scenario).floor(xy[:, 0], xy[:, 1]), zmin)
     zr = np.clip(layer.zc, f, zmax)  # on the plane, above the exact floor, in the box: a feasible point
