@@ -1,11 +1,12 @@
 """PCAOA's two paths (NumPy, and the numba kernels of the ``fast`` extra) give the same results bit for bit.
 
-Without numba only the NumPy path and its stored regression values are checked.
+Bit for bit means both paths run here, on one machine. Values stored from another machine are compared with a
+tolerance (the last bit of a libm result may differ between CPUs). Without numba only the NumPy path and its
+stored regression values are checked.
 """
 
 from __future__ import annotations
 
-import hashlib
 import warnings
 
 import numpy as np
@@ -40,22 +41,28 @@ def plateau(X: np.ndarray) -> np.ndarray:
     return np.floor(np.sum(np.abs(X), axis=1))
 
 
-def _fingerprint(res: pcaoa.Result) -> str:
-    h = hashlib.sha256(np.ascontiguousarray(res.x).tobytes() + np.ascontiguousarray(res.history.best).tobytes())
-    return h.hexdigest()[:16]
-
-
-#: results of the NumPy code before the kernels were added (commit 3a35109): shifted sphere,
-#: 8-D, [-10, 10], 80 iterations; value as float.hex and a hash of x and the best-value history
+#: results of the NumPy code before the kernels were added (commit 3a35109): shifted sphere, 8-D, [-10, 10],
+#: 80 iterations; the best value (stored as float.hex on the machine of that commit) and the best point (12
+#: significant digits). Compared with a tolerance: another CPU (e.g. AMD EPYC instead of Intel) may round the
+#: last bit of a libm result differently (``paper/mean/0`` ends ``...eb730p+1`` there, not ``...eb740p+1``).
+#: That the two paths agree bit for bit is checked on one machine, by running both.
 REGRESSION = {
-    ("paper", "mean", 0): ("0x1.3325a3d7eb740p+1", "8c566c5e31cc6072"),
-    ("paper", "mean", 1): ("0x1.96c9a4f88f2c2p-1", "ced0415a1cc1a877"),
-    ("paper", "best", 0): ("0x1.7047bcaf9087ep+1", "a127fbc99615c59f"),
-    ("paper", "best", 1): ("0x1.e1d26f7f7d9b4p-1", "716691547b9962fe"),
-    ("elitist", "mean", 0): ("0x1.609a5a896185cp-3", "63e602311ab6875f"),
-    ("elitist", "mean", 1): ("0x1.2cdd40dad57b4p-3", "9bb8c27260be0c08"),
-    ("elitist", "best", 0): ("0x1.24064704d6065p-2", "2720c913b7d82c8b"),
-    ("elitist", "best", 1): ("0x1.c26378f0ca726p-3", "e83505c64f856f55"),
+    ("paper", "mean", 0): ("0x1.3325a3d7eb740p+1", [4.06428109059, 3.8617375655, 4.11502402353, 4.31517791122,
+                                                   4.18333524927, 3.41645334242, 3.04299005762, 4.67178387095]),
+    ("paper", "mean", 1): ("0x1.96c9a4f88f2c2p-1", [3.37512681894, 4.07732726013, 3.53279536038, 4.07988114036,
+                                                   4.12518214356, 3.90489685182, 4.0587037926, 3.54870336561]),
+    ("paper", "best", 0): ("0x1.7047bcaf9087ep+1", [3.10770847114, 3.21871185804, 3.60377609684, 3.8833312337,
+                                                   3.35205074088, 4.25767291157, 4.00481292799, 5.01411325437]),
+    ("paper", "best", 1): ("0x1.e1d26f7f7d9b4p-1", [4.10759838164, 4.04690465135, 3.95824356049, 3.8133635759,
+                                                   3.41297545777, 4.09327280341, 4.20767890144, 3.98329111056]),
+    ("elitist", "mean", 0): ("0x1.609a5a896185cp-3", [3.77166376853, 3.78513849658, 3.97359196609, 3.46134629412,
+                                                     3.62356672294, 3.72521291506, 3.77824786449, 3.82400212279]),
+    ("elitist", "mean", 1): ("0x1.2cdd40dad57b4p-3", [3.73535968837, 3.91259222155, 3.64915804094, 3.71182176132,
+                                                     3.79044503213, 3.56140639868, 3.9526347676, 3.78076600289]),
+    ("elitist", "best", 0): ("0x1.24064704d6065p-2", [3.83722140048, 3.44326489349, 3.55836071014, 3.96846341408,
+                                                     3.59185304099, 3.9934795556, 3.61543104359, 3.75766587347]),
+    ("elitist", "best", 1): ("0x1.c26378f0ca726p-3", [3.62316273782, 3.70597142059, 3.74929398469, 3.56415697631,
+                                                     3.80669245512, 3.45644909206, 4.01492095698, 3.85237424479]),
 }
 
 
@@ -75,7 +82,22 @@ def test_results_equal_the_stored_regression_values(key, path):
     variant, rebuild, seed = key
     res = pcaoa.minimize(shifted, [(-10, 10)] * 8, algorithm="pcaoa", max_iter=80, rng=seed,
                          variant=variant, rebuild=rebuild)
-    assert (float(res.fun).hex(), _fingerprint(res)) == REGRESSION[key]
+    fun_hex, x = REGRESSION[key]
+    assert res.fun == pytest.approx(float.fromhex(fun_hex), rel=1e-9)
+    np.testing.assert_allclose(res.x, x, rtol=1e-9, atol=1e-10)
+    assert (res.nit, res.nfev, len(res.history.best)) == (80, 1004, 81)
+    assert res.history.best[-1] == res.fun and np.all(np.diff(res.history.best) <= 0)
+
+
+@needs_numba
+@pytest.mark.parametrize("key", sorted(REGRESSION))
+def test_both_paths_give_the_regression_runs_bit_for_bit_on_this_machine(key, monkeypatch):
+    variant, rebuild, seed = key
+    kw = dict(max_iter=80, rng=seed, variant=variant, rebuild=rebuild)
+    a = _run(monkeypatch, False, shifted, [(-10, 10)] * 8, **kw)
+    b = _run(monkeypatch, True, shifted, [(-10, 10)] * 8, **kw)
+    assert a.x.tobytes() == b.x.tobytes() and float(a.fun).hex() == float(b.fun).hex()
+    assert a.history.best.tobytes() == b.history.best.tobytes()
 
 
 def _run(monkeypatch, numba: bool, fun, bounds, **kw) -> pcaoa.Result:
