@@ -11,7 +11,6 @@ with terrain, clearance and band; the convergence curve; and a summary. Fleet pl
 from __future__ import annotations
 
 import html
-import json
 import math
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
@@ -42,22 +41,20 @@ class PlanViewError(PcaoaError, ValueError):
 
 
 def load_plan_doc(path: str | Path) -> dict[str, Any]:
-    """Read a ``plan.json`` file.
+    """Read a ``plan.json`` file with the validating reader of ``pcaoa export``
+    (:func:`pcaoa.uav.plan_io.read_plan_file`: bounded size and depth, every field used here checked).
 
     Raises
     ------
     PlanViewError
-        If the file is not JSON or not a plan document.
+        If the file is not a plan document (the message names the field and the fix).
     """
-    p = Path(path)
+    from ..uav.plan_io import PlanFileError, read_plan_file
+
     try:
-        doc = json.loads(p.read_text(encoding="utf-8"))
-    except json.JSONDecodeError as exc:
-        raise PlanViewError(f"{p} is not JSON ({exc}); give the plan.json that `pcaoa plan` wrote") from None
-    if not isinstance(doc, dict) or ("path" not in doc and "fleet" not in doc):
-        raise PlanViewError(f"{p} is not a plan document (no 'path' or 'fleet'); give the plan.json that "
-                            "`pcaoa plan` wrote")
-    return doc
+        return read_plan_file(path)
+    except PlanFileError as exc:
+        raise PlanViewError(str(exc)) from None
 
 
 def scenario_of(doc: dict[str, Any], scenario: Scenario | str | None = None) -> Scenario:
@@ -402,6 +399,12 @@ def plan_page(doc: dict[str, Any], scenario: Scenario | str | None = None, *, gr
     ``full_bundle`` inlines the full plotly.js instead of the partial one that draws
     every figure of a plan (for comparison; see :func:`pcaoa.viz.html.plotly_bundle`).
     """
+    from ..uav.plan_io import PlanFileError, validate_plan
+
+    try:
+        validate_plan(doc)
+    except PlanFileError as exc:
+        raise PlanViewError(str(exc)) from None
     sc = scenario_of(doc, scenario)
     grid = terrain_grid(sc, grid_max)
     alg = str(doc.get("algorithm", "plan"))

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import json
 import math
 from collections.abc import Mapping
 from dataclasses import dataclass, field
@@ -14,6 +13,7 @@ from numpy.typing import NDArray
 
 from ...errors import PcaoaError
 from ..geo import Georef, enu_georef, parse_origin
+from ..plan_io import PlanFileError, check_endpoints, read_plan_file, validate_plan
 from ..validity import validity_of
 from ..vehicle import climb_limits
 
@@ -140,25 +140,18 @@ def read_plan(path: str | Path) -> dict[str, Any]:
     Returns
     -------
     dict
-        The plan document: a JSON object with at least a ``path`` key, as read (not
-        otherwise validated; :func:`build_mission` checks the rest).
+        The plan document, its fields checked by :func:`pcaoa.uav.plan_io.read_plan_file`
+        (the reader ``pcaoa view`` uses too); :func:`build_mission` checks the rest.
 
     Raises
     ------
     ExportError
-        The file is not JSON or not a plan.
+        The file is not a regular UTF-8 file of at most 32 MiB, not JSON, or not a plan.
     """
-    p = Path(path)
-    if p.is_dir():
-        raise ExportError(f"{p} is a directory; give a plan.json written by pcaoa plan")
-    if not p.is_file():
-        raise ExportError(f"{p} does not exist; give a plan.json written by pcaoa plan")
     try:
-        doc = json.loads(p.read_text(encoding="utf-8"))
-    except (ValueError, UnicodeDecodeError, RecursionError) as exc:  # ValueError: bad JSON, 4,300+ digit integers
-        raise ExportError(f"{p} is not JSON ({exc}); give a plan.json written by pcaoa plan") from None
-    if not isinstance(doc, dict) or "path" not in doc:
-        raise ExportError(f"{p} is not a plan (no 'path'); give a plan.json written by pcaoa plan")
+        doc = read_plan_file(path)
+    except PlanFileError as exc:
+        raise ExportError(str(exc)) from None
     return doc
 
 
@@ -175,6 +168,7 @@ class _PlanParts:
 def _plan_parts(plan: Plan | Mapping[str, Any], scenario: Scenario | None, base_dir: Path | str | None
                 ) -> _PlanParts:
     if isinstance(plan, Mapping):
+        _checked_doc(plan)
         if scenario is None:
             doc = plan.get("scenario_doc")
             if not isinstance(doc, dict):
@@ -188,19 +182,61 @@ def _plan_parts(plan: Plan | Mapping[str, Any], scenario: Scenario | None, base_
         except (KeyError, TypeError, ValueError):
             raise ExportError("the plan has no dense path ('path': [[x, y, z], ...])") from None
         feasible = plan.get("feasible")
+        _check_ends(path, scenario)
         spacing = (plan.get("problem") or {}).get("certification_spacing")
         name = str(plan.get("scenario") or getattr(scenario, "name", "pcaoa mission"))
         why = f"min_clearance {plan.get('min_clearance')}, terms {plan.get('terms')}"
-    else:
+    elif hasattr(plan, "path") and hasattr(plan, "scenario"):
         scenario = plan.scenario if scenario is None else scenario
         path = np.asarray(plan.path, dtype=float)
         feasible, spacing = bool(plan.feasible), plan.problem.get("certification_spacing")
         name, why = str(scenario.name), f"min_clearance {plan.min_clearance}, terms {plan.terms}"
+    else:
+        raise ExportError(f"a mission is made from a Plan or a plan.json document (a dict), got "
+                          f"{type(plan).__name__}; pass pcaoa.uav.plan(...) or read_plan('plan.json')")
     if path.ndim != 2 or path.shape[1] != 3 or path.shape[0] < 2 or not np.all(np.isfinite(path)):
         raise ExportError(f"the plan's path must be finite [[x, y, z], ...] with >= 2 points, got shape {path.shape}")
     if spacing is not None and not (isinstance(spacing, int | float) and math.isfinite(spacing) and spacing > 0):
         spacing = None
     return _PlanParts(path, scenario, None if feasible is None else bool(feasible), spacing, name, why)
+
+
+def _checked_doc(doc: Mapping[str, Any]) -> None:
+    """The plan.json reader's field checks (also for documents passed in by a library caller)."""
+    try:
+        validate_plan(dict(doc))
+    except PlanFileError as exc:
+        raise ExportError(str(exc)) from None
+
+
+def _check_ends(path: NDArray[np.float64], scenario: Any) -> None:
+    """A hand-cut or reversed path must not be exported: it must run from the scenario's start to its goal."""
+    start, goal = getattr(scenario, "start", None), getattr(scenario, "goal", None)
+    if start is None or goal is None or path.ndim != 2 or path.shape[0] < 2 or path.shape[1] != 3:
+        return
+    b = np.asarray(scenario.bounds, dtype=float)
+    tol = 1e-6 * max(1.0, float(np.linalg.norm(b[:, 1] - b[:, 0])))
+    try:
+        check_endpoints(path, start, goal, tol=tol)
+    except PlanFileError as exc:
+        raise ExportError(str(exc)) from None
+
+
+#: largest cruise speed written into a mission (m/s): beyond any multirotor or small fixed wing
+MAX_MISSION_SPEED = 150.0
+#: range of origin altitudes (m AMSL): the Dead Sea shore to above Everest
+ORIGIN_ALT_RANGE = (-500.0, 9000.0)
+
+
+def _flight_numbers(origin_alt: float | None, speed: float) -> None:
+    """Refuse an origin altitude or a cruise speed no aircraft flies (instead of writing it into the mission)."""
+    lo, hi = ORIGIN_ALT_RANGE
+    if origin_alt is not None and not lo <= origin_alt <= hi:
+        raise ExportError(f"--origin altitude {origin_alt:g} m is outside [{lo:g}, {hi:g}] m AMSL; give the "
+                          "ground altitude of the scenario's (0, 0) in metres, e.g. --origin 46.5,7.25,1200")
+    if speed > MAX_MISSION_SPEED:
+        raise ExportError(f"cruise speed {speed:g} m/s is above the {MAX_MISSION_SPEED:g} m/s a mission may "
+                          "request; give --cruise-speed in m/s (e.g. 10)")
 
 
 def _georef(scenario: Any, origin: Any) -> Georef:
@@ -442,6 +478,7 @@ def build_mission(
     if cruise_speed is None:
         cruise_speed = getattr(getattr(scenario, "vehicle", None), "cruise_speed", None) or DEFAULT_CRUISE_SPEED
     speed = _positive(cruise_speed, "cruise speed")
+    _flight_numbers(None if origin is None else parse_origin(origin)[2], speed)
     if parts.feasible is False and not force:
         raise ExportError(f"the plan is not certified feasible ({parts.why}); re-plan, or export anyway with --force")
     seg = np.linalg.norm(np.diff(path, axis=0), axis=1)
