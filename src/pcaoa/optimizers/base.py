@@ -24,7 +24,7 @@ from typing import Any, ClassVar, Literal
 import numpy as np
 from numpy.typing import NDArray
 
-from ..errors import BoundsError, ParameterError, PcaoaError, ShapeError
+from ..errors import BoundsError, ObjectiveError, ParameterError, PcaoaError, ShapeError
 from ..problem import Problem
 from .params import Bool, Choice, Float, Int, Param
 
@@ -78,6 +78,24 @@ def as_generator(rng: int | np.random.Generator | np.random.SeedSequence | None)
     if isinstance(rng, (int, np.integer)) and rng < 0:
         raise ParameterError(f"a seed must be a non-negative integer, got {rng}")
     return np.random.default_rng(rng)
+
+
+def check_seed(seed: Any, name: str = "seed") -> int | None:
+    """A seed as given to :func:`pcaoa.uav.plan` and the CLI: a non-negative integer or None.
+
+    Raises
+    ------
+    ParameterError
+        For anything else (a string, a float, a negative integer, a boolean), naming the fix.
+    """
+    if seed is None:
+        return None
+    if isinstance(seed, bool) or not isinstance(seed, int | np.integer):
+        raise ParameterError(f"{name} must be a non-negative integer or None, got {seed!r} "
+                             f"({type(seed).__name__}); e.g. {name}=1")
+    if seed < 0:
+        raise ParameterError(f"{name} must be a non-negative integer or None, got {seed}")
+    return int(seed)
 
 
 # ------------------------------------------------------------------------ optimizer
@@ -273,6 +291,11 @@ class Optimizer:
         -------
         ``"init"``, ``"iteration"`` or None
             Which phase this call completed, if any.
+
+        Raises
+        ------
+        ObjectiveError
+            If a value is NaN (give ``+inf`` for a point that cannot be evaluated).
         """
         if self._pending is None or self._gen is None:
             raise AskTellError("tell() called without a pending ask(): call ask() first and tell() its batch")
@@ -282,6 +305,10 @@ class Optimizer:
         y = np.asarray(y, dtype=float).reshape(-1)
         if y.shape != (self._pending.shape[0],):
             raise ShapeError(f"tell() got {y.size} values for {self._pending.shape[0]} candidates")
+        if np.isnan(y).any():
+            i = int(np.flatnonzero(np.isnan(y))[0])
+            raise ObjectiveError(f"tell() got NaN for candidate {i} (of {y.size}); give +inf for a point that "
+                                 "cannot be evaluated (minimize does so with nan_policy='inf')")
         self._pending = None
         try:
             self._pending = np.asarray(self._gen.send(y), dtype=float)

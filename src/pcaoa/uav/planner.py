@@ -265,6 +265,9 @@ def plan(
     >>> p.path.shape[1], p.control_points.shape
     (3, (5, 3))
     """
+    from ..optimizers.base import check_seed
+
+    check_seed(seed)
     sc = load_scenario(scenario)
     scale = scale_of(sc)
     ds = 0.5 * scale if ds is None else float(ds)
