@@ -91,17 +91,19 @@ class Vehicle:
 
 DEFAULT_VEHICLE = Vehicle()
 
-#: field -> (lower bound, upper bound, may be null, lower bound allowed); the upper bound is allowed
+#: field -> (lower bound, upper bound, may be null, lower bound allowed); the upper bound is allowed. The upper
+#: bounds are far beyond any UAV (speeds in m/s, mass in kg, areas in m², radius in scenario units) and keep the
+#: flight model's powers (mass^1.5, speed^3) finite
 _RANGES: dict[str, tuple[float, float, bool, bool]] = {
-    "cruise_speed": (0.0, math.inf, False, False),
+    "cruise_speed": (0.0, 1000.0, False, False),
     "max_climb_deg": (0.0, 90.0, True, False),
     "max_descent_deg": (0.0, 90.0, True, False),
-    "min_turn_radius": (0.0, math.inf, True, False),
-    "climb_rate": (0.0, math.inf, False, False),
-    "descent_rate": (0.0, math.inf, False, False),
-    "mass": (0.0, math.inf, False, False),
-    "rotor_area": (0.0, math.inf, False, False),
-    "drag_area": (0.0, math.inf, False, True),
+    "min_turn_radius": (0.0, 1e12, True, False),
+    "climb_rate": (0.0, 1000.0, False, False),
+    "descent_rate": (0.0, 1000.0, False, False),
+    "mass": (0.0, 1e6, False, False),
+    "rotor_area": (0.0, 1e4, False, False),
+    "drag_area": (0.0, 1e4, False, True),
     "efficiency": (0.0, 1.0, False, False),
 }
 VEHICLE_KEYS = tuple(_RANGES)

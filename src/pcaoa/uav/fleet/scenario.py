@@ -14,7 +14,8 @@ validated by :func:`pcaoa.uav.scenario.scenario_from_dict` once per vehicle, wit
 endpoints, so a start inside the terrain or a threat fails with the single reader's message,
 re-labelled with the vehicle's field (``fleet[3].start[2]: ...``). On top of that: 2 to 20
 vehicles, ids unique non-empty strings, ``separation > 0``, two starts (and two goals) at least
-``separation`` apart, ``departure_s >= 0``, ``cruise_speed > 0``. An optional ``deconfliction``
+``separation`` apart, ``departure_s`` in [0, 1e6] s, ``cruise_speed`` in (0, 1000], ids of at most 64
+printable characters, and a deconfliction time grid of at most :data:`MAX_TIME_SAMPLES` instants. An optional ``deconfliction``
 object sets the limits of :class:`~pcaoa.uav.fleet.deconflict.DeconflictionLimits`
 (``min_speed_ratio``, ``max_offset``, ``max_delay_s``, ``lateral``).
 """
@@ -40,6 +41,14 @@ __all__ = ["Vehicle", "FleetScenario", "fleet_from_dict", "load_fleet", "is_flee
 #: cruise speed (scenario units per second) of a vehicle that gives none and whose scenario has none
 DEFAULT_CRUISE_SPEED = 10.0
 MIN_VEHICLES, MAX_VEHICLES = 2, 20
+#: bounds of the timing fields: departures in [0, MAX_DEPARTURE_S] s, speeds in (0, MAX_CRUISE_SPEED]
+MAX_DEPARTURE_S = 1e6
+MAX_CRUISE_SPEED = 1000.0
+#: most instants of the deconfliction's time grid (step margin x separation / fastest speed, margin 0.05):
+#: a fleet that would need more (a separation tiny against the flights, departures days apart) is refused
+MAX_TIME_SAMPLES = 5_000_000
+#: longest vehicle id (ids become file names)
+MAX_ID_LENGTH = 64
 _FLEET_KEYS = ("fleet", "separation", "deconfliction")
 _LIMIT_KEYS = ("min_speed_ratio", "max_offset", "max_delay_s", "lateral")
 _VEHICLE_KEYS = ("id", "start", "goal", "departure_s", "cruise_speed")
@@ -111,6 +120,47 @@ def _number(value: Any, name: str) -> float:
     return float(value)
 
 
+def _bounded(value: Any, name: str, low: float, high: float, unit: str, *, low_open: bool) -> float:
+    v = _number(value, name)
+    if (v <= low if low_open else v < low) or v > high:
+        raise _fail(name, f"must be in {'(' if low_open else '['}{low:g}, {high:g}] {unit}, got {v:g}")
+    return v
+
+
+def _check_id(vid: Any, name: str) -> None:
+    if not isinstance(vid, str) or not vid or any(c in vid for c in '/\\:*?"<>| ') or not vid.isprintable() \
+            or len(vid) > MAX_ID_LENGTH:
+        raise _fail(f"{name}.id", f"must be a non-empty string of at most {MAX_ID_LENGTH} printable characters "
+                                  f"without spaces, tabs, newlines or path characters (it names files), got {vid!r}")
+
+
+def _check_time_grid(vehicles: list[Vehicle], separation: float) -> None:
+    """Refuse timings whose deconfliction time grid could not be built (estimated from straight flights).
+
+    The grid step is ``0.05 x separation / fastest speed`` over the departures and about three times the
+    longest flight; the message names the field that makes it too long.
+    """
+    deps = [v.departure_s for v in vehicles]
+    times = [float(np.linalg.norm(v.goal - v.start)) / v.cruise_speed for v in vehicles]
+    fast = max(v.cruise_speed for v in vehicles)
+    spread, flight = max(deps) - min(deps), 3.25 * max(times)
+    n = (spread + flight) * fast / (0.05 * separation)
+    if n <= MAX_TIME_SAMPLES:
+        return
+    if flight >= spread and fast / min(v.cruise_speed for v in vehicles) > 100:
+        k = int(np.argmax(times))
+        field_name, why = f"fleet[{k}].cruise_speed", (f"{vehicles[k].cruise_speed:g} is so slow against the "
+                                                        f"fastest vehicle's {fast:g} that")
+    elif spread > flight:
+        k = int(np.argmax(deps))
+        field_name, why = f"fleet[{k}].departure_s", f"departures spread over {spread:.3g} s are so far apart that"
+    else:
+        field_name, why = "separation", f"{separation:g} is so small against the flights that"
+    raise _fail(field_name, f"{why} proving the separation would need a time grid of about {n:.3g} instants (at "
+                f"most {MAX_TIME_SAMPLES:,}); raise the separation, bring the departures closer or the cruise "
+                "speeds nearer each other")
+
+
 def is_fleet_doc(doc: Any) -> bool:
     """Whether a JSON document is a fleet scenario (it has a ``fleet`` key)."""
     return isinstance(doc, dict) and "fleet" in doc
@@ -164,9 +214,7 @@ def fleet_from_dict(doc: Any, base_dir: Path | str | None = None) -> FleetScenar
                              f"top-level {key}")
     if "separation" not in doc:
         raise _fail("separation", "is required in a fleet scenario (smallest 3-D distance between vehicles)")
-    separation = _number(doc["separation"], "separation")
-    if separation <= 0:
-        raise _fail("separation", f"must be > 0, got {separation:g}")
+    separation = _bounded(doc["separation"], "separation", 0.0, 1e12, "scenario units", low_open=True)
     fleet = doc["fleet"]
     if not isinstance(fleet, list):
         raise _fail("fleet", f"must be a list of vehicle objects, got {type(fleet).__name__}")
@@ -186,14 +234,12 @@ def fleet_from_dict(doc: Any, base_dir: Path | str | None = None) -> FleetScenar
             if key not in item:
                 raise _fail(f"{name}.{key}", "is required")
         vid = item["id"]
-        if not isinstance(vid, str) or not vid or any(c in vid for c in '/\\:*?"<>| '):
-            raise _fail(f"{name}.id", f"must be a non-empty string without spaces or path characters, got {vid!r}")
+        _check_id(vid, name)
         if vid in seen:
             raise _fail(f"{name}.id", f"duplicate id {vid!r} (also fleet[{seen[vid]}].id); ids must be unique")
         seen[vid] = i
-        dep = _number(item.get("departure_s", 0.0), f"{name}.departure_s")
-        if dep < 0:
-            raise _fail(f"{name}.departure_s", f"must be >= 0 seconds, got {dep:g}")
+        dep = _bounded(item.get("departure_s", 0.0), f"{name}.departure_s", 0.0, MAX_DEPARTURE_S, "s",
+                       low_open=False)
         one = dict(shared, start=item["start"], goal=item["goal"])
         one["name"] = f"{doc.get('name', 'fleet')}-{vid}"
         try:
@@ -202,11 +248,10 @@ def fleet_from_dict(doc: Any, base_dir: Path | str | None = None) -> FleetScenar
             raise _relabel(exc, name) from None
         _check_threats(sc, name)
         if "cruise_speed" in item:
-            speed = _number(item["cruise_speed"], f"{name}.cruise_speed")
+            speed = _bounded(item["cruise_speed"], f"{name}.cruise_speed", 0.0, MAX_CRUISE_SPEED, "m/s",
+                             low_open=True)
         else:
             speed = float(getattr(getattr(sc, "vehicle", None), "cruise_speed", None) or DEFAULT_CRUISE_SPEED)
-        if speed <= 0:
-            raise _fail(f"{name}.cruise_speed", f"must be > 0, got {speed:g}")
         if float(np.linalg.norm(sc.goal - sc.start)) < separation:
             raise _fail(f"{name}.goal", f"is only {float(np.linalg.norm(sc.goal - sc.start)):.4g} from the "
                                        "vehicle's start; a flight must be longer than the separation")
@@ -225,6 +270,7 @@ def fleet_from_dict(doc: Any, base_dir: Path | str | None = None) -> FleetScenar
             raise _fail(f"fleet[{j}].{key}", f"is {d[i, j]:.4g} from fleet[{i}].{key} (vehicles "
                                            f"{vehicles[i].id!r} and {vehicles[j].id!r}), closer than the separation "
                                            f"{separation:g}; move one of them")
+    _check_time_grid(vehicles, separation)
     name = doc.get("name", "fleet")
     return FleetScenario(name=str(name), vehicles=tuple(vehicles), separation=separation, doc=copy.deepcopy(doc),
                          limits=_limits(doc.get("deconfliction", {})))
