@@ -18,7 +18,7 @@ from pathlib import Path
 from typing import Any
 
 __all__ = [
-    "positive_int", "nonnegative_int", "positive_float", "param", "parse_params", "output_dir", "dask_address",
+    "positive_int", "nonnegative_int", "positive_float", "dimension", "int_list", "MAX_DIM", "param", "parse_params", "output_dir", "dask_address",
     "check_out_dir",
     "add_scenario", "add_algorithm", "add_seed", "add_iterations", "add_evals", "add_param", "add_out",
     "add_json", "add_quiet",
@@ -44,6 +44,29 @@ def positive_int(text: str) -> int:
 def nonnegative_int(text: str) -> int:
     """An integer >= 0 (seeds)."""
     return _integer(text, 0, "a non-negative integer")
+
+
+#: largest dimension the CLI runs (``optimize -d``, ``bench --dims``): a population of 10,000-D points is already
+#: seconds per iteration; 1,000,000 would allocate gigabytes and not finish
+MAX_DIM = 10_000
+
+
+def dimension(text: str) -> int:
+    """A dimension: an integer in [1, :data:`MAX_DIM`]."""
+    d = _integer(text, 1, "a positive integer dimension")
+    if d > MAX_DIM:
+        raise argparse.ArgumentTypeError(f"dimension {d} is above the limit of {MAX_DIM:,} (a run would not "
+                                         "finish); use a smaller one")
+    return d
+
+
+def int_list(text: str, item: Any = None) -> list[int]:
+    """A comma-separated list of integers (``item`` checks each; default :func:`positive_int`); no empty items."""
+    parts = [t.strip() for t in text.split(",")]
+    if not text.strip() or any(not t for t in parts):
+        raise argparse.ArgumentTypeError(f"expected a comma-separated list of integers without empty items "
+                                         f"(e.g. 2,5,10), got {text!r}")
+    return [(item or positive_int)(t) for t in parts]
 
 
 def positive_float(text: str) -> float:

@@ -21,6 +21,8 @@ from ._args import (
     add_quiet,
     add_seed,
     dask_address,
+    dimension,
+    int_list,
     positive_int,
 )
 
@@ -33,10 +35,11 @@ def _names(text: str) -> list[str]:
 
 
 def _dims(text: str) -> list[int]:
-    out = []
-    for t in _names(text):
-        out.append(positive_int(t))
-    return out
+    return int_list(text, dimension)
+
+
+def _instances(text: str) -> list[int]:
+    return int_list(text, positive_int)
 
 
 def _functions(text: str) -> list[str]:
@@ -74,7 +77,7 @@ def add_parser(sub: Any) -> None:
     p.add_argument("--dims", type=_dims, default=None,
                    help="comma-separated dimensions of the scalable functions (default 30; bbob: 2,5,10,20); "
                    "fixed-dimension functions (F14-F23) refuse other dimensions")
-    p.add_argument("--instances", type=_dims, default=None,
+    p.add_argument("--instances", type=_instances, default=None,
                    help="bbob: comma-separated instances (default 1,2,3,4,5), one run each")
     p.add_argument("--evals-per-dim", type=positive_int, default=None,
                    help="bbob: budget of each run in FEs per dimension (default 1000)")

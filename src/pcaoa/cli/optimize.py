@@ -17,7 +17,7 @@ from ._args import (
     add_param,
     add_quiet,
     add_seed,
-    positive_int,
+    dimension,
 )
 
 
@@ -29,8 +29,8 @@ def add_parser(sub: Any) -> None:
     )
     add_algorithm(p)
     p.add_argument("--function", "-f", default="F1", help="benchmark function F1..F23, F6_yao, F20_std (default F1)")
-    p.add_argument("--dim", "-d", type=positive_int, default=None,
-                   help="dimension of a scalable function (F1-F13; default 30)")
+    p.add_argument("--dim", "-d", type=dimension, default=None,
+                   help="dimension of a scalable function (F1-F13; default 30, at most 10,000)")
     add_iterations(p, "iterations T (default 500 unless --evals is given)", "-i")
     add_evals(p)
     add_seed(p, 1)
@@ -81,7 +81,12 @@ def run(args: argparse.Namespace) -> int:
         return 0
     if args.quiet:
         return 0
-    err = f"   error f - f*: {float(error(problem, res.fun)):.6g}" if problem.f_star is not None else ""
+    err = ""
+    if problem.f_star is not None:
+        e = float(error(problem, res.fun))
+        raw = float(res.fun) - float(problem.f_star)
+        note = f" (f - f* = {raw:.3g} is below 1e-8, counted as 0)" if e == 0 and raw != 0 else ""
+        err = f"   error f - f*: {e:.6g}{note}"
     variant = res.params.get("variant")
     label = f"{res.algorithm} ({variant})" if variant else res.algorithm
     print(f"{label} on {problem.name} ({problem.dim}-D{', shifted' if args.shifted else ''}), seed {args.seed}")

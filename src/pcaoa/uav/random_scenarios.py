@@ -31,7 +31,13 @@ __all__ = ["random_scenario"]
 MIN_DIAGONAL_ANGLE = 10.0
 
 
-def _check(name: str, value: Any, low: float, *, integer: bool = False, open_low: bool = False) -> float:
+#: most peaks / threats of a random scenario, largest box side: the planners evaluate every peak at every
+#: sample, so a million peaks never finish; a side beyond 1e9 makes coordinates the reader refuses (1e12 limit)
+MAX_RANDOM_PEAKS, MAX_RANDOM_THREATS, MAX_RANDOM_SIZE = 500, 100, 1e9
+
+
+def _check(name: str, value: Any, low: float, *, integer: bool = False, open_low: bool = False,
+           high: float = math.inf) -> float:
     ok_type = isinstance(value, (int, np.integer)) if integer else isinstance(value, (int, float, np.integer,
                                                                                          np.floating))
     if isinstance(value, bool) or not ok_type or not math.isfinite(float(value)):
@@ -40,6 +46,8 @@ def _check(name: str, value: Any, low: float, *, integer: bool = False, open_low
     v = float(value)
     if v < low or (open_low and v == low):
         raise ParameterError(f"random_scenario: {name} must be {'>' if open_low else '>='} {low:g}, got {v:g}")
+    if v > high:
+        raise ParameterError(f"random_scenario: {name} must be at most {high:g}, got {value}")
     return v
 
 
@@ -58,16 +66,16 @@ def random_scenario(seed: int, *, peaks: int = 10, clearance: float = 0.0, threa
     seed
         Seed (``>= 0``); the same seed and options give the same document.
     peaks
-        Number of random Gaussian peaks (``>= 1``; one of them is placed across the direct
+        Number of random Gaussian peaks (1 to :data:`MAX_RANDOM_PEAKS`; one of them is placed across the direct
         line from start to goal). Heights are 35-90 % of the box height, attenuations 6-11 %
         of ``size`` (the presets' range).
     clearance
         Required height above the terrain (``>= 0``); start and goal respect it.
     threats
-        Number of no-fly cylinders (radius 4-8 % of ``size``, top 50-120 % of the box
+        Number of no-fly cylinders (0 to :data:`MAX_RANDOM_THREATS`; radius 4-8 % of ``size``, top 50-120 % of the box
         height), centred near the direct line; start and goal stay outside them.
     size
-        Box side: ``x, y, z`` in ``[0, size]`` (the presets: 100).
+        Box side: ``x, y, z`` in ``[0, size]`` (the presets: 100; from 1 to :data:`MAX_RANDOM_SIZE`).
     wall
         Add a ridge higher than the box top across the whole box between start and goal, so
         that no feasible path exists.
@@ -93,10 +101,10 @@ def random_scenario(seed: int, *, peaks: int = 10, clearance: float = 0.0, threa
     ('random-3', 6, 2)
     """
     seed_v = int(_check("seed", seed, 0, integer=True))
-    n_peaks = int(_check("peaks", peaks, 1, integer=True))
+    n_peaks = int(_check("peaks", peaks, 1, integer=True, high=MAX_RANDOM_PEAKS))
     clear = _check("clearance", clearance, 0.0)
-    n_threats = int(_check("threats", threats, 0, integer=True))
-    side = _check("size", size, 0.0, open_low=True)
+    n_threats = int(_check("threats", threats, 0, integer=True, high=MAX_RANDOM_THREATS))
+    side = _check("size", size, 1.0, high=MAX_RANDOM_SIZE)
     if clear > 0.25 * side:
         raise ParameterError(f"random_scenario: clearance {clear:g} leaves no room in a box of height {side:g} "
                              f"(use at most {0.25 * side:g})")
