@@ -23,7 +23,7 @@ def test_plan_without_matplotlib_writes_plan_json_and_one_hint(tmp_path, monkeyp
     assert main(["plan", "-n", "5"]) == 0
     captured = capsys.readouterr()
     out = tmp_path / "pcaoa-out"
-    assert sorted(p.name for p in out.iterdir()) == ["plan.json"]
+    assert sorted(p.name for p in out.iterdir()) == ["plan.json", "run.json"]  # run.json: the manifest
     assert json.loads((out / "plan.json").read_text())["scenario"] == "paper"
     lines = captured.err.strip().splitlines()
     assert len(lines) == 1 and 'pip install "pcaoa[plot]"' in lines[0] and "Traceback" not in captured.err

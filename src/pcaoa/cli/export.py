@@ -61,7 +61,9 @@ def add_parser(sub: Any) -> None:
     p.add_argument("--firmware", default="px4", help=f"qgc-plan firmwareType: {', '.join(FIRMWARE)} (default px4)")
     p.add_argument("--vehicle", default="quadrotor",
                    help=f"qgc-plan vehicleType: {', '.join(VEHICLE_TYPES)} (default quadrotor)")
-    p.add_argument("--force", action="store_true", help="export even if the plan or a leg is not clear")
+    p.add_argument("--force", action="store_true",
+                   help="export even if the plan or a leg is not clear; overwrite an existing --out file (never "
+                   "the input plan or a results database)")
     add_json(p, "print the export report (waypoints, clearances, files) as JSON")
     add_quiet(p, "print nothing but errors (and --json)")
     p.set_defaults(run=run)
@@ -83,6 +85,40 @@ def summary(report: dict[str, Any]) -> str:
             f"{report['fence']['circles']} circle(s)")
 
 
+def check_targets(targets: list[Path], plan_path: Path, *, explicit: bool, force: bool) -> None:
+    """Refuse to overwrite the input plan.json or a results database; other files of ``--out`` only with --force.
+
+    Files named by default (beside the plan, with the format's extension) are this plan's own missions and are
+    replaced.
+    """
+    src = plan_path.resolve()
+    for t in targets:
+        if t.resolve() == src:
+            raise CliError(f"--out {t} is the input plan itself; give another file name")
+        if not t.is_file():
+            continue
+        with t.open("rb") as fh:
+            head = fh.read(16)
+        if head == b"SQLite format 3\x00" or t.suffix in (".sqlite", ".sqlite3", ".db"):
+            raise CliError(f"--out {t} is a results database; give another file name")
+        if head.lstrip()[:1] == b"{" and b'"path"' in t.read_bytes()[:4096]:
+            raise CliError(f"--out {t} looks like a plan.json; give another file name")
+        if explicit and not force:
+            raise CliError(f"--out {t} exists; give a new file name, or add --force to overwrite it")
+
+
+def _targets(args: argparse.Namespace, plan_path: Path, formats: list[str]) -> list[Path]:
+    from ..uav.export import FORMATS
+
+    if args.out is None:
+        return [plan_path.with_suffix(FORMATS[f].extension) for f in formats]
+    out = Path(args.out)
+    if len(formats) == 1 and not out.is_dir():
+        return [out]
+    if out.exists() and not out.is_dir():
+        raise CliError(f"--out {out} is a file; several formats need a folder")
+    return [out / (plan_path.stem + FORMATS[f].extension) for f in formats]
+
 def run(args: argparse.Namespace) -> int:
     from ..uav.export import FIRMWARE, FORMATS, VEHICLE_TYPES, build_mission, parse_formats, read_plan, render
 
@@ -93,7 +129,12 @@ def run(args: argparse.Namespace) -> int:
     for flag, value, names in (("--firmware", args.firmware, FIRMWARE), ("--vehicle", args.vehicle, VEHICLE_TYPES)):
         if value not in names:
             raise CliError(f"{flag} {value!r} unknown: use one of {', '.join(names)}")
+    targets = [] if args.out == "-" else _targets(args, plan_path, formats)
+    check_targets(targets, plan_path, explicit=args.out is not None, force=args.force)
     plan = read_plan(plan_path)
+    from ._outdir import check_run
+
+    check_run(plan_path, plan)
     mission = build_mission(plan, force=args.force, base_dir=plan_path.parent, **mission_kwargs(args))
     opts = {"firmware": args.firmware, "vehicle": args.vehicle}
     texts = [(f, render(mission, f, **{k: v for k, v in opts.items() if k in FORMATS[f].options}))
@@ -104,17 +145,8 @@ def run(args: argparse.Namespace) -> int:
         sys.stdout.write(texts[0][1])
         print(f"pcaoa export: {summary(rep)}", file=sys.stderr)
         return 0
-    if args.out is None:
-        targets = [plan_path.with_suffix(FORMATS[f].extension) for f in formats]
-    elif len(formats) == 1 and not Path(args.out).is_dir():
-        targets = [Path(args.out)]
-    else:
-        out = Path(args.out)
-        if out.exists() and not out.is_dir():
-            raise CliError(f"--out {out} is a file; several formats need a folder")
-        out.mkdir(parents=True, exist_ok=True)
-        targets = [out / (plan_path.stem + FORMATS[f].extension) for f in formats]
     for (f, text), target in zip(texts, targets, strict=True):
+        target.parent.mkdir(parents=True, exist_ok=True)
         target.write_text(text, encoding="utf-8")
         if not (args.quiet or args.json):
             print(f"wrote {target} ({f})")

@@ -26,11 +26,12 @@ def run(args: argparse.Namespace, doc: dict[str, Any], base_dir: Path) -> int:
     if args.time_limit is not None:
         params["time_limit"] = args.time_limit
     algorithm = args.algorithm or DEFAULT_ALGORITHM
-    fp = plan_fleet(fleet, algorithm, method=args.deconfliction, seed=args.seed, n_control=args.control_points,
+    fp = plan_fleet(fleet, algorithm, method=args.deconfliction or "negotiate", seed=args.seed, n_control=args.control_points,
                     kind=args.spline, **params)
-    out = Path(args.out)
+    out = Path(getattr(args, "stage", None) or args.out)  # pcaoa plan's staging folder (cli/_outdir.py)
     out.mkdir(parents=True, exist_ok=True)
     d = fp.to_dict()
+    d["run_id"] = getattr(args, "run_id", None)
     files = [out / "plan.json"]
     files[0].write_text(json.dumps(d, indent=1) + "\n", encoding="utf-8")
     if not args.no_plots:
@@ -68,5 +69,5 @@ def run(args: argparse.Namespace, doc: dict[str, Any], base_dir: Path) -> int:
         print(f"  separation     proven >= {ms if ms is None else round(ms, 4)}   (required {d['separation']:g})")
         print(f"  feasible       {d['feasible']}" + (f"   ({d['reason']})" if d["reason"] else ""))
         print(f"  time           {d['timings']['total_s']:.2f} s")
-        print("  files          " + ", ".join(str(f) for f in files))
+        print("  files          " + ", ".join(str(Path(args.out) / f.name) for f in files))
     return 0

@@ -62,7 +62,7 @@ def add_parser(sub: Any) -> None:
     from .export import add_mission_options
 
     add_mission_options(p, prefix="export-")  # --altitude, --export-spacing, --origin, --end, --cruise-speed
-    p.add_argument("--deconfliction", choices=("negotiate", "prioritized", "none"), default="negotiate",
+    p.add_argument("--deconfliction", choices=("negotiate", "prioritized", "none"), default=None,
                    help="fleet scenarios only: how conflicts between vehicles are resolved (default: negotiate)")
     add_json(p, "print the plan JSON to stdout")
     add_quiet(p)
@@ -80,19 +80,42 @@ def control_points(text: str) -> int | str:
 
 
 def run(args: argparse.Namespace) -> int:
-    from ..errors import MissingDependencyError
     from ..uav.fleet.scenario import fleet_doc_of
-    from ..uav.planner import plan
     from ..uav.scenario import load_scenario
-    from .export import mission_kwargs, print_warnings
+    from ._outdir import RunFolder
 
     fleet = fleet_doc_of(args.scenario)
     if fleet is not None:
         from . import fleet as fleet_cli
 
-        return fleet_cli.run(args, *fleet)
+        with RunFolder(args.out) as folder:  # a fleet's files go through the same staging folder
+            args.stage, args.run_id = folder.stage, folder.run_id
+            code = fleet_cli.run(args, *fleet)
+            folder.commit()
+        return code
+    if args.deconfliction is not None:
+        from . import CliError
+
+        raise CliError(f"--deconfliction applies to fleet scenarios; {args.scenario!r} has one vehicle: drop "
+                       "--deconfliction")
     scenario = load_scenario(args.scenario)
     params = parse_params(args.param)
+    _preflight(args, scenario)
+    result, doc = _plan(args, scenario, params)
+    with RunFolder(args.out) as folder:  # files of one run only, moved into --out at the end
+        doc["run_id"] = folder.run_id
+        error = _write(args, result, doc, scenario, folder.stage)
+        files = folder.commit()
+    if error is not None:
+        raise type(error)(f"{error} (plan.json and the figures of this run were written to {args.out}, no "
+                          "mission files)") from None
+    _report(args, result, doc, scenario, files)
+    return 0
+
+
+def _preflight(args: argparse.Namespace, scenario: Any) -> None:
+    from .export import mission_kwargs
+
     if args.export is not None:  # refuse bad export options before planning
         from ..uav.export import preflight
 
@@ -101,7 +124,10 @@ def run(args: argparse.Namespace) -> int:
         from . import CliError
 
         raise CliError("--origin only applies with --export; add --export FORMATS or drop --origin")
-    from ..uav.planner import DEFAULT_ALGORITHM
+
+
+def _plan(args: argparse.Namespace, scenario: Any, params: dict[str, Any]) -> tuple[Any, dict[str, Any]]:
+    from ..uav.planner import DEFAULT_ALGORITHM, plan
 
     result = plan(scenario, args.algorithm or DEFAULT_ALGORITHM, seed=args.seed, max_iter=args.iterations,
                   max_evals=args.evals,
@@ -113,53 +139,68 @@ def run(args: argparse.Namespace) -> int:
         with ticker("computing the reference bounds (10 s to a few minutes the first time, cached after)",
                     quiet=args.quiet):
             attach_reference(doc, compute_reference(scenario))
-    out = Path(args.out)
-    out.mkdir(parents=True, exist_ok=True)
-    files = [out / "plan.json"]
-    files[0].write_text(json.dumps(doc, indent=1) + "\n", encoding="utf-8")
+    return result, doc
+
+
+def _write(args: argparse.Namespace, result: Any, doc: dict[str, Any], scenario: Any, out: Path
+           ) -> Exception | None:
+    """Write plan.json, the figures and the missions into ``out``; a refused export is returned, not raised."""
+    from ..errors import MissingDependencyError
+    from ..uav.export import ExportError
+    from .export import mission_kwargs, print_warnings
+
+    (out / "plan.json").write_text(json.dumps(doc, indent=1) + "\n", encoding="utf-8")
     if not args.no_plots:
         try:  # the plot extra (matplotlib, plotly); without it plan.json is the result
             from ..viz.uav import write_plan_figures
 
-            files += write_plan_figures(result, out)
+            write_plan_figures(result, out)
             from ..viz.plan_html import write_plan_html  # one offline page of everything above (issue 16)
 
-            files.append(write_plan_html(doc, out / "plan.html", scenario=scenario))
+            write_plan_html(doc, out / "plan.html", scenario=scenario)
         except MissingDependencyError:
             print(f"pcaoa plan: {PLOT_HINT}", file=sys.stderr)
     if args.export is not None:
         from ..uav.export import export_files
 
         report: dict[str, Any] = {}
-        files += export_files(result, out, args.export, stem="plan", report=report, **mission_kwargs(args))
+        try:
+            export_files(result, out, args.export, stem="plan", report=report, **mission_kwargs(args))
+        except ExportError as exc:
+            return exc
         print_warnings(report)
+    return None
+
+
+def _report(args: argparse.Namespace, result: Any, doc: dict[str, Any], scenario: Any, files: list[Path]) -> None:
     if args.json:
         json.dump(doc, sys.stdout)
         sys.stdout.write("\n")
-    elif not args.quiet:
-        print(f"{result.algorithm} on scenario {scenario.name!r} (seed {args.seed})")
-        print(f"  length         {result.length:.3f}   (straight line {float(_dist(scenario)):.3f})")
-        cert = result.certification
-        how = (f"proven: z - terrain >= {cert.clearance_lower_bound:.3f} along the whole curve"
-               if cert.proven and cert.clearance_lower_bound is not None else f"proof: {cert.status}")
-        print(f"  feasible       {result.feasible}   ({how})")
-        if cert.limits is not None:  # the vehicle limits' own proof (feasible needs it too)
-            lim = cert.limits
-            print(f"  limits proven  {cert.limits_proven}   (climb <= {lim['max_climb_deg']:.2f} deg, descent <= "
-                  f"{lim['max_descent_deg']:.2f} deg, turn radius >= {lim['min_turn_radius']:.4g})")
-        reason = result.extra.get("reason") or (None if result.feasible else cert.reason)
-        if reason:
-            print(f"  reason         {reason}")
-        print(f"  min clearance  {result.min_clearance:.3f}   (required {scenario.clearance:g})")
-        print(f"  FEs            {result.nfev}")
-        print(f"  time           {result.time_s:.2f} s")
-        if result.flight is not None:
-            print(f"  flight         {result.flight.summary()}   (cruise speed {_cruise(scenario):g} m/s)")
-        if "gap_to_ub" in doc and doc["gap_to_ub"] is not None:
-            gap, bound = 100 * doc["gap_to_ub"], 100 * doc["gap_bound"]
-            print(f"  gap to ub      {gap:.3f} %   (certified gap <= {bound:.3f} %)")
-        print("  files          " + ", ".join(str(f) for f in files))
-    return 0
+        return
+    if args.quiet:
+        return
+    print(f"{result.algorithm} on scenario {scenario.name!r} (seed {args.seed})")
+    print(f"  length         {result.length:.3f}   (straight line {float(_dist(scenario)):.3f})")
+    cert = result.certification
+    how = (f"proven: z - terrain >= {cert.clearance_lower_bound:.3f} along the whole curve"
+           if cert.proven and cert.clearance_lower_bound is not None else f"proof: {cert.status}")
+    print(f"  feasible       {result.feasible}   ({how})")
+    if cert.limits is not None:  # the vehicle limits' own proof (feasible needs it too)
+        lim = cert.limits
+        print(f"  limits proven  {cert.limits_proven}   (climb <= {lim['max_climb_deg']:.2f} deg, descent <= "
+              f"{lim['max_descent_deg']:.2f} deg, turn radius >= {lim['min_turn_radius']:.4g})")
+    reason = result.extra.get("reason") or (None if result.feasible else cert.reason)
+    if reason:
+        print(f"  reason         {reason}")
+    print(f"  min clearance  {result.min_clearance:.3f}   (required {scenario.clearance:g})")
+    print(f"  FEs            {result.nfev}")
+    print(f"  time           {result.time_s:.2f} s")
+    if result.flight is not None:
+        print(f"  flight         {result.flight.summary()}   (cruise speed {_cruise(scenario):g} m/s)")
+    if "gap_to_ub" in doc and doc["gap_to_ub"] is not None:
+        gap, bound = 100 * doc["gap_to_ub"], 100 * doc["gap_bound"]
+        print(f"  gap to ub      {gap:.3f} %   (certified gap <= {bound:.3f} %)")
+    print("  files          " + ", ".join(str(f) for f in files))
 
 
 def _cruise(scenario: Any) -> float:

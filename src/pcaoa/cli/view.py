@@ -23,9 +23,21 @@ def add_parser(sub: Any) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from ..viz.plan_html import write_plan_html
+    from pathlib import Path
 
-    path = write_plan_html(args.plan, args.out, scenario=args.scenario)
+    from ..viz.plan_html import load_plan_doc, write_plan_html
+    from ._outdir import check_run
+
+    src = Path(args.plan)
+    doc = load_plan_doc(src)  # the validating reader of pcaoa export (uav/plan_io.py)
+    check_run(src, doc)
+    target = Path(args.out) if args.out is not None else src.with_name(
+        "plan.html" if src.name == "plan.json" else src.stem + ".html")
+    if target.resolve() == src.resolve():
+        from . import CliError
+
+        raise CliError(f"--out {target} is the plan.json itself; give another file name")
+    path = write_plan_html(doc, target, scenario=args.scenario)
     if not args.quiet:
         print(path)
     return 0

@@ -351,6 +351,8 @@ def summary_rows(doc: dict[str, Any], scenario: Scenario) -> list[tuple[str, str
             ("seed", "seed", html.escape(str(doc.get("seed")))),
             ("nfev", "function evaluations", html.escape(str(doc.get("nfev", "—")))),
             ("time", "planning time", f"{_num(doc.get('time_s'), 2)} s")]
+    if doc.get("run_id"):
+        rows.append(("run_id", "run id (plan.json, run.json)", html.escape(str(doc["run_id"]))))
     if "length" in doc:
         d0 = float(np.linalg.norm(np.asarray(scenario.goal, float) - np.asarray(scenario.start, float)))
         rows.append(("length", "length", f"{_num(doc['length'])} (straight line {d0:.3f})"))
