@@ -42,6 +42,10 @@ OWNED = ("plan.json", "plan.html", "plan.png", "topview.png", "profile.png", "co
          "plan-*.plan", "plan-*.waypoints", "plan-*.geojson", "plan-*.kml")
 
 
+#: the locks this process holds (a second run in the same process, e.g. a thread, is refused too)
+_HELD: set[str] = set()
+
+
 def _alive(pid: int) -> bool:
     if pid <= 0:
         return False
@@ -83,6 +87,7 @@ class RunFolder:
     def __exit__(self, *exc: Any) -> None:
         shutil.rmtree(self.stage, ignore_errors=True)
         if self._locked:
+            _HELD.discard(str(self._lock.resolve()))
             with contextlib.suppress(OSError):
                 self._lock.unlink()
             self._locked = False
@@ -97,7 +102,8 @@ class RunFolder:
                     pid = int(self._lock.read_text(encoding="utf-8").split()[0])
                 except (OSError, ValueError, IndexError):
                     pid = -1
-                if _alive(pid) and pid != os.getpid():
+                mine = pid == os.getpid()
+                if (mine and str(self._lock.resolve()) in _HELD) or (not mine and _alive(pid)):
                     raise CliError(f"{self.out} is being written by another pcaoa run (PID {pid}, lock "
                                    f"{self._lock}); wait for it to finish or use another --out") from None
                 with contextlib.suppress(OSError):  # stale: its process is gone
@@ -106,6 +112,7 @@ class RunFolder:
             with os.fdopen(fd, "w", encoding="utf-8") as fh:
                 fh.write(text)
             self._locked = True
+            _HELD.add(str(self._lock.resolve()))
             return
         raise CliError(f"cannot lock {self.out} ({self._lock} keeps reappearing); use another --out")
 
