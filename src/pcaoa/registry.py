@@ -1,9 +1,22 @@
-"""An explicit registry of optimizers: ``@register`` refuses duplicate names."""
+"""An explicit registry of optimizers: ``@register`` refuses duplicate names.
+
+User optimizers join it by being imported: :func:`import_plugins` (the CLI's ``--import MODULE``)
+imports modules or ``.py`` files and records them in the environment variable
+:data:`IMPORT_ENV`, which worker processes inherit and import too; and every module named by an
+entry point of the group :data:`ENTRY_POINT_GROUP` (``pcaoa.optimizers``) is imported the first
+time the registry is used, in every process.
+"""
 
 from __future__ import annotations
 
 import difflib
-from collections.abc import Callable
+import importlib
+import importlib.util
+import os
+import sys
+import warnings
+from collections.abc import Callable, Iterable
+from pathlib import Path
 from typing import TYPE_CHECKING, Any, TypeVar
 
 from .errors import RegistryError, UnknownAlgorithmError
@@ -11,7 +24,14 @@ from .errors import RegistryError, UnknownAlgorithmError
 if TYPE_CHECKING:
     from .optimizers.base import Optimizer
 
-__all__ = ["register", "register_lazy", "get_optimizer", "list_optimizers", "describe_optimizers"]
+__all__ = ["register", "register_lazy", "get_optimizer", "list_optimizers", "describe_optimizers", "import_plugins",
+           "ENTRY_POINT_GROUP", "IMPORT_ENV"]
+
+#: entry-point group of installed packages that register optimizers (value: the module to import)
+ENTRY_POINT_GROUP = "pcaoa.optimizers"
+#: environment variable listing the modules / files given to ``--import`` (``os.pathsep``-separated)
+IMPORT_ENV = "PCAOA_IMPORT"
+_PLUGINS_DONE = False
 
 _REGISTRY: dict[str, type[Optimizer]] = {}
 _LAZY: dict[str, tuple[Callable[[], type[Optimizer]], str, str]] = {}
@@ -45,6 +65,74 @@ def register_lazy(name: str, loader: Callable[[], type[Optimizer]], description:
 
 def _ensure_loaded() -> None:
     from . import optimizers  # noqa: F401  (registers the built-in optimizers)
+
+    global _PLUGINS_DONE
+    if not _PLUGINS_DONE:
+        _PLUGINS_DONE = True
+        _load_entry_points()
+        env = os.environ.get(IMPORT_ENV, "")
+        for item in filter(None, env.split(os.pathsep)):
+            _import_one(item)
+
+
+def _load_entry_points() -> None:
+    from importlib.metadata import entry_points
+
+    for ep in entry_points(group=ENTRY_POINT_GROUP):
+        try:
+            ep.load()
+        except Exception as exc:  # a broken third-party plugin must not break pcaoa; say which one
+            warnings.warn(f"pcaoa: the {ENTRY_POINT_GROUP} entry point {ep.name!r} ({ep.value}) failed to load: "
+                          f"{type(exc).__name__}: {exc}", RuntimeWarning, stacklevel=3)
+
+
+def _import_one(item: str) -> None:
+    """Import a module name or a ``.py`` file (registering the optimizers it defines)."""
+    try:
+        if item.endswith(".py") or os.sep in item:
+            path = Path(item)
+            name = f"pcaoa_user_{path.stem}"
+            if name in sys.modules:
+                return
+            if not path.is_file():
+                raise RegistryError(f"--import {item}: no such file; give a module name or a .py file")
+            spec = importlib.util.spec_from_file_location(name, path)
+            assert spec is not None and spec.loader is not None
+            module = importlib.util.module_from_spec(spec)
+            sys.modules[name] = module
+            try:
+                spec.loader.exec_module(module)
+            except BaseException:
+                sys.modules.pop(name, None)
+                raise
+        else:
+            importlib.import_module(item)
+    except RegistryError:
+        raise
+    except Exception as exc:
+        raise RegistryError(f"--import {item}: the module failed to import ({type(exc).__name__}: {exc}); "
+                            "check that it is on PYTHONPATH (or give the .py file) and runs") from None
+
+
+def import_plugins(items: Iterable[str]) -> None:
+    """Import user modules (names or ``.py`` files) that register optimizers, here and in worker processes.
+
+    Each item is imported now and appended to :data:`IMPORT_ENV`, so that processes started later (the
+    ``bench`` worker pool) import it too.
+
+    Raises
+    ------
+    RegistryError
+        If a module cannot be imported (the message names it).
+    """
+    items = [os.path.abspath(i) if i.endswith(".py") or os.sep in i else i for i in items]
+    if not items:
+        return
+    _ensure_loaded()
+    for item in items:
+        _import_one(item)
+    known = [i for i in os.environ.get(IMPORT_ENV, "").split(os.pathsep) if i]
+    os.environ[IMPORT_ENV] = os.pathsep.join(known + [i for i in items if i not in known])
 
 
 def get_optimizer(name: str) -> type[Optimizer]:

@@ -88,8 +88,8 @@ def test_vehicle_fields_have_finite_upper_bounds(key, value):
     (["scenario", "random", "--seed", "1", "--separation", "2"], "add --fleet"),
     (["optimize", "-d", "1000000"], "10,000"),
     (["optimize", "-d", "100000000"], "10,000"),
-    (["bench", "--dims", "2,,5", "-a", "de", "-f", "F1"], "empty items"),
-    (["bench", "--dims", "2,20000", "-a", "de", "-f", "F1"], "10,000"),
+    (["bench", "--dims", "2,,5", "-a", "de", "--functions", "F1", "--out", "b"], "empty items"),
+    (["bench", "--dims", "2,20000", "-a", "de", "--functions", "F1", "--out", "b"], "10,000"),
     (["plan", "--deconfliction", "none", "-n", "2"], "fleet scenarios"),
     (["plan", "--deconfliction", "negotiate", "-n", "2"], "fleet scenarios"),
 ])

@@ -44,6 +44,9 @@ def build_parser() -> argparse.ArgumentParser:
         "(AOA, CAOA, PCAOA and their peers).",
     )
     parser.add_argument("--version", action="version", version=f"pcaoa {__version__}")
+    parser.add_argument("--import", dest="imports", action="append", default=[], metavar="MODULE",
+                        help="import a module (or .py file) that registers optimizers before the command; "
+                        "repeatable; bench worker processes import it too")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
     for mod in _modules():
         mod.add_parser(sub)  # type: ignore[attr-defined]
@@ -58,6 +61,10 @@ def main(argv: Sequence[str] | None = None) -> int:
         parser.print_help()
         return 2
     try:
+        if args.imports:
+            from ..registry import import_plugins
+
+            import_plugins(args.imports)
         return int(args.run(args) or 0)
     except PcaoaError as exc:
         print(f"pcaoa: error: {_one_line(str(exc))}", file=sys.stderr)
