@@ -69,10 +69,23 @@ def add_parser(sub: Any) -> None:
     p.set_defaults(run=run)
 
 
+#: smallest clearance (m above the terrain) not warned about on export: below it GPS and barometric altitude
+#: errors (several metres), DEM errors (SRTM: about 5-10 m) and trees or buildings eat the whole margin
+MIN_FLIGHT_CLEARANCE = 10.0
+
+#: how the summary names each altitude reference
+FRAME_WORDS = {"amsl": "m AMSL", "relative": "m above home", "terrain": "m above ground"}
+
+
 def print_warnings(report: dict[str, Any]) -> None:
-    """The mission's warnings (synthetic terrain, legs not clear under --force), one line each on stderr."""
+    """The mission's warnings (synthetic terrain, low clearance, legs not clear under --force), one line each."""
     for w in report.get("warnings", []):
         print(f"pcaoa: warning: {w}", file=sys.stderr)
+    clearance = report.get("clearance")
+    if isinstance(clearance, int | float) and clearance < MIN_FLIGHT_CLEARANCE:
+        print(f"pcaoa: warning: the scenario's clearance is {clearance:g} m, below the {MIN_FLIGHT_CLEARANCE:g} m "
+              "that altitude and DEM errors need in real flight; set \"clearance\" to at least "
+              f"{MIN_FLIGHT_CLEARANCE:g} in the scenario and re-plan before flying it", file=sys.stderr)
     if not report.get("legs_clear", True):
         print("pcaoa: warning: some legs break a limit (terrain + clearance, threats, band, climb or turn; --force)",
               file=sys.stderr)
@@ -81,7 +94,7 @@ def print_warnings(report: dict[str, Any]) -> None:
 def summary(report: dict[str, Any]) -> str:
     return (f"{report['waypoints']} waypoints ({report['inserted']} inserted for clear legs), min leg clearance "
             f"{report['min_leg_clearance']:.3f}, altitude {report['altitude']} (frame {report['frame']}), "
-            f"take-off to z {report['takeoff_z']:.2f}, end {report['end']}, geofence "
+            f"take-off to {_takeoff(report)}, end {report['end']}, geofence "
             f"{report['fence']['circles']} circle(s)")
 
 
@@ -119,6 +132,13 @@ def _targets(args: argparse.Namespace, plan_path: Path, formats: list[str]) -> l
         raise CliError(f"--out {out} is a file; several formats need a folder")
     return [out / (plan_path.stem + FORMATS[f].extension) for f in formats]
 
+def _takeoff(report: dict[str, Any]) -> str:
+    alt = report.get("takeoff_alt")
+    if alt is None:  # a report without the frame's value: the local height
+        return f"z {report['takeoff_z']:.2f}"
+    return f"{alt:.2f} {FRAME_WORDS.get(report['altitude'], 'm')} (local z {report['takeoff_z']:.2f})"
+
+
 def run(args: argparse.Namespace) -> int:
     from ..uav.export import FIRMWARE, FORMATS, VEHICLE_TYPES, build_mission, parse_formats, read_plan, render
 
@@ -139,7 +159,7 @@ def run(args: argparse.Namespace) -> int:
     opts = {"firmware": args.firmware, "vehicle": args.vehicle}
     texts = [(f, render(mission, f, **{k: v for k, v in opts.items() if k in FORMATS[f].options}))
              for f in formats]
-    rep = mission.report
+    rep = dict(mission.report, takeoff_alt=mission.takeoff_alt)
     print_warnings(rep)
     if args.out == "-":
         sys.stdout.write(texts[0][1])

@@ -23,7 +23,7 @@ def _register() -> None:
         "default planner: distinct lattice corridors pulled taut, a B-spline with as many control points as the "
         "corridor needs, lifted to clear the terrain, optionally polished by any optimizer in a trust region "
         "(-p refine=NAME), then proven",
-        "this project, issue 12 (lattice search of SPEC 9.5, spline model of SPEC 9.3)",
+        "pcaoa's own method (SPEC 9.3 spline model, SPEC 9.5 lattice search); see docs/guide/choosing-a-planner.md",
     )
 
 

@@ -55,11 +55,24 @@ def get_preset(name: str) -> Scenario:
     try:
         doc = preset_doc(name)
     except KeyError:
-        raise ScenarioError(
-            f"unknown scenario preset {name!r}; presets are {', '.join(list_presets())} "
-            "(or pass a path to a scenario JSON file)"
-        ) from None
+        from ..fleet.presets import FLEET_PRESETS
+
+        if name in FLEET_PRESETS:
+            raise ScenarioError(f"{name!r} is a fleet preset (several vehicles): plan it with pcaoa plan -s {name} "
+                                "or pcaoa.uav.fleet.plan_fleet") from None
+        raise ScenarioError(f"unknown scenario preset {name!r}; {_all_presets()} (or pass a path to a scenario JSON "
+                            "file; pcaoa scenario list describes them)") from None
     return scenario_from_dict(doc)
+
+
+def _all_presets() -> str:
+    """Every preset name ``pcaoa scenario list`` shows: analytic, real DEM and fleets."""
+    from ..fleet.presets import FLEET_PRESETS
+    from ..presets import REAL_PRESETS
+
+    analytic = [n for n in list_presets() if n not in REAL_PRESETS]
+    return (f"presets are {', '.join(analytic)}; real DEM: {', '.join(REAL_PRESETS)}; fleets: "
+            f"{', '.join(FLEET_PRESETS)}")
 
 
 def read_scenario_file(path: str | Path) -> Any:
