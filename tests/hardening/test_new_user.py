@@ -70,3 +70,30 @@ def test_optimize_says_when_a_tiny_error_is_counted_as_zero(capsys):
     assert main(["optimize", "-a", "cmaes", "-d", "5", "-i", "300"]) == 0
     line = [ln for ln in capsys.readouterr().out.splitlines() if "best f" in ln][0]
     assert "error f - f*: 0 (f - f* = " in line and "counted as 0" in line
+
+
+def test_the_readme_example_reaches_the_optimum_with_the_standard_pso_and_not_with_the_papers():
+    import numpy as np
+
+    import pcaoa
+
+    def sphere(X):
+        return np.sum((X - 3.0) ** 2, axis=1)
+
+    spso = [pcaoa.minimize(sphere, [(-10, 10)] * 5, algorithm="spso", max_evals=10_000, rng=s) for s in range(3)]
+    paper = pcaoa.minimize(sphere, [(-10, 10)] * 5, algorithm="pso", max_evals=10_000, rng=1)
+    assert all(r.fun < 1e-10 and r.nfev <= 10_000 for r in spso)
+    assert paper.fun > 1e-3  # w = 1.2 (the paper's Table 2) does not converge: why the README shows spso
+    np.testing.assert_allclose(spso[0].x, 3.0, atol=1e-4)
+    p = pcaoa.get_optimizer("spso").validate_params({})
+    assert p["w"] == pytest.approx(1 / (2 * np.log(2))) and p["c"] == pytest.approx(0.5 + np.log(2))
+
+
+def test_spso_stays_in_the_box_on_an_asymmetric_one():
+    import numpy as np
+
+    import pcaoa
+
+    res = pcaoa.minimize(lambda X: np.sum((X - 9.5) ** 2, axis=1), [(-1, 10), (0, 3), (5, 100)], algorithm="spso",
+                         max_iter=200, rng=4)
+    np.testing.assert_allclose(res.x, [9.5, 3.0, 9.5], atol=1e-6)
