@@ -97,3 +97,25 @@ def test_spso_stays_in_the_box_on_an_asymmetric_one():
     res = pcaoa.minimize(lambda X: np.sum((X - 9.5) ** 2, axis=1), [(-1, 10), (0, 3), (5, 100)], algorithm="spso",
                          max_iter=200, rng=4)
     np.testing.assert_allclose(res.x, [9.5, 3.0, 9.5], atol=1e-6)
+
+
+def test_the_default_planner_writes_no_empty_convergence_figure_and_prints_its_stages(tmp_path, capsys):
+    pytest.importorskip("matplotlib")
+    out = tmp_path / "o"
+    assert main(["plan", "--out", str(out)]) == 0
+    text = capsys.readouterr().out
+    assert "FEs            0" not in text and "stages         global" in text
+    assert not (out / "convergence.png").exists() and (out / "plan.png").exists()
+
+
+def test_the_scenario_guide_says_threats_need_top_and_its_frame(tmp_path, capsys):
+    text = (DOCS / "scenario-file.md").read_text(encoding="utf-8")
+    assert '"radius", "top"}' in text and "AMSL" in text
+    from pcaoa.uav.presets import preset_doc
+
+    doc = preset_doc("paper")
+    doc["threats"] = [{"x": 50, "y": 50, "radius": 5}]
+    f = tmp_path / "s.json"
+    f.write_text(json.dumps(doc), encoding="utf-8")
+    assert main(["scenario", "show", str(f)]) == 2
+    assert "threats[0].top" in capsys.readouterr().err

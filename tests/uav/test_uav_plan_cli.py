@@ -65,8 +65,8 @@ def test_cli_plan_without_arguments(tmp_path, monkeypatch, capsys):
     monkeypatch.chdir(tmp_path)
     assert main(["plan", "--iterations", "20"]) == 0
     out = tmp_path / "pcaoa-out"
-    names = ["plan.json", "plan.png", "topview.png", "profile.png", "convergence.png"]
-    assert sorted(f.name for f in out.iterdir()) == sorted([*names, "plan.html"])
+    names = ["plan.json", "plan.png", "topview.png", "profile.png"]  # corridor has no cost history to plot
+    assert sorted(f.name for f in out.iterdir()) == sorted([*names, "plan.html", "run.json"])
     assert 1_000_000 < (out / "plan.html").stat().st_size < 10_000_000  # plotly inlined, decimated terrain
     for n in names[1:]:
         assert (out / n).stat().st_size > 5000

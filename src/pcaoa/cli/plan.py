@@ -193,7 +193,13 @@ def _report(args: argparse.Namespace, result: Any, doc: dict[str, Any], scenario
     if reason:
         print(f"  reason         {reason}")
     print(f"  min clearance  {result.min_clearance:.3f}   (required {scenario.clearance:g})")
-    print(f"  FEs            {result.nfev}")
+    stages = result.params.get("stages") if result.nfev == 0 else None
+    if isinstance(stages, dict) and stages:  # a planner: stage times instead of cost evaluations
+        times = ", ".join(f"{k} {v['time_s']:.2f} s" for k, v in stages.items()
+                          if isinstance(v, dict) and isinstance(v.get("time_s"), int | float))
+        print(f"  stages         {times}   (a planner: no cost evaluations, so no convergence figure)")
+    else:
+        print(f"  FEs            {result.nfev}")
     print(f"  time           {result.time_s:.2f} s")
     if result.flight is not None:
         print(f"  flight         {result.flight.summary()}   (cruise speed {_cruise(scenario):g} m/s)")

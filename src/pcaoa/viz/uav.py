@@ -341,15 +341,18 @@ def plot_paths(scenarios: Sequence[Scenario], paths: Sequence[Mapping[str, Array
 
 
 def write_plan_figures(plan: Plan, out_dir: str | Path, *, dpi: int = DPI) -> list[Path]:
-    """``plan.png``, ``topview.png``, ``profile.png``, ``convergence.png`` of one plan."""
+    """``plan.png``, ``topview.png``, ``profile.png`` and, when the plan has a cost history (an optimizer's),
+    ``convergence.png`` of one plan (a planner such as ``corridor`` records stages, not iterations)."""
     out = Path(out_dir)
     sc, label = plan.scenario, plan.algorithm
     title = f"{plan.algorithm} on {sc.name}: length {plan.length:.2f}, {'feasible' if plan.feasible else 'INFEASIBLE'}"
     bad = () if plan.feasible else (label,)
-    return [
+    files = [
         plot_plan_3d(sc, {label: plan.path}, out / "plan.png", title=title, dpi=dpi, infeasible=bad),
         plot_topview(sc, {label: plan.path}, out / "topview.png", title=title, dpi=dpi, infeasible=bad),
         plot_profile(sc, plan.path, out / "profile.png", dpi=dpi, flight=getattr(plan, "flight", None)),
-        plot_plan_convergence({label: plan.history}, out / "convergence.png",
-                              title=f"{plan.algorithm} on {sc.name}: best cost per iteration", dpi=dpi),
     ]
+    if plan.history is not None and len(plan.history.nit) > 0:
+        files.append(plot_plan_convergence({label: plan.history}, out / "convergence.png",
+                                           title=f"{plan.algorithm} on {sc.name}: best cost per iteration", dpi=dpi))
+    return files
