@@ -119,3 +119,22 @@ def test_the_scenario_guide_says_threats_need_top_and_its_frame(tmp_path, capsys
     f.write_text(json.dumps(doc), encoding="utf-8")
     assert main(["scenario", "show", str(f)]) == 2
     assert "threats[0].top" in capsys.readouterr().err
+
+
+def test_bbob_names_say_what_ran():
+    from pcaoa.experiments.bbob_report import _safe, fid_text
+
+    assert fid_text([1, 2, 3, 4, 5, 6]) == "f1–f6" and fid_text([1, 5]) == "f1, f5" and fid_text([7]) == "f7"
+    assert _safe("pcaoa (elitist)") == "pcaoa-elitist" and _safe("pcaoa:elitist") == "pcaoa-elitist"
+    assert _safe("de") == "de"
+
+
+@pytest.mark.slow
+def test_bench_bbob_writes_report_html_and_clean_folder_names(tmp_path):
+    pytest.importorskip("ioh")
+    pytest.importorskip("plotly")
+    out = tmp_path / "bbob"
+    assert main(["bench", "--suite", "bbob", "-a", "pcaoa:elitist,de", "--functions", "F1-F3", "--dims", "2",
+                 "--instances", "1", "--evals-per-dim", "50", "-o", str(out), "-q"]) == 0
+    assert (out / "report.html").exists()
+    assert sorted(p.name for p in (out / "iohprofiler").iterdir()) == ["de", "pcaoa-elitist"]

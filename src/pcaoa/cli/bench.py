@@ -150,6 +150,10 @@ def _run_bbob(args: argparse.Namespace) -> int:
     files, notes = write_bbob_report(rows, labels, out, header=header, plots=not args.no_plots, control=args.control)
     for note in notes:
         print(f"pcaoa bench: {note}", file=sys.stderr)
+    if not args.no_plots:  # the same interactive page as every other results folder
+        from .report import write_report_after
+
+        files += filter(None, [write_report_after(out, args.quiet)])
     if not args.quiet:
         for path in files:
             print(path)

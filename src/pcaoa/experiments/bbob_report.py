@@ -291,7 +291,21 @@ def write_iohprofiler(rows: Iterable[Row], folder: str | Path, names: Mapping[in
 
 
 def _safe(label: str) -> str:
-    return "".join(c if c.isalnum() or c in "-_." else "_" for c in label)
+    """A folder name for a label: runs of other characters become one ``-`` (``pcaoa (elitist)`` ->
+    ``pcaoa-elitist``), none at the ends."""
+    out = "".join(c if c.isalnum() or c in "-_." else "-" for c in label)
+    while "--" in out:
+        out = out.replace("--", "-")
+    return out.strip("-_.") or "algorithm"
+
+
+def fid_text(fids: Sequence[int]) -> str:
+    """``f1–f6`` for a contiguous run of function ids, else ``f1, f3, f5`` (the functions actually run)."""
+    if not fids:
+        return "(no functions)"
+    if len(fids) > 2 and list(fids) == list(range(fids[0], fids[-1] + 1)):
+        return f"f{fids[0]}–f{fids[-1]}"
+    return ", ".join(f"f{i}" for i in fids)
 
 
 def write_bbob_report(
@@ -359,7 +373,9 @@ def write_bbob_report(
         try:
             from ..viz.ecdf import plot_ecdf
 
-            files.append(plot_ecdf(curves, out / "ecdf.png", title="BBOB f1–f24: runtime ECDF over 51 targets"))
+            fids = sorted({bbob_fid(r["function"]) for r in rows})
+            files.append(plot_ecdf(curves, out / "ecdf.png",
+                                   title=f"BBOB {fid_text(fids)}: runtime ECDF over 51 targets"))
             parts += ["![ECDF](ecdf.png)", ""]
         except MissingDependencyError as exc:
             notes.append(f"no ECDF plot: {exc}")
