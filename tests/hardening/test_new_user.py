@@ -138,3 +138,12 @@ def test_bench_bbob_writes_report_html_and_clean_folder_names(tmp_path):
                  "--instances", "1", "--evals-per-dim", "50", "-o", str(out), "-q"]) == 0
     assert (out / "report.html").exists()
     assert sorted(p.name for p in (out / "iohprofiler").iterdir()) == ["de", "pcaoa-elitist"]
+
+
+def test_plots_of_geographic_plans_label_their_axes_in_metres():
+    from pcaoa.uav.scenario import load_scenario
+    from pcaoa.viz.uav import axis_titles
+
+    geo = axis_titles(load_scenario("jacksboro"))
+    assert geo["x"].startswith("x east (m") and geo["y"].startswith("y north (m") and "AMSL" in geo["z"]
+    assert axis_titles(load_scenario("paper"))["x"] == "x"  # analytic: the scenario's own units

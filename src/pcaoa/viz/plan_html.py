@@ -85,6 +85,12 @@ def scenario_of(doc: dict[str, Any], scenario: Scenario | str | None = None) -> 
         raise PlanViewError(f"cannot rebuild the plan's scenario ({exc}); pass it with --scenario NAME|FILE") from None
 
 
+def _titles(scenario: Any) -> dict[str, str]:
+    from .uav import axis_titles  # matplotlib is imported lazily there
+
+    return axis_titles(scenario)
+
+
 def terrain_grid(scenario: Scenario, n_max: int = GRID_MAX) -> tuple[NDArray[np.float64], NDArray[np.float64],
                                                                     NDArray[np.float64]]:
     """``(x, y, Z)``: terrain heights on a grid of at most ``n_max`` points per axis, aspect kept."""
@@ -161,9 +167,9 @@ def figure_3d(scenario: Scenario, paths: dict[str, NDArray[np.float64]], *, grid
     zr = [min(float(b[2, 0]), float(np.nanmin(Z))), max(float(b[2, 1]), float(np.nanmax(Z)))]
     fig.update_layout(title=title or None, margin={"l": 0, "r": 0, "t": 40 if title else 10, "b": 0},
                       legend={"x": 0.01, "y": 0.99, "bgcolor": "rgba(255,255,255,0.7)"},
-                      scene={"xaxis": {"title": "x", "range": b[0].tolist()},
-                             "yaxis": {"title": "y", "range": b[1].tolist()},
-                             "zaxis": {"title": "z", "range": zr}, "aspectmode": "manual",
+                      scene={"xaxis": {"title": _titles(scenario)["x"], "range": b[0].tolist()},
+                             "yaxis": {"title": _titles(scenario)["y"], "range": b[1].tolist()},
+                             "zaxis": {"title": _titles(scenario)["z"], "range": zr}, "aspectmode": "manual",
                              "aspectratio": _aspect(b), "camera": {"eye": {"x": -1.5, "y": -1.6, "z": 1.1}}},
                       uirevision="keep")
     return fig
@@ -208,9 +214,10 @@ def figure_top(scenario: Scenario, paths: dict[str, NDArray[np.float64]], *, gri
                                    "line": {"color": "black", "width": 1}}))
     fig = go.Figure(data)
     fig.update_layout(title=title or None, margin={"l": 50, "r": 10, "t": 40 if title else 10, "b": 40},
-                      xaxis={"title": "x", "range": b[0].tolist(), "constrain": "domain", "showgrid": False,
-                             "zeroline": False},
-                      yaxis={"title": "y", "range": b[1].tolist(), "scaleanchor": "x", "scaleratio": 1,
+                      xaxis={"title": _titles(scenario)["x"], "range": b[0].tolist(), "constrain": "domain",
+                             "showgrid": False, "zeroline": False},
+                      yaxis={"title": _titles(scenario)["y"], "range": b[1].tolist(), "scaleanchor": "x",
+                             "scaleratio": 1,
                              "constrain": "domain", "showgrid": False, "zeroline": False},
                       legend={"orientation": "h", "y": -0.12},
                       images=[terrain_image(x, y, Z, scale, lo, hi)])
@@ -267,9 +274,9 @@ def figure_profile(scenario: Scenario, p: NDArray[np.float64], *, bound: float |
     k = int(np.argmin(h))
     fig.add_trace(go.Scatter(x=[S[k]], y=[float(h[k])], mode="markers", name=f"min sampled {h[k]:.3f}",
                              marker={"color": "#d62728", "size": 9, "symbol": "x"}), 2, 1)
-    fig.update_yaxes(title_text="altitude", row=1, col=1)
+    fig.update_yaxes(title_text=_titles(scenario)["alt"], row=1, col=1)
     fig.update_yaxes(title_text="z − T", row=2, col=1)
-    fig.update_xaxes(title_text="distance along the path", row=2, col=1)
+    fig.update_xaxes(title_text=_titles(scenario)["along"], row=2, col=1)
     fig.update_layout(margin={"l": 60, "r": 10, "t": 10, "b": 40}, legend={"x": 1.01, "y": 1}, hovermode="x unified")
     return fig
 

@@ -20,7 +20,7 @@ if TYPE_CHECKING:
     from ..uav.planner import Plan
     from ..uav.scenario import Scenario
 
-__all__ = ["plot_plan_3d", "plot_topview", "plot_profile", "plot_plan_convergence", "plot_paths",
+__all__ = ["axis_titles", "plot_plan_3d", "plot_topview", "plot_profile", "plot_plan_convergence", "plot_paths",
            "write_plan_figures", "violations", "mark_off_scale", "FIGSIZE", "DPI", "INFEASIBLE_TAG"]
 
 #: default figure size (inches) and resolution: 800 × 600 pixels
@@ -104,11 +104,25 @@ def _draw_3d(ax: Any, scenario: Scenario, paths: dict[str, NDArray[np.float64]],
     ax.set_xlim(*b[0])
     ax.set_ylim(*b[1])
     ax.set_zlim(*b[2])
-    ax.set_xlabel("x")
-    ax.set_ylabel("y")
-    ax.set_zlabel("z")
+    t = axis_titles(scenario)
+    ax.set_xlabel(t["x"])
+    ax.set_ylabel(t["y"])
+    ax.set_zlabel(t["z"])
     ax.view_init(elev=35, azim=-125)
     ax.legend(loc="upper left", fontsize=8)
+
+
+def axis_titles(scenario: Any) -> dict[str, str]:
+    """Axis titles with units: metres east / north / up for a georeferenced (DEM) scenario, plain ``x, y, z``
+    in the scenario's units for an analytic one."""
+    geo = getattr(scenario, "geo", None)
+    if geo is None:
+        return {"x": "x", "y": "y", "z": "z", "along": "distance along the path", "alt": "altitude z"}
+    crs = f", {geo.crs}" if getattr(geo, "crs", None) else ""
+    alt0 = float(getattr(geo, "alt0", 0.0))
+    zt = "z (m; AMSL = z + " + f"{alt0:g})" if alt0 else "altitude (m AMSL)"
+    return {"x": f"x east (m{crs})", "y": f"y north (m{crs})", "z": zt, "along": "distance along the path (m)",
+            "alt": zt}
 
 
 def _draw_top(ax: Any, scenario: Scenario, paths: dict[str, NDArray[np.float64]],
@@ -129,8 +143,9 @@ def _draw_top(ax: Any, scenario: Scenario, paths: dict[str, NDArray[np.float64]]
     ax.set_xlim(*b[0])
     ax.set_ylim(*b[1])
     ax.set_aspect("equal")
-    ax.set_xlabel("x")
-    ax.set_ylabel("y")
+    t = axis_titles(scenario)
+    ax.set_xlabel(t["x"])
+    ax.set_ylabel(t["y"])
     ax.legend(loc="lower right", fontsize=8)
     return cs
 
@@ -202,8 +217,9 @@ def plot_profile(scenario: Scenario, path_xyz: ArrayLike, path: str | Path, *, t
     if alt_max is not None:
         ax.axhline(alt_max, color="tab:red", ls=":", lw=1, label=f"ceiling {alt_max:g}")
     ax.plot(s, p[:, 2], color="tab:blue", lw=2, label="path altitude")
-    ax.set_xlabel("distance along the path")
-    ax.set_ylabel("altitude")
+    t = axis_titles(scenario)
+    ax.set_xlabel(t["along"])
+    ax.set_ylabel(t["alt"])
     ax.set_xlim(0, s[-1] if s[-1] > 0 else 1)
     ax.legend(loc="best", fontsize=8)
     ax.grid(alpha=0.3)
