@@ -122,6 +122,12 @@ ANALYTIC_DOCS = [
 ]
 
 
+def _empty_dir(hgt: Path) -> Path:
+    d = hgt.parent / "no-tiles"
+    d.mkdir(exist_ok=True)
+    return d
+
+
 def dem_cases(hgt: Path) -> list[tuple[str, dict, str]]:
     def threat(**t):
         base = {"lat": 46.5, "lon": 7.5, "radius": 800.0, "top": 3000.0}
@@ -151,7 +157,8 @@ def dem_cases(hgt: Path) -> list[tuple[str, dict, str]]:
          "terrain.crs"),
         ("dem-start-in-threat", threat(lat=46.4, lon=7.35), "inside threats[0]"),
         ("dem-path-dev-zero", dem_doc(hgt, terrain={"kind": "dem", "path": "/dev/zero"}), "not a regular file"),
-        ("dem-path-directory", dem_doc(hgt, terrain={"kind": "dem", "path": str(hgt.parent)}), "is a directory"),
+        ("dem-path-empty-folder", dem_doc(hgt, terrain={"kind": "dem", "path": str(_empty_dir(hgt))}),
+         "holds no"),  # a folder of tiles is one mosaic; an empty one is refused
         ("dem-start-equals-goal", dem_doc(hgt, goal={"lat": 46.4, "lon": 7.35, "alt_agl": 60.0}), "'goal'"),
         ("dem-geo-bbox-and-bounds", dem_doc(hgt, bounds={"x": [0, 1], "y": [0, 1]}), "not both"),
     ]

@@ -32,7 +32,7 @@ def result(scen):
 def test_the_preset_is_real_terrain_with_a_band(scen):
     assert (scen.clearance, scen.agl_max, scen.alt_max) == (30.0, 120.0, None)
     assert scen.terrain.report["min"] > 230 and scen.terrain.report["max"] < 1100  # SRTM heights, metres
-    assert scen.geo is not None and scen.geo.kind == "enu"
+    assert scen.geo is not None and scen.geo.kind == "lonlat"
     lon, lat = scen.geo.to_lonlat(scen.start[0], scen.start[1])
     assert (float(lat), float(lon)) == pytest.approx((36.56, -84.32), abs=1e-9)
     assert scen.start[2] - scen.terrain.height(scen.start[0], scen.start[1]) == pytest.approx(60.0)

@@ -38,7 +38,7 @@ def test_a_geographic_fleet_shares_one_projected_world(hgt: Path) -> None:
     fl = fleet_from_dict(_doc(hgt), hgt.parent)
     a, b = fl.vehicles
     assert np.array_equal(a.scenario.bounds, b.scenario.bounds)
-    assert a.scenario.geo.crs == b.scenario.geo.crs == "EPSG:32632"
+    assert a.scenario.geo == b.scenario.geo and a.scenario.geo.kind == "lonlat"  # the tile's own grid
     assert float(np.linalg.norm(a.start - b.start)) > 20_000  # 0.2 degrees of latitude apart, in metres
 
 

@@ -33,20 +33,22 @@ def test_read_hgt_layout(hgt_bump):
 
 def test_hgt_round_trip_full_resolution(hgt_bump):
     t = DEMTerrain.from_file(hgt_bump)
-    assert t.georef.crs == "EPSG:32632"  # 7-8 E is UTM zone 32
-    assert t.report["reprojected"] and t.report["filled"] == 0
-    assert 60 < t.dx < 70  # the finer of the tile's two spacings at 46.5 N (east-west, about 64 m)
+    assert t.georef.kind == "lonlat"  # the tile's own grid, not a resampled copy (SPEC 9.10)
+    assert not t.report["reprojected"] and t.report["filled"] == 0 and t.heights.shape == (1201, 1201)
+    assert 60 < t.dx < 70 and 90 < t.dy < 95  # 1/1200 degree east-west (about 64 m) and north-south at 46.5 N
+    assert t.source_error_max == 0.0 and t.report["scale_error"] < 0.01
     x, y = _random_local(t, 3000)
     lon, lat = t.georef.to_lonlat(x, y)
     assert np.all((lon > 7) & (lon < 8) & (lat > 46) & (lat < 47))
     err = t.height(x, y) - bump_lonlat(lon, lat)
-    # int16 rounding (0.5 m) + two bilinear stages (about 0.1 m for this hill on 64-93 m cells)
-    assert np.max(np.abs(err)) < 0.75
+    # int16 rounding (0.5 m) + one bilinear stage (about 0.1 m for this hill on 64-93 m cells)
+    assert np.max(np.abs(err)) < 0.65
 
 
 def test_hgt_coarse_resolution_and_shapes(hgt_bump):
     t = DEMTerrain.from_file(hgt_bump, resolution=500.0)
-    assert t.dx == t.dy == 500.0
+    assert t.step == (5, 8)  # every 5th row (92.6 m) and 8th column (64 m): nodes are source samples
+    assert t.dx == pytest.approx(8 * t.report["source_spacing"][0]) and 450 < t.dx < 550 and 450 < t.dy < 500
     x, y = _random_local(t, 500, seed=1)
     lon, lat = t.georef.to_lonlat(x, y)
     # bilinear error bound on 500 m cells: max|h''| d^2 / 8 per axis, a few metres for this hill
@@ -108,7 +110,7 @@ def test_south_west_hemisphere_tile(tmp_path):
     lon, lat = hgt_grid(lat_sw=-34, lon_sw=-71)
     p = write_hgt(tmp_path / "S34W071.hgt", np.round(100.0 + 50.0 * (lon + 71.0) + 20.0 * (lat + 34.0)))
     t = DEMTerrain.from_file(p, resolution=400.0)
-    assert t.georef.crs == "EPSG:32719"
+    assert t.georef.kind == "lonlat" and t.georef.lat0 == pytest.approx(-34.0)
     x, y = _random_local(t, 300, seed=3)
     lo, la = t.georef.to_lonlat(x, y)
     assert np.all((lo > -71) & (lo < -70) & (la > -34) & (la < -33))
@@ -126,7 +128,7 @@ def test_geotiff_geographic_round_trip(tmp_path):
     lo, la = np.meshgrid(lon, lat)
     write_geotiff(tmp_path / "dem4326.tif", bump_lonlat(lo, la), (7.4, 46.6, step, step), "EPSG:4326")
     t = terrain_from_dict({"kind": "dem", "path": "dem4326.tif"}, tmp_path)
-    assert t.report["format"] == "geotiff" and t.georef.crs == "EPSG:32632"
+    assert t.report["format"] == "geotiff" and t.georef.kind == "lonlat"
     x, y = _random_local(t, 2000, seed=4)
     lo2, la2 = t.georef.to_lonlat(x, y)
     assert np.all((lo2 >= lon[0]) & (lo2 <= lon[-1]) & (la2 >= lat[-1]) & (la2 <= lat[0]))

@@ -35,7 +35,7 @@ def test_geo_scenario_from_lat_lon(hgt_bump, scen_mod):
     s = scenario_from_geo_dict(_doc(hgt_bump), hgt_bump.parent)
     assert isinstance(s, scen_mod.Scenario) and isinstance(s.terrain, DEMTerrain)
     g = s.geo
-    assert g.kind == "projected" and g.crs == "EPSG:32632"
+    assert g.kind == "lonlat"  # the tile's own grid (SPEC 9.10)
     lon, lat = g.to_lonlat(s.start[0], s.start[1])
     assert float(lon) == pytest.approx(7.35, abs=1e-9) and float(lat) == pytest.approx(46.4, abs=1e-9)
     assert s.start[2] == pytest.approx(float(s.terrain.height(s.start[0], s.start[1])) + 60.0)

@@ -1,26 +1,53 @@
-"""Digital elevation models as planning terrain (SPEC §9.6).
+"""Digital elevation models as planning terrain (SPEC §9.6, §9.10).
 
 :class:`DEMTerrain` implements the Terrain protocol of ``pcaoa.uav.terrain`` over a
 regular grid of heights in a local metric frame (``x`` east, ``y`` north, metres;
-``(0, 0)`` is the centre of the south-west grid cell). Inputs:
+``(0, 0)`` is the south-west grid node). Inputs (read by :mod:`pcaoa.uav.raster`):
+a **GeoTIFF** (or any single-band raster GDAL reads) through rasterio, an **SRTM
+``.hgt``** tile, or several tiles (a list or a folder) forming one mosaic, optionally
+read only inside a window around the mission.
 
-* **GeoTIFF** (or any single-band raster GDAL reads) through rasterio;
-* **SRTM ``.hgt``** tiles read directly with numpy: big-endian int16, 1201 x 1201
-  (3 arc-second) or 3601 x 3601 (1 arc-second) samples, row 0 along the north edge,
-  voids -32768. The file name (e.g. ``N46E007.hgt``) gives the south-west corner:
-  a 1201 tile's sample centres run from ``lat`` to ``lat + 1`` and from ``lon`` to
-  ``lon + 1`` with spacing 1/1200 degree.
+**The proof is about the raster the user gave.** No DEM is resampled onto another grid:
 
-Geographic rasters (longitude/latitude) are resampled (bilinearly) to the UTM zone
-of the area; projected rasters must be in metres (a CRS in feet is refused). Voids
-and nodata cells are filled (nearest valid cell, or inverse-distance weighting of the
-valid cells around each void) before resampling; ``DEMTerrain.report`` says how many.
+* a projected raster (metres; a CRS in feet is refused) is used in its own grid, the
+  local frame being its CRS shifted to the south-west sample;
+* a geographic raster (longitude/latitude) is used in its own grid too, through the
+  ``lonlat`` frame of :func:`pcaoa.uav.geo.lonlat_georef` (``x``, ``y`` affine in
+  longitude and latitude): the source's bilinear interpolant *is* the bilinear grid in
+  metres. The frame's horizontal scale error (east-west distances off by about
+  ``tan(lat) dlat`` away from the reference latitude, the middle of the area) is
+  reported as ``report["scale_error"]``; heights and hence clearances are exact.
+
+``resolution`` (metres) asks for a coarser working grid: every ``k``-th source sample per
+axis (``k = max(1, round(resolution / spacing))``), so working nodes *are* source samples.
+Then, on each working cell ``C``, the working surface ``W`` and the source interpolant
+``S`` are both bilinear on every source cell inside ``C`` (the restriction of a bilinear
+function to an axis-aligned sub-rectangle is bilinear), so ``S - W`` is of the form
+``a + b x + c y + d x y`` there and its extremes lie at source samples:
+
+``e_C = max |S(q) - W(q)|`` over the source samples ``q`` of ``C`` (its borders included)
+
+is the exact supremum of ``|S - W|`` on ``C`` (the SPEC §9.10 bound with both grids
+aligned, so the "distance between the grids" term is zero). The proof uses the bilinear
+envelopes ``W ± ê`` with ``ê`` the bilinear grid whose node value is the largest ``e_C``
+of the (up to four) cells around the node: on ``C``, ``ê`` is a convex combination of
+values ``>= e_C``, so ``W - ê <= S <= W + ê`` everywhere. The clearance is proven above
+the upper envelope and ``agl_max`` below the lower one (:meth:`DEMTerrain.envelope`);
+AGL numbers are reported against ``S`` itself. With ``resolution`` unset ``k = 1`` and
+both envelopes are ``S``.
+
+``vertical_error`` (metres, >= 0; e.g. about 16 m for SRTM at 90 %) is the DEM's own
+error: every proof adds it to the clearance and subtracts it from ``agl_max``
+(:class:`pcaoa.uav.validity.Validity`).
+
+Voids and nodata cells are filled (nearest valid cell, or inverse-distance weighting of
+the valid cells around each void); ``DEMTerrain.report`` says how many.
 
 Getting a real DEM: SRTM tiles (public domain, NASA/USGS) and the Copernicus GLO-30
 DEM are distributed by the national space agencies' and the USGS's public data
-portals; download the ``.hgt`` (or GeoTIFF) tile that covers your area and put its
-path into the scenario's ``terrain.path``. ``pip install pcaoa[geo]`` installs the
-readers (rasterio, pyproj).
+portals; download the ``.hgt`` (or GeoTIFF) tiles that cover your area and put their
+paths (or their folder) into the scenario's ``terrain.path``. ``pip install pcaoa[geo]``
+installs the readers (rasterio, pyproj).
 
 References
 ----------
@@ -33,7 +60,6 @@ References
 from __future__ import annotations
 
 import math
-import re
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -41,164 +67,27 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from ..errors import ScenarioError
-from .geo import Georef, require_pyproj, utm_crs_for
+from .geo import Georef, lonlat_georef, lonlat_scale_error, metres_per_degree, require_pyproj
+from .raster import DEMError, Raster, read_hgt, read_mosaic, resolve_paths, tile_info
 
 __all__ = [
     "DEMError",
     "DEMTerrain",
     "read_hgt",
     "fill_voids",
+    "load_dem",
+    "coarse_error",
     "FILL_METHODS",
     "DEFAULT_Z_MARGIN",
 ]
 
 FILL_METHODS = ("nearest", "idw", "none")
-HGT_VOID = -32768
-#: refuse to build grids larger than this many cells (pass a coarser ``resolution``)
-MAX_CELLS = 40_000_000
+#: refuse to read more source samples than this (give a bbox around the mission)
+MAX_CELLS = 30_000_000
 #: default head room above the highest terrain + clearance for the z bound (metres)
 DEFAULT_Z_MARGIN = 150.0
-
-_HGT_NAME = re.compile(r"^([NS])(\d{1,2})([EW])(\d{1,3})", re.IGNORECASE)
-
-
-class DEMError(ScenarioError):
-    """A DEM file cannot be used: unreadable, not a raster, all void, wrong units, ...
-
-    A :class:`~pcaoa.errors.ScenarioError`: the DEM is part of the scenario.
-    """
-
-
-def _require_rasterio() -> Any:
-    try:
-        import rasterio
-    except ImportError:  # pragma: no cover - exercised only without the extra
-        from ..errors import MissingDependencyError
-
-        raise MissingDependencyError("reading GeoTIFF DEMs needs rasterio: pip install pcaoa[geo]") from None
-    return rasterio
-
-
-# --------------------------------------------------------------------------- reading
-
-
-@dataclass
-class _Raster:
-    """Heights with row 0 at the north edge and a north-up axis-aligned grid."""
-
-    heights: NDArray[np.float64]  # (rows, cols), NaN = void
-    x_first: float  # x (lon or easting) of column 0's centre
-    y_first: float  # y (lat or northing) of row 0's centre (the northernmost row)
-    dx: float  # > 0, column spacing
-    dy: float  # > 0, row spacing (rows go south)
-    crs: Any  # pyproj.CRS or None (hgt: WGS 84)
-    fmt: str
-    voids: int = 0
-
-
-def read_hgt(path: str | Path) -> tuple[NDArray[np.float64], float, float, float]:
-    """Read an SRTM ``.hgt`` tile.
-
-    Parameters
-    ----------
-    path
-        A file named like ``N46E007.hgt`` (the south-west corner) holding
-        1201 x 1201 or 3601 x 3601 big-endian int16 heights in metres.
-
-    Returns
-    -------
-    heights : ndarray
-        ``(n, n)`` float heights, row 0 along the north edge, voids as NaN.
-    lon_west, lat_north : float
-        Longitude of column 0 and latitude of row 0 (sample centres), degrees.
-    step : float
-        Sample spacing in degrees (1/1200 or 1/3600).
-
-    Raises
-    ------
-    DEMError
-        If the name does not encode a corner or the size is not a known tile size.
-    """
-    p = Path(path)
-    m = _HGT_NAME.match(p.name)
-    if m is None:
-        raise DEMError(
-            f"{p.name}: an SRTM .hgt file must be named after its south-west corner, e.g. N46E007.hgt"
-        )
-    lat = int(m.group(2)) * (1 if m.group(1).upper() == "N" else -1)
-    lon = int(m.group(4)) * (1 if m.group(3).upper() == "E" else -1)
-    if not (-90 <= lat < 90 and -180 <= lon < 180):
-        raise DEMError(f"{p.name}: corner ({lat}, {lon}) is not a valid latitude/longitude")
-    size = p.stat().st_size
-    for n in (1201, 3601):
-        if size == 2 * n * n:
-            break
-    else:
-        raise DEMError(
-            f"{p.name}: {size} bytes is not an SRTM tile (expected {2 * 1201**2} bytes for 1201x1201 "
-            f"or {2 * 3601**2} for 3601x3601 big-endian int16); is the file complete and unzipped?"
-        )
-    raw = np.fromfile(p, dtype=">i2").reshape(n, n)
-    heights = raw.astype(np.float64)
-    heights[raw == HGT_VOID] = np.nan
-    return heights, float(lon), float(lat + 1), 1.0 / (n - 1)
-
-
-def _read_geotiff(path: Path, crs_override: str | None) -> _Raster:
-    rasterio = _require_rasterio()
-    try:
-        ds = rasterio.open(path)
-    except Exception as exc:  # rasterio raises RasterioIOError for non-rasters
-        raise DEMError(
-            f"{path.name} is not a readable raster (GeoTIFF or SRTM .hgt expected): {exc}"
-        ) from None
-    with ds:
-        if ds.count < 1:
-            raise DEMError(f"{path.name} has no raster band")
-        band = ds.read(1, masked=True)
-        heights = np.ma.filled(band.astype(np.float64), np.nan)
-        t = ds.transform
-        crs = crs_override if crs_override is not None else (ds.crs.to_wkt() if ds.crs is not None else None)
-    if crs is None:
-        raise DEMError(f"{path.name} has no coordinate reference system; give one as terrain.crs, e.g. 'EPSG:4326'")
-    crs = _user_crs(crs)
-    if abs(t.b) > 0 or abs(t.d) > 0:
-        raise DEMError(f"{path.name} has a rotated or sheared grid; warp it to a north-up grid first (gdalwarp)")
-    heights[~np.isfinite(heights)] = np.nan
-    a, e = float(t.a), float(t.e)
-    if a < 0:  # columns running west: flip to east-running
-        heights = heights[:, ::-1]
-        x_first = t.c + (heights.shape[1] - 0.5) * a
-        a = -a
-    else:
-        x_first = t.c + 0.5 * a
-    if e > 0:  # rows running north: flip to north-first
-        heights = heights[::-1, :]
-        y_first = t.f + (heights.shape[0] - 0.5) * e
-        e = -e
-    else:
-        y_first = t.f + 0.5 * e
-    return _Raster(heights, float(x_first), float(y_first), a, -e, crs, "geotiff")
-
-
-def _user_crs(crs: Any) -> Any:
-    """A pyproj CRS from ``terrain.crs`` (or a raster's WKT), or :class:`DEMError` naming the field."""
-    pyproj = require_pyproj()
-    try:
-        return pyproj.CRS.from_user_input(crs)
-    except Exception as exc:  # pyproj raises CRSError (and TypeError for odd input)
-        first = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
-        raise DEMError(f"terrain.crs {crs!r} is not a CRS pyproj understands ({first}); give e.g. 'EPSG:4326'"
-                       ) from None
-
-
-def _horizontal_crs(crs: Any) -> Any:
-    if crs.is_compound:
-        for sub in crs.sub_crs_list:
-            if sub.is_geographic or sub.is_projected:
-                return sub
-    return crs
+#: added to every per-cell bound of |source - working| (rounding of two bilinear evaluations)
+ERROR_TOL = 1e-7
 
 
 # --------------------------------------------------------------------------- voids
@@ -283,54 +172,42 @@ def _bilinear(grid: NDArray[np.float64], u: NDArray, v: NDArray) -> NDArray[np.f
     )
 
 
-def _geographic_to_utm(r: _Raster, resolution: float | None) -> tuple[NDArray, float, Georef]:
-    """Resample a north-up lon/lat grid onto a square grid in its UTM zone.
+def _grid_slope(h: NDArray[np.float64], dx: float, dy: float) -> tuple[float, float]:
+    """Largest x- and y-edge slopes of a grid (see :class:`DEMTerrain`, Notes)."""
+    return float(np.max(np.abs(np.diff(h, axis=1)))) / dx, float(np.max(np.abs(np.diff(h, axis=0)))) / dy
 
-    The target grid is the largest axis-aligned rectangle of the UTM plane inside
-    the source's footprint (so no target cell needs extrapolation).
+
+def coarse_error(source: NDArray[np.float64], step: tuple[int, int]) -> NDArray[np.float64]:
+    """Per working cell, the exact ``max |S - W|`` of a grid coarsened to every ``step``-th sample.
+
+    Parameters
+    ----------
+    source
+        ``(ry, rx)`` source heights (row 0 south), with ``ry - 1`` and ``rx - 1`` multiples of
+        ``step = (sy, sx)``.
+    step
+        Working nodes are ``source[::sy, ::sx]``.
+
+    Returns
+    -------
+    ndarray
+        ``(ny - 1, nx - 1)``: over each working cell, the largest ``|S(q) - W(q)|`` over the
+        source samples ``q`` of the cell, borders included, which is the supremum of
+        ``|S - W|`` on the cell (module docstring).
     """
-    pyproj = require_pyproj()
-    rows, cols = r.heights.shape
-    lon_w, lat_n = r.x_first, r.y_first
-    lon_e, lat_s = lon_w + (cols - 1) * r.dx, lat_n - (rows - 1) * r.dy
-    lon_c, lat_c = 0.5 * (lon_w + lon_e), 0.5 * (lat_s + lat_n)
-    crs = utm_crs_for(float(np.clip(lon_c, -180, 180)), float(np.clip(lat_c, -80, 84)))
-    fwd = pyproj.Transformer.from_crs(r.crs if r.crs is not None else "EPSG:4326", crs, always_xy=True)
-    inv = pyproj.Transformer.from_crs(crs, r.crs if r.crs is not None else "EPSG:4326", always_xy=True)
-    t = np.linspace(0.0, 1.0, 257)
-    ew, _ = fwd.transform(np.full_like(t, lon_w), lat_s + t * (lat_n - lat_s))
-    ee, _ = fwd.transform(np.full_like(t, lon_e), lat_s + t * (lat_n - lat_s))
-    _, ns = fwd.transform(lon_w + t * (lon_e - lon_w), np.full_like(t, lat_s))
-    _, nn = fwd.transform(lon_w + t * (lon_e - lon_w), np.full_like(t, lat_n))
-    e0, e1 = float(np.max(ew)), float(np.min(ee))  # inner rectangle of the footprint
-    n0, n1 = float(np.max(ns)), float(np.min(nn))
-    if resolution is None:
-        ec, nc = fwd.transform([lon_c, lon_c + r.dx, lon_c], [lat_c, lat_c, lat_c + r.dy])
-        sx = math.hypot(ec[1] - ec[0], nc[1] - nc[0])
-        sy = math.hypot(ec[2] - ec[0], nc[2] - nc[0])
-        resolution = min(sx, sy)
-    nx = int(math.floor((e1 - e0) / resolution + 1e-9)) + 1
-    ny = int(math.floor((n1 - n0) / resolution + 1e-9)) + 1
-    if nx < 2 or ny < 2:
-        raise DEMError("the DEM covers less than two cells once reprojected; use a larger tile or a finer resolution")
-    if nx * ny > MAX_CELLS:
-        raise DEMError(
-            f"the reprojected DEM would have {nx}x{ny} cells; set terrain.resolution (metres), e.g. "
-            f"{math.ceil(resolution * math.sqrt(nx * ny / MAX_CELLS))}"
-        )
-    east = e0 + resolution * np.arange(nx)
-    north = n0 + resolution * np.arange(ny)
-    ee2, nn2 = np.meshgrid(east, north)
-    lon, lat = inv.transform(ee2, nn2)
-    u = (np.asarray(lon) - lon_w) / r.dx
-    v = (lat_n - np.asarray(lat)) / r.dy
-    grid = _bilinear(r.heights, u, v)  # rows of the result go north (row 0 = south)
-    lon0, lat0 = inv.transform(e0, n0)
-    geo = Georef(kind="projected", crs=crs, x0=float(e0), y0=float(n0), lat0=float(lat0), lon0=float(lon0))
-    return grid, float(resolution), geo
-
-
-# --------------------------------------------------------------------------- terrain
+    sy, sx = step
+    w = source[::sy, ::sx]
+    ny, nx = w.shape
+    ic = np.arange(source.shape[1])
+    i = np.minimum(ic // sx, nx - 2)
+    fx = (ic - i * sx) / sx
+    wx = (1.0 - fx) * w[:, i] + fx * w[:, i + 1]  # W along the working rows, at every source column
+    jr = np.arange(source.shape[0])
+    j = np.minimum(jr // sy, ny - 2)
+    fy = ((jr - j * sy) / sy)[:, None]
+    d = np.abs(source - ((1.0 - fy) * wx[j] + fy * wx[j + 1]))  # |S - W| at every source sample
+    rows = np.maximum(d[:, :-1].reshape(d.shape[0], nx - 1, sx).max(axis=2), d[:, sx::sx])
+    return np.maximum(rows[:-1].reshape(ny - 1, sy, nx - 1).max(axis=1), rows[sy::sy])
 
 
 @dataclass(eq=False)
@@ -350,6 +227,13 @@ class DEMTerrain:
         The scenario-file ``terrain`` object (returned by :meth:`to_dict`).
     report
         What loading did: source, CRS, shape, spacing, voids filled, ...
+    vertical_error
+        The DEM's own vertical error (metres, >= 0): added to the clearance and taken from
+        ``agl_max`` by every proof.
+    source, step
+        The source grid this one was coarsened from (``heights == source[::sy, ::sx]``,
+        ``step = (sy, sx)``), or None: then the proof envelopes of :meth:`envelope` are
+        ``heights ± ê`` (module docstring), else ``heights`` itself.
 
     Notes
     -----
@@ -363,7 +247,8 @@ class DEMTerrain:
     ``|grad T| <= sqrt(sx^2 + sy^2) <= sqrt(2) * max(sx, sy)``, a valid Lipschitz
     constant for horizontal distance over the whole plane (clamping outside the grid
     is 1-Lipschitz). ``report["diagonal_slope"]`` gives the steepest diagonal
-    difference, which never exceeds the bound (a check, not part of it).
+    difference, which never exceeds the bound (a check, not part of it). The
+    envelopes' constant is the largest of the three grids' (``envelope_slope_bound``).
     """
 
     heights: NDArray[np.float64]
@@ -372,6 +257,9 @@ class DEMTerrain:
     georef: Georef | None = None
     spec: dict[str, Any] = field(default_factory=lambda: {"kind": "dem"})
     report: dict[str, Any] = field(default_factory=dict)
+    vertical_error: float = 0.0
+    source: NDArray[np.float64] | None = None
+    step: tuple[int, int] = (1, 1)
 
     def __post_init__(self) -> None:
         h = np.ascontiguousarray(self.heights, dtype=np.float64)
@@ -381,18 +269,49 @@ class DEMTerrain:
             raise DEMError("DEM heights contain NaN/inf: fill voids first (fill_voids)")
         if not (self.dx > 0 and self.dy > 0):
             raise DEMError(f"DEM spacing must be positive, got dx={self.dx}, dy={self.dy}")
+        ve = self.vertical_error
+        if isinstance(ve, bool) or not isinstance(ve, int | float) or not (math.isfinite(ve) and ve >= 0):
+            raise DEMError(f"terrain.vertical_error must be a number of metres >= 0 (e.g. 16 for SRTM at 90 %), "
+                           f"got {ve!r}")
+        self.vertical_error = float(ve)
         self.heights = h
         h.setflags(write=False)
-        sx = float(np.max(np.abs(np.diff(h, axis=1)))) / self.dx
-        sy = float(np.max(np.abs(np.diff(h, axis=0)))) / self.dy
+        sx, sy = _grid_slope(h, self.dx, self.dy)
         diag = math.hypot(self.dx, self.dy)
         sd = max(float(np.max(np.abs(h[1:, 1:] - h[:-1, :-1]))), float(np.max(np.abs(h[1:, :-1] - h[:-1, 1:])))) / diag
         self._slope = math.hypot(sx, sy)
+        self._set_envelope()
         self.report.update({
             "shape": [int(h.shape[0]), int(h.shape[1])], "spacing": [float(self.dx), float(self.dy)],
             "extent": [float(self.x_max), float(self.y_max)], "min": float(h.min()), "max": float(h.max()),
             "slope_x": sx, "slope_y": sy, "diagonal_slope": sd, "slope_bound": self._slope,
+            "source_error_max": self.source_error_max, "vertical_error": self.vertical_error,
         })
+
+    def _set_envelope(self) -> None:
+        h = self.heights
+        self.upper_heights = self.lower_heights = h
+        self.source_error_max = 0.0
+        self.envelope_slope_bound = self._slope
+        if self.source is None or tuple(self.step) == (1, 1):
+            self.source = None
+            return
+        sy, sx = (int(v) for v in self.step)
+        src = np.ascontiguousarray(self.source, dtype=np.float64)
+        if src.shape != ((h.shape[0] - 1) * sy + 1, (h.shape[1] - 1) * sx + 1) or not np.array_equal(
+                src[::sy, ::sx], h):
+            raise DEMError(f"the source grid {src.shape} is not the one these {h.shape} heights were taken from "
+                           f"every {self.step} samples")
+        src.setflags(write=False)
+        self.source, self.step = src, (sy, sx)
+        e = coarse_error(src, (sy, sx)) + ERROR_TOL
+        pad = np.pad(e, 1)
+        node = np.maximum.reduce([pad[:-1, :-1], pad[1:, :-1], pad[:-1, 1:], pad[1:, 1:]])  # cells around a node
+        self.upper_heights, self.lower_heights = h + node, h - node
+        self.source_error_max = float(e.max())
+        self.report["source_error_mean"] = float(e.mean())
+        self.envelope_slope_bound = max(self._slope, *(math.hypot(*_grid_slope(g, self.dx, self.dy))
+                                                       for g in (self.upper_heights, self.lower_heights)))
 
     # Terrain protocol -----------------------------------------------------------
     def height(self, x: ArrayLike, y: ArrayLike) -> NDArray[np.float64]:
@@ -408,6 +327,30 @@ class DEMTerrain:
     def to_dict(self) -> dict[str, Any]:
         """The scenario-file ``terrain`` object that rebuilds this terrain."""
         return dict(self.spec)
+
+    # the source and the proof envelopes --------------------------------------------
+    def source_height(self, x: ArrayLike, y: ArrayLike) -> NDArray[np.float64]:
+        """The source raster's bilinear interpolant at local points (the working grid's when not coarsened)."""
+        if self.source is None:
+            return self.height(x, y)
+        xa, ya = np.broadcast_arrays(np.asarray(x, dtype=float), np.asarray(y, dtype=float))
+        sy, sx = self.step
+        return _bilinear(self.source, xa * (sx / self.dx), ya * (sy / self.dy))
+
+    def envelope(self, x: ArrayLike, y: ArrayLike) -> tuple[NDArray[np.float64], NDArray[np.float64],
+                                                            NDArray[np.float64]]:
+        """``(lower, upper, source)`` heights at local points: ``lower <= source <= upper`` everywhere.
+
+        The proof checks the clearance above ``upper`` and ``agl_max`` below ``lower``; both are
+        bilinear grids (``heights ± ê``, module docstring) whose Lipschitz constant is at most
+        :attr:`envelope_slope_bound`.
+        """
+        if self.source is None:
+            h = self.height(x, y)
+            return h, h, h
+        xa, ya = np.broadcast_arrays(np.asarray(x, dtype=float), np.asarray(y, dtype=float))
+        u, v = xa / self.dx, ya / self.dy
+        return (_bilinear(self.lower_heights, u, v), _bilinear(self.upper_heights, u, v), self.source_height(xa, ya))
 
     # helpers ----------------------------------------------------------------------
     @property
@@ -436,93 +379,120 @@ class DEMTerrain:
         return float(block.min()), float(block.max())
 
     @classmethod
-    def from_file(
-        cls,
-        path: str | Path,
-        *,
-        fill: str = "nearest",
-        crs: str | None = None,
-        resolution: float | None = None,
-        spec_path: str | None = None,
-    ) -> DEMTerrain:
-        """Load a GeoTIFF or SRTM ``.hgt`` DEM.
+    def from_file(cls, path: str | Path | list[str | Path], *, fill: str = "nearest", crs: str | None = None,
+                  resolution: float | None = None, spec_path: Any = None,
+                  window: tuple[float, float, float, float] | None = None, vertical_error: float = 0.0,
+                  base_dir: str | Path | None = None) -> DEMTerrain:
+        """Load a GeoTIFF or SRTM ``.hgt`` DEM, a list of tiles or a folder of them (:func:`load_dem`)."""
+        return load_dem(path, fill=fill, crs=crs, resolution=resolution, spec_path=spec_path, window=window,
+                        vertical_error=vertical_error, base_dir=base_dir)
 
-        Parameters
-        ----------
-        path
-            The DEM file.
-        fill
-            Void filling: ``"nearest"`` (default), ``"idw"`` or ``"none"`` (see :func:`fill_voids`).
-        crs
-            CRS of a raster that has none (or to override a wrong one), e.g. ``"EPSG:4326"``.
-        resolution
-            Grid spacing in metres after reprojecting a geographic raster (default:
-            the finer of the raster's two spacings at its centre).
-        spec_path
-            The path to record in :meth:`to_dict` (default: the absolute path).
 
-        Raises
-        ------
-        DEMError
-            Unreadable/non-raster file, all-void tile, a CRS whose units are not
-            metres or degrees, a grid too large.
-        """
-        p = Path(path)
-        if not p.exists():
-            raise DEMError(f"DEM file {p} does not exist (terrain.path is relative to the scenario file)")
-        if p.is_dir():
-            raise DEMError(f"DEM path {p} is a directory; terrain.path must name a GeoTIFF or SRTM .hgt file")
-        if not p.is_file():
-            raise DEMError(f"DEM path {p} is not a regular file (a device or pipe?); terrain.path must name a "
-                           "GeoTIFF or SRTM .hgt file")
-        if resolution is not None and (isinstance(resolution, bool) or not isinstance(resolution, int | float)
-                                       or not math.isfinite(resolution) or resolution <= 0):
-            raise DEMError(f"terrain.resolution must be a positive number of metres, got {resolution!r}")
-        if p.suffix.lower() == ".hgt":
-            pyproj = require_pyproj()
-            h, lon_w, lat_n, step = read_hgt(p)
-            raster = _Raster(h, lon_w, lat_n, step, step, pyproj.CRS.from_epsg(4326), "hgt")
-            if crs is not None:
-                raster.crs = _user_crs(crs)
-        else:
-            raster = _read_geotiff(p, crs)
-        hcrs = _horizontal_crs(raster.crs)
-        raster.voids = int(np.sum(~np.isfinite(raster.heights)))
-        raster.heights, filled = fill_voids(raster.heights, fill)
-        report: dict[str, Any] = {
-            "path": str(p), "format": raster.fmt, "source_crs": hcrs.to_string(),
-            "voids": raster.voids, "filled": filled, "fill": fill,
-        }
-        if hcrs.is_geographic:
-            grid, res, geo = _geographic_to_utm(raster, resolution)
-            dx = dy = res
-            report["reprojected"] = True
-        elif hcrs.is_projected:
-            unit = hcrs.axis_info[0].unit_name if hcrs.axis_info else "unknown"
-            factor = hcrs.axis_info[0].unit_conversion_factor if hcrs.axis_info else float("nan")
-            if not math.isclose(factor, 1.0, rel_tol=1e-9):
-                raise DEMError(
-                    f"{p.name} uses {hcrs.name!r} whose horizontal unit is {unit!r}, not metres; "
-                    "reproject it to a metric CRS first (e.g. gdalwarp -t_srs EPSG:326zz for UTM zone zz)"
-                )
-            if resolution is not None:
-                raise DEMError("terrain.resolution applies to geographic rasters only; resample projected ones first")
-            grid = raster.heights[::-1, :]  # row 0 = south
-            dx, dy = raster.dx, raster.dy
-            y_south = raster.y_first - (raster.heights.shape[0] - 1) * raster.dy
-            lon0, lat0 = require_pyproj().Transformer.from_crs(hcrs, "EPSG:4326", always_xy=True).transform(
-                raster.x_first, y_south)
-            epsg = hcrs.to_epsg()
-            geo = Georef(kind="projected", crs=f"EPSG:{epsg}" if epsg else hcrs.to_wkt(), x0=raster.x_first,
-                         y0=float(y_south), lat0=float(lat0), lon0=float(lon0))
-            report["reprojected"] = False
-        else:
-            raise DEMError(f"{p.name}: CRS {hcrs.name!r} is neither geographic nor projected; use a standard CRS")
-        report["crs"] = geo.crs
-        spec: dict[str, Any] = {"kind": "dem", "path": spec_path if spec_path is not None else str(p.resolve()),
-                                "fill": fill}
-        if crs is not None:
-            spec["crs"] = crs
-        if resolution is not None:
-            spec["resolution"] = float(resolution)
-        return cls(np.array(grid), float(dx), float(dy), georef=geo, spec=spec, report=report)
+# --------------------------------------------------------------------------- loading
+
+
+def _check_resolution(resolution: Any) -> None:
+    if resolution is not None and (isinstance(resolution, bool) or not isinstance(resolution, int | float)
+                                   or not math.isfinite(resolution) or resolution <= 0):
+        raise DEMError(f"terrain.resolution must be a positive number of metres, got {resolution!r}")
+
+
+def _frame(r: Raster, name: str) -> tuple[Georef, float, float, dict[str, Any]]:
+    """The local frame of a raster in its own grid: georef, spacing in metres and what to report."""
+    hcrs = r.crs
+    y_south = r.y_first - (r.heights.shape[0] - 1) * r.dy
+    if hcrs.is_geographic:
+        lat_ref = 0.5 * (y_south + r.y_first)
+        geo = lonlat_georef(r.x_first, y_south, lat_ref)
+        return geo, r.dx * geo.kx, r.dy * geo.ky, {
+            "reprojected": False, "crs": "lonlat (the source grid's own frame)",
+            "scale_error": lonlat_scale_error(lat_ref, y_south, r.y_first)}
+    if not hcrs.is_projected:
+        raise DEMError(f"{name}: CRS {hcrs.name!r} is neither geographic nor projected; use a standard CRS")
+    unit = hcrs.axis_info[0].unit_name if hcrs.axis_info else "unknown"
+    factor = hcrs.axis_info[0].unit_conversion_factor if hcrs.axis_info else float("nan")
+    if not math.isclose(factor, 1.0, rel_tol=1e-9):
+        raise DEMError(f"{name} uses {hcrs.name!r} whose horizontal unit is {unit!r}, not metres; "
+                       "reproject it to a metric CRS first (e.g. gdalwarp -t_srs EPSG:326zz for UTM zone zz)")
+    lon0, lat0 = require_pyproj().Transformer.from_crs(hcrs, "EPSG:4326", always_xy=True).transform(
+        r.x_first, y_south)
+    epsg = hcrs.to_epsg()
+    geo = Georef(kind="projected", crs=f"EPSG:{epsg}" if epsg else hcrs.to_wkt(), x0=r.x_first, y0=float(y_south),
+                 lat0=float(lat0), lon0=float(lon0))
+    return geo, r.dx, r.dy, {"reprojected": False, "crs": geo.crs, "scale_error": 0.0}
+
+
+def load_dem(path: str | Path | list[str | Path], *, fill: str = "nearest", crs: str | None = None,
+             resolution: float | None = None, spec_path: Any = None,
+             window: tuple[float, float, float, float] | None = None, vertical_error: float = 0.0,
+             base_dir: str | Path | None = None) -> DEMTerrain:
+    """Load a DEM (one file, a list of tiles or a folder) as a :class:`DEMTerrain` in its own grid.
+
+    Parameters
+    ----------
+    path
+        A GeoTIFF / ``.hgt`` file, a list of them, or a folder (:func:`pcaoa.uav.raster.resolve_paths`).
+    fill
+        Void filling: ``"nearest"`` (default), ``"idw"`` or ``"none"`` (see :func:`fill_voids`).
+    crs
+        CRS of rasters that have none (or to override a wrong one), e.g. ``"EPSG:4326"``.
+    resolution
+        Working spacing in metres: every ``k``-th sample is kept, ``k = max(1, round(resolution
+        / spacing))`` per axis, and the proof adds the exact per-cell bound of the difference
+        (module docstring). Default: the source grid itself.
+    spec_path
+        What to record as ``path`` in :meth:`DEMTerrain.to_dict` (default: the absolute path(s)).
+    window
+        ``(west, south, east, north)`` in degrees: read only the samples around it.
+    vertical_error
+        The DEM's vertical error in metres (>= 0).
+    base_dir
+        Folder that relative paths are taken from.
+
+    Raises
+    ------
+    DEMError
+        Missing/unreadable files, an empty folder, tiles in different CRSs or spacings, an
+        uncovered window, an all-void area, a CRS whose units are not metres or degrees, a
+        negative ``vertical_error``, an area too large to read.
+    """
+    _check_resolution(resolution)
+    paths = resolve_paths(path, base_dir)
+    pad = 1
+    if resolution is not None and window is not None:  # room for the coarse grid's last cell inside the data
+        info = tile_info(paths[0], crs)
+        k = metres_per_degree(0.5 * (window[1] + window[3])) if info.crs.is_geographic else (1.0, 1.0)
+        pad = 1 + max(1, round(resolution / min(info.dx * k[0], info.dy * k[1])))
+    raster = read_mosaic(paths, crs=crs, window=window, max_cells=MAX_CELLS, pad=pad)
+    raster.voids = int(np.sum(~np.isfinite(raster.heights)))
+    heights, filled = fill_voids(raster.heights, fill)
+    name = paths[0].name if len(paths) == 1 else f"{len(paths)} tiles"
+    geo, dx, dy, frame = _frame(raster, name)
+    src = heights[::-1, :]  # row 0 = south
+    step = (1, 1) if resolution is None else (max(1, round(resolution / dy)), max(1, round(resolution / dx)))
+    ny, nx = (src.shape[0] - 1) // step[0] + 1, (src.shape[1] - 1) // step[1] + 1
+    if nx < 2 or ny < 2:
+        raise DEMError(f"{name}: terrain.resolution {resolution} m leaves less than two grid nodes per axis; "
+                       "use a finer resolution or a larger area")
+    src = src[:(ny - 1) * step[0] + 1, :(nx - 1) * step[1] + 1]
+    report: dict[str, Any] = {
+        "path": str(paths[0]) if len(paths) == 1 else [str(p) for p in paths], "format": raster.fmt,
+        "tiles": raster.tiles, "source_crs": raster.crs.to_string(), "voids": raster.voids, "filled": filled,
+        "fill": fill, "source_shape": [int(v) for v in src.shape], "source_spacing": [float(dx), float(dy)],
+        "step": [int(step[1]), int(step[0])], **frame}
+    if window is not None:
+        report["window"] = [float(v) for v in window]
+        if raster.crs.is_geographic and raster.extent is not None:
+            report["dem_extent"] = [float(v) for v in raster.extent]  # west, south, east, north of all tiles
+    if spec_path is None:
+        spec_path = str(paths[0].resolve()) if not isinstance(path, list | tuple) else [str(p.resolve()) for p in
+                                                                                         paths]
+    spec: dict[str, Any] = {"kind": "dem", "path": spec_path, "fill": fill}
+    for key, val in (("crs", crs), ("resolution", resolution), ("window", window)):
+        if val is not None:
+            spec[key] = float(val) if key == "resolution" else (list(val) if key == "window" else val)
+    if vertical_error:
+        spec["vertical_error"] = vertical_error
+    return DEMTerrain(np.array(src[::step[0], ::step[1]]), float(dx * step[1]), float(dy * step[0]), georef=geo,
+                      spec=spec, report=report, vertical_error=vertical_error, source=src if step != (1, 1) else None,
+                      step=step)

@@ -6,6 +6,16 @@ north, ``z`` up, all in metres. A :class:`Georef` ties that frame to the Earth:
 * ``kind="projected"`` (DEM scenarios): the local frame is a shifted projected CRS,
   usually the UTM zone of the area, ``x = easting - x0``, ``y = northing - y0``;
   the transform to longitude/latitude goes through pyproj (``pip install pcaoa[geo]``).
+* ``kind="lonlat"`` (DEMs in longitude/latitude): the local frame is the source grid's own
+  frame, affine in longitude and latitude, ``x = (lon - lon0) kx``, ``y = (lat - lat0) ky``
+  with ``kx``, ``ky`` the ellipsoid's metres per degree along the parallel and the meridian
+  at a reference latitude (:func:`lonlat_georef`). A bilinear interpolant of a lon/lat grid
+  is then exactly a bilinear grid in metres: the planner and the proof work on the raster
+  the user gave, not on a resampled copy (SPEC §9.10). The price is a horizontal scale error
+  away from the reference latitude, ``|cos(lat) N(lat) / (cos(lat_ref) N(lat_ref)) - 1|``
+  east-west (about ``|tan(lat_ref)| |lat - lat_ref|`` in radians: 0.6 % at 0.5 degree from
+  it at 36 degrees north) and a few 1e-4 north-south; heights, hence clearances and AGL,
+  are unaffected (:func:`lonlat_scale_error`).
 * ``kind="enu"`` (analytic scenarios given an anchor ``--origin LAT,LON,ALT``): the
   local frame is the east-north tangent plane of the WGS 84 ellipsoid at the anchor,
   converted exactly through Earth-centred coordinates (pure numpy, no extra needed).
@@ -39,6 +49,9 @@ __all__ = [
     "parse_origin",
     "utm_crs_for",
     "require_pyproj",
+    "lonlat_georef",
+    "lonlat_scale_error",
+    "metres_per_degree",
 ]
 
 # WGS 84 ellipsoid [1]
@@ -131,6 +144,38 @@ def _enu_rotation(lat0: float, lon0: float) -> NDArray[np.float64]:
     return np.array([[-sl, cl, 0.0], [-sp * cl, -sp * sl, cp], [cp * cl, cp * sl, sp]])
 
 
+def metres_per_degree(lat: float) -> tuple[float, float]:
+    """Metres per degree of longitude (along the parallel) and of latitude (along the meridian) at ``lat``.
+
+    ``N cos(lat) pi/180`` and ``M pi/180`` with ``N = a / w``, ``M = a (1 - e^2) / w^3``,
+    ``w = sqrt(1 - e^2 sin^2 lat)`` (the prime-vertical and meridian radii of WGS 84 [1]_).
+
+    Examples
+    --------
+    >>> [round(v) for v in metres_per_degree(0.0)]
+    [111319, 110574]
+    """
+    phi = math.radians(lat)
+    w = math.sqrt(1.0 - _E2 * math.sin(phi) ** 2)
+    return _A / w * math.cos(phi) * math.pi / 180.0, _A * (1.0 - _E2) / w**3 * math.pi / 180.0
+
+
+def lonlat_scale_error(lat_ref: float, lat_lo: float, lat_hi: float) -> float:
+    """Largest relative error of horizontal distances of a ``lonlat`` frame over latitudes ``[lat_lo, lat_hi]``.
+
+    The frame's metres per degree are those of ``lat_ref``; the true ones vary with the
+    latitude (:func:`metres_per_degree`); both are monotonic in ``lat`` between the poles
+    and the equator, so the extremes are at the two ends (and at 0 when the range crosses it).
+    """
+    kx, ky = metres_per_degree(lat_ref)
+    lats = [lat_lo, lat_hi] + ([0.0] if lat_lo < 0.0 < lat_hi else [])
+    err = 0.0
+    for la in lats:
+        tx, ty = metres_per_degree(la)
+        err = max(err, abs(tx / kx - 1.0), abs(ty / ky - 1.0))
+    return err
+
+
 @dataclass(frozen=True)
 class Georef:
     """Ties a scenario's local metric frame to longitude/latitude and AMSL altitude.
@@ -138,8 +183,9 @@ class Georef:
     Parameters
     ----------
     kind
-        ``"projected"`` (local = projected CRS shifted by ``(x0, y0)``) or ``"enu"``
-        (local = tangent plane at ``(lat0, lon0)``).
+        ``"projected"`` (local = projected CRS shifted by ``(x0, y0)``), ``"enu"``
+        (local = tangent plane at ``(lat0, lon0)``) or ``"lonlat"`` (local = affine in
+        lon/lat: ``x = (lon - lon0) kx``, ``y = (lat - lat0) ky``).
     crs
         The projected CRS (e.g. ``"EPSG:32632"``) for ``kind="projected"``.
     x0, y0
@@ -148,6 +194,8 @@ class Georef:
         Geographic position of the local origin (informative for ``"projected"``).
     alt0
         AMSL altitude of ``z = 0``: AMSL = ``z + alt0``.
+    kx, ky
+        Metres per degree of longitude and latitude (``kind="lonlat"``).
     """
 
     kind: str
@@ -157,12 +205,16 @@ class Georef:
     lat0: float = 0.0
     lon0: float = 0.0
     alt0: float = 0.0
+    kx: float = 0.0
+    ky: float = 0.0
 
     def __post_init__(self) -> None:
-        if self.kind not in ("projected", "enu"):
-            raise ParameterError(f"georef kind {self.kind!r} unknown: use 'projected' or 'enu'")
+        if self.kind not in ("projected", "enu", "lonlat"):
+            raise ParameterError(f"georef kind {self.kind!r} unknown: use 'projected', 'enu' or 'lonlat'")
         if self.kind == "projected" and not self.crs:
             raise ParameterError("a projected georef needs its crs, e.g. 'EPSG:32632'")
+        if self.kind == "lonlat" and not (self.kx > 0 and self.ky > 0):
+            raise ParameterError("a lonlat georef needs kx, ky > 0 (metres per degree; see lonlat_georef)")
 
     def _transformer(self, inverse: bool) -> Any:
         pyproj = require_pyproj()
@@ -175,6 +227,8 @@ class Georef:
         if self.kind == "projected":
             lon, lat = self._transformer(False).transform(xa + self.x0, ya + self.y0)
             return np.asarray(lon, dtype=float), np.asarray(lat, dtype=float)
+        if self.kind == "lonlat":
+            return self.lon0 + xa / self.kx, self.lat0 + ya / self.ky
         r = _enu_rotation(self.lat0, self.lon0)
         ox, oy, oz = _geodetic_to_ecef(np.float64(self.lat0), np.float64(self.lon0), np.float64(0.0))
         ex = ox + r[0, 0] * xa + r[1, 0] * ya
@@ -193,6 +247,8 @@ class Georef:
         if self.kind == "projected":
             e, n = self._transformer(True).transform(lo, la)
             return np.asarray(e, dtype=float) - self.x0, np.asarray(n, dtype=float) - self.y0
+        if self.kind == "lonlat":
+            return (lo - self.lon0) * self.kx, (la - self.lat0) * self.ky
         r = _enu_rotation(self.lat0, self.lon0)
         ox, oy, oz = _geodetic_to_ecef(np.float64(self.lat0), np.float64(self.lon0), np.float64(0.0))
         px, py, pz = _geodetic_to_ecef(la, lo, np.zeros_like(la))
@@ -214,11 +270,15 @@ class Georef:
 
     def to_dict(self) -> dict[str, Any]:
         """A JSON-ready description (``georef_from_dict`` reads it back)."""
-        return {
+        doc: dict[str, Any] = {
             "kind": self.kind, "crs": self.crs, "x0": float(self.x0), "y0": float(self.y0),
             "lat0": float(self.lat0), "lon0": float(self.lon0), "alt0": float(self.alt0),
             "axes": "x east, y north, z up; metres; AMSL = z + alt0",
         }
+        if self.kind == "lonlat":
+            doc.update(kx=float(self.kx), ky=float(self.ky),
+                       axes="x = (lon - lon0) kx, y = (lat - lat0) ky (metres); z up; AMSL = z + alt0")
+        return doc
 
 
 def georef_from_dict(doc: dict[str, Any]) -> Georef:
@@ -229,6 +289,7 @@ def georef_from_dict(doc: dict[str, Any]) -> Georef:
         return Georef(
             kind=str(doc["kind"]), crs=doc.get("crs"), x0=float(doc.get("x0", 0.0)), y0=float(doc.get("y0", 0.0)),
             lat0=float(doc.get("lat0", 0.0)), lon0=float(doc.get("lon0", 0.0)), alt0=float(doc.get("alt0", 0.0)),
+            kx=float(doc.get("kx", 0.0)), ky=float(doc.get("ky", 0.0)),
         )
     except (TypeError, ValueError) as exc:
         if isinstance(exc, ParameterError):
@@ -251,3 +312,20 @@ def enu_georef(lat: float, lon: float, alt: float) -> Georef:
     """
     la, lo, al = parse_origin((lat, lon, alt))
     return Georef(kind="enu", lat0=la, lon0=lo, alt0=al)
+
+
+def lonlat_georef(lon0: float, lat0: float, lat_ref: float, alt0: float = 0.0) -> Georef:
+    """The ``lonlat`` georef with origin ``(lon0, lat0)`` and the metres per degree of ``lat_ref``.
+
+    Examples
+    --------
+    >>> g = lonlat_georef(7.0, 46.0, 46.5)
+    >>> x, y = g.from_lonlat(7.5, 46.5)
+    >>> lon, lat = g.to_lonlat(x, y)
+    >>> round(float(lon), 9), round(float(lat), 9)
+    (7.5, 46.5)
+    """
+    if not (math.isfinite(lat_ref) and -90.0 < lat_ref < 90.0):
+        raise ParameterError(f"reference latitude {lat_ref} must be in (-90, 90)")
+    kx, ky = metres_per_degree(lat_ref)
+    return Georef(kind="lonlat", lat0=float(lat0), lon0=float(lon0), alt0=float(alt0), kx=kx, ky=ky)

@@ -16,7 +16,10 @@ steepest slope); these bounds are local:
   ``y``), so ``|∇T| <= hypot(max |x-edge diff| / dx, max |y-edge diff| / dy)`` per cell; a
   max-pyramid of those per-cell bounds answers a disc query with four look-ups (the disc's
   bounding square is covered by at most 2 x 2 blocks of the right level). Outside the grid the
-  height is clamped, which cannot steepen it.
+  height is clamped, which cannot steepen it. A coarsened DEM's proof envelopes
+  (``upper_heights``, ``lower_heights``: :meth:`~pcaoa.uav.dem.DEMTerrain.envelope`) are
+  bilinear grids on the same nodes: the per-cell bound is the largest of the three grids', so
+  one bound serves the clearance (upper envelope) and the band's top (lower envelope).
 * Any other terrain: its global ``slope_bound``.
 """
 
@@ -58,14 +61,24 @@ class SlopeBound:
             self._combine = terrain.combine
             self._kind = "analytic"
         elif all(hasattr(terrain, k) for k in ("heights", "dx", "dy")):
-            self._build_pyramid(np.asarray(terrain.heights, dtype=float), float(terrain.dx), float(terrain.dy))
+            grids = [np.asarray(terrain.heights, dtype=float)]
+            for name in ("upper_heights", "lower_heights"):
+                g = getattr(terrain, name, None)
+                if g is not None and g is not terrain.heights:
+                    grids.append(np.asarray(g, dtype=float))
+            self.global_bound = max(self.global_bound, float(getattr(terrain, "envelope_slope_bound", 0.0)))
+            self._build_pyramid(grids, float(terrain.dx), float(terrain.dy))
             self._kind = "grid"
 
     # ------------------------------------------------------------------------------ grids
-    def _build_pyramid(self, h: FloatArray, dx: float, dy: float) -> None:
-        ex = np.abs(np.diff(h, axis=1)) / dx  # (ny, nx-1): x-edges
-        ey = np.abs(np.diff(h, axis=0)) / dy  # (ny-1, nx): y-edges
-        cell = np.hypot(np.maximum(ex[:-1], ex[1:]), np.maximum(ey[:, :-1], ey[:, 1:]))  # (ny-1, nx-1)
+    def _build_pyramid(self, grids: list[FloatArray], dx: float, dy: float) -> None:
+        cell = None
+        for h in grids:
+            ex = np.abs(np.diff(h, axis=1)) / dx  # (ny, nx-1): x-edges
+            ey = np.abs(np.diff(h, axis=0)) / dy  # (ny-1, nx): y-edges
+            c = np.hypot(np.maximum(ex[:-1], ex[1:]), np.maximum(ey[:, :-1], ey[:, 1:]))  # (ny-1, nx-1)
+            cell = c if cell is None else np.maximum(cell, c)
+        assert cell is not None
         levels = [cell]
         while max(levels[-1].shape) > 1:
             a = levels[-1]

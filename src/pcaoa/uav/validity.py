@@ -10,6 +10,12 @@ Everything that decides whether a place or a path is safe goes through :class:`V
 * ``agl`` and ``alt`` when the scenario has an altitude band (SPEC §9.8): ``agl_max - (z - T)``
   and ``alt_max - z``.
 
+Against the source DEM (SPEC §9.10): a terrain with ``envelope(x, y) -> (lower, upper, source)``
+(a coarsened :class:`~pcaoa.uav.dem.DEMTerrain`) has its terrain margin taken above ``upper``
+and its ``agl`` margin below ``lower``, both Lipschitz grids with ``lower <= source <= upper``;
+``z - T`` is reported against ``source``. A terrain's ``vertical_error`` is added to the
+clearance and taken from ``agl_max`` (:attr:`Validity.clearance`, :attr:`Validity.agl_max`).
+
 Proof of a curve
 ----------------
 A curve (a polyline, or the project's spline through a control net) is cut into pieces by
@@ -215,7 +221,10 @@ class Validity:
         self.threat_cap = 10.0 * self.scale if threat_cap is None else float(threat_cap)
         self.slope = slope_bound_of(scenario.terrain)
         agl, alt = getattr(scenario, "agl_max", None), getattr(scenario, "alt_max", None)  # SPEC §9.8 band
-        self.agl_max = None if agl is None else float(agl)
+        self.vertical_error = float(getattr(self.terrain, "vertical_error", 0.0) or 0.0)  # SPEC §9.10
+        self.clearance += self.vertical_error
+        self.agl_max = None if agl is None else float(agl) - self.vertical_error
+        self._envelope = getattr(self.terrain, "envelope", None)
         self.alt_max = None if alt is None else float(alt)
 
     # ------------------------------------------------------------------------------- points
@@ -226,13 +235,18 @@ class Validity:
     def term_margins(self, pts: ArrayLike, *, offset: float = 0.0) -> dict[str, FloatArray]:
         """Margins of points ``(k, 3)``: ``terrain``, ``threat`` (less ``offset``), ``box``; ``above`` = ``z - T``."""
         P = np.asarray(pts, dtype=float).reshape(-1, 3)
-        above = P[:, 2] - self.height(P[:, 0], P[:, 1])
-        out = {"terrain": above - self.clearance - offset, "above": above}
+        if self._envelope is None:
+            low = high = self.height(P[:, 0], P[:, 1])
+            above = P[:, 2] - low
+        else:  # SPEC §9.10: clearance above the upper envelope, agl_max below the lower, AGL of the source
+            low, high, src = self._envelope(P[:, 0], P[:, 1])
+            above = P[:, 2] - src
+        out = {"terrain": P[:, 2] - high - self.clearance - offset, "above": above}
         out["threat"] = (self.threats.margin(P[:, 0], P[:, 1], P[:, 2], self.threat_cap) - offset
                          if len(self.threats) else np.full(P.shape[0], math.inf))
         out["box"] = np.minimum(P - self.lo, self.hi - P).min(axis=1)
         if self.agl_max is not None:  # SPEC §9.8: z - T <= agl_max (the terrain margin with the sign reversed)
-            out["agl"] = self.agl_max - above
+            out["agl"] = self.agl_max - (P[:, 2] - low)
         if self.alt_max is not None:
             out["alt"] = self.alt_max - P[:, 2]
         return out
@@ -257,7 +271,7 @@ class Validity:
         piece between two samples cannot cut a disc's rim).
         """
         x, y = np.broadcast_arrays(np.asarray(x, dtype=float), np.asarray(y, dtype=float))
-        f = self.height(x, y) + self.clearance
+        f = (self.height(x, y) if self._envelope is None else self._envelope(x, y)[1]) + self.clearance
         if len(self.threats):
             f = np.maximum(f, self.threats.raised_floor(x, y, threat_pad).reshape(f.shape))
         return f

@@ -3,7 +3,11 @@
 Read through the same field layer as analytic scenarios (:mod:`.fields`):
 
 * ``terrain``: ``{"kind": "dem", "path": "N46E007.hgt", "fill": "nearest", "crs": null,
-  "resolution": null}``; ``path`` is relative to the scenario file's folder.
+  "resolution": null, "vertical_error": 0, "window": null}``; ``path`` (relative to the
+  scenario file's folder) is one file, a list of tiles or a folder of tiles (one mosaic);
+  ``vertical_error`` (metres) is the DEM's own error, added to the clearance and taken from
+  ``agl_max`` by the proof; ``window`` ``[west, south, east, north]`` (degrees) limits what
+  is read (default: the ``bbox`` when one is given, else everything).
 * ``start``/``goal``: ``{"lat", "lon", "alt_agl"}`` or ``{"lat", "lon", "alt_amsl"}``
   (degrees, metres), or ``[x, y, z]`` in the local frame (metres, as
   ``Scenario.to_dict`` writes them back).
@@ -34,9 +38,10 @@ from .fields import Field, Obj, read_bounds
 __all__ = ["read_world", "dem_terrain", "threat_center", "World", "THREAT_KEYS"]
 
 THREAT_KEYS = ("lat", "lon", "x", "y", "radius", "top")
-_TERRAIN_KEYS = ("kind", "path", "fill", "crs", "resolution")
+_TERRAIN_KEYS = ("kind", "path", "fill", "crs", "resolution", "vertical_error", "window")
+_SAMPLE_KEYS = ("kind", "sample", "resolution", "vertical_error")
 _POINT_KEYS = ("lat", "lon", "alt_agl", "alt_amsl")
-_GEO_KEYS = ("kind", "crs", "x0", "y0", "lat0", "lon0", "alt0", "axes")
+_GEO_KEYS = ("kind", "crs", "x0", "y0", "lat0", "lon0", "alt0", "axes", "kx", "ky")
 
 
 @dataclass(frozen=True)
@@ -50,27 +55,43 @@ class World:
     goal: NDArray[np.float64]
 
 
-def dem_terrain(f: Field, base_dir: Path | str | None) -> DEMTerrain:
+def _spec_path(text: str, base_dir: Path | str | None) -> str:
+    path = Path(text).expanduser()
+    return text if path.is_absolute() else str((Path(base_dir or ".") / path).resolve())
+
+
+def dem_terrain(f: Field, base_dir: Path | str | None,
+                window: tuple[float, float, float, float] | None = None) -> DEMTerrain:
     """The :class:`~pcaoa.uav.dem.DEMTerrain` of a ``terrain`` object with ``"kind": "dem"``.
 
     ``{"kind": "dem", "sample": NAME, "resolution": metres}`` is a DEM shipped as a dependency's
-    sample data (:mod:`pcaoa.uav.sample_dem`, the real presets) instead of a file.
+    sample data (:mod:`pcaoa.uav.sample_dem`, the real presets) instead of a file. ``window``
+    (degrees) is what to read when the object gives none (the scenario's ``bbox``).
     """
     if f.is_object() and "sample" in f.value:
         from ..sample_dem import sample_terrain
 
-        f.obj(("kind", "sample", "resolution"), ("kind", "sample"))
+        o = f.obj(_SAMPLE_KEYS, ("kind", "sample"))
+        o.number("vertical_error", 0.0, low=0.0, unit="metres")
         return sample_terrain(dict(f.value))
     obj = f.obj(_TERRAIN_KEYS, ("kind", "path"))
-    text = obj.string("path", nonempty=True)
+    if isinstance(obj.data.get("path"), list):
+        items = obj["path"].items()
+        if not items:
+            raise obj["path"].fail("is an empty list; name at least one GeoTIFF or SRTM .hgt tile")
+        texts: str | list[str] = [it.string(nonempty=True) for it in items]
+        spec_path: str | list[str] = [_spec_path(t, base_dir) for t in texts]
+    else:
+        texts = obj.string("path", nonempty=True)
+        spec_path = _spec_path(texts, base_dir)
     fill = obj.string("fill", "nearest", choices=FILL_METHODS)
     crs = None if obj.data.get("crs") is None else obj.string("crs", nonempty=True)
     resolution = obj.number("resolution", None, nullable=True, low=0.0, low_open=True, unit="metres")
-    path = Path(text).expanduser()
-    if not path.is_absolute():
-        path = Path(base_dir or ".") / path
-    return DEMTerrain.from_file(path, fill=fill, crs=crs, resolution=resolution,
-                                spec_path=text if Path(text).is_absolute() else str(path.resolve()))
+    ve = obj.number("vertical_error", 0.0, low=0.0, unit="metres")
+    if obj.data.get("window") is not None:
+        window = tuple(float(v) for v in obj["window"].vector(4, "[west, south, east, north] (degrees)"))
+    return DEMTerrain.from_file(texts, fill=fill, crs=crs, resolution=resolution, spec_path=spec_path,
+                                window=window, vertical_error=ve, base_dir=base_dir or ".")
 
 
 def _lonlat(obj: Obj) -> tuple[float, float]:
@@ -98,10 +119,30 @@ def _point(f: Field, terrain: DEMTerrain, geo: Georef) -> NDArray[np.float64]:
     alt = obj.number("alt_agl" if obj.has("alt_agl") else "alt_amsl", unit="metres")
     x, y = (float(v) for v in geo.from_lonlat(lon, lat))
     if not (math.isfinite(x) and math.isfinite(y)) or not terrain.contains(x, y):
+        ext = terrain.report.get("dem_extent")
+        if "window" in terrain.report and ext is not None and ext[0] <= lon <= ext[2] and ext[1] <= lat <= ext[3]:
+            raise f.fail(f"(lat {lat}, lon {lon}) is outside the box: only the area around the bbox / "
+                         f"terrain.window {terrain.report['window']} is read from the DEM; widen it or move the point")
         raise f.fail(f"(lat {lat}, lon {lon}) is outside the DEM, which covers about {_extent(terrain, geo)}; "
                      "move the point or use a DEM that covers it")
     z = float(terrain.height(x, y)) + alt if obj.has("alt_agl") else alt - geo.alt0
     return np.array([x, y, z])
+
+
+def _bbox(top: Obj) -> tuple[float, float, float, float] | None:
+    """The scenario's ``bbox`` (west, south, east, north degrees), or None."""
+    if not top.has("bbox"):
+        return None
+    f = top["bbox"]
+    if f.is_object():
+        o = f.obj(("west", "south", "east", "north"), ("west", "south", "east", "north"))
+        w, s, e, n = (o.number(k) for k in ("west", "south", "east", "north"))
+    else:
+        w, s, e, n = (float(v) for v in f.vector(4, "[west, south, east, north] (degrees)"))
+    if not (-180 <= w < e <= 180 and -90 <= s < n <= 90):
+        raise f.fail(f"[{w:g}, {s:g}, {e:g}, {n:g}] is empty or not degrees: need -180 <= west < east <= 180 "
+                     "and -90 <= south < north <= 90")
+    return w, s, e, n
 
 
 def _box(top: Obj, terrain: DEMTerrain, geo: Georef) -> NDArray[np.float64]:
@@ -113,14 +154,9 @@ def _box(top: Obj, terrain: DEMTerrain, geo: Georef) -> NDArray[np.float64]:
     elif top.has("bbox"):
         where = "bbox"
         f = top["bbox"]
-        if f.is_object():
-            o = f.obj(("west", "south", "east", "north"), ("west", "south", "east", "north"))
-            w, s, e, n = (o.number(k) for k in ("west", "south", "east", "north"))
-        else:
-            w, s, e, n = (float(v) for v in f.vector(4, "[west, south, east, north] (degrees)"))
-        if not (-180 <= w < e <= 180 and -90 <= s < n <= 90):
-            raise f.fail(f"[{w:g}, {s:g}, {e:g}, {n:g}] is empty or not degrees: need -180 <= west < east <= 180 "
-                         "and -90 <= south < north <= 90")
+        bb = _bbox(top)
+        assert bb is not None
+        w, s, e, n = bb
         t = np.linspace(0.0, 1.0, 65)
         lon = np.concatenate([w + t * (e - w), np.full_like(t, e), e - t * (e - w), np.full_like(t, w)])
         lat = np.concatenate([np.full_like(t, s), s + t * (n - s), np.full_like(t, n), n - t * (n - s)])
@@ -142,7 +178,8 @@ def _box(top: Obj, terrain: DEMTerrain, geo: Georef) -> NDArray[np.float64]:
 
 def read_world(top: Obj, clearance: float, base_dir: Path | str | None) -> World:
     """Read the DEM terrain, the box and the endpoints of a DEM scenario document."""
-    terrain = dem_terrain(top["terrain"], base_dir)
+    window = _bbox(top) if not top.has("bounds") else None  # read only the mission's area of a large DEM
+    terrain = dem_terrain(top["terrain"], base_dir, window)
     geo = terrain.georef
     if geo is None:  # pragma: no cover - from_file always georeferences
         raise top["terrain"].fail("the DEM has no georeference")
