@@ -509,6 +509,7 @@ def build_mission(
         "min_leg_margin": worst_margin, **worst, "takeoff_z": float(poly[0, 2]),
         "legs_proven": bool(worst["min_leg_proven"] >= -_TOL), "legs_clear": not bad and not worst["tight_turns"],
         "altitude": altitude, "frame": MAV_FRAME[altitude], "clearance": float(scenario.clearance),
+        "vertical_error": float(getattr(scenario.terrain, "vertical_error", 0.0)),  # SPEC 9.10, in every proof
         "agl_max": _band(scenario)[0], "alt_max": _band(scenario)[1], "end": end, "cruise_speed": speed,
         "terrain": "synthetic" if synthetic else "dem", "georef": geo.to_dict(),
         "warnings": [SYNTHETIC_NOTE] if synthetic else [],
