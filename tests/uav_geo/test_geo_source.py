@@ -149,3 +149,17 @@ def test_bad_vertical_errors_are_typed_and_name_the_field(tmp_path):
             scenario_from_dict({**base, "terrain": {"kind": "dem", "path": path.name, "vertical_error": ve}}, tmp_path)
     with pytest.raises(DEMError, match="vertical_error must be a number of metres >= 0"):
         DEMTerrain(np.zeros((2, 2)), 1.0, 1.0, vertical_error=-3.0)
+
+
+def test_vertical_error_is_required_of_the_start_and_goal_and_of_the_band():
+    pytest.importorskip("matplotlib")
+    doc = _band_doc(vertical_error=16.0)
+    doc["start"] = {**doc["start"], "alt_agl": 40.0}  # above clearance 30, below 30 + 16
+    with pytest.raises(ScenarioError, match="too low"):
+        scenario_from_dict(doc)
+    doc = _band_doc(vertical_error=16.0)
+    doc["start"] = {**doc["start"], "alt_agl": 110.0}  # inside agl_max 120, above 120 - 16
+    with pytest.raises(ScenarioError, match="above the altitude band"):
+        scenario_from_dict(doc)
+    with pytest.raises(ScenarioError, match="vertical_error 46 leaves no altitude band"):
+        scenario_from_dict(_band_doc(vertical_error=46.0))

@@ -202,6 +202,14 @@ class Validity:
     threat_cap
         Cap of the threat margin (default ``10 × scale_of(scenario)``).
 
+    Attributes
+    ----------
+    clearance, agl_max
+        What the proof requires: the clearance plus the terrain's ``vertical_error``, and
+        ``agl_max`` less it (SPEC §9.10); planners aiming at the proven band use these.
+    vertical_error
+        The terrain's vertical error (0 for terrains without one).
+
     Examples
     --------
     >>> from pcaoa.uav import get_preset

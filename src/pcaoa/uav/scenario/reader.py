@@ -109,12 +109,20 @@ def scenario_from_dict(doc: Any, base_dir: Path | str | None = None) -> Scenario
         threats = _threats(top, ("x", "y", "radius", "top"), _local_center)
         top_offset = 0.0
     threats = tuple(Threat(x=t.x, y=t.y, radius=t.radius, top=t.top - top_offset) for t in threats)
+    ve = float(getattr(terrain, "vertical_error", 0.0))  # SPEC 9.10: what the proof will require of the ends
+    agl = doc.get("agl_max")
+    if ve and isinstance(agl, int | float) and not isinstance(agl, bool) and agl - ve <= clearance + ve:
+        raise top["terrain"].fail(f"vertical_error {ve:g} leaves no altitude band: the proof needs clearance + "
+                                  f"vertical_error < agl_max - vertical_error ({clearance + ve:g} >= "
+                                  f"{agl - ve:g}); widen the band or give the DEM's error at a lower "
+                                  "confidence")
     for key, p in (("start", start), ("goal", goal)):
-        check_endpoint(top[key], p, bounds, terrain, clearance, threats)
+        check_endpoint(top[key], p, bounds, terrain, clearance + ve, threats)
     _check_distinct(top, start, goal, bounds)
     agl_max, alt_max, vehicle = band_from_doc(doc, clearance, top_offset)  # SPEC 9.8
     for key, p in (("start", start), ("goal", goal)):
-        why = band_endpoint_error(key, float(p[2]), float(terrain.height(p[0], p[1])), agl_max, alt_max)
+        why = band_endpoint_error(key, float(p[2]), float(terrain.height(p[0], p[1])),
+                                  None if agl_max is None else agl_max - ve, alt_max)
         if why is not None:
             raise Field(None, f"{key}[2]").fail(why)
     for arr in (bounds, start, goal):
