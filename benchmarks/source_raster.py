@@ -107,9 +107,8 @@ def mosaic(km: float, planner: str | None = None) -> None:
         proof = Validity(sc).prove_polyline(poly)
         prove = time.process_time() - c0
         if planner:
-            from pcaoa.uav import plan
-
             from pcaoa.errors import PcaoaError
+            from pcaoa.uav import plan
 
             cpu = []
             try:
