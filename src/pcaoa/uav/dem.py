@@ -172,9 +172,24 @@ def _bilinear(grid: NDArray[np.float64], u: NDArray, v: NDArray) -> NDArray[np.f
     )
 
 
+def _edge_maxima(h: NDArray[np.float64]) -> tuple[float, float, float]:
+    """Largest ``|difference|`` along x-edges, y-edges and both diagonals of a grid (in blocks of rows)."""
+    ny, nx = h.shape
+    rows = max(1, 2_000_000 // nx)  # bounded temporaries on a large mosaic
+    ex = ey = ed = 0.0
+    for j0 in range(0, ny, rows):
+        b = h[j0:min(ny, j0 + rows + 1)]
+        ex = max(ex, float(np.max(np.abs(np.diff(b[:rows], axis=1)))))
+        if b.shape[0] > 1:
+            ey = max(ey, float(np.max(np.abs(np.diff(b, axis=0)))))
+            ed = max(ed, float(np.max(np.abs(b[1:, 1:] - b[:-1, :-1]))), float(np.max(np.abs(b[1:, :-1] - b[:-1, 1:]))))
+    return ex, ey, ed
+
+
 def _grid_slope(h: NDArray[np.float64], dx: float, dy: float) -> tuple[float, float]:
     """Largest x- and y-edge slopes of a grid (see :class:`DEMTerrain`, Notes)."""
-    return float(np.max(np.abs(np.diff(h, axis=1)))) / dx, float(np.max(np.abs(np.diff(h, axis=0)))) / dy
+    ex, ey, _ = _edge_maxima(h)
+    return ex / dx, ey / dy
 
 
 def coarse_error(source: NDArray[np.float64], step: tuple[int, int]) -> NDArray[np.float64]:
@@ -276,9 +291,8 @@ class DEMTerrain:
         self.vertical_error = float(ve)
         self.heights = h
         h.setflags(write=False)
-        sx, sy = _grid_slope(h, self.dx, self.dy)
-        diag = math.hypot(self.dx, self.dy)
-        sd = max(float(np.max(np.abs(h[1:, 1:] - h[:-1, :-1]))), float(np.max(np.abs(h[1:, :-1] - h[:-1, 1:])))) / diag
+        ex, ey, ed = _edge_maxima(h)
+        sx, sy, sd = ex / self.dx, ey / self.dy, ed / math.hypot(self.dx, self.dy)
         self._slope = math.hypot(sx, sy)
         self._set_envelope()
         self.report.update({
@@ -465,9 +479,13 @@ def load_dem(path: str | Path | list[str | Path], *, fill: str = "nearest", crs:
         pad = 1 + max(1, round(resolution / min(info.dx * k[0], info.dy * k[1])))
     raster = read_mosaic(paths, crs=crs, window=window, max_cells=MAX_CELLS, pad=pad)
     raster.voids = int(np.sum(~np.isfinite(raster.heights)))
-    heights, filled = fill_voids(raster.heights, fill)
+    if fill not in FILL_METHODS or raster.voids:
+        heights, filled = fill_voids(raster.heights, fill)
+    else:  # nothing to fill: no copy (a large mosaic is read once, flipped once)
+        heights, filled = raster.heights, 0
     name = paths[0].name if len(paths) == 1 else f"{len(paths)} tiles"
     geo, dx, dy, frame = _frame(raster, name)
+    raster.heights = np.empty((0, 0))
     src = heights[::-1, :]  # row 0 = south
     step = (1, 1) if resolution is None else (max(1, round(resolution / dy)), max(1, round(resolution / dx)))
     ny, nx = (src.shape[0] - 1) // step[0] + 1, (src.shape[1] - 1) // step[1] + 1
@@ -493,6 +511,8 @@ def load_dem(path: str | Path | list[str | Path], *, fill: str = "nearest", crs:
             spec[key] = float(val) if key == "resolution" else (list(val) if key == "window" else val)
     if vertical_error:
         spec["vertical_error"] = vertical_error
-    return DEMTerrain(np.array(src[::step[0], ::step[1]]), float(dx * step[1]), float(dy * step[0]), georef=geo,
-                      spec=spec, report=report, vertical_error=vertical_error, source=src if step != (1, 1) else None,
-                      step=step)
+    work = np.array(src[::step[0], ::step[1]])
+    source = np.ascontiguousarray(src) if step != (1, 1) else None
+    del heights, src
+    return DEMTerrain(work, float(dx * step[1]), float(dy * step[0]), georef=geo, spec=spec, report=report,
+                      vertical_error=vertical_error, source=source, step=step)

@@ -72,19 +72,25 @@ class SlopeBound:
 
     # ------------------------------------------------------------------------------ grids
     def _build_pyramid(self, grids: list[FloatArray], dx: float, dy: float) -> None:
-        cell = None
-        for h in grids:
-            ex = np.abs(np.diff(h, axis=1)) / dx  # (ny, nx-1): x-edges
-            ey = np.abs(np.diff(h, axis=0)) / dy  # (ny-1, nx): y-edges
-            c = np.hypot(np.maximum(ex[:-1], ex[1:]), np.maximum(ey[:, :-1], ey[:, 1:]))  # (ny-1, nx-1)
-            cell = c if cell is None else np.maximum(cell, c)
-        assert cell is not None
+        ny, nx = grids[0].shape
+        cell = np.zeros((ny - 1, nx - 1))
+        rows = max(1, 2_000_000 // nx)  # blocks of rows: the temporaries stay small on a large mosaic
+        for j0 in range(0, ny - 1, rows):
+            j1 = min(ny - 1, j0 + rows)
+            for g in grids:
+                h = g[j0:j1 + 1]
+                ex = np.abs(np.diff(h, axis=1)) / dx  # x-edges of the block's rows
+                ey = np.abs(np.diff(h, axis=0)) / dy  # y-edges
+                c = np.hypot(np.maximum(ex[:-1], ex[1:]), np.maximum(ey[:, :-1], ey[:, 1:]))
+                np.maximum(cell[j0:j1], c, out=cell[j0:j1])
         levels = [cell]
         while max(levels[-1].shape) > 1:
             a = levels[-1]
-            ny, nx = a.shape
-            b = np.pad(a, ((0, ny % 2), (0, nx % 2)), mode="edge")
-            levels.append(np.maximum.reduce([b[0::2, 0::2], b[1::2, 0::2], b[0::2, 1::2], b[1::2, 1::2]]))
+            rows = a[0::2].copy()  # pairs of rows, then of columns (an odd last one stands alone)
+            np.maximum(rows[:a.shape[0] // 2], a[1::2], out=rows[:a.shape[0] // 2])
+            b = rows[:, 0::2].copy()
+            np.maximum(b[:, :a.shape[1] // 2], rows[:, 1::2], out=b[:, :a.shape[1] // 2])
+            levels.append(b)
         self._levels = levels
         self._dx, self._dy = dx, dy
 
