@@ -112,8 +112,8 @@ PRESETS: dict[str, dict[str, Any]] = {
 REAL_PRESETS: dict[str, dict[str, Any]] = {
     "jacksboro": {
         "version": 1, "name": "jacksboro",
-        "description": "real SRTM DEM (public domain, shipped by matplotlib): Cumberland Mountains, TN/KY, 90 m grid; "
-                       "band [30 m, 120 m] above ground",
+        "description": "real SRTM DEM (public domain, shipped by matplotlib): Cumberland Mountains, TN/KY, "
+                       "on its own 3-arc-second samples; band [30 m, 120 m] above ground",
         "terrain": {"kind": "dem", "sample": "jacksboro", "resolution": 90.0},
         "bbox": [-84.345, 36.535, -84.235, 36.635],
         "start": {"lat": 36.56, "lon": -84.32, "alt_agl": 60.0},
