@@ -30,12 +30,22 @@ class _Parser(argparse.ArgumentParser):
         self.exit(2, f"pcaoa: error: {message}\n")
 
 
-def _modules() -> list[object]:
+def _modules(only: Sequence[str] | None = None) -> list[object]:
     # every command module ships with the package: a failing import is a bug, never skipped
-    return [importlib.import_module(f"{__name__}.{name}") for name in COMMANDS]
+    return [importlib.import_module(f"{__name__}.{name}") for name in (COMMANDS if only is None else only)]
 
 
-def build_parser() -> argparse.ArgumentParser:
+def _command_of(argv: Sequence[str]) -> str | None:
+    """The sub-command module ``argv`` runs, when its first word names one (else ``None``: build them all)."""
+    first = next((a for a in argv if not a.startswith("-")), None)
+    if first is None or first != (argv[0] if argv else None):  # an option before the command: parse it all
+        return None
+    name = "listing" if first == "list" else first
+    return name if name in COMMANDS else None
+
+
+def build_parser(only: Sequence[str] | None = None) -> argparse.ArgumentParser:
+    """The parser of every sub-command, or of ``only`` those (``pcaoa plan ...`` imports only ``plan``)."""
     from .. import __version__
 
     parser = _Parser(
@@ -45,15 +55,17 @@ def build_parser() -> argparse.ArgumentParser:
     )
     parser.add_argument("--version", action="version", version=f"pcaoa {__version__}")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
-    for mod in _modules():
+    for mod in _modules(only):
         mod.add_parser(sub)  # type: ignore[attr-defined]
     return parser
 
 
 def main(argv: Sequence[str] | None = None) -> int:
     """Entry point of the ``pcaoa`` console script."""
-    parser = build_parser()
-    args = parser.parse_args(list(argv) if argv is not None else None)
+    words = list(argv) if argv is not None else sys.argv[1:]
+    command = _command_of(words)
+    parser = build_parser(None if command is None else [command])
+    args = parser.parse_args(words)
     if args.command is None:
         parser.print_help()
         return 2

@@ -103,9 +103,10 @@ def run(args: argparse.Namespace) -> int:
         raise CliError("--origin only applies with --export; add --export FORMATS or drop --origin")
     from ..uav.planner import DEFAULT_ALGORITHM
 
-    result = plan(scenario, args.algorithm or DEFAULT_ALGORITHM, seed=args.seed, max_iter=args.iterations,
-                  max_evals=args.evals,
-                  n_control=args.control_points, time_limit=args.time_limit, kind=args.spline, **params)
+    algorithm = args.algorithm or DEFAULT_ALGORITHM
+    with ticker(f"planning {algorithm} on {scenario.name!r}", quiet=args.quiet):
+        result = plan(scenario, algorithm, seed=args.seed, max_iter=args.iterations, max_evals=args.evals,
+                      n_control=args.control_points, time_limit=args.time_limit, kind=args.spline, **params)
     doc = result.to_dict()
     if args.reference:
         from ..uav.reference import attach_reference, compute_reference

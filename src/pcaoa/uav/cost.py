@@ -21,7 +21,7 @@ from numpy.typing import NDArray
 
 from ..errors import ParameterError
 from .constraints import TERMS, path_terms, turn_term
-from .spline import SplineKind, grid_basis, sub_counts
+from .spline import LOCAL_MIN_CONTROL, SplineKind, curve_points, grid_basis, grid_params, sub_counts
 from .vehicle import climb_limits
 
 if TYPE_CHECKING:
@@ -194,9 +194,13 @@ class PathCost:
 
     def _score(self, net: NDArray[np.float64], counts: NDArray[np.int64]
                ) -> tuple[NDArray[np.float64], dict[str, NDArray[np.float64]]]:
-        B = grid_basis(self.n_control, counts, self.kind)  # (S, m), cached per grid
-        P = np.ascontiguousarray(net.transpose(2, 1, 0))  # (3, m, k)
-        x, y, z = (B @ P[j] for j in range(3))  # the group smoothed by matrix products; (S, k) each, contiguous
+        if self.kind == "bspline" and self.n_control >= LOCAL_MIN_CONTROL:  # a long curve: its local basis
+            X = curve_points(net, grid_params(self.n_control, counts, self.kind))  # (k, S, 3)
+            x, y, z = (np.ascontiguousarray(X[:, :, j].T) for j in range(3))
+        else:
+            B = grid_basis(self.n_control, counts, self.kind)  # (S, m), cached per grid
+            P = np.ascontiguousarray(net.transpose(2, 1, 0))  # (3, m, k)
+            x, y, z = (B @ P[j] for j in range(3))  # the group smoothed by matrix products; (S, k) each
         terms = self.active
         if self.kind == "bspline" and "box" in terms:
             # a B-spline stays in its control polygon's convex hull, so it is inside the box

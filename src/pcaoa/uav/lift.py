@@ -18,7 +18,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from .constraints import Certification, certify
-from .spline import SplineKind, basis_at, control_net, smooth, smooth_params
+from .spline import SplineKind, basis_rows, control_net, smooth, smooth_params
 from .validity import FEAS_TOL, validity_of
 
 if TYPE_CHECKING:
@@ -93,8 +93,6 @@ def lift_to_proof(scenario: Scenario, ctrl: FloatArray, *, kind: SplineKind, ds:
     LiftResult
         ``reason`` says why no lift was tried or why it failed.
     """
-    from scipy.optimize import linprog
-
     v = validity_of(scenario)
     ctrl = np.asarray(ctrl, dtype=float).reshape(-1, 3)
     n = ctrl.shape[0]
@@ -125,9 +123,11 @@ def lift_to_proof(scenario: Scenario, ctrl: FloatArray, *, kind: SplineKind, ds:
         order = np.lexsort((-d, key))
         first = np.concatenate([[True], np.diff(key[order]) != 0])
         u, d = u[order[first]], d[order[first]]
-        B = basis_at(u, n, kind)[:, 1:-1]
+        B = basis_rows(u, n, kind)[:, 1:-1]  # sparse for the B-spline: the LP grows with the curve's length
         room = np.maximum(zmax - cur[:, 2], 0.0)
-        res = linprog(np.ones(n), A_ub=-B, b_ub=-(factor * d + eta), bounds=list(zip(np.zeros(n), room, strict=True)),
+        from scipy.optimize import linprog  # only when a lift is needed (0.4 s to import)
+
+        res = linprog(np.ones(n), A_ub=-B, b_ub=-(factor * d + eta), bounds=np.column_stack([np.zeros(n), room]),
                       method="highs")
         if res.status != 0:
             reason = (f"no lift of the interior control points within the box proves the curve "

@@ -56,6 +56,18 @@ def hodograph_rows(d1: Any, u0: NDArray[np.float64], u1: NDArray[np.float64]) ->
     return np.stack([D0, D1, D2], axis=1)
 
 
+def hodograph_points(d1: Any, net: NDArray[np.float64], u0: NDArray[np.float64], u1: NDArray[np.float64]
+                     ) -> NDArray[np.float64]:
+    """``hodograph_rows(d1, u0, u1) @ net`` without the dense rows when ``d1`` can evaluate ``C'`` itself."""
+    apply = getattr(d1, "apply", None)
+    if apply is None:
+        return hodograph_rows(d1, u0, u1) @ net
+    k = u0.size
+    V = apply(np.concatenate([u0, 0.5 * (u0 + u1), u1]), net)
+    D0, Dm, D2 = V[:k], V[k:2 * k], V[2 * k:]
+    return np.stack([D0, 2.0 * Dm - 0.5 * (D0 + D2), D2], axis=1)
+
+
 def _piece_bounds(d1: Any, net: NDArray[np.float64], u0: NDArray[np.float64], u1: NDArray[np.float64]
                   ) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]:
     """Climb / descent tangents (upper bounds) and turn radius (lower bound) on pieces ``[u0, u1]`` of knot spans.
@@ -65,7 +77,7 @@ def _piece_bounds(d1: Any, net: NDArray[np.float64], u0: NDArray[np.float64], u1
     convex hull, and ``C''`` (linear) is ``2 (B1 - B0) / h`` and ``2 (B2 - B1) / h`` at the ends.
     """
     h = u1 - u0
-    q = hodograph_rows(d1, u0, u1) @ net  # (P, 3, 3): B0, B1, B2
+    q = hodograph_points(d1, net, u0, u1)  # (P, 3, 3): B0, B1, B2
     B0, B1, B2 = q[:, 0], q[:, 1], q[:, 2]
     mean = q[:, :, :2].sum(axis=1)
     norm = np.hypot(mean[:, 0], mean[:, 1])

@@ -21,6 +21,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from .._progress import report
 from ..errors import ParameterError, UnknownAlgorithmError
 from ..result import History, _jsonable
 from .constraints import Certification
@@ -161,6 +162,8 @@ class Plan:
                 f"{'proven feasible' if self.feasible else 'INFEASIBLE'}, min clearance {self.min_clearance:.3f} "
                 f"(proven >= {self.certification.clearance_lower_bound:.3f}), "
                 f"{self.nfev} FEs, {self.time_s:.2f} s"
+                + (f", {self.control_points.shape[0]} control points ({self.params['waypoints_per_km']:.3g} per km)"
+                   if isinstance(self.params.get("waypoints_per_km"), float) else "")
                 + (f"; flight {self.flight.summary()}" if self.flight is not None else ""))
 
 
@@ -197,7 +200,7 @@ def resolve_n_control(scenario: Scenario, n_control: NControl, algorithm: str) -
         return auto_control_points(scenario)
     if isinstance(n_control, bool) or not isinstance(n_control, (int, np.integer)) or n_control < 1:
         raise ParameterError(f"n_control must be a positive integer or 'auto', got {n_control!r}")
-    check_n_control_cap(int(n_control))
+    check_n_control_cap(int(n_control), optimizer=algorithm not in planner_names())
     return int(n_control)
 
 
@@ -316,6 +319,7 @@ def plan(
     n_used = ctrl.shape[0]
     if n_used != problem.n_control:  # a planner chose its own number of control points
         problem = UAVProblem(sc, n_used, ds, kind=kind, penalty=penalty, margin=margin, weights=weights)
+    report("proof")
     lifted = lift_to_proof(sc, ctrl, kind=kind, ds=ds, spacing=spacing, attempts=lift_attempts)
     if lifted.attempts:
         extra["lift"] = lifted.info()

@@ -16,19 +16,31 @@ from .scenario import Scenario, load_scenario
 from .spline import SplineKind, smooth
 from .validity import scale_of
 
-__all__ = ["UAVProblem", "scale_of", "MAX_N_CONTROL", "check_n_control_cap"]
+__all__ = ["UAVProblem", "scale_of", "MAX_N_CONTROL", "MAX_N_CONTROL_MODEL", "check_n_control_cap"]
 
 
-#: largest number of interior control points (the basis matrices grow as samples x points; QA found
-#: ``-c 1000`` exhausting memory instead of failing)
+#: largest number of interior control points an *optimizer* searches over (``d = 3 n`` decision variables:
+#: population-based optimizers hold ``population x d`` numbers; QA found ``-c 1000`` exhausting memory)
 MAX_N_CONTROL = 200
 
+#: largest number of interior control points of a path model (a planner's output, e.g. ``corridor`` on a
+#: long mission). The curve, its cost and its proof are evaluated through the B-spline's local basis
+#: (:mod:`pcaoa.uav.spline_local`), so their work and memory grow with the number of samples (the path's
+#: length), not with samples x points; this bound only refuses absurd requests before any work.
+MAX_N_CONTROL_MODEL = 1_000_000
 
-def check_n_control_cap(n_control: int) -> None:
-    """Raise :class:`~pcaoa.errors.ParameterError` if ``n_control`` exceeds :data:`MAX_N_CONTROL`."""
-    if n_control > MAX_N_CONTROL:
-        raise ParameterError(f"n_control = {n_control} is more control points than supported (at most "
-                             f"{MAX_N_CONTROL}); use fewer, or 'auto'")
+
+def check_n_control_cap(n_control: int, *, optimizer: bool = True) -> None:
+    """Raise :class:`~pcaoa.errors.ParameterError` if ``n_control`` exceeds the cap.
+
+    ``optimizer``: the cap of a search over the control points (:data:`MAX_N_CONTROL`), else that
+    of the path model (:data:`MAX_N_CONTROL_MODEL`, e.g. ``corridor -c N``).
+    """
+    cap = MAX_N_CONTROL if optimizer else MAX_N_CONTROL_MODEL
+    if n_control > cap:
+        what = "an optimizer searches over" if optimizer else "the path model supports"
+        hint = "use fewer, 'auto', or the corridor planner" if optimizer else "use fewer, or 'auto'"
+        raise ParameterError(f"n_control = {n_control} is more control points than {what} (at most {cap}); {hint}")
 
 
 class UAVProblem(Problem):
@@ -73,7 +85,7 @@ class UAVProblem(Problem):
         sc = load_scenario(scenario) if not isinstance(scenario, Scenario) else scenario
         if isinstance(n_control, bool) or not isinstance(n_control, (int, np.integer)) or n_control < 1:
             raise ParameterError(f"n_control must be a positive integer, got {n_control!r}")
-        check_n_control_cap(int(n_control))
+        check_n_control_cap(int(n_control), optimizer=False)
         if kind not in ("bspline", "interp"):
             raise ParameterError(f"kind must be 'bspline' or 'interp', got {kind!r}")
         self.scenario = sc

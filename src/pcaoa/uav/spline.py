@@ -33,11 +33,20 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from ..errors import ParameterError, ShapeError
+from .spline_local import (
+    basis_dense,
+    basis_sparse,
+    derivative_net,
+    distinct_knots,
+    evaluate,
+    knot_vector,
+    span_curvature,
+)
 
 __all__ = [
     "sub_counts", "grid_basis", "SUBDIV", "bspline_basis", "basis_at", "smooth", "fit_control_points",
     "sample_count", "sample_counts", "speed_matrix", "control_net", "SplineKind", "MAX_SAMPLES", "grid_params",
-    "smooth_params", "derivative_tools",
+    "smooth_params", "derivative_tools", "curve_points", "basis_rows", "span_bounds", "LOCAL_MIN_CONTROL",
 ]
 
 SplineKind = Literal["bspline", "interp"]
@@ -63,24 +72,51 @@ def _knots(m: int) -> tuple[NDArray[np.float64], int]:
 
 @lru_cache(maxsize=64)
 def _basis_spline(n_control: int, kind: str) -> object:
-    """The vector-valued spline whose coefficients are the identity (evaluates basis rows)."""
-    from scipy.interpolate import BSpline, CubicSpline
+    """The interpolating spline whose coefficients are the identity (evaluates its basis rows)."""
+    from scipy.interpolate import CubicSpline
 
     m = n_control + 2
-    if kind == "bspline":
-        t, k = _knots(m)
-        return BSpline(t, np.eye(m), k, extrapolate=True)  # clamped: u = 1 gives the last basis row
     return CubicSpline(np.linspace(0.0, 1.0, m), np.eye(m), bc_type="natural")
 
 
 def basis_at(u: ArrayLike, n_control: int, kind: SplineKind = "bspline") -> NDArray[np.float64]:
     """Basis functions at parameters ``u`` in ``[0, 1]``, shape ``(len(u), n_control + 2)``.
 
-    Column 0 belongs to the start ``S``, the last column to the goal ``D``.
+    Column 0 belongs to the start ``S``, the last column to the goal ``D``. The B-spline's rows
+    have at most 4 nonzero entries (:mod:`pcaoa.uav.spline_local`); a long curve is better
+    evaluated with :func:`curve_points` than through this dense matrix.
     """
     _check(n_control, kind)
     u = np.clip(np.asarray(u, dtype=float).ravel(), 0.0, 1.0)
+    if kind == "bspline":
+        return basis_dense(u, int(n_control) + 2)
     return np.ascontiguousarray(_basis_spline(int(n_control), kind)(u))  # type: ignore[operator]
+
+
+def basis_rows(u: ArrayLike, n_control: int, kind: SplineKind = "bspline") -> Any:
+    """:func:`basis_at` as a matrix for linear programmes: ``scipy.sparse`` (CSR) for the B-spline, else dense."""
+    _check(n_control, kind)
+    if kind == "bspline":
+        return basis_sparse(np.clip(np.asarray(u, dtype=float).ravel(), 0.0, 1.0), int(n_control) + 2)
+    return basis_at(u, n_control, kind)
+
+
+def curve_points(net: ArrayLike, u: ArrayLike, kind: SplineKind = "bspline", der: int = 0) -> NDArray[np.float64]:
+    """The curve of a full control net ``(m, 3)`` (or a batch ``(N, m, 3)``), or its ``der``-th derivative, at ``u``.
+
+    For the B-spline the work is linear in ``len(u)`` whatever ``m`` (local basis); the
+    interpolating spline goes through its dense basis.
+    """
+    P = np.asarray(net, dtype=float)
+    if kind == "bspline":
+        return evaluate(P, u, der)
+    n = P.shape[-2] - 2
+    if der == 0:
+        return np.matmul(basis_at(u, n, kind), P)
+    d1, _, _ = derivative_tools(n, kind)
+    if der == 1:
+        return np.matmul(np.asarray(d1(np.clip(np.asarray(u, dtype=float).ravel(), 0, 1))), P)
+    raise ParameterError("curve_points: derivatives above the first need kind='bspline'")
 
 
 @lru_cache(maxsize=512)
@@ -153,64 +189,97 @@ def speed_matrix(n_control: int, kind: str = "bspline") -> NDArray[np.float64]:
 SUBDIV = 8
 
 
+#: from this many interior control points on, B-spline curves are evaluated through their local basis
+#: (:mod:`pcaoa.uav.spline_local`, linear in the samples) instead of a cached dense basis matrix
+LOCAL_MIN_CONTROL = 48
+
+
 @lru_cache(maxsize=64)
-def _speed_tools(n_control: int, kind: str) -> tuple[NDArray[np.float64], NDArray[np.float64],
-                                                      NDArray[np.float64], NDArray[np.intp]]:
-    """Sub-interval ends ``ub``, first-derivative basis at ``ub``, second-derivative basis at
-    the knots, and the span index of each sub-interval."""
-    d1, knots, D2 = derivative_tools(n_control, kind)
+def _sub_ends(n_control: int, kind: str) -> tuple[NDArray[np.float64], NDArray[np.intp]]:
+    """Sub-interval ends ``ub`` (``SUBDIV`` per knot span) and the span index of each sub-interval."""
+    knots = distinct_knots(n_control + 2) if kind == "bspline" else np.linspace(0.0, 1.0, n_control + 2)
     J = knots.size - 1
-    ub = np.concatenate([np.linspace(knots[j], knots[j + 1], SUBDIV + 1)[:-1] for j in range(J)] + [[1.0]])
-    D1 = np.asarray(d1(ub))
+    frac = np.arange(SUBDIV) / SUBDIV
+    ub = np.append((knots[:-1, None] + (knots[1:] - knots[:-1])[:, None] * frac[None, :]).ravel(), 1.0)
     span = np.repeat(np.arange(J), SUBDIV)
-    for a in (ub, D1, span):
-        a.setflags(write=False)
-    return ub, D1, D2, span
+    ub.setflags(write=False)
+    span.setflags(write=False)
+    return ub, span
+
+
+class _Derivative1:
+    """The first-derivative basis of a spline: ``d1(u)`` gives dense rows ``(k, m)``; ``d1.apply(u, net)``
+    evaluates ``C'(u)`` directly (for the B-spline through its local basis, linear in ``len(u)``)."""
+
+    def __init__(self, n_control: int, kind: str, dense: Any = None) -> None:
+        self.n_control, self.kind, self._dense = n_control, kind, dense
+
+    def __call__(self, u: ArrayLike) -> NDArray[np.float64]:
+        if self.kind == "bspline":
+            return basis_dense(u, self.n_control + 2, 1)
+        return np.asarray(self._dense(u))
+
+    def apply(self, u: ArrayLike, net: ArrayLike) -> NDArray[np.float64]:
+        if self.kind == "bspline":
+            return evaluate(np.asarray(net, dtype=float), u, 1)
+        return np.matmul(self(u), np.asarray(net, dtype=float))
 
 
 @lru_cache(maxsize=64)
 def derivative_tools(n_control: int, kind: str = "bspline") -> tuple[Any, NDArray[np.float64], NDArray[np.float64]]:
-    """``(d1, knots, D2)``: the first-derivative basis (callable on parameters, rows ``(k, m)``),
-    the distinct knots, and the second-derivative basis at the knots, ``(2, J + 1, m)`` (left and
-    right limits; zeros for a degree below 2).
+    """``(d1, knots, D2)``: the first-derivative basis (callable on parameters, rows ``(k, m)``; its
+    ``apply(u, net)`` evaluates ``C'(u)`` without the dense rows), the distinct knots, and the
+    second-derivative basis at the knots, ``(2, J + 1, m)`` (left and right limits; zeros for a
+    degree below 2).
 
     On a knot span a cubic's second derivative is linear, so ``max |C''|`` over the span is at one
-    of its ends: the speed bound of :mod:`pcaoa.uav.validity` uses this.
+    of its ends: the speed bound of :mod:`pcaoa.uav.validity` uses this (through
+    :func:`span_bounds`, which needs no dense matrix).
     """
-    from scipy.interpolate import BSpline, CubicSpline
-
     _check(n_control, kind)
     m = n_control + 2
+    eps = 1e-12
     if kind == "bspline":
-        t, k = _knots(m)
-        knots = np.unique(t)
-        spl = BSpline(t, np.eye(m), k)
-        d1, d2 = spl.derivative(1), (spl.derivative(2) if k >= 2 else None)
+        knots = distinct_knots(m)
+        d1 = _Derivative1(n_control, kind)
+        D2 = np.stack([basis_dense(np.clip(knots - eps, 0, 1), m, 2), basis_dense(np.clip(knots + eps, 0, 1), m, 2)])
     else:
+        from scipy.interpolate import CubicSpline
+
         knots = np.linspace(0.0, 1.0, m)
         spl = CubicSpline(knots, np.eye(m), bc_type="natural")
-        d1, d2 = spl.derivative(1), spl.derivative(2)
-    if d2 is None:
-        D2 = np.zeros((2, knots.size, m))
-    else:
-        eps = 1e-12
+        d1 = _Derivative1(n_control, kind, spl.derivative(1))
+        d2 = spl.derivative(2)
         D2 = np.stack([np.asarray(d2(np.clip(knots - eps, 0, 1))), np.asarray(d2(np.clip(knots + eps, 0, 1)))])
     knots.setflags(write=False)
     D2.setflags(write=False)
     return d1, knots, D2
 
 
+def span_bounds(net: ArrayLike, kind: SplineKind = "bspline") -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """The distinct knots ``(J + 1,)`` and, per knot span, the largest ``|C''|`` on it (``(J,)`` or ``(N, J)``).
+
+    ``net`` is a full control net ``(m, 3)`` or a batch ``(N, m, 3)``.
+    """
+    P = np.asarray(net, dtype=float)
+    n = P.shape[-2] - 2
+    if kind == "bspline":
+        return distinct_knots(n + 2), span_curvature(P)
+    _, knots, D2 = derivative_tools(n, kind)
+    V2 = np.linalg.norm(np.einsum("sqm,...mc->...sqc", D2, P), axis=-1).max(axis=-2)
+    return np.asarray(knots), np.maximum(V2[..., :-1], V2[..., 1:])
+
+
 def sub_counts(net: NDArray[np.float64], ds: float, kind: SplineKind = "bspline") -> NDArray[np.int64]:
     """Steps per sub-interval giving arc spacing ``<= ds``, shape ``(N, n_sub)``.
 
     ``net`` has shape ``(N, m, 3)`` (``S`` first, ``D`` last). See the module docstring
-    for the bound.
+    for the bound. Linear in the number of control points for the B-spline.
     """
-    ub, D1, D2, span = _speed_tools(net.shape[1] - 2, kind)
+    ub, span = _sub_ends(net.shape[1] - 2, kind)
     w = np.diff(ub)
-    V1 = np.linalg.norm(np.einsum("qm,nmc->nqc", D1, net), axis=2)  # |C'| at sub-interval ends
-    V2 = np.linalg.norm(np.einsum("sqm,nmc->nsqc", D2, net), axis=3).max(axis=1)  # |C''| at knots
-    M2 = np.maximum(V2[:, :-1], V2[:, 1:])[:, span]  # max |C''| on the sub-interval's span
+    V1 = np.linalg.norm(curve_points(net, ub, kind, der=1), axis=2)  # |C'| at sub-interval ends
+    M2 = span_bounds(net, kind)[1][:, span]  # max |C''| on the sub-interval's span
     v = 0.5 * (V1[:, :-1] + V1[:, 1:] + M2 * w)
     n = np.ceil(np.minimum(v * w / ds, MAX_SAMPLES))
     n = np.where(np.isfinite(n), n, MAX_SAMPLES)
@@ -222,7 +291,7 @@ def grid_params(n_control: int, counts: ArrayLike, kind: SplineKind = "bspline")
 
     Every sub-interval end (hence every knot) is a grid point; shape ``(sum(counts) + 1,)``.
     """
-    ub = _speed_tools(int(n_control), kind)[0]
+    ub = _sub_ends(int(n_control), kind)[0]
     c = np.asarray(counts, dtype=np.int64).ravel()
     q = np.repeat(np.arange(c.size), c)
     j = np.arange(q.size) - np.repeat(np.cumsum(c) - c, c)  # step index inside its sub-interval
@@ -261,13 +330,20 @@ def _ladder(n: int) -> int:
     return int(-(-n // step) * step)
 
 
+def _hodograph(net: NDArray[np.float64], kind: str) -> NDArray[np.float64]:
+    """The derivative's control vectors of a batch of nets ``(N, m, 3)`` (local differences for the B-spline)."""
+    if kind == "bspline":
+        t, k = knot_vector(net.shape[1])
+        return derivative_net(net, t, k)
+    return np.einsum("km,nmc->nkc", speed_matrix(net.shape[1] - 2, kind), net)
+
+
 def sample_counts(net: NDArray[np.float64], ds: float, kind: SplineKind = "bspline") -> NDArray[np.int64]:
     """Per-curve sample counts (rounded up on the cache ladder) for spacing ``<= ds``.
 
     ``net`` has shape ``(N, m, 3)``; returns ``(N,)`` integers in ``[2, MAX_SAMPLES]``.
     """
-    W = speed_matrix(net.shape[1] - 2, kind)
-    Q = np.einsum("km,nmc->nkc", W, net)
+    Q = _hodograph(net, kind)
     vmax = np.sqrt(np.max(np.einsum("nkc,nkc->nk", Q, Q), axis=1))
     n = np.where(np.isfinite(vmax), np.ceil(np.minimum(vmax, MAX_SAMPLES * ds) / ds) + 1, MAX_SAMPLES)
     n = np.maximum(n, 2).astype(np.int64)
@@ -289,8 +365,7 @@ def sample_count(net: NDArray[np.float64], ds: float, kind: SplineKind = "bsplin
     net = np.asarray(net, dtype=float)
     if net.ndim == 2:
         net = net[None]
-    W = speed_matrix(net.shape[1] - 2, kind)
-    Q = np.einsum("km,nmc->nkc", W, net)
+    Q = _hodograph(net, kind)
     vmax = float(np.sqrt(np.max(np.einsum("nkc,nkc->nk", Q, Q)))) if Q.size else 0.0
     n = int(math.ceil(vmax / ds)) + 1 if np.isfinite(vmax) else MAX_SAMPLES
     return min(_ladder(max(n, 2)), MAX_SAMPLES)
@@ -349,11 +424,15 @@ def smooth(ctrl: ArrayLike, start: ArrayLike, goal: ArrayLike, *, ds: float = 0.
     single = net.ndim == 2
     if single:
         net = net[None]
-    if n_samples is not None:
-        B = bspline_basis(net.shape[1] - 2, n_samples, kind)
+    n = net.shape[1] - 2
+    if kind == "bspline" and n >= LOCAL_MIN_CONTROL:  # a long curve: local basis, linear in its samples
+        u = np.linspace(0.0, 1.0, n_samples) if n_samples is not None else grid_params(
+            n, sub_counts(net, ds, kind).max(axis=0), kind)
+        out = evaluate(net, u)
+    elif n_samples is not None:
+        out = np.matmul(bspline_basis(n, n_samples, kind), net)
     else:
-        B = grid_basis(net.shape[1] - 2, sub_counts(net, ds, kind).max(axis=0), kind)
-    out = np.matmul(B, net)  # (N, S, 3): one product for the whole batch
+        out = np.matmul(grid_basis(n, sub_counts(net, ds, kind).max(axis=0), kind), net)  # one product per batch
     return out[0] if single else out
 
 
@@ -392,10 +471,26 @@ def fit_control_points(path: ArrayLike, n_control: int, start: ArrayLike, goal: 
     n_fit = max(200, 20 * (n_control + 2))
     u = np.linspace(0.0, 1.0, n_fit)
     target = np.column_stack([np.interp(u * s[-1], s, P[:, j]) for j in range(3)])
-    B = basis_at(u, n_control, kind)
-    rhs = target - np.outer(B[:, 0], np.asarray(start, dtype=float)) - np.outer(B[:, -1], np.asarray(goal, float))
-    c, *_ = np.linalg.lstsq(B[:, 1:-1], rhs, rcond=None)
+    if kind == "bspline" and n_control >= LOCAL_MIN_CONTROL:
+        c = _fit_banded(u, target, n_control, start, goal)
+    else:
+        B = basis_at(u, n_control, kind)
+        rhs = target - np.outer(B[:, 0], np.asarray(start, dtype=float)) - np.outer(B[:, -1], np.asarray(goal, float))
+        c, *_ = np.linalg.lstsq(B[:, 1:-1], rhs, rcond=None)
     if bounds is not None:
         b = np.asarray(bounds, dtype=float)
         c = np.clip(c, b[:, 0], b[:, 1])
     return c
+
+
+def _fit_banded(u: NDArray[np.float64], target: NDArray[np.float64], n_control: int, start: ArrayLike,
+                goal: ArrayLike) -> NDArray[np.float64]:
+    """Least squares through the normal equations, whose matrix is banded (7 diagonals): linear in ``n``."""
+    from scipy.sparse.linalg import spsolve
+
+    B = basis_sparse(u, n_control + 2).tocsc()
+    A = B[:, 1:-1]
+    ends = B[:, [0, n_control + 1]] @ np.vstack([np.asarray(start, dtype=float), np.asarray(goal, dtype=float)])
+    rhs = A.T @ (target - ends)
+    c = spsolve((A.T @ A).tocsc(), rhs)
+    return np.asarray(c, dtype=float).reshape(n_control, 3)

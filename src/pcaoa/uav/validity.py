@@ -43,7 +43,7 @@ from numpy.typing import ArrayLike, NDArray
 from ..errors import ShapeError
 from ._cache import cached_on
 from .slopes import slope_bound_of
-from .spline import SplineKind, basis_at, control_net, derivative_tools, smooth_params
+from .spline import SplineKind, control_net, curve_points, smooth_params, span_bounds
 from .threats import threat_index_of
 
 if TYPE_CHECKING:
@@ -168,16 +168,14 @@ class _Spline:
 
     def __init__(self, net: FloatArray, kind: SplineKind) -> None:
         self.net, self.kind, self.n = net, kind, net.shape[0] - 2
-        d1, knots, D2 = derivative_tools(self.n, kind)
-        self.d1, self.knots = d1, np.asarray(knots)
-        V2 = np.linalg.norm(np.einsum("sqm,mc->sqc", D2, net), axis=2).max(axis=0)  # |C''| at the knots
-        self.M2 = np.maximum(V2[:-1], V2[1:])  # per knot span
+        knots, self.M2 = span_bounds(net, kind)  # |C''| per knot span (local basis: linear in the net)
+        self.knots = np.asarray(knots)
 
     def points(self, seg: NDArray[np.intp], t: FloatArray) -> FloatArray:
-        return basis_at(t, self.n, self.kind) @ self.net
+        return curve_points(self.net, t, self.kind)
 
     def speeds(self, seg: NDArray[np.intp], t: FloatArray) -> FloatArray:
-        return np.linalg.norm(np.asarray(self.d1(np.clip(t, 0.0, 1.0))) @ self.net, axis=1)
+        return np.linalg.norm(curve_points(self.net, np.clip(t, 0.0, 1.0), self.kind, der=1), axis=1)
 
     def curvature(self, seg: NDArray[np.intp], t0: FloatArray) -> FloatArray:
         span = np.clip(np.searchsorted(self.knots, t0, side="right") - 1, 0, self.M2.size - 1)

@@ -24,8 +24,8 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from ..limits import hodograph_rows
-from ..spline import basis_at, control_net, derivative_tools, sample_count
+from ..spline import basis_rows, control_net, derivative_tools, smooth_params
+from ..spline_local import basis_sparse
 from ..vehicle import climb_limits
 from .fit import sample_floor
 
@@ -63,26 +63,27 @@ def _slope_rows(scenario: Any, net: FloatArray, levels: int, margin: float
     tu = math.tan(math.radians(up)) * (1.0 - margin) if up is not None else None
     td = math.tan(math.radians(down)) * (1.0 - margin) if down is not None else None
     n = net.shape[0] - 2
-    d1, _, _ = derivative_tools(n, "bspline")
     u0, u1 = _pieces(n, levels)
-    rows_a: list[FloatArray] = []
+    rows_a: list[Any] = []
     rows_b: list[FloatArray] = []
     bad = 0
     for extra in range(3):
-        R = hodograph_rows(d1, u0, u1)  # (P, 3, m)
-        q = R @ net[:, :2]  # (P, 3, 2)
+        R = _hodograph_sparse(n + 2, u0, u1)  # B0, B1, B2 rows, each (P, m), sparse
+        q = np.stack([Ri @ net[:, :2] for Ri in R], axis=1)  # (P, 3, 2)
         mean = q.sum(axis=1)
         norm = np.hypot(mean[:, 0], mean[:, 1])
         e = mean / np.where(norm > 0, norm, 1.0)[:, None]
         a = np.einsum("pic,pc->pi", q, e)
         good = (norm > 0) & (a.min(axis=1) > 0)
-        Rg, ag = R[good].reshape(-1, R.shape[2]), a[good].ravel()
-        if tu is not None:
-            rows_a.append(Rg)
-            rows_b.append(tu * ag)
-        if td is not None:
-            rows_a.append(-Rg)
-            rows_b.append(td * ag)
+        gi = np.flatnonzero(good)
+        for i, Ri in enumerate(R):
+            Rg, ag = Ri[gi], a[gi, i]
+            if tu is not None:
+                rows_a.append(Rg)
+                rows_b.append(tu * ag)
+            if td is not None:
+                rows_a.append(-Rg)
+                rows_b.append(td * ag)
         if good.all():
             break
         if extra == 2:
@@ -90,9 +91,17 @@ def _slope_rows(scenario: Any, net: FloatArray, levels: int, margin: float
             break
         mid = 0.5 * (u0[~good] + u1[~good])
         u0, u1 = np.concatenate([u0[~good], mid]), np.concatenate([mid, u1[~good]])
+    from scipy.sparse import csr_matrix, vstack
+
     if not rows_a:
-        return np.zeros((0, net.shape[0])), np.zeros(0), bad
-    return np.vstack(rows_a), np.concatenate(rows_b), bad
+        return csr_matrix((0, net.shape[0])), np.zeros(0), bad
+    return vstack(rows_a, format="csr"), np.concatenate(rows_b), bad
+
+
+def _hodograph_sparse(m: int, u0: FloatArray, u1: FloatArray) -> tuple[Any, Any, Any]:
+    """:func:`pcaoa.uav.limits.hodograph_rows` as three sparse ``(P, m)`` matrices (4 entries a row)."""
+    D0, Dm, D2 = (basis_sparse(u, m, der=1) for u in (u0, 0.5 * (u0 + u1), u1))
+    return D0, 2.0 * Dm - 0.5 * (D0 + D2), D2
 
 
 def _ceiling(scenario: Any, X: FloatArray) -> FloatArray | None:
@@ -139,15 +148,13 @@ def shape_profile(scenario: Any, ctrl: FloatArray, *, tol: float, ds: float, slo
         ``moved`` (largest altitude change), ``unbounded_pieces`` (pieces whose turn no altitude
         can fix) and ``rows``.
     """
-    from scipy.optimize import linprog
-
     ctrl = np.asarray(ctrl, dtype=float)
     n = ctrl.shape[0]
     S, G = np.asarray(scenario.start, dtype=float), np.asarray(scenario.goal, dtype=float)
     net = control_net(ctrl, S, G)
     A_s, b_s, bad = _slope_rows(scenario, net, levels, slope_margin)
-    u = np.linspace(0.0, 1.0, sample_count(net, ds))
-    B = basis_at(u, n)
+    u = smooth_params(net, ds)  # arc spacing <= ds however long the curve
+    B = basis_rows(u, n)  # sparse
     X = B @ net
     need = sample_floor(scenario, X, tol)
     top = _ceiling(scenario, X)
@@ -165,25 +172,31 @@ def shape_profile(scenario: Any, ctrl: FloatArray, *, tol: float, ds: float, slo
     if slope_ok and clear_ok:
         return ctrl, {**info, "status": "kept", "moved": 0.0}
     # variables: z (n), t (n) with t >= |z - z_fit|; minimise sum t
+    from scipy.sparse import bmat, csr_matrix, identity
+
     fixed = np.array([net[0, 2], net[-1, 2]])
+    ends_s = A_s[:, [0, n + 1]] @ fixed  # the fixed end points' share of each row
     Ai = A_s[:, 1:-1]
-    bi = b_s - A_s[:, 0] * fixed[0] - A_s[:, -1] * fixed[1]
-    Bi = B[inner][:, 1:-1]
-    base = B[inner][:, 0] * fixed[0] + B[inner][:, -1] * fixed[1]
+    bi = b_s - ends_s
+    idx = np.flatnonzero(inner)
+    Bin = B[idx]
+    Bi = Bin[:, 1:-1]
+    base = Bin[:, [0, n + 1]] @ fixed
     blocks_a = [Ai, -Bi]
     blocks_b = [bi, -(need[inner] - base)]
     if top is not None:
         blocks_a.append(Bi)
         blocks_b.append(cap[inner] - base)
-    A = np.vstack(blocks_a)
+    A = bmat([[blk] for blk in blocks_a], format="csr")
     b = np.concatenate(blocks_b)
-    eye = np.eye(n)
-    A_ub = np.vstack([np.hstack([A, np.zeros((A.shape[0], n))]),
-                      np.hstack([eye, -eye]), np.hstack([-eye, -eye])])
+    eye = identity(n, format="csr")
+    A_ub = bmat([[A, csr_matrix((A.shape[0], n))], [eye, -eye], [-eye, -eye]], format="csr")
     zf = ctrl[:, 2]
     b_ub = np.concatenate([b, zf, -zf])
     zlo, zhi = (float(v) for v in np.asarray(scenario.bounds, dtype=float)[2])
-    bounds = [(zlo, zhi)] * n + [(0.0, None)] * n
+    bounds = np.vstack([np.tile([zlo, zhi], (n, 1)), np.tile([0.0, np.inf], (n, 1))])
+    from scipy.optimize import linprog  # only when a lift is needed (0.4 s to import)
+
     res = linprog(np.r_[np.zeros(n), np.ones(n)], A_ub=A_ub, b_ub=b_ub, bounds=bounds, method="highs")
     if res.status != 0:
         return None, {**info, "status": "infeasible", "moved": math.nan}

@@ -13,34 +13,48 @@ basis is non-negative) and leaves the ground track unchanged.
 
 from __future__ import annotations
 
+import math
 from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
 
-from ..spline import basis_at, control_net, fit_control_points, sample_count
+from ..spline import basis_rows, control_net, curve_points, fit_control_points, smooth_params
 
-__all__ = ["fit_adaptive", "lift_control_points", "sample_floor", "fit_deviation", "CONTROL_LADDER"]
+__all__ = ["fit_adaptive", "lift_control_points", "sample_floor", "fit_deviation", "CONTROL_LADDER", "control_ladder"]
 
 FloatArray = NDArray[np.float64]
 
-#: numbers of interior control points tried by :func:`fit_adaptive`, in order
+#: numbers of interior control points tried first by :func:`fit_adaptive`, in order (then ``x 1.3`` a step)
 CONTROL_LADDER = (4, 6, 9, 13, 18, 24, 32, 40, 50, 64)
 
 
+def control_ladder(max_control: int | None, n_track: int) -> list[int]:
+    """The numbers of control points tried for a track of ``n_track`` vertices: :data:`CONTROL_LADDER`,
+    then ``x 1.3`` a step, up to ``max_control`` (kept as the last) or, without a cap, up to twice
+    the track's vertices (a spline with more control points than that fits it no closer)."""
+    top = max(CONTROL_LADDER[-1], 2 * int(n_track)) if max_control is None else int(max_control)
+    out = [n for n in CONTROL_LADDER if n < top]
+    while out and out[-1] * 1.3 < top:
+        out.append(int(math.ceil(out[-1] * 1.3)))
+    return out + [top]
+
+
 def fit_deviation(path: FloatArray, ctrl: FloatArray, start: FloatArray, goal: FloatArray,
-                  n_check: int = 400) -> float:
-    """Largest distance between the curve of ``ctrl`` and ``path`` at equal arc-length parameters."""
+                  n_check: int | None = None) -> float:
+    """Largest distance between the curve of ``ctrl`` and ``path`` at equal arc-length parameters
+    (``n_check`` of them; default ``max(400, 8 (n + 2))``, so that a long curve is checked as densely)."""
+    n_check = max(400, 8 * (ctrl.shape[0] + 2)) if n_check is None else int(n_check)
     P = np.asarray(path, dtype=float)
     seg = np.linalg.norm(np.diff(P, axis=0), axis=1)
     s = np.concatenate([[0.0], np.cumsum(seg)])
     u = np.linspace(0.0, 1.0, n_check)
     target = np.column_stack([np.interp(u * s[-1], s, P[:, j]) for j in range(3)])
-    curve = basis_at(u, ctrl.shape[0]) @ control_net(ctrl, start, goal)
+    curve = curve_points(control_net(ctrl, start, goal), u)
     return float(np.max(np.linalg.norm(curve - target, axis=1)))
 
 
-def fit_adaptive(scenario: Any, path: FloatArray, *, tol: float, max_control: int = 40,
+def fit_adaptive(scenario: Any, path: FloatArray, *, tol: float, max_control: int | None = None,
                  n_control: int | None = None) -> tuple[FloatArray, dict[str, Any]]:
     """Fit the corridor with the fewest control points of :data:`CONTROL_LADDER` within ``tol``.
 
@@ -53,7 +67,8 @@ def fit_adaptive(scenario: Any, path: FloatArray, *, tol: float, max_control: in
     tol
         Largest allowed deviation of the fitted curve from the corridor.
     max_control
-        Cap on the number of interior control points.
+        Cap on the number of interior control points (``None``: none, see :func:`control_ladder`;
+        every fit is linear in the number of control points).
     n_control
         A fixed number instead (no search).
 
@@ -65,7 +80,7 @@ def fit_adaptive(scenario: Any, path: FloatArray, *, tol: float, max_control: in
     """
     S, G = np.asarray(scenario.start, dtype=float), np.asarray(scenario.goal, dtype=float)
     b = np.asarray(scenario.bounds, dtype=float)
-    ladder = [n_control] if n_control is not None else [n for n in CONTROL_LADDER if n < max_control] + [max_control]
+    ladder = [n_control] if n_control is not None else control_ladder(max_control, np.asarray(path).shape[0])
     tried: list[tuple[int, float]] = []
     ctrl = np.empty((0, 3))
     for n in ladder:
@@ -107,14 +122,12 @@ def lift_control_points(scenario: Any, ctrl: FloatArray, *, tol: float, ds: floa
     box clears them (e.g. a horizontal pass through a threat that reaches above
     the box).
     """
-    from scipy.optimize import linprog
-
     ctrl = np.asarray(ctrl, dtype=float)
     n = ctrl.shape[0]
     S, G = np.asarray(scenario.start, dtype=float), np.asarray(scenario.goal, dtype=float)
     net = control_net(ctrl, S, G)
-    u = np.linspace(0.0, 1.0, sample_count(net, ds))
-    B = basis_at(u, n)
+    u = smooth_params(net, ds)  # arc spacing <= ds however long the curve
+    B = basis_rows(u, n)  # sparse: one row per sample, 4 entries
     X = B @ net
     deficit = sample_floor(scenario, X, tol) - X[:, 2]
     rows = deficit > 0
@@ -123,10 +136,13 @@ def lift_control_points(scenario: Any, ctrl: FloatArray, *, tol: float, ds: floa
         return ctrl
     zmax = float(np.asarray(scenario.bounds, dtype=float)[2, 1])
     room = np.maximum(zmax - ctrl[:, 2], 0.0)
-    if np.any(deficit[rows] > B[rows][:, 1:-1] @ room + 1e-12):
+    A = B[np.flatnonzero(rows)][:, 1:-1]
+    if np.any(deficit[rows] > A @ room + 1e-12):
         return None  # even the largest lift leaves some sample low
-    res = linprog(np.ones(n), A_ub=-B[rows][:, 1:-1], b_ub=-deficit[rows],
-                  bounds=list(zip(np.zeros(n), room, strict=True)), method="highs")
+    from scipy.optimize import linprog  # only when a lift is needed (0.4 s to import)
+
+    res = linprog(np.ones(n), A_ub=-A, b_ub=-deficit[rows], bounds=np.column_stack([np.zeros(n), room]),
+                  method="highs")
     if res.status != 0:
         return None
     out = ctrl.copy()

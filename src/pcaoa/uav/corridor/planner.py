@@ -36,15 +36,16 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from ..._progress import report
 from ...errors import ParameterError
-from ..band_path import band_control_points, band_profile, has_band, without_band
+from ..band_path import SlopeError, band_control_points, band_profile, has_band, without_band
 from ..lift import prove_curve
 from ..problem import scale_of
 from ..spline import smooth
 from ..vehicle import climb_limits, turn_limits
 from .band import polyline_length
 from .climb import has_climb_limits, shape_profile
-from .fit import CONTROL_LADDER, fit_adaptive, lift_control_points
+from .fit import control_ladder, fit_adaptive, lift_control_points
 from .polish import check_refine, polish
 from .rounding import FILLET_FACTOR, round_corridors
 from .search import Corridor, find_corridors
@@ -69,11 +70,25 @@ CORRIDOR_PARAMS: dict[str, Any] = {
     "refine_corridors": 1,         # how many of the best fitted corridors are polished
     "fit_tol": 0.15,               # largest deviation of the fitted curve from its corridor (times the scale)
     "normal_margin": 1.0,          # distance the corridor keeps from the terrain along its normal, x fit_tol
-    "max_control": 40,             # cap on the number of control points
+    "max_control": None,           # cap on the number of control points (None: as many as the track needs)
     "margin": 0.02,                # clearance kept above the terrain by the lift (times the scale)
     "routes": 3,                   # lattice routes considered
     "corridors": 3,                # corridors fitted
 }
+
+
+#: largest lift margin and largest floor margin of the re-profiled tracks, as fractions of the band's width
+#: ``agl_max - clearance``: on a long mission the box's scale (hence ``margin x scale``) grows with the
+#: mission while the band stays 90 m wide, and a floor margin of 36 m closed a 20-degree slope tube that
+#: a 5 m one leaves open (a 30 km mission on the jacksboro DEM)
+MARGIN_OF_BAND = 0.05
+FLOOR_MARGIN_OF_BAND = 0.2
+
+
+def _band_room(scenario: Any) -> float:
+    """The width of the altitude band above the floor (``agl_max - clearance``; infinite without one)."""
+    agl_max = getattr(scenario, "agl_max", None)
+    return math.inf if agl_max is None else max(float(agl_max) - float(scenario.clearance), 0.0)
 
 
 def prove(scenario: Any, ctrl: FloatArray, *, spacing: float, ds: float) -> tuple[bool, float, dict[str, Any]]:
@@ -109,6 +124,8 @@ def _options(params: dict[str, Any]) -> dict[str, Any]:
     check_refine(p["refine"])
     for k in ("refine_evals", "refine_corridors", "max_control", "routes", "corridors"):
         v = p[k]
+        if k == "max_control" and v is None:
+            continue
         if isinstance(v, bool) or not isinstance(v, (int, np.integer)) or v < (0 if k == "refine_corridors" else 1):
             raise ParameterError(f"corridor parameter {k!r} must be a positive integer, got {v!r}")
     for k in ("refine_radius", "fit_tol", "margin", "normal_margin"):
@@ -173,10 +190,12 @@ def corridor_planner(scenario: Any, *, n_control: int | str | None = None, rng: 
     cut: list[str] = []
     scale = scale_of(scenario)
     spacing, ds = 0.05 * scale, 0.5 * scale
-    margin = float(p["margin"]) * scale
     stages: dict[str, Any] = {}
-    banded = has_band(scenario)  # SPEC 9.8: search the floor only, then re-profile the tracks inside the band
+    banded = has_band(scenario)
+    room = _band_room(scenario)  # the margins are lengths of the box's scale, kept small beside a narrow band
+    margin = min(float(p["margin"]) * scale, MARGIN_OF_BAND * room)  # SPEC 9.8: search the floor only, then re-profile the tracks inside the band
     sloped = has_climb_limits(scenario)  # SPEC 9.8: the profiles, then the fitted curves, keep the climb limits
+    report("corridor: global search")
     corridors, ginfo = find_corridors(without_band(scenario) if banded else scenario, scale=scale,
                                       n_routes=int(p["routes"]), max_corridors=int(p["corridors"]), margin=margin,
                                       threat_margin=margin + 1.5 * float(p["fit_tol"]) * scale,
@@ -186,7 +205,8 @@ def corridor_planner(scenario: Any, *, n_control: int | str | None = None, rng: 
     if rounded:  # SPEC 9.8: corners rounded for the turn limits
         corridors = _rounded(scenario, corridors, p, scale=scale, margin=margin)
     dropped: list[str] = []
-    floor_margin = (float(p["margin"]) + float(p["normal_margin"]) * float(p["fit_tol"])) * scale
+    floor_margin = min((float(p["margin"]) + float(p["normal_margin"]) * float(p["fit_tol"])) * scale,
+                       FLOOR_MARGIN_OF_BAND * room)
     slopes = climb_limits(scenario) if sloped else None
     if banded or sloped or rounded:  # the rounded tracks moved sideways: their profiles are made again too
         found = len(corridors)
@@ -212,6 +232,7 @@ def corridor_planner(scenario: Any, *, n_control: int | str | None = None, rng: 
         out_params.update(stages=stages, reason=reason, lb1=lb1, time_s=time.perf_counter() - t0)
         return PlannerOutput(control_points=ctrl, path=None, nfev=0, params=out_params)
     # ---- fit: adaptive control points, lifted (with climb limits: shaped to keep them, refitted finer if need be)
+    report("corridor: fit")
     t1 = time.perf_counter()
 
     def repair(ctrl: FloatArray, tol: float) -> FloatArray | None:
@@ -230,11 +251,11 @@ def corridor_planner(scenario: Any, *, n_control: int | str | None = None, rng: 
             cut.append("fit")
             break
         ctrl, finfo = fit_adaptive(scenario, track, tol=float(p["fit_tol"]) * scale,
-                                   max_control=int(p["max_control"]), n_control=fixed_n)
+                                   max_control=p["max_control"], n_control=fixed_n)
         finfo["candidate"] = label
         lifted = repair(ctrl, margin)
         if lifted is None and sloped and fixed_n is None:  # more control points follow the profile closer
-            lifted, finfo["refit"] = _refit_shaped(scenario, track, finfo["n_control"], int(p["max_control"]),
+            lifted, finfo["refit"] = _refit_shaped(scenario, track, finfo["n_control"], p["max_control"],
                                                    tol=margin, ds=spacing)
         if lifted is None:
             finfo["lift"] = "failed"
@@ -247,7 +268,7 @@ def corridor_planner(scenario: Any, *, n_control: int | str | None = None, rng: 
     # ---- polish the best ones
     t2 = time.perf_counter()
     cands: list[tuple[str, FloatArray, int]] = [(f[3]["candidate"], f[1], f[2]) for f in fitted]
-    if banded:  # the band's taut strings with a control point per terrain cell, beside the fits
+    if banded and fixed_n is None:  # the band's taut strings, a control point per terrain cell, beside the fits
         for k, c in enumerate(corridors):
             bc = band_control_points(scenario, c.path)
             bc = repair(bc, margin) if sloped else bc
@@ -274,6 +295,7 @@ def corridor_planner(scenario: Any, *, n_control: int | str | None = None, rng: 
             pol.append(pinfo)
     stages["polish"] = {"time_s": time.perf_counter() - t2, "runs": pol}
     # ---- proof: the shortest candidate that passes
+    report("corridor: proof")
     t3 = time.perf_counter()
     checked: list[dict[str, Any]] = []
     best_out: tuple[float, FloatArray, str, int] | None = None
@@ -306,6 +328,8 @@ def corridor_planner(scenario: Any, *, n_control: int | str | None = None, rng: 
     length, ctrl, label, k = best_out
     out_params.update(stages=stages, chosen=label, length=length, n_control_used=int(ctrl.shape[0]),
                       time_s=time.perf_counter() - t0)
+    if getattr(scenario, "geo", None) is not None and length > 0:  # a metric frame: control points per km
+        out_params["waypoints_per_km"] = float(ctrl.shape[0]) / (length / 1000.0)
     return PlannerOutput(control_points=ctrl, path=corridors[k].path, nfev=nfev, params=out_params)
 
 
@@ -348,7 +372,7 @@ def band_corridors(scenario: Any, corridors: list[Corridor], *,
     margin = floor_margin if limited or not has_band(scenario) else None
     for k, (track, c) in enumerate(tracks):
         try:
-            poly = band_profile(scenario, track, margin=margin, slopes=slopes, threats=limited)
+            poly = _profile_shrinking(scenario, track, margin=margin, slopes=slopes, threats=limited)
         except ParameterError as e:  # the band (or the slope-limited tube) is empty somewhere on this track
             dropped.append(f"{'corridor ' + str(k) if c is not None else 'straight track'}: {e}")
             continue
@@ -360,6 +384,24 @@ def band_corridors(scenario: Any, corridors: list[Corridor], *,
                                                    if c else {})}))
     out.sort(key=lambda c: c.length)
     return out, dropped
+
+
+def _profile_shrinking(scenario: Any, track: FloatArray, *, margin: float | None,
+                       slopes: tuple[float | None, float | None] | None, threats: bool) -> FloatArray:
+    """:func:`~pcaoa.uav.band_path.band_profile`; when its slope-limited tube closes, again with the margin
+    halved (three times at most): a floor margin that is room for the fit must not close a tube that is
+    open (the fit is then shaped and proven with the smaller room). The first error is raised."""
+    try:
+        return band_profile(scenario, track, margin=margin, slopes=slopes, threats=threats)
+    except SlopeError as first:
+        if margin is None or not margin > 0:
+            raise
+        for shrink in (0.5, 0.25, 0.125):
+            try:
+                return band_profile(scenario, track, margin=margin * shrink, slopes=slopes, threats=threats)
+            except SlopeError:
+                continue
+        raise first from None
 
 
 def _rounded(scenario: Any, corridors: list[Corridor], p: dict[str, Any], *, scale: float, margin: float
@@ -398,11 +440,11 @@ def _lattice_corridors(scenario: Any, p: dict[str, Any], *, scale: float, margin
     return out
 
 
-def _refit_shaped(scenario: Any, track: FloatArray, n_fit: int, max_control: int, *, tol: float, ds: float
+def _refit_shaped(scenario: Any, track: FloatArray, n_fit: int, max_control: int | None, *, tol: float, ds: float
                   ) -> tuple[FloatArray | None, list[int]]:
     """Fit ``track`` with the next numbers of control points of the ladder until :func:`shape_profile` succeeds."""
     tried: list[int] = []
-    for n in [m for m in CONTROL_LADDER if n_fit < m <= max_control][:3]:
+    for n in [m for m in control_ladder(max_control, track.shape[0]) if n_fit < m][:3]:
         ctrl, _ = fit_adaptive(scenario, track, tol=0.0, n_control=n)
         tried.append(n)
         shaped, _ = shape_profile(scenario, ctrl, tol=tol, ds=ds)
