@@ -33,6 +33,10 @@ __all__ = ["tighten", "resample_arclength", "polyline_length"]
 
 FloatArray = NDArray[np.float64]
 
+#: rounds of pushing points out of the threat cylinders in :func:`_project` (one round sufficed for
+#: cylinders apart; a wall of overlapping ones pushed points from one into its neighbour)
+THREAT_PASSES = 4
+
 
 def polyline_length(path: FloatArray) -> float:
     """Sum of the segment lengths of ``(m, 3)`` points (Eq. 3)."""
@@ -101,22 +105,27 @@ def _project(scenario: Any, Q: FloatArray, margin: float, thr: FloatArray, lo: F
         Q[idx, 2] += step
         np.clip(Q, lo, hi, out=Q)
     margin = margin if threat_margin is None else threat_margin
-    for cx, cy, r, top in thr:
-        dx, dy = Q[:, 0] - cx, Q[:, 1] - cy
-        rho = np.hypot(dx, dy)
-        inside = (rho < r + margin) & (Q[:, 2] < top + margin)
-        if not np.any(inside):
-            continue
-        out_h = r + margin - rho[inside]
-        out_v = top + margin - Q[inside, 2]
-        up = (out_v < out_h) & (top + margin <= hi[2])
-        idx = np.flatnonzero(inside)
-        Q[idx[up], 2] = top + margin
-        side = idx[~up]
-        safe = np.maximum(rho[side], 1e-12)
-        scale = (r + margin) / safe
-        Q[side, 0] = cx + dx[side] * scale
-        Q[side, 1] = cy + dy[side] * scale
+    for _ in range(THREAT_PASSES):  # overlapping cylinders: a point pushed out of one may land in the next
+        moved = False
+        for cx, cy, r, top in thr:
+            dx, dy = Q[:, 0] - cx, Q[:, 1] - cy
+            rho = np.hypot(dx, dy)
+            inside = (rho < r + margin) & (Q[:, 2] < top + margin)
+            if not np.any(inside):
+                continue
+            moved = True
+            out_h = r + margin - rho[inside]
+            out_v = top + margin - Q[inside, 2]
+            up = (out_v < out_h) & (top + margin <= hi[2])
+            idx = np.flatnonzero(inside)
+            Q[idx[up], 2] = top + margin
+            side = idx[~up]
+            safe = np.maximum(rho[side], 1e-12)
+            scale = (r + margin) / safe
+            Q[side, 0] = cx + dx[side] * scale
+            Q[side, 1] = cy + dy[side] * scale
+        if not moved or len(thr) < 2:
+            break
     np.clip(Q, lo, hi, out=Q)
     return Q
 
@@ -190,6 +199,9 @@ def tighten(scenario: Any, path: FloatArray, *, margin: float = 0.05, levels: tu
             old = inner.copy()
             inner += 0.5 * (0.5 * (P[:-2] + P[2:]) - inner) + momentum * velocity  # toward the neighbours' midpoint
             _project(scenario, inner, margin, thr, lo, hi, eps, **project)
+            if len(thr) > 1:  # a vertex pushed across a wall of cylinders would change the route: kept back
+                jumped = _crosses_threat(old, inner, thr)
+                inner[jumped] = old[jumped]
             velocity = inner - old
             n_done = it + 1
             if float(np.max(np.abs(velocity))) < tol * scale:
@@ -228,6 +240,20 @@ def tighten(scenario: Any, path: FloatArray, *, margin: float = 0.05, levels: tu
     if inserted:
         out["unrepaired"] = before
     return P, out
+
+
+def _crosses_threat(a: FloatArray, b: FloatArray, thr: FloatArray) -> NDArray[np.bool_]:
+    """Whether the move ``a[i] -> b[i]`` passes through the inside of a threat cylinder (below its top)."""
+    d = b[:, :2] - a[:, :2]
+    dd = np.maximum(np.einsum("ij,ij->i", d, d), 1e-300)
+    out = np.zeros(a.shape[0], dtype=bool)
+    for cx, cy, r, top in thr:
+        w = np.array([cx, cy]) - a[:, :2]
+        t = np.clip(np.einsum("ij,ij->i", w, d) / dd, 0.0, 1.0)
+        near = a[:, :2] + t[:, None] * d
+        z = a[:, 2] + t * (b[:, 2] - a[:, 2])
+        out |= (np.hypot(near[:, 0] - cx, near[:, 1] - cy) < r) & (z < top)
+    return out
 
 
 def _repair_segments(scenario: Any, P: FloatArray, margin: float, thr: FloatArray, lo: FloatArray, hi: FloatArray,

@@ -21,7 +21,8 @@ from numpy.typing import NDArray
 
 from ..spline import basis_rows, control_net, curve_points, fit_control_points, smooth_params
 
-__all__ = ["fit_adaptive", "lift_control_points", "sample_floor", "fit_deviation", "CONTROL_LADDER", "control_ladder"]
+__all__ = ["fit_adaptive", "lift_control_points", "sample_floor", "fit_deviation", "CONTROL_LADDER", "control_ladder",
+           "polyline_control_points"]
 
 FloatArray = NDArray[np.float64]
 
@@ -149,3 +150,18 @@ def lift_control_points(scenario: Any, ctrl: FloatArray, *, tol: float, ds: floa
     out[:, 2] = np.minimum(out[:, 2] + np.asarray(res.x), zmax)
     return out
 
+
+
+def polyline_control_points(path: FloatArray) -> FloatArray:
+    """Control points whose B-spline *is* the polyline ``path`` (start to goal): every interior vertex three times.
+
+    Between ``v_i`` and ``v_{i+1}`` the cubic's four control points ``v_i, v_i, v_{i+1}, v_{i+1}`` (or
+    ``S, v_1, v_1, v_1`` at the start) are collinear, so the curve runs along the segment and passes
+    through every vertex (with speed zero there): a proven polyline is a proven curve. The fallback of
+    narrow passages, where no smooth fit stays inside (a gap between threat cylinders); it has corners,
+    so turn limits rule it out.
+    """
+    P = np.asarray(path, dtype=float)
+    keep = np.concatenate([[True], np.linalg.norm(np.diff(P, axis=0), axis=1) > 1e-9])
+    inner = P[keep][1:-1]
+    return np.repeat(inner, 3, axis=0) if inner.shape[0] else 0.5 * (P[:1] + P[-1:])

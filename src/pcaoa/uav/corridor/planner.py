@@ -45,10 +45,10 @@ from ..spline import smooth
 from ..vehicle import climb_limits, turn_limits
 from .band import polyline_length
 from .climb import has_climb_limits, shape_profile
-from .fit import control_ladder, fit_adaptive, lift_control_points
+from .fit import control_ladder, fit_adaptive, lift_control_points, polyline_control_points
 from .polish import check_refine, polish
 from .rounding import FILLET_FACTOR, round_corridors
-from .search import Corridor, find_corridors
+from .search import LATTICES, Corridor, find_corridors
 from .steep import pull_track, slope_route
 
 __all__ = ["corridor_planner", "prove", "auto_control_points", "round_corridors", "FILLET_FACTOR", "DEFAULT_REFINE",
@@ -147,8 +147,9 @@ def _infeasible(scenario: Any, scale: float, stages: dict[str, Any], t0: float) 
     if math.isinf(lb1):
         return ("lb1 = inf: some vertical plane between start and goal has no feasible point (the terrain or a "
                 "threat there is above the box top), so no feasible path exists"), lb1
-    return (f"no corridor found on the finest lattice, but lb1 = {lb1:.6g} is finite: a path may exist through a "
-            "passage narrower than the lattice spacing"), lb1
+    tried = ", ".join(f"{sp * scale:.3g}" for sp, _ in stages.get("global", {}).get("lattice_spacings", [])) or "?"
+    return (f"no corridor found on the lattices of horizontal spacing {tried} (the finest last), but lb1 = "
+            f"{lb1:.6g} is finite: a path may exist through a passage narrower than the finest spacing"), lb1
 
 
 def corridor_planner(scenario: Any, *, n_control: int | str | None = None, rng: Any = None,
@@ -219,7 +220,8 @@ def corridor_planner(scenario: Any, *, n_control: int | str | None = None, rng: 
             stages["global"] = {"time_s": time.perf_counter() - t0, **ginfo, "dropped": dropped}
             return _no_profile(scenario, dropped, stages, p, fixed_n, time_limit, cut, t0)
     stages["global"] = {"time_s": time.perf_counter() - t0, **ginfo,
-                        "lengths": [c.length for c in corridors], **({"dropped": dropped} if dropped else {})}
+                        "lengths": [c.length for c in corridors], **({"dropped": dropped} if dropped else {}),
+                        "lattice_spacings": [*LATTICES, *ginfo["lattice"][1:]]}
     out_params: dict[str, Any] = {k: v for k, v in p.items()}
     out_params["n_control"] = "auto" if fixed_n is None else fixed_n
     out_params["time_limit"] = time_limit
@@ -319,6 +321,8 @@ def corridor_planner(scenario: Any, *, n_control: int | str | None = None, rng: 
             if lifted is None:
                 break
             c = lifted
+    if best_out is None and fixed_n is None:  # narrow passages: the corridor polylines themselves, as curves
+        best_out = _prove_polylines(scenario, corridors, checked, spacing=spacing, ds=ds)
     stages["proof"] = {"time_s": time.perf_counter() - t3, "checked": checked}
     if best_out is None:
         ctrl = cands[0][1] if cands else fit_adaptive(scenario, corridors[0].path, tol=1.0, n_control=fixed_n)[0]
@@ -384,6 +388,26 @@ def band_corridors(scenario: Any, corridors: list[Corridor], *,
                                                    if c else {})}))
     out.sort(key=lambda c: c.length)
     return out, dropped
+
+
+def _prove_polylines(scenario: Any, corridors: list[Corridor], checked: list[dict[str, Any]], *, spacing: float,
+                     ds: float) -> tuple[float, FloatArray, str, int] | None:
+    """The shortest proven of the corridors' polylines (tightened, then the lattice shortcut) as exact curves.
+
+    Tried when no fitted curve passed the proof: in a passage narrower than the fit's deviation (a gap
+    in a wall of threat cylinders) the polyline of the continuous segment check is valid where no
+    smooth fit is (:func:`~.fit.polyline_control_points`).
+    """
+    polys = [(f"poly{k}", c.path, k) for k, c in enumerate(corridors)]
+    polys += [(f"poly{k}s", c.info["shortcut"], k) for k, c in enumerate(corridors) if "shortcut" in c.info]
+    polys.sort(key=lambda r: polyline_length(r[1]))
+    for label, path, k in polys:
+        ctrl = polyline_control_points(path)
+        ok, length, cinfo = prove(scenario, ctrl, spacing=spacing, ds=ds)
+        checked.append({"candidate": label, "attempt": 0, "proven": ok, "length": length, **cinfo})
+        if ok:
+            return length, ctrl, label, k
+    return None
 
 
 def _profile_shrinking(scenario: Any, track: FloatArray, *, margin: float | None,

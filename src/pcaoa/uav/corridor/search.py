@@ -3,8 +3,8 @@
 1. The reference's lattice Dijkstra (:func:`pcaoa.uav.reference.path.lattice_routes`) on two
    coarse lattices (spacings 4 and 3, vertical 4, in units of the 100 x 100 presets; a
    different lattice sees different gaps) gives the shortest lattice paths of distinct routes
-   (over, left of, right of the main obstacles); if neither finds a route, a fine lattice
-   (spacing 2) is tried before giving up.
+   (over, left of, right of the main obstacles); if neither finds a route, finer lattices
+   (spacing 2, then 1) are tried before giving up.
 2. Each route is shortcut with the continuous segment check
    (:func:`pcaoa.uav.reference.path.shortcut`).
 3. Each shortcut route (and the direct ground track, over everything, as the reference
@@ -28,7 +28,7 @@ from ..reference.hull import track_profile_path
 from ..reference.path import lattice_routes, shortcut
 from .band import polyline_length, tighten
 
-__all__ = ["Corridor", "find_corridors", "LATTICES", "FALLBACK_LATTICE"]
+__all__ = ["Corridor", "find_corridors", "LATTICES", "FALLBACK_LATTICE", "FINEST_LATTICE"]
 
 FloatArray = NDArray[np.float64]
 
@@ -36,6 +36,9 @@ FloatArray = NDArray[np.float64]
 LATTICES = ((4.0, 4.0), (3.0, 4.0))
 #: the finer lattice tried when the pooled ones find no route
 FALLBACK_LATTICE = (2.0, 2.0)
+#: finer still, when that one finds none either: a passage narrower than two units (e.g. a gap between
+#: threat cylinders; the nodes keep half a spacing from the floor and the threats) needs spacing 1
+FINEST_LATTICE = (1.0, 4.0)
 
 
 @dataclass
@@ -107,10 +110,11 @@ def find_corridors(scenario: Any, *, scale: float = 1.0, n_routes: int = 3, keep
     for sp, hz in LATTICES:
         routes += lattice_routes(scenario, spacing=sp * scale, z_spacing=hz * scale, n_routes=n_routes)
     info["lattice"] = [list(LATTICES)]
-    if not routes:
-        sp, hz = FALLBACK_LATTICE
+    for sp, hz in (FALLBACK_LATTICE, FINEST_LATTICE):
+        if routes:
+            break
         routes = lattice_routes(scenario, spacing=sp * scale, z_spacing=hz * scale, n_routes=n_routes)
-        info["lattice"].append(FALLBACK_LATTICE)
+        info["lattice"].append((sp, hz))
     info["lattice_s"] = time.perf_counter() - t0
     info["n_routes"] = len(routes)
     t1 = time.perf_counter()
@@ -152,7 +156,7 @@ def find_corridors(scenario: Any, *, scale: float = 1.0, n_routes: int = 3, keep
                               threat_margin=threat_margin, normal_margin=normal_margin)
         out.append(Corridor(path=fine, lattice_length=polyline_length(routes[k]),
                             shortcut_length=polyline_length(cut[k]), length=polyline_length(fine), route=k,
-                            info={"tighten_steps": tinfo["steps"], "inserted": tinfo["inserted"],
+                            info={"tighten_steps": tinfo["steps"], "inserted": tinfo["inserted"], "shortcut": cut[k],
                                   **({"unrepaired": tinfo["unrepaired"]} if "unrepaired" in tinfo else {})}))
     out.sort(key=lambda c: c.length)
     info["tighten_s"] = time.perf_counter() - t2
