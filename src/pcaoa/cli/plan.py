@@ -129,9 +129,10 @@ def _preflight(args: argparse.Namespace, scenario: Any) -> None:
 def _plan(args: argparse.Namespace, scenario: Any, params: dict[str, Any]) -> tuple[Any, dict[str, Any]]:
     from ..uav.planner import DEFAULT_ALGORITHM, plan
 
-    result = plan(scenario, args.algorithm or DEFAULT_ALGORITHM, seed=args.seed, max_iter=args.iterations,
-                  max_evals=args.evals,
-                  n_control=args.control_points, time_limit=args.time_limit, kind=args.spline, **params)
+    algorithm = args.algorithm or DEFAULT_ALGORITHM
+    with ticker(f"planning {algorithm} on {scenario.name!r}", quiet=args.quiet):
+        result = plan(scenario, algorithm, seed=args.seed, max_iter=args.iterations, max_evals=args.evals,
+                      n_control=args.control_points, time_limit=args.time_limit, kind=args.spline, **params)
     doc = result.to_dict()
     if args.reference:
         from ..uav.reference import attach_reference, compute_reference
