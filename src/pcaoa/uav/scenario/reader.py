@@ -94,7 +94,7 @@ def scenario_from_dict(doc: Any, base_dir: Path | str | None = None) -> Scenario
     limits = _limits(top)
     if kind == "dem":
         world = geographic.read_world(top, clearance, base_dir)  # alt_max is AMSL there
-        name = top.string("name", Path(world.terrain.spec.get("path", "dem")).stem or "dem", nonempty=True)
+        name = top.string("name", _dem_name(world.terrain.spec.get("path", "dem")), nonempty=True)
         bounds, terrain, start, goal, geo = world.bounds, world.terrain, world.start, world.goal, world.geo
         threats = _threats(top, geographic.THREAT_KEYS, lambda t: geographic.threat_center(t, world.geo))
         top_offset = world.geo.alt0
@@ -252,3 +252,10 @@ def _check_distinct(top: Obj, start: NDArray[np.float64], goal: NDArray[np.float
     span = float(np.linalg.norm(bounds[:, 1] - bounds[:, 0]))
     if float(np.linalg.norm(goal - start)) <= 1e-9 * span:
         raise top["goal"].fail("is the start point: a path needs two distinct ends; move the goal")
+
+
+def _dem_name(path: object) -> str:
+    """A default scenario name from a DEM ``path``: a file's stem, or the first tile's for a list of tiles."""
+    if isinstance(path, (list, tuple)):
+        path = path[0] if path else "dem"
+    return Path(str(path)).stem or "dem"
