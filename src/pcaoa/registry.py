@@ -64,7 +64,9 @@ def register_lazy(name: str, loader: Callable[[], type[Optimizer]], description:
 
 
 def _ensure_loaded() -> None:
-    from . import optimizers  # noqa: F401  (registers the built-in optimizers)
+    from .optimizers import load_builtins
+
+    load_builtins()  # registers the built-in optimizers (once: modules are imported once)
 
     global _PLUGINS_DONE
     if not _PLUGINS_DONE:

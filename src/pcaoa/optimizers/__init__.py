@@ -1,6 +1,22 @@
-"""Built-in optimizers; importing this package registers them."""
+"""Built-in optimizers.
 
-from . import aoa, apaoa, caoa, cmaes, de, mvo, pcaoa, pcsca, pso, sca, ssa  # noqa: F401
+Importing this package is cheap: the built-in optimizers register themselves when their modules are
+imported, which :func:`pcaoa.registry.get_optimizer` and its siblings do on first use
+(:func:`load_builtins`). Importing one module (``pcaoa.optimizers.pso``) registers that one.
+"""
+
+import importlib
+
 from .base import Optimizer
 
-__all__ = ["Optimizer"]
+#: the modules that register the built-in optimizers, imported by :func:`load_builtins`
+BUILTIN_MODULES: tuple[str, ...] = ('aoa', 'apaoa', 'caoa', 'cmaes', 'de', 'mvo', 'pcaoa', 'pcsca', 'pso', 'sca', 'ssa')
+
+
+def load_builtins() -> None:
+    """Import every built-in optimizer module (each registers its optimizers once)."""
+    for name in BUILTIN_MODULES:
+        importlib.import_module(f"{__name__}.{name}")
+
+
+__all__ = ["Optimizer", "BUILTIN_MODULES", "load_builtins"]
