@@ -22,6 +22,7 @@ from .result import History, Result
 
 __version__ = "0.1.0"
 
+
 __all__ = [
     "minimize", "Problem", "Result", "History", "get_optimizer", "list_optimizers",
     "describe_optimizers", "PcaoaError", "BoundsError", "BudgetError", "ShapeError",
