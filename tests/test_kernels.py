@@ -236,8 +236,12 @@ def test_kernels_that_cannot_be_built_fall_back_to_numpy_with_a_warning(monkeypa
     monkeypatch.setattr(compact, "_KERNELS", None)
     monkeypatch.setattr(compact.importlib.util, "find_spec", lambda name: object())
 
+    real = compact.importlib.import_module
+
     def broken(name, package=None):
-        raise RuntimeError("LLVM cannot link erfinv")
+        if "kernels" in name or name.startswith("numba"):
+            raise RuntimeError("LLVM cannot link erfinv")
+        return real(name, package)  # the registry imports the optimizer modules with it too
 
     monkeypatch.setattr(compact.importlib, "import_module", broken)
     with pytest.warns(RuntimeWarning, match="NumPy path"):
