@@ -194,3 +194,35 @@ def test_view_warns_when_plan_json_is_not_the_folders_last_run(tmp_path, capsys)
     assert main(["view", str(out / "plan.json"), "-q"]) == 0
     err = capsys.readouterr().err
     assert "holds files of different runs" in err
+
+
+def _head_on(tmp_path):
+    doc = preset_doc("paper")
+    doc.pop("start")
+    doc.pop("goal")
+    doc.update(name="head-on", separation=3.0,
+               fleet=[{"id": "a", "start": [10, 10, 95], "goal": [90, 90, 95]},
+                      {"id": "b", "start": [90, 90, 95], "goal": [10, 10, 95]}])
+    f = tmp_path / "head-on.json"
+    f.write_text(json.dumps(doc), encoding="utf-8")
+    return f
+
+
+@pytest.mark.slow
+def test_two_vehicles_head_on_without_deconfliction_finish_and_say_infeasible(tmp_path, capsys):
+    out = tmp_path / "o"
+    assert main(["plan", "-s", str(_head_on(tmp_path)), "--deconfliction", "none", "--no-plots", "-q",
+                 "--out", str(out)]) == 0
+    doc = json.loads((out / "plan.json").read_text())
+    assert doc["feasible"] is False and doc["separation_proven"] is False
+
+
+@pytest.mark.slow
+@pytest.mark.xfail(reason="the refusal to export an unproven fleet is the fleet work's (issue 25 lists its test "
+                          "here)", strict=False)
+def test_a_fleet_whose_separation_is_not_proven_is_not_exported(tmp_path, capsys):
+    out = tmp_path / "o"
+    code, err = run_cli(["plan", "-s", str(_head_on(tmp_path)), "--deconfliction", "none", "--no-plots", "-q",
+                         "--out", str(out), "--export", "wpl", "--origin", "46.5,7.5,1000"], capsys)
+    assert code == 2 and "separation" in err
+    assert not list(out.glob("plan-*.waypoints"))
