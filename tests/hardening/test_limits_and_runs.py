@@ -168,7 +168,7 @@ def test_two_runs_into_one_folder_at_once_do_not_mix(tmp_path):
     out = tmp_path / "o"
     first = RunFolder(out)
     with first:
-        (first.stage / "plan.json").write_text('{"run_id": "%s"}' % first.run_id)
+        (first.stage / "plan.json").write_text(json.dumps({"run_id": first.run_id}))
         errors = []
 
         def second():

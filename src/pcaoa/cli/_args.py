@@ -18,7 +18,8 @@ from pathlib import Path
 from typing import Any
 
 __all__ = [
-    "positive_int", "nonnegative_int", "positive_float", "dimension", "int_list", "MAX_DIM", "param", "parse_params", "output_dir", "dask_address",
+    "positive_int", "nonnegative_int", "positive_float", "dimension", "int_list", "MAX_DIM", "param", "parse_params",
+    "output_dir", "dask_address",
     "check_out_dir",
     "add_scenario", "add_algorithm", "add_seed", "add_iterations", "add_evals", "add_param", "add_out",
     "add_json", "add_quiet",

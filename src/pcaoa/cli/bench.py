@@ -161,7 +161,7 @@ def _run_bbob(args: argparse.Namespace) -> int:
 
 
 def run(args: argparse.Namespace) -> int:
-    from ..errors import MissingDependencyError, ParameterError
+    from ..errors import ParameterError
 
     if args.suite == "bbob":
         return _run_bbob(args)
@@ -173,15 +173,7 @@ def run(args: argparse.Namespace) -> int:
     args.dims = args.dims or [30]
     args.runs = args.runs or 30
     from ..experiments.executors import run_experiment
-    from ..experiments.report import (
-        convergence_curves,
-        paper_layout_md,
-        summarize_rows,
-        wilcoxon_md,
-        write_runs_csv,
-        write_summary_csv,
-    )
-    from ..experiments.reproduce import friedman_section
+    from ..experiments.report import summarize_rows, write_runs_csv, write_summary_csv
     from ..experiments.runner import build_grid
     from ..experiments.store import ResultStore
 
@@ -205,6 +197,35 @@ def run(args: argparse.Namespace) -> int:
     written = [write_runs_csv(rows, out / "runs.csv"), write_summary_csv(cells, out / "summary.csv")]
     parts = ["# pcaoa bench", "", f"Command: `{_command()}`", "",
              f"Protocol `{args.protocol}`, {args.runs} runs per cell, master seed {args.seed}.", ""]
+    written += _transform_sections(args, rows, cells, labels, control, out, parts)
+    report = out / "report.md"
+    report.write_text("\n".join(parts) + "\n", encoding="utf-8")
+    written.append(report)
+    if not args.no_plots:  # one interactive page of the whole folder (issue 16)
+        from .report import write_report_after
+
+        written += filter(None, [write_report_after(out, args.quiet)])
+    if args.json:
+        import dataclasses
+        import json
+
+        print(json.dumps({"files": [str(p) for p in written],
+                          "cells": [dataclasses.asdict(c) for c in cells.values()]}, default=str))
+    elif not args.quiet:
+        for path in written:
+            print(path)
+    return 0
+
+
+def _transform_sections(args: argparse.Namespace, rows: list[Any], cells: Any, labels: list[str], control: str,
+                        out: Path, parts: list[str]) -> list[Path]:
+    """The report's section of each transform (tables, Friedman, Wilcoxon, convergence plots); appends to
+    ``parts`` and returns the files written."""
+    from ..errors import MissingDependencyError
+    from ..experiments.report import convergence_curves, paper_layout_md, wilcoxon_md
+    from ..experiments.reproduce import friedman_section
+
+    written: list[Path] = []
     for t in args.transform:
         parts += [f"## Transform `{t}`", "", paper_layout_md(cells, labels, transform=t,
                                                              fields=("ave", "std", "time", "nfev")), ""]
@@ -226,23 +247,7 @@ def run(args: argparse.Namespace) -> int:
                                                     title=f"transform {t}"))
             except MissingDependencyError as exc:
                 print(f"pcaoa bench: no plots: {exc}", file=sys.stderr)
-    report = out / "report.md"
-    report.write_text("\n".join(parts) + "\n", encoding="utf-8")
-    written.append(report)
-    if not args.no_plots:  # one interactive page of the whole folder (issue 16)
-        from .report import write_report_after
-
-        written += filter(None, [write_report_after(out, args.quiet)])
-    if args.json:
-        import dataclasses
-        import json
-
-        print(json.dumps({"files": [str(p) for p in written],
-                          "cells": [dataclasses.asdict(c) for c in cells.values()]}, default=str))
-    elif not args.quiet:
-        for path in written:
-            print(path)
-    return 0
+    return written
 
 
 def _specs(args: argparse.Namespace, names: list[str]) -> list[Any]:

@@ -26,8 +26,8 @@ def run(args: argparse.Namespace, doc: dict[str, Any], base_dir: Path) -> int:
     if args.time_limit is not None:
         params["time_limit"] = args.time_limit
     algorithm = args.algorithm or DEFAULT_ALGORITHM
-    fp = plan_fleet(fleet, algorithm, method=args.deconfliction or "negotiate", seed=args.seed, n_control=args.control_points,
-                    kind=args.spline, **params)
+    fp = plan_fleet(fleet, algorithm, method=args.deconfliction or "negotiate", seed=args.seed,
+                    n_control=args.control_points, kind=args.spline, **params)
     out = Path(getattr(args, "stage", None) or args.out)  # pcaoa plan's staging folder (cli/_outdir.py)
     out.mkdir(parents=True, exist_ok=True)
     d = fp.to_dict()

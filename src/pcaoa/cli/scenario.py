@@ -27,8 +27,10 @@ def add_parser(sub: Any) -> None:
     rnd.add_argument("--seed", type=nonnegative_int, required=True, help="random seed")
     rnd.add_argument("--peaks", type=positive_int, default=10, help="number of random peaks, 1-500 (default: 10)")
     rnd.add_argument("--clearance", type=float, default=0.0, help="required height above the terrain (default: 0)")
-    rnd.add_argument("--threats", type=nonnegative_int, default=0, help="number of no-fly cylinders, 0-100 (default: 0)")
-    rnd.add_argument("--size", type=float, default=100.0, help="box side, x, y, z in [0, SIZE], from 1 to 1e9 (default: 100)")
+    rnd.add_argument("--threats", type=nonnegative_int, default=0,
+                     help="number of no-fly cylinders, 0-100 (default: 0)")
+    rnd.add_argument("--size", type=float, default=100.0,
+                     help="box side, x, y, z in [0, SIZE], from 1 to 1e9 (default: 100)")
     rnd.add_argument("--wall", action="store_true",
                      help="add a ridge above the box top between start and goal (no feasible path)")
     rnd.add_argument("--fleet", type=positive_int, default=None, metavar="N",

@@ -239,6 +239,15 @@ def _flight_numbers(origin_alt: float | None, speed: float) -> None:
                           "request; give --cruise-speed in m/s (e.g. 10)")
 
 
+def _mission_speed(scenario: Any, cruise_speed: float | None, origin: Any) -> float:
+    """The cruise speed written into the mission (default: the vehicle's), with the origin altitude checked."""
+    if cruise_speed is None:
+        cruise_speed = getattr(getattr(scenario, "vehicle", None), "cruise_speed", None) or DEFAULT_CRUISE_SPEED
+    speed = _positive(cruise_speed, "cruise speed")
+    _flight_numbers(None if origin is None else parse_origin(origin)[2], speed)
+    return speed
+
+
 def _georef(scenario: Any, origin: Any) -> Georef:
     geo = getattr(scenario, "geo", None)
     if geo is not None:
@@ -475,10 +484,7 @@ def build_mission(
     parts = _plan_parts(plan, scenario, base_dir)
     scenario, path = parts.scenario, parts.path
     geo = _georef(scenario, origin)
-    if cruise_speed is None:
-        cruise_speed = getattr(getattr(scenario, "vehicle", None), "cruise_speed", None) or DEFAULT_CRUISE_SPEED
-    speed = _positive(cruise_speed, "cruise speed")
-    _flight_numbers(None if origin is None else parse_origin(origin)[2], speed)
+    speed = _mission_speed(scenario, cruise_speed, origin)
     if parts.feasible is False and not force:
         raise ExportError(f"the plan is not certified feasible ({parts.why}); re-plan, or export anyway with --force")
     seg = np.linalg.norm(np.diff(path, axis=0), axis=1)

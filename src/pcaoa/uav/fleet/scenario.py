@@ -15,8 +15,8 @@ endpoints, so a start inside the terrain or a threat fails with the single reade
 re-labelled with the vehicle's field (``fleet[3].start[2]: ...``). On top of that: 2 to 20
 vehicles, ids unique non-empty strings, ``separation > 0``, two starts (and two goals) at least
 ``separation`` apart, ``departure_s`` in [0, 1e6] s, ``cruise_speed`` in (0, 1000], ids of at most 64
-printable characters, and a deconfliction time grid of at most :data:`MAX_TIME_SAMPLES` instants. An optional ``deconfliction``
-object sets the limits of :class:`~pcaoa.uav.fleet.deconflict.DeconflictionLimits`
+printable characters, and a deconfliction time grid of at most :data:`MAX_TIME_SAMPLES` instants. An
+optional ``deconfliction`` object sets the limits of :class:`~pcaoa.uav.fleet.deconflict.DeconflictionLimits`
 (``min_speed_ratio``, ``max_offset``, ``max_delay_s``, ``lateral``).
 """
 
