@@ -266,3 +266,11 @@ def test_reader_accepts_what_plan_writes(plan_doc, tmp_path):
     f.write_text(json.dumps(plan_doc, indent=1), encoding="utf-8")
     assert plan_io.read_plan_file(f) == plan_doc
     assert isinstance(plan_doc.get("run_id"), str) and Path(f).exists()
+
+
+def test_a_fleet_plan_given_to_export_names_the_command_that_exports_fleets():
+    from pcaoa.uav.export import ExportError, build_mission
+
+    doc = {"kind": "fleet", "fleet": [{"id": "a", "trajectory": [[0, 1, 1, 1], [1, 2, 2, 2]]}]}
+    with pytest.raises(ExportError, match="fleet plan"):
+        build_mission(doc, origin="46.5,7.5,1000")

@@ -207,6 +207,9 @@ def _checked_doc(doc: Mapping[str, Any]) -> None:
         validate_plan(dict(doc))
     except PlanFileError as exc:
         raise ExportError(str(exc)) from None
+    if "fleet" in doc:
+        raise ExportError("this plan.json is a fleet plan: its missions (one per vehicle, plan-<id>.*) are written "
+                          "by pcaoa plan -s FLEET --export FORMATS")
 
 
 def _check_ends(path: NDArray[np.float64], scenario: Any) -> None:
