@@ -106,6 +106,8 @@ def test_the_default_planner_writes_no_empty_convergence_figure_and_prints_its_s
     text = capsys.readouterr().out
     assert "FEs            0" not in text and "stages         global" in text
     assert not (out / "convergence.png").exists() and (out / "plan.png").exists()
+    page = (out / "plan.html").read_text(encoding="utf-8")
+    assert "planner stages" in page and 'id="figconv"' not in page
 
 
 def test_the_scenario_guide_says_threats_need_top_and_its_frame(tmp_path, capsys):
