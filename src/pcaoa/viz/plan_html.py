@@ -360,7 +360,8 @@ def summary_rows(doc: dict[str, Any], scenario: Scenario) -> list[tuple[str, str
             ("time", "planning time", f"{_num(doc.get('time_s'), 2)} s")]
     stages = params.get("stages") if isinstance(params, dict) else None
     if isinstance(stages, dict) and stages:  # a planner (corridor): stage times, no convergence curve
-        times = [f"{html.escape(str(k))} {_num(v.get('time_s'), 2)} s" for k, v in stages.items() if isinstance(v, dict)]
+        times = [f"{html.escape(str(k))} {_num(v.get('time_s'), 2)} s" for k, v in stages.items()
+                 if isinstance(v, dict)]
         if times:
             rows.append(("stages", "planner stages (no cost evaluations)", ", ".join(times)))
     if doc.get("run_id"):
