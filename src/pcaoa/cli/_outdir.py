@@ -4,7 +4,8 @@
 
 1. ``DIR/.pcaoa.lock`` is created exclusively and holds the PID and the run id. A second run on
    the same folder is refused while that PID lives; a lock whose PID is gone (a run killed with
-   ``kill -9``) is stale and taken over.
+   ``kill -9``) is stale and taken over. (On Windows, where a PID cannot be probed safely, a lock
+   younger than a day counts as live.)
 2. Every file of the run is written into ``DIR/.pcaoa-run-<run id>/``.
 3. :meth:`RunFolder.commit` removes the previous run's manifest (``DIR/run.json``) and the files
    this command owns (:data:`OWNED`: plan.json, plan.html, the figures, mission files), moves the
@@ -23,6 +24,7 @@ import json
 import os
 import shutil
 import sys
+import time
 import uuid
 from fnmatch import fnmatch
 from pathlib import Path
@@ -46,9 +48,14 @@ OWNED = ("plan.json", "plan.html", "plan.png", "topview.png", "profile.png", "co
 _HELD: set[str] = set()
 
 
-def _alive(pid: int) -> bool:
+def _alive(pid: int, lock: Path | None = None) -> bool:
     if pid <= 0:
         return False
+    if os.name == "nt":  # os.kill(pid, 0) would terminate the process there: a lock younger than a day is live
+        try:
+            return lock is not None and time.time() - lock.stat().st_mtime < 86400
+        except OSError:
+            return False
     try:
         os.kill(pid, 0)
     except ProcessLookupError:
@@ -103,7 +110,7 @@ class RunFolder:
                 except (OSError, ValueError, IndexError):
                     pid = -1
                 mine = pid == os.getpid()
-                if (mine and str(self._lock.resolve()) in _HELD) or (not mine and _alive(pid)):
+                if (mine and str(self._lock.resolve()) in _HELD) or (not mine and _alive(pid, self._lock)):
                     raise CliError(f"{self.out} is being written by another pcaoa run (PID {pid}, lock "
                                    f"{self._lock}); wait for it to finish or use another --out") from None
                 with contextlib.suppress(OSError):  # stale: its process is gone
