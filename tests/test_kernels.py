@@ -232,6 +232,7 @@ def test_an_optimizer_not_yet_started_pickles_and_runs_the_same():
 
 def test_kernels_that_cannot_be_built_fall_back_to_numpy_with_a_warning(monkeypatch):
     """A numba that is installed but cannot build the kernels must not break PCAOA (same results on NumPy)."""
+    pcaoa.list_optimizers()  # the registry imports its modules now, before import_module is broken below
     monkeypatch.delenv("PCAOA_NUMBA", raising=False)
     monkeypatch.setattr(compact, "_KERNELS", None)
     monkeypatch.setattr(compact.importlib.util, "find_spec", lambda name: object())

@@ -13,10 +13,16 @@ from .base import Optimizer
 BUILTIN_MODULES: tuple[str, ...] = ('aoa', 'apaoa', 'caoa', 'cmaes', 'de', 'mvo', 'pcaoa', 'pcsca', 'pso', 'sca', 'ssa')
 
 
+_LOADED = False
+
+
 def load_builtins() -> None:
-    """Import every built-in optimizer module (each registers its optimizers once)."""
-    for name in BUILTIN_MODULES:
-        importlib.import_module(f"{__name__}.{name}")
+    """Import every built-in optimizer module (each registers its optimizers); a no-op once done."""
+    global _LOADED
+    if not _LOADED:
+        for name in BUILTIN_MODULES:
+            importlib.import_module(f"{__name__}.{name}")
+        _LOADED = True
 
 
 __all__ = ["Optimizer", "BUILTIN_MODULES", "load_builtins"]
