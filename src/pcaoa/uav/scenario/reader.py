@@ -94,7 +94,9 @@ def scenario_from_dict(doc: Any, base_dir: Path | str | None = None) -> Scenario
     limits = _limits(top)
     if kind == "dem":
         world = geographic.read_world(top, clearance, base_dir)  # alt_max is AMSL there
-        name = top.string("name", Path(world.terrain.spec.get("path", "dem")).stem or "dem", nonempty=True)
+        first = world.terrain.spec.get("path", "dem")  # one file, or the first tile of a list
+        first = (first[0] if first else "dem") if isinstance(first, list) else first
+        name = top.string("name", Path(first).stem or "dem", nonempty=True)
         bounds, terrain, start, goal, geo = world.bounds, world.terrain, world.start, world.goal, world.geo
         threats = _threats(top, geographic.THREAT_KEYS, lambda t: geographic.threat_center(t, world.geo))
         top_offset = world.geo.alt0
