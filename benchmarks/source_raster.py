@@ -119,7 +119,8 @@ def mosaic(km: float, planner: str | None = None) -> None:
             except PcaoaError as exc:
                 print(f"plan ({planner}): refused: {exc}")
             else:
-                print(f"plan ({planner}): {statistics.median(cpu):.2f} s CPU (median of 3), feasible {p.feasible}, "
+                print(f"plan ({planner}): {statistics.median(cpu):.2f} s CPU (median of 3; first {cpu[0]:.2f} s), "
+                      f"feasible {p.feasible}, "
                       f"certification {p.certification.status}, length {p.length / 1000.0:.2f} km"
                       + ("" if p.feasible else f" ({p.certification.reason})"))
     rss = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
