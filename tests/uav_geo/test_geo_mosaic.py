@@ -133,3 +133,19 @@ def test_bad_tile_sets_give_typed_errors_naming_the_fix(tmp_path):
     with pytest.raises(Exception, match="terrain.path"):
         scenario_from_dict({"version": 1, "name": "x", "terrain": {"kind": "dem", "path": []},
                             "start": [0, 0, 400], "goal": [100, 100, 400]}, tmp_path)
+
+
+def test_mirrored_tiling_writes_srtm_tiles_that_join(tmp_path):
+    pytest.importorskip("matplotlib")
+    from pcaoa.uav.sample_dem import mirrored_tiling
+
+    paths = mirrored_tiling(tmp_path, tiles=(2, 1), fmt="hgt")
+    assert [p.name for p in paths] == ["N36W085.hgt", "N36W084.hgt"]
+    a, b = (read_hgt(p)[0] for p in paths)
+    assert np.array_equal(a[:, -1], b[:, 0])  # mirrored at the seam: the shared column agrees
+    t = load_dem(tmp_path, resolution=2000.0)
+    assert t.report["tiles"] == 2 and t.report["source_shape"][1] <= 2401
+    with pytest.raises(DEMError, match="refine"):
+        mirrored_tiling(tmp_path, fmt="hgt", refine=2)
+    with pytest.raises(DEMError, match="fmt"):
+        mirrored_tiling(tmp_path, fmt="png")
