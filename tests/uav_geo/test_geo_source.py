@@ -163,3 +163,18 @@ def test_vertical_error_is_required_of_the_start_and_goal_and_of_the_band():
         scenario_from_dict(doc)
     with pytest.raises(ScenarioError, match="vertical_error 46 leaves no altitude band"):
         scenario_from_dict(_band_doc(vertical_error=46.0))
+
+
+def test_the_certified_clearance_bound_is_the_same_whatever_the_vertical_error():
+    """``clearance_lower_bound`` bounds ``z - terrain`` of the path itself: the vertical error moves the requirement."""
+    pytest.importorskip("matplotlib")
+    from pcaoa.uav.constraints import certify
+
+    a, b = scenario_from_dict(_band_doc()), scenario_from_dict(_band_doc(vertical_error=12.5))
+    x = np.linspace(a.start[0], a.goal[0], 300)
+    y = np.linspace(a.start[1], a.goal[1], 300)
+    leg = np.column_stack([x, y, a.terrain.height(x, y) + 70.0])
+    ca, cb = certify(a, leg, spacing=20.0), certify(b, leg, spacing=20.0)
+    assert ca.proven and cb.proven
+    assert cb.clearance_lower_bound == pytest.approx(ca.clearance_lower_bound, abs=0.5)
+    assert 30.0 + 12.5 <= cb.clearance_lower_bound <= 70.0 + 1e-9

@@ -193,7 +193,9 @@ def _report(args: argparse.Namespace, result: Any, doc: dict[str, Any], scenario
     reason = result.extra.get("reason") or (None if result.feasible else cert.reason)
     if reason:
         print(f"  reason         {reason}")
-    print(f"  min clearance  {result.min_clearance:.3f}   (required {scenario.clearance:g})")
+    ve = float(getattr(scenario.terrain, "vertical_error", 0.0))  # SPEC 9.10: the proof requires both
+    also = f" + DEM vertical error {ve:g}" if ve else ""
+    print(f"  min clearance  {result.min_clearance:.3f}   (required {scenario.clearance:g}{also})")
     stages = result.params.get("stages") if result.nfev == 0 else None
     if isinstance(stages, dict) and stages:  # a planner: stage times instead of cost evaluations
         times = ", ".join(f"{k} {v['time_s']:.2f} s" for k, v in stages.items()

@@ -324,7 +324,7 @@ def _certification(scenario: Scenario, proof: Proof, pts: NDArray[np.float64], s
     if proof.proven and not limits_ok:
         reason = "flight limits exceeded: " + ", ".join(f"{k} {terms[k]:.3g}" for k in ("climb", "turn", "radius")
                                                         if terms[k] > FEAS_TOL)
-    clear = float(scenario.clearance)
+    clear = float(scenario.clearance) + float(getattr(scenario.terrain, "vertical_error", 0.0))  # SPEC 9.10
     return Certification(
         feasible=bool(proof.proven and limits_ok), min_clearance=min(float(above.min()), proof.min_clearance),
         terms=terms, spacing=float(spacing), n_checked=int(pts.shape[0]), worst=list(proof.worst),
