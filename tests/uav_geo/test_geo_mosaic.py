@@ -149,3 +149,22 @@ def test_mirrored_tiling_writes_srtm_tiles_that_join(tmp_path):
         mirrored_tiling(tmp_path, fmt="hgt", refine=2)
     with pytest.raises(DEMError, match="fmt"):
         mirrored_tiling(tmp_path, fmt="png")
+
+
+def test_projected_tiles_form_one_mosaic_and_a_degree_window_is_projected(tmp_path):
+    res, n = 90.0, 60
+    plane = lambda e, nn: 1000.0 + 0.02 * (e - 350_000.0) - 0.01 * (nn - 5_150_000.0)  # noqa: E731
+    paths = []
+    for k, e0 in enumerate((350_000.0, 350_000.0 + n * res)):
+        e = e0 + (np.arange(n) + 0.5) * res
+        nn = 5_150_000.0 - (np.arange(n) + 0.5) * res
+        paths.append(write_geotiff(tmp_path / f"utm{k}.tif", plane(*np.meshgrid(e, nn)), (e0, 5_150_000.0, res, res),
+                                   "EPSG:32632"))
+    t = load_dem(paths)
+    assert t.heights.shape == (n, 2 * n) and t.georef.kind == "projected" and t.georef.crs == "EPSG:32632"
+    x, y = np.linspace(0, t.x_max, 50), np.linspace(0, t.y_max, 50)
+    assert np.allclose(t.height(x, y), plane(x + t.georef.x0, y + t.georef.y0), atol=1e-3)  # float32, exact planes
+    lon, lat = t.georef.to_lonlat(np.array([2000.0, 8000.0]), np.array([1500.0, 4000.0]))
+    w = load_dem(paths, window=(float(lon[0]), float(lat[0]), float(lon[1]), float(lat[1])))
+    assert w.heights.shape[1] < 2 * n and w.heights.shape[0] < n
+    assert w.georef.x0 > t.georef.x0 and w.georef.y0 > t.georef.y0
