@@ -207,6 +207,9 @@ def _checked_doc(doc: Mapping[str, Any]) -> None:
         validate_plan(dict(doc))
     except PlanFileError as exc:
         raise ExportError(str(exc)) from None
+    if "fleet" in doc:
+        raise ExportError("this plan.json is a fleet plan: its missions (one per vehicle, plan-<id>.*) are written "
+                          "by pcaoa plan -s FLEET --export FORMATS")
 
 
 def _check_ends(path: NDArray[np.float64], scenario: Any) -> None:
@@ -237,6 +240,15 @@ def _flight_numbers(origin_alt: float | None, speed: float) -> None:
     if speed > MAX_MISSION_SPEED:
         raise ExportError(f"cruise speed {speed:g} m/s is above the {MAX_MISSION_SPEED:g} m/s a mission may "
                           "request; give --cruise-speed in m/s (e.g. 10)")
+
+
+def _mission_speed(scenario: Any, cruise_speed: float | None, origin: Any) -> float:
+    """The cruise speed written into the mission (default: the vehicle's), with the origin altitude checked."""
+    if cruise_speed is None:
+        cruise_speed = getattr(getattr(scenario, "vehicle", None), "cruise_speed", None) or DEFAULT_CRUISE_SPEED
+    speed = _positive(cruise_speed, "cruise speed")
+    _flight_numbers(None if origin is None else parse_origin(origin)[2], speed)
+    return speed
 
 
 def _georef(scenario: Any, origin: Any) -> Georef:
@@ -475,10 +487,7 @@ def build_mission(
     parts = _plan_parts(plan, scenario, base_dir)
     scenario, path = parts.scenario, parts.path
     geo = _georef(scenario, origin)
-    if cruise_speed is None:
-        cruise_speed = getattr(getattr(scenario, "vehicle", None), "cruise_speed", None) or DEFAULT_CRUISE_SPEED
-    speed = _positive(cruise_speed, "cruise speed")
-    _flight_numbers(None if origin is None else parse_origin(origin)[2], speed)
+    speed = _mission_speed(scenario, cruise_speed, origin)
     if parts.feasible is False and not force:
         raise ExportError(f"the plan is not certified feasible ({parts.why}); re-plan, or export anyway with --force")
     seg = np.linalg.norm(np.diff(path, axis=0), axis=1)
