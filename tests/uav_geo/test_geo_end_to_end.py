@@ -36,7 +36,10 @@ def test_plan_certify_export_on_a_dem(tmp_path, hgt_bump):
         x, y = scen.geo.from_lonlat(lon, lat)
         assert alt >= float(scen.terrain.height(x, y)) + 20.0 - 1e-6
     gj = json.loads(paths[2].read_text())
-    assert len(gj["geometry"]["coordinates"]) == len(items)
+    # the flown line: take-off and waypoints, then the way home (climb, line home, descent) from return_from on
+    assert gj["properties"]["return_from"] == len(items) - (1 if qgc["pcaoa"]["return"]["rtl_alt_above_home"] and
+                                                              len(items) > gj["properties"]["return_from"] else 0)
+    assert len(gj["geometry"]["coordinates"]) == gj["properties"]["return_from"] + 3
     ET.fromstring(paths[3].read_bytes())
     mavwp = pytest.importorskip("pymavlink.mavwp")
     assert mavwp.MAVWPLoader().load(str(paths[1])) == len(qgc["mission"]["items"]) + 1  # + home

@@ -158,8 +158,9 @@ def mission():
 
 
 def _expected_commands(m, end="rtl"):
-    """Take-off, speed, waypoints 1.., end item."""
-    tail = {"rtl": [20], "land": [21], "loiter": [17], "none": []}[end]
+    """Take-off, speed, waypoints 1.., end item (RTL after a climb item when the return needs one)."""
+    climb = [16] if end == "rtl" and m.home_return is not None and m.home_return.climb > 1e-9 else []
+    tail = {"rtl": climb + [20], "land": [21], "loiter": [17], "none": []}[end]
     return [22, 178] + [16] * (len(m.local) - 1) + tail
 
 
@@ -185,10 +186,15 @@ def test_wpl_loads_with_pymavlink(tmp_path, altitude, frame):
     assert to.frame == frame and (to.x, to.y) == pytest.approx((m.lat[0], m.lon[0]), abs=2e-8)
     assert to.z == pytest.approx(max(m.alt[0], m.alt[1]), abs=1e-3)
     assert (speed.frame, speed.param1, speed.param2) == (2, 1.0, pytest.approx(m.cruise_speed))
-    for i, w in enumerate(got[2:-1], start=1):
+    n = len(m.local)
+    for i, w in enumerate(got[2:n + 1], start=1):
         assert w.frame == frame
         assert (w.x, w.y) == pytest.approx((m.lat[i], m.lon[i]), abs=2e-8)
         assert w.z == pytest.approx(m.alt[i], abs=1e-3)
+    for w in got[n + 1:-1]:  # the climb to the proven return altitude, over the goal
+        ret = m.report["return"]
+        assert (w.x, w.y) == pytest.approx((m.lat[-1], m.lon[-1]), abs=2e-8)
+        assert w.z == pytest.approx(float(m.to_mode(ret["return_alt_amsl"], m.ground[-1])), abs=1e-3)
     assert got[-1].command == 20 and got[-1].frame == 2
 
 
@@ -205,7 +211,7 @@ def test_takeoff_goes_to_the_first_waypoints_height_and_that_leg_is_checked():
     assert _legs_clear(m, _scenario())
     # with an altitude band, the level leg from the take-off point must stay in the band too
     tight = _scenario(agl_max=26.0)
-    mb = build_mission(plan, spacing=15.0, origin=ORIGIN, scenario=tight)
+    mb = build_mission(plan, spacing=15.0, origin=ORIGIN, scenario=tight, end="land")  # RTL would leave the band
     poly = _flown(mb)
     for a, b in zip(poly[:-1], poly[1:], strict=True):
         p = a + np.linspace(0, 1, 200)[:, None] * (b - a)
@@ -323,9 +329,12 @@ def test_qgc_plan_has_the_documented_structure(altitude):
     assert [it["doJumpId"] for it in items] == list(range(1, len(items) + 1))
     frame = {"amsl": 0, "relative": 3, "terrain": 10}[altitude]
     nav = [it for it in items if it["command"] in (16, 22)]
-    lats = np.concatenate([[m.lat[0]], m.lat[1:]])
-    alts = np.concatenate([[m.takeoff_alt], m.alt[1:]])
-    for it, lat, lon, a in zip(nav, lats, m.lon, alts, strict=True):
+    rlon, rlat, ramsl, rground = m.return_track()
+    climb = len(nav) - len(m.lon)  # the climb item over the goal before RTL, when the return needs one
+    lats = np.concatenate([[m.lat[0]], m.lat[1:], rlat[:climb]])
+    lons = np.concatenate([m.lon, rlon[:climb]])
+    alts = np.concatenate([[m.takeoff_alt], m.alt[1:], m.to_mode(ramsl, rground)[:climb]])
+    for it, lat, lon, a in zip(nav, lats, lons, alts, strict=True):
         assert it["type"] == "SimpleItem" and it["autoContinue"] is True and it["frame"] == frame
         assert len(it["params"]) == 7 and it["params"][3] is None
         assert it["params"][4:6] == pytest.approx([lat, lon], abs=1e-8)
@@ -336,8 +345,13 @@ def test_qgc_plan_has_the_documented_structure(altitude):
 def test_geojson_is_rfc7946(mission):
     doc = json.loads(render(mission, "geojson"))
     assert doc["type"] == "Feature" and doc["geometry"]["type"] == "LineString"
-    coords = np.asarray(doc["geometry"]["coordinates"])
-    assert coords.shape == (len(mission.local), 3)
+    everything = np.asarray(doc["geometry"]["coordinates"])
+    n = len(mission.local)
+    rlon, rlat, ramsl, _ = mission.return_track()  # the way home (RTL: climb top, over home, start) follows
+    assert doc["properties"]["return_from"] == n and everything.shape == (n + rlon.size, 3) and rlon.size == 3
+    np.testing.assert_allclose(everything[n:, :2], np.column_stack([rlon, rlat]), atol=1e-8)
+    assert everything[n, 2] >= everything[n - 1, 2] and everything[n + 1, 2] == everything[n, 2]  # climb, level
+    coords = everything[:n]
     lon, lat, amsl = mission.track()
     assert np.all((coords[:, 0] >= -180) & (coords[:, 0] <= 180) & (coords[:, 1] >= -90) & (coords[:, 1] <= 90))
     np.testing.assert_allclose(coords[:, 0], mission.lon, atol=1e-8)  # longitude first

@@ -15,7 +15,7 @@ from numpy.typing import NDArray
 
 from .mission import MAV_FRAME, SYNTHETIC_NOTE, ExportError, Mission
 
-__all__ = ["ExportFormat", "FORMATS", "register_format", "render", "parse_formats", "mission_items",
+__all__ = ["ExportFormat", "FORMATS", "register_format", "render", "parse_formats", "mission_items", "end_items",
            "ellipsoidal_heights", "FIRMWARE", "VEHICLE_TYPES", "QGC_ALT_MODE"]
 
 #: QGroundControl's AltitudeMode enum (Mixed 0, Relative 1, Absolute 2, CalcAboveTerrain 3, TerrainFrame 4)
@@ -136,10 +136,36 @@ def mission_items(m: Mission) -> list[dict[str, Any]]:
     for i in range(1, m.local.shape[0]):
         items.append({"command": MAV_CMD["waypoint"], "frame": frame, "nav": True,
                       "params": [0, 0, 0, None, _r(m.lat[i], 8), _r(m.lon[i], 8), _up(alt[i])]})
+    return items + end_items(m)
+
+
+def end_items(m: Mission) -> list[dict[str, Any]]:
+    """The items after the last waypoint (see :func:`mission_items`).
+
+    ``"rtl"``: a climb over the goal to the proven return altitude (a waypoint, when a climb is
+    needed), then RETURN_TO_LAUNCH; ``"return"``: the planned return's waypoints, then LAND at
+    home; ``"land"`` / ``"loiter"``: at the goal; ``"none"``: nothing.
+    """
+    frame = MAV_FRAME[m.altitude]
+    lon, lat, amsl, ground = m.return_track()
+
+    def nav(command: int, i: int, a: float) -> dict[str, Any]:
+        return {"command": command, "frame": frame, "nav": True,
+                "params": [0, 0, 0, None, _r(lat[i], 8), _r(lon[i], 8), _up(a)]}
+
+    items: list[dict[str, Any]] = []
+    if m.end in ("rtl", "return"):
+        alt = m.to_mode(amsl, ground)
+        n = (1 if lon.size and m.home_return is not None and m.home_return.climb > 1e-9 else 0) if m.end == "rtl" \
+            else lon.size
+        items += [nav(MAV_CMD["waypoint"], i, float(alt[i])) for i in range(n)]
     if m.end == "rtl":
         items.append({"command": MAV_CMD["rtl"], "frame": MAV_FRAME_MISSION, "nav": False, "params": [0] * 7})
+    elif m.end == "return":
+        lat, lon = np.array([m.home[0]]), np.array([m.home[1]])
+        items.append(nav(MAV_CMD["land"], 0, float(m.to_mode(m.home[2], m.home[2]))))
     elif m.end in ("land", "loiter"):
-        a = float(m.to_mode(m.ground[-1], m.ground[-1])) if m.end == "land" else float(alt[-1])
+        a = float(m.to_mode(m.ground[-1], m.ground[-1])) if m.end == "land" else float(m.alt[-1])
         items.append({"command": MAV_CMD[m.end], "frame": frame, "nav": True,
                       "params": [0, 0, 0, None, _r(m.lat[-1], 8), _r(m.lon[-1], 8), _up(a)]})
     return items
@@ -151,7 +177,15 @@ def _notes(m: Mission) -> dict[str, Any]:
                            "min_leg_clearance": m.report.get("min_leg_clearance"), "end": m.end}
     if m.synthetic:
         out["warning"] = SYNTHETIC_NOTE
+    ret = m.report.get("return")
+    if ret:
+        out["return"] = {k: ret.get(k) for k in _RETURN_NOTES if k in ret}
     return out
+
+
+#: the keys of ``report["return"]`` repeated in the files' notes
+_RETURN_NOTES = ("end", "safe", "return_alt_amsl", "rtl_alt_above_home", "clearance_lower_bound", "agl_excess",
+                 "length_m", "time_s", "vertical_error", "reason")
 
 
 # ------------------------------------------------------------------ writers
@@ -235,8 +269,17 @@ def ellipsoidal_heights(lon: NDArray[np.float64], lat: NDArray[np.float64], amsl
     return h if np.all(np.isfinite(h)) else None
 
 
-def _geojson(m: Mission) -> str:
+def _full_track(m: Mission) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64],
+                                      NDArray[np.float64], int]:
+    """``lon, lat, amsl, ground`` of the flown polyline with the way home appended, and where the way home starts."""
     lon, lat, amsl = m.track()
+    rlon, rlat, ramsl, rground = m.return_track()
+    return (np.concatenate([lon, rlon]), np.concatenate([lat, rlat]), np.concatenate([amsl, ramsl]),
+            np.concatenate([m.ground, rground]), int(lon.size))
+
+
+def _geojson(m: Mission) -> str:
+    lon, lat, amsl, ground, n_out = _full_track(m)
     ell = ellipsoidal_heights(lon, lat, amsl)
     if ell is not None:
         heights, ref = ell, "metres above the WGS 84 ellipsoid (RFC 7946), from AMSL via the EGM96 geoid"
@@ -245,7 +288,7 @@ def _geojson(m: Mission) -> str:
                               "ellipsoid as RFC 7946 asks: pyproj has no geoid model here (install PROJ's "
                               "us_nga_egm96_15.tif grid to get ellipsoidal heights)")
     coords = [[_r(a, 8), _r(b, 8), _up(c)] for a, b, c in zip(lon, lat, heights, strict=True)]
-    mode_alt = m.to_mode(amsl, m.ground)
+    mode_alt = m.to_mode(amsl, ground)
     feature = {
         "type": "Feature",
         "bbox": [_r(lon.min(), 8), _r(lat.min(), 8), _r(heights.min(), 3),
@@ -255,6 +298,7 @@ def _geojson(m: Mission) -> str:
             "name": m.name, "altitude_reference": ref, "ellipsoidal": ell is not None,
             "altitude_mode": m.altitude, "altitudes": [_up(a) for a in mode_alt],
             "home": [_r(m.home[1], 8), _r(m.home[0], 8), _r(m.home[2], 3)], **_notes(m),
+            "return_from": n_out if lon.size > n_out else None,  # coordinates[return_from:]: the way home
         },
     }
     return json.dumps(feature, indent=2) + "\n"
@@ -280,6 +324,10 @@ def _kml(m: Mission) -> str:
         note += " (KML has no relative-to-home mode)"
     text = (f"pcaoa mission: {m.local.shape[0]} waypoints, {note}, min leg clearance "
             f"{m.report.get('min_leg_clearance', float('nan')):.2f} m, end item {m.end}")
+    ret = m.report.get("return")
+    if ret:
+        text += (f"; return {'proven safe' if ret['safe'] else 'NOT SAFE (forced)'} at "
+                 f"{ret['return_alt_amsl']:.1f} m AMSL, {ret['length_m']:.0f} m, {ret['time_s']:.0f} s")
     if m.synthetic:
         text += f". WARNING: {SYNTHETIC_NOTE}"
     ET.SubElement(pm, q("description")).text = text
@@ -289,6 +337,7 @@ def _kml(m: Mission) -> str:
     ET.SubElement(ls, q("altitudeMode")).text = mode
     ET.SubElement(ls, q("coordinates")).text = " ".join(
         f"{lo:.8f},{la:.8f},{_up(a):.3f}" for lo, la, a in zip(lon, lat, alt, strict=True))
+    _kml_return(m, docu, q, mode, lon, lat, alt)
     for label, i in (("start", 0), ("goal", -1)):
         p = ET.SubElement(docu, q("Placemark"))
         ET.SubElement(p, q("name")).text = label
@@ -297,6 +346,26 @@ def _kml(m: Mission) -> str:
         ET.SubElement(pt, q("coordinates")).text = f"{lon[i]:.8f},{lat[i]:.8f},{_up(alt[i]):.3f}"
     ET.indent(root)
     return '<?xml version="1.0" encoding="UTF-8"?>\n' + ET.tostring(root, encoding="unicode") + "\n"
+
+
+def _kml_return(m: Mission, docu: ET.Element, q: Callable[[str], str], mode: str, lon: NDArray[np.float64],
+               lat: NDArray[np.float64], alt: NDArray[np.float64]) -> None:
+    """A second Placemark with the way home (from the goal), if the mission has one."""
+    rlon, rlat, ramsl, rground = m.return_track()
+    if rlon.size == 0:
+        return
+    ralt = ramsl if mode == "absolute" else ramsl - rground
+    pm = ET.SubElement(docu, q("Placemark"))
+    ET.SubElement(pm, q("name")).text = f"{m.name} return ({m.end})"
+    ret = m.report.get("return") or {}
+    ET.SubElement(pm, q("description")).text = (
+        f"way home: {ret.get('end')}, return altitude {ret.get('return_alt_amsl', float('nan')):.1f} m AMSL, "
+        f"proven clearance >= {ret.get('clearance_lower_bound', float('nan')):.1f} m, safe {ret.get('safe')}")
+    ls = ET.SubElement(pm, q("LineString"))
+    ET.SubElement(ls, q("altitudeMode")).text = mode
+    pts = zip(np.concatenate([lon[-1:], rlon]), np.concatenate([lat[-1:], rlat]), np.concatenate([alt[-1:], ralt]),
+              strict=True)
+    ET.SubElement(ls, q("coordinates")).text = " ".join(f"{lo:.8f},{la:.8f},{_up(a):.3f}" for lo, la, a in pts)
 
 
 for _fmt in (

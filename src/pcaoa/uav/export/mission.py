@@ -16,6 +16,7 @@ from ...errors import PcaoaError
 from ..geo import Georef, enu_georef, parse_origin
 from ..validity import validity_of
 from ..vehicle import climb_limits
+from .home import HomeReturn
 
 if TYPE_CHECKING:
     from ..planner import Plan
@@ -27,8 +28,9 @@ __all__ = ["ExportError", "Mission", "build_mission", "preflight", "read_plan", 
 ALTITUDE_MODES = ("amsl", "relative", "terrain")
 #: MAV_FRAME of each altitude mode
 MAV_FRAME = {"amsl": 0, "relative": 3, "terrain": 10}
-#: what the vehicle does after the last waypoint: return to launch, land at the goal, loiter there, nothing
-END_ITEMS = ("rtl", "land", "loiter", "none")
+#: what the vehicle does after the last waypoint: return to launch (proven, with a climb), fly a planned return
+#: and land at home, land at the goal, loiter there, nothing
+END_ITEMS = ("rtl", "return", "land", "loiter", "none")
 #: a MAVLink mission holds at most 65,535 items (``MISSION_COUNT.count`` is a uint16)
 MAX_MISSION_ITEMS = 65_535
 #: items besides the waypoints after the start: WPL home row, take-off, speed change, end item
@@ -78,7 +80,14 @@ class Mission:
         The terrain is analytic (placed at an ``origin``), not real ground.
     report
         ``waypoints``, ``inserted``, ``min_leg_clearance``, ``min_leg_margin``,
-        ``check_spacing``, ``legs_proven``, ``spacing``, ``length``, ...
+        ``check_spacing``, ``legs_proven``, ``spacing``, ``length``, ``legs`` (one row per flown
+        leg, :meth:`~pcaoa.uav.export.legs.FlownLegs.rows`), ``leg_extremes``, ``return``
+        (:meth:`~pcaoa.uav.export.home.HomeReturn.to_dict`), ...
+    home_return
+        The proven way home of ``end="rtl"`` / ``"return"`` (:class:`~pcaoa.uav.export.home.HomeReturn`).
+    return_local, return_ground
+        ``(k, 3)`` local points of the way home after the goal (:meth:`return_track`) and the
+        local terrain height under them.
     """
 
     local: NDArray[np.float64]
@@ -96,6 +105,9 @@ class Mission:
     synthetic: bool = False
     geo: Georef | None = None
     report: dict[str, Any] = field(default_factory=dict)
+    home_return: HomeReturn | None = None
+    return_local: NDArray[np.float64] = field(default_factory=lambda: np.zeros((0, 3)))
+    return_ground: NDArray[np.float64] = field(default_factory=lambda: np.zeros(0))
 
     def to_mode(self, amsl: Any, ground: Any) -> NDArray[np.float64]:
         """AMSL altitudes (over ground AMSL ``ground``) in the mission's altitude mode."""
@@ -124,6 +136,21 @@ class Mission:
         """``lon, lat, amsl`` of the flown polyline: the take-off point, then waypoints 1..m-1."""
         amsl = np.concatenate([[self.takeoff_amsl], self.amsl[1:]])
         return self.lon, self.lat, amsl
+
+    def return_track(self) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64],
+                                    NDArray[np.float64]]:
+        """``lon, lat, amsl, ground`` of the way home after the goal (empty without one).
+
+        ``"rtl"``: the top of the climb over the goal, the point over home at the return
+        altitude, the start; ``"return"``: the planned return's waypoints (the start last).
+        """
+        P = np.asarray(self.return_local, dtype=float).reshape(-1, 3)
+        if P.shape[0] == 0 or self.geo is None:
+            e = np.zeros(0)
+            return e, e, e, e
+        lon, lat = self.geo.to_lonlat(P[:, 0], P[:, 1])
+        return (np.asarray(lon, float), np.asarray(lat, float), self.geo.amsl(P[:, 2]),
+                self.geo.amsl(np.asarray(self.return_ground, dtype=float)))
 
 
 # ------------------------------------------------------------------ inputs
@@ -301,12 +328,6 @@ def _band(scenario: Any) -> tuple[float | None, float | None]:
     return getattr(scenario, "agl_max", None), getattr(scenario, "alt_max", None)
 
 
-def _leg_angles(poly: NDArray[np.float64]) -> NDArray[np.float64]:
-    """Climb angle of each leg in degrees (positive up)."""
-    d = np.diff(poly, axis=0)
-    return np.degrees(np.arctan2(d[:, 2], np.hypot(d[:, 0], d[:, 1])))
-
-
 def _turns(poly: NDArray[np.float64]) -> NDArray[np.float64]:
     """Horizontal heading change (degrees) at each interior vertex; 0 where a leg has no horizontal extent."""
     leg = np.diff(poly[:, :2], axis=0)
@@ -326,17 +347,28 @@ def _fillet_room(poly: NDArray[np.float64], radius: float) -> NDArray[np.float64
     return np.asarray(half - radius * np.tan(np.minimum(theta, np.radians(179.0)) / 2.0), dtype=float)
 
 
-def _bad_legs(scenario: Any, poly: NDArray[np.float64], h: float) -> tuple[set[int], dict[str, Any]]:
-    """Legs that are not clear, too steep, or end in a turn sharper than the limit, and the worst values."""
-    legs = validity_of(scenario).leg_margins(poly, h)  # sampled and proven, per leg (SPEC 9.7)
+def _bad_legs(scenario: Any, poly: NDArray[np.float64], h: float, altitude: str = "amsl"
+              ) -> tuple[set[int], dict[str, Any]]:
+    """Legs that are not clear, too steep, or end in a turn sharper than the limit, and the worst values.
+
+    The legs are those flown in the ``altitude`` frame (:func:`~pcaoa.uav.export.legs.flown_legs`).
+    A terrain-frame leg steeper than the climb limit is counted in ``steep_legs``, not returned as
+    bad: its gradient is the terrain's, which more waypoints do not change.
+    """
+    from .legs import flown_legs
+
+    flown = flown_legs(scenario, poly, h, altitude)  # sampled and proven, per leg (SPEC 9.7)
+    legs = flown.margins
     leg_g = np.minimum(legs.sampled, legs.proven)
     bad = set(np.flatnonzero(leg_g < -_TOL).tolist())
-    ang = _leg_angles(poly)
     up, down = climb_limits(scenario)
+    steep = np.zeros(flown.climb_deg.size, dtype=bool)
     if up is not None:
-        bad |= set(np.flatnonzero(ang > up + 1e-9).tolist())
+        steep |= flown.climb_deg > up + 1e-9
     if down is not None:
-        bad |= set(np.flatnonzero(-ang > down + 1e-9).tolist())
+        steep |= flown.descent_deg > down + 1e-9
+    if altitude != "terrain":
+        bad |= set(np.flatnonzero(steep).tolist())
     turn = _turns(poly) if poly.shape[0] > 2 else np.zeros(0)  # vertices 1..m-2
     max_turn = getattr(getattr(scenario, "limits", None), "max_turn_deg", None)
     if max_turn is not None:
@@ -345,11 +377,12 @@ def _bad_legs(scenario: Any, poly: NDArray[np.float64], h: float) -> tuple[set[i
     radius = getattr(getattr(scenario, "vehicle", None), "min_turn_radius", None)
     fillet = _fillet_room(poly, float(radius)) if radius is not None else np.zeros(0)
     # a turn of that radius must fit in half of each adjacent leg (more waypoints do not help: checked, not fixed)
-    worst = {"leg_g": leg_g, "min_leg_proven": float(np.min(legs.proven)),
+    worst = {"leg_g": leg_g, "flown": flown, "min_leg_proven": float(np.min(legs.proven)),
              "min_fillet_room": float(fillet.min()) if fillet.size else None,
              "tight_turns": int(np.sum(fillet < -1e-9)),
+             "steep_legs": int(np.sum(steep)) if altitude == "terrain" else 0,
              "min_leg_clearance": float(np.min(legs.clearance)), "max_leg_agl": float(np.max(legs.top)),
-             "max_climb_deg": float(max(ang.max(), 0.0)), "max_descent_deg": float(max(-ang.min(), 0.0)),
+             "max_climb_deg": float(flown.climb_deg.max()), "max_descent_deg": float(flown.descent_deg.max()),
              "max_turn_deg": float(turn.max()) if turn.size else 0.0}
     return bad, worst
 
@@ -379,6 +412,101 @@ def _fence(scenario: Any, geo: Georef, poly: NDArray[np.float64]) -> dict[str, A
 # ------------------------------------------------------------------ building
 
 
+def _path_length(path: NDArray[np.float64]) -> float:
+    length = float(np.sum(np.linalg.norm(np.diff(path, axis=0), axis=1)))
+    if not length > 0:
+        raise ExportError("the plan's path has zero length")
+    return length
+
+
+def _select_waypoints(scenario: Any, path: NDArray[np.float64], spacing: float, h: float, altitude: str, *,
+                      takeoff: bool) -> tuple[NDArray[np.float64], NDArray[np.float64], set[int], dict[str, Any], int]:
+    """Waypoints along ``path`` at arc spacing ``<= spacing``, with dense-path vertices inserted into failing legs.
+
+    Returns the waypoints, the flown polyline (with ``takeoff``: the first vertex raised to the
+    take-off height ``max(z_0, z_1)``), the legs still failing, the worst values and the count inserted.
+    """
+    s = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(path, axis=0), axis=1))])
+    length = float(s[-1])
+    n = max(1, math.ceil(length / spacing - 1e-9))
+    sw = list(np.linspace(0.0, length, n + 1))  # waypoints: arc positions of a uniform split or dense vertices
+    inserted = 0
+    stuck: set[int] = set()
+    while True:
+        wp = np.column_stack([np.interp(np.asarray(sw), s, path[:, j]) for j in range(3)])
+        poly = wp.copy()
+        if takeoff:
+            poly[0, 2] = max(wp[0, 2], wp[1, 2])  # take off straight up to the first waypoint's height
+        bad, worst = _bad_legs(scenario, poly, h, altitude)
+        todo = sorted(bad - stuck, reverse=True)
+        if not todo:
+            return wp, poly, bad, worst, inserted
+        for k in todo:
+            a, b = sw[k], sw[k + 1]
+            inner = np.flatnonzero((s > a + 1e-12) & (s < b - 1e-12))
+            if inner.size == 0:  # the leg is one dense-path segment: the path itself is at fault
+                stuck.add(k)
+                continue
+            j = inner[np.argmin(np.abs(s[inner] - 0.5 * (a + b)))]
+            sw.insert(k + 1, float(s[j]))
+            inserted += 1
+            stuck = {q + 1 if q > k else q for q in stuck}
+        if len(sw) + EXTRA_ITEMS > MAX_MISSION_ITEMS:
+            raise ExportError(f"more than {MAX_MISSION_ITEMS} mission items would be needed to keep every leg "
+                              "clear; the plan's path is too tight for a waypoint mission")
+
+
+def _refuse_legs(scenario: Any, bad: set[int], worst: dict[str, Any], leg_g: NDArray[np.float64], force: bool
+                 ) -> None:
+    """Refuse (without ``force``) legs with turns too tight, terrain-frame legs too steep, or legs not clear."""
+    if force:
+        return
+    if worst["tight_turns"]:
+        raise ExportError(
+            f"{worst['tight_turns']} waypoint turn(s) are tighter than the vehicle's min_turn_radius "
+            f"{scenario.vehicle.min_turn_radius:g} (short by {-worst['min_fillet_room']:.3g} of the legs' half "
+            "length); re-plan, use a larger --spacing, or export anyway with --force")
+    if worst["steep_legs"]:
+        raise ExportError(
+            f"{worst['steep_legs']} terrain-frame leg(s) follow terrain steeper than the climb/descent limit "
+            f"(steepest climb {worst['max_climb_deg']:.3g} deg, descent {worst['max_descent_deg']:.3g} deg); use "
+            "--altitude amsl or relative, or export anyway with --force")
+    if bad:
+        raise ExportError(
+            f"{len(bad)} leg(s) of the dense path break a limit (worst margin {float(np.min(leg_g)):.3g}: terrain + "
+            f"clearance, threats, altitude band; steepest climb {worst['max_climb_deg']:.3g} deg, descent "
+            f"{worst['max_descent_deg']:.3g} deg, sharpest turn {worst['max_turn_deg']:.3g} deg); the plan's path "
+            "is not feasible at the check spacing; re-plan, or export anyway with --force"
+        )
+
+
+def _home_return(scenario: Any, end: str, wp: NDArray[np.float64], poly: NDArray[np.float64], spacing: float,
+                 h: float, altitude: str, force: bool, alt0: float, plan_kw: Mapping[str, Any] | None = None
+                 ) -> HomeReturn:
+    """The proven way home (SPEC 9.10); refused (without ``force``) when it is unsafe or breaks the band."""
+    from .home import planned_return, rtl_return
+    from .legs import flown_legs
+
+    if end == "rtl":
+        ret = rtl_return(scenario, poly[-1], wp[0], spacing=h, alt0=alt0)
+        ret.legs = flown_legs(scenario, ret.path, h, "amsl").rows(first=poly.shape[0] - 1)
+    else:
+        ret, back = planned_return(scenario, spacing=h, **dict(plan_kw or {}))
+        rwp, rpoly, bad, worst, _ = _select_waypoints(scenario, np.asarray(back.path, dtype=float), spacing, h,
+                                                      altitude, takeoff=False)
+        leg_g, flown = worst.pop("leg_g"), worst.pop("flown")
+        ret.waypoints, ret.path = rwp[1:], rpoly  # the flown return: the goal, then its waypoints
+        ret.legs = flown.rows(first=poly.shape[0] - 1)
+        if ret.proven and (bad or worst["tight_turns"] or worst["steep_legs"]):
+            ret.proven = ret.within_band = False
+            ret.reason = (f"{len(bad) + worst['steep_legs'] + worst['tight_turns']} leg(s) of the planned return "
+                          f"break a limit (worst margin {float(np.min(leg_g)):.3g}); re-plan, or export anyway "
+                          "with --force")
+    if not ret.safe and not force:
+        raise ExportError(ret.reason or "the way home is not proven safe; export anyway with --force")
+    return ret
+
+
 def build_mission(
     plan: Plan | Mapping[str, Any],
     *,
@@ -391,6 +519,7 @@ def build_mission(
     base_dir: Path | str | None = None,
     end: str = "rtl",
     cruise_speed: float | None = None,
+    return_kw: Mapping[str, Any] | None = None,
 ) -> Mission:
     """Turn a plan into a georeferenced, leg-checked waypoint list.
 
@@ -421,6 +550,9 @@ def build_mission(
         ``"loiter"`` (unlimited, at the goal) or ``"none"``.
     cruise_speed
         Speed written into the mission (default: the scenario vehicle's, else 10 m/s).
+    return_kw
+        ``end="return"``: keywords of :func:`~pcaoa.uav.export.home.planned_return` (``algorithm``,
+        ``seed``, the planner's options).
 
     Returns
     -------
@@ -444,60 +576,18 @@ def build_mission(
     speed = _positive(cruise_speed, "cruise speed")
     if parts.feasible is False and not force:
         raise ExportError(f"the plan is not certified feasible ({parts.why}); re-plan, or export anyway with --force")
-    seg = np.linalg.norm(np.diff(path, axis=0), axis=1)
-    s = np.concatenate([[0.0], np.cumsum(seg)])
-    length = float(s[-1])
-    if not length > 0:
-        raise ExportError("the plan's path has zero length")
+    length = _path_length(path)
     spacing = length / DEFAULT_LEGS if spacing is None else _positive(spacing, "waypoint spacing")
     _spacing_ok(length, spacing)
-    n = max(1, math.ceil(length / spacing - 1e-9))
-    sw = list(np.linspace(0.0, length, n + 1))  # waypoints: arc positions of a uniform split or dense vertices
     h = _positive(check_spacing if check_spacing is not None else (parts.check_spacing or 0.05), "check spacing")
     h = max(h, length / MAX_CHECK_SAMPLES)
-
-    def checked(arcs: list[float]) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
-        a = np.asarray(arcs)
-        wp = np.column_stack([np.interp(a, s, path[:, j]) for j in range(3)])
-        poly = wp.copy()
-        poly[0, 2] = max(wp[0, 2], wp[1, 2])  # take off straight up to the first waypoint's height
-        return wp, poly
-
-    inserted = 0
-    stuck: set[int] = set()
-    while True:
-        wp, poly = checked(sw)
-        bad, worst = _bad_legs(scenario, poly, h)
-        todo = sorted(bad - stuck, reverse=True)
-        if not todo:
-            break
-        for k in todo:
-            a, b = sw[k], sw[k + 1]
-            inner = np.flatnonzero((s > a + 1e-12) & (s < b - 1e-12))
-            if inner.size == 0:  # the leg is one dense-path segment: the path itself is at fault
-                stuck.add(k)
-                continue
-            j = inner[np.argmin(np.abs(s[inner] - 0.5 * (a + b)))]
-            sw.insert(k + 1, float(s[j]))
-            inserted += 1
-            stuck = {q + 1 if q > k else q for q in stuck}
-        if len(sw) + EXTRA_ITEMS > MAX_MISSION_ITEMS:
-            raise ExportError(f"more than {MAX_MISSION_ITEMS} mission items would be needed to keep every leg "
-                              "clear; the plan's path is too tight for a waypoint mission")
+    wp, poly, bad, worst, inserted = _select_waypoints(scenario, path, spacing, h, altitude, takeoff=True)
     leg_g = worst.pop("leg_g")
-    if worst["tight_turns"] and not force:
-        raise ExportError(
-            f"{worst['tight_turns']} waypoint turn(s) are tighter than the vehicle's min_turn_radius "
-            f"{scenario.vehicle.min_turn_radius:g} (short by {-worst['min_fillet_room']:.3g} of the legs' half "
-            "length); re-plan, use a larger --spacing, or export anyway with --force")
-    worst_margin = float(np.min(leg_g))
-    if bad and not force:
-        raise ExportError(
-            f"{len(bad)} leg(s) of the dense path break a limit (worst margin {worst_margin:.3g}: terrain + "
-            f"clearance, threats, altitude band; steepest climb {worst['max_climb_deg']:.3g} deg, descent "
-            f"{worst['max_descent_deg']:.3g} deg, sharpest turn {worst['max_turn_deg']:.3g} deg); the plan's path "
-            "is not feasible at the check spacing; re-plan, or export anyway with --force"
-        )
+    flown = worst.pop("flown")
+    _refuse_legs(scenario, bad, worst, leg_g, force)
+    home_return = None
+    if end in ("rtl", "return"):
+        home_return = _home_return(scenario, end, wp, poly, spacing, h, altitude, force, geo.alt0, return_kw)
     point_g = validity_of(scenario).margins(wp)
     ground_local = np.asarray(scenario.terrain.height(wp[:, 0], wp[:, 1]), dtype=float)
     lon, lat = geo.to_lonlat(wp[:, 0], wp[:, 1])
@@ -506,16 +596,26 @@ def build_mission(
     report: dict[str, Any] = {
         "waypoints": int(wp.shape[0]), "inserted": int(inserted), "spacing": float(spacing),
         "length": length, "check_spacing": float(h), "min_waypoint_margin": float(point_g.min()),
-        "min_leg_margin": worst_margin, **worst, "takeoff_z": float(poly[0, 2]),
-        "legs_proven": bool(worst["min_leg_proven"] >= -_TOL), "legs_clear": not bad and not worst["tight_turns"],
+        "min_leg_margin": float(np.min(leg_g)), **worst, "takeoff_z": float(poly[0, 2]),
+        "legs_proven": bool(worst["min_leg_proven"] >= -_TOL),
+        "legs_clear": not bad and not worst["tight_turns"] and not worst["steep_legs"],
         "altitude": altitude, "frame": MAV_FRAME[altitude], "clearance": float(scenario.clearance),
         "agl_max": _band(scenario)[0], "alt_max": _band(scenario)[1], "end": end, "cruise_speed": speed,
         "terrain": "synthetic" if synthetic else "dem", "georef": geo.to_dict(),
         "warnings": [SYNTHETIC_NOTE] if synthetic else [],
     }
-    fence = _fence(scenario, geo, poly)
+    report["legs"] = flown.rows()
+    report["leg_extremes"] = flown.summary()
+    fence = _fence(scenario, geo, poly if home_return is None else np.vstack([poly, home_return.path]))
     report["fence"] = {"circles": len(fence["circles"]), "skipped": fence["skipped"]}
+    ret_local = np.zeros((0, 3))
+    if home_return is not None:
+        ret_local = home_return.path[1:] if end == "rtl" else home_return.waypoints
+        report["return"] = home_return.to_dict(geo.alt0, home[2])
+        if not home_return.safe:
+            report["warnings"].append(f"unsafe return (--force): {home_return.reason}")
     return Mission(local=wp, lon=np.asarray(lon, float), lat=np.asarray(lat, float), amsl=geo.amsl(wp[:, 2]),
                    ground=geo.amsl(ground_local), home=home, altitude=altitude, name=parts.name,
                    takeoff_z=float(poly[0, 2]), end=end, cruise_speed=speed, fence=fence, synthetic=synthetic,
-                   geo=geo, report=report)
+                   geo=geo, report=report, home_return=home_return, return_local=ret_local,
+                   return_ground=np.asarray(scenario.terrain.height(ret_local[:, 0], ret_local[:, 1]), dtype=float))
