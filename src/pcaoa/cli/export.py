@@ -28,7 +28,11 @@ def add_mission_options(p: argparse.ArgumentParser, *, prefix: str = "") -> None
     p.add_argument("--origin", default=None, metavar="LAT,LON,ALT",
                    help="geographic anchor of an analytic scenario's (0, 0, 0) (x east, y north, metres)")
     p.add_argument("--end", choices=END_ITEMS, default="rtl",
-                   help="item after the last waypoint: return to launch (default), land or loiter at the goal, none")
+                   help="after the last waypoint: rtl (default: climb to a return altitude proven clear on the "
+                   "straight line home, then return to launch), return (a return path planned through the band, "
+                   "flown as waypoints, then land at home), land or loiter at the goal, none")
+    p.add_argument("--force", action="store_true",
+                   help="write the mission even if the plan, a leg or the way home is not proven safe (warns)")
     p.add_argument("--cruise-speed", type=float, default=None, metavar="M/S",
                    help="speed written into the mission (default: the scenario vehicle's, else 10 m/s)")
 
@@ -36,7 +40,7 @@ def add_mission_options(p: argparse.ArgumentParser, *, prefix: str = "") -> None
 def mission_kwargs(args: argparse.Namespace) -> dict[str, Any]:
     """:func:`pcaoa.uav.export.build_mission` keywords from the options of :func:`add_mission_options`."""
     return {"altitude": args.altitude, "spacing": args.spacing, "origin": args.origin, "end": args.end,
-            "cruise_speed": args.cruise_speed}
+            "cruise_speed": args.cruise_speed, "force": args.force}
 
 
 def add_parser(sub: Any) -> None:
@@ -46,9 +50,11 @@ def add_parser(sub: Any) -> None:
         "export",
         help="write a plan as a QGroundControl .plan, QGC WPL 110, GeoJSON or KML mission",
         description="Turn a plan.json (written by pcaoa plan) into a mission file: take-off to the first "
-        "waypoint's height, waypoints along the dense path at --spacing, an end item (--end), and in .plan a "
-        "geofence. Every straight leg is rechecked densely against terrain + clearance, threats, the altitude "
-        "band and the climb and turn limits, and waypoints are inserted until all legs pass. DEM scenarios are "
+        "waypoint's height, waypoints along the dense path at --spacing, the way home (--end), and in .plan a "
+        "geofence. Every leg, as flown in the --altitude frame, is proven against terrain + clearance, threats, "
+        "the altitude band and the climb and turn limits (waypoints are inserted until all legs pass), and the "
+        "table of legs gives each leg's lowest and highest height above ground and steepest climb and descent. "
+        "The way home is proven too; an unsafe one is refused unless --force. DEM scenarios are "
         "georeferenced; analytic ones need --origin LAT,LON,ALT (x east, y north in metres, AMSL = z + ALT).",
     )
     p.add_argument("plan", help="plan.json written by pcaoa plan")
@@ -61,7 +67,6 @@ def add_parser(sub: Any) -> None:
     p.add_argument("--firmware", default="px4", help=f"qgc-plan firmwareType: {', '.join(FIRMWARE)} (default px4)")
     p.add_argument("--vehicle", default="quadrotor",
                    help=f"qgc-plan vehicleType: {', '.join(VEHICLE_TYPES)} (default quadrotor)")
-    p.add_argument("--force", action="store_true", help="export even if the plan or a leg is not clear")
     add_json(p, "print the export report (waypoints, clearances, files) as JSON")
     add_quiet(p, "print nothing but errors (and --json)")
     p.set_defaults(run=run)
@@ -74,6 +79,9 @@ def print_warnings(report: dict[str, Any]) -> None:
     if not report.get("legs_clear", True):
         print("pcaoa: warning: some legs break a limit (terrain + clearance, threats, band, climb or turn; --force)",
               file=sys.stderr)
+    ret = report.get("return")
+    if ret and not ret.get("safe", True) and not any(w.startswith("unsafe return") for w in report.get("warnings", [])):
+        print(f"pcaoa: warning: unsafe return: {ret.get('reason')}", file=sys.stderr)
 
 
 def summary(report: dict[str, Any]) -> str:
@@ -81,6 +89,41 @@ def summary(report: dict[str, Any]) -> str:
             f"{report['min_leg_clearance']:.3f}, altitude {report['altitude']} (frame {report['frame']}), "
             f"take-off to z {report['takeoff_z']:.2f}, end {report['end']}, geofence "
             f"{report['fence']['circles']} circle(s)")
+
+
+def _n(v: Any, fmt: str = ".1f") -> str:
+    return "-" if v is None else format(v, fmt)
+
+
+def leg_lines(report: dict[str, Any], *, every: bool = True) -> list[str]:
+    """The legs as flown (AGL lowest / highest, sampled and proven; steepest climb / descent) and the way home.
+
+    ``every``: one line per leg (``pcaoa export``); else the extremes only (``pcaoa plan``).
+    """
+    lines = []
+    ext = report.get("leg_extremes")
+    if ext:
+        lines.append(f"legs ({ext['legs']}, {report['altitude']} frame): AGL {_n(ext['agl_min'])}..{_n(ext['agl_max'])}"
+                     f" (proven {_n(ext['agl_min_bound'])}..{_n(ext['agl_max_bound'])}), steepest climb "
+                     f"{_n(ext['climb_deg'])} deg, descent {_n(ext['descent_deg'])} deg (proven <= "
+                     f"{_n(ext['climb_deg_bound'])} / {_n(ext['descent_deg_bound'])})")
+    if every and report.get("legs"):
+        lines.append("  leg  length_m  agl_min  agl_max  (proven min..max)  climb_deg  descent_deg  proven")
+        for r in report["legs"]:
+            lines.append(f"  {r['leg']:>3}  {_n(r['length_m']):>8}  {_n(r['agl_min']):>7}  {_n(r['agl_max']):>7}  "
+                         f"({_n(r['agl_min_bound'])}..{_n(r['agl_max_bound'])})  {_n(r['climb_deg']):>9}  "
+                         f"{_n(r['descent_deg']):>11}  {'yes' if r['proven'] else 'NO'}")
+    ret = report.get("return")
+    if ret:
+        how = (f"climb to {ret['return_alt_amsl']:.1f} m AMSL ({_n(ret.get('rtl_alt_above_home'))} m above home: "
+               "set the autopilot's RTL altitude to this), then RTL" if ret["end"] == "rtl"
+               else "planned return through the band, then land at home")
+        state = "proven safe" if ret["safe"] else "NOT SAFE"
+        lines.append(f"return ({ret['end']}): {how}; {state}, clearance >= {_n(ret['clearance_lower_bound'])} m, "
+                     f"{ret['length_m']:.0f} m, {ret['time_s']:.0f} s")
+        if ret.get("reason"):
+            lines.append(f"  {ret['reason']}")
+    return lines
 
 
 def run(args: argparse.Namespace) -> int:
@@ -94,7 +137,8 @@ def run(args: argparse.Namespace) -> int:
         if value not in names:
             raise CliError(f"{flag} {value!r} unknown: use one of {', '.join(names)}")
     plan = read_plan(plan_path)
-    mission = build_mission(plan, force=args.force, base_dir=plan_path.parent, **mission_kwargs(args))
+    mission = build_mission(plan, base_dir=plan_path.parent, return_kw={"seed": plan.get("seed")},
+                            **mission_kwargs(args))
     opts = {"firmware": args.firmware, "vehicle": args.vehicle}
     texts = [(f, render(mission, f, **{k: v for k, v in opts.items() if k in FORMATS[f].options}))
              for f in formats]
@@ -122,4 +166,5 @@ def run(args: argparse.Namespace) -> int:
         print(json.dumps({"files": [str(t) for t in targets], "report": rep}, default=str))
     elif not args.quiet:
         print(summary(rep))
+        print("\n".join(leg_lines(rep)))
     return 0

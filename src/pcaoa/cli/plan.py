@@ -61,7 +61,7 @@ def add_parser(sub: Any) -> None:
                    "analytic scenarios need --origin")
     from .export import add_mission_options
 
-    add_mission_options(p, prefix="export-")  # --altitude, --export-spacing, --origin, --end, --cruise-speed
+    add_mission_options(p, prefix="export-")  # --altitude, --export-spacing, --origin, --end, --cruise-speed, --force
     p.add_argument("--deconfliction", choices=("negotiate", "prioritized", "none"), default="negotiate",
                    help="fleet scenarios only: how conflicts between vehicles are resolved (default: negotiate)")
     add_json(p, "print the plan JSON to stdout")
@@ -96,7 +96,7 @@ def run(args: argparse.Namespace) -> int:
     if args.export is not None:  # refuse bad export options before planning
         from ..uav.export import preflight
 
-        preflight(scenario, args.export, **mission_kwargs(args))
+        preflight(scenario, args.export, **{k: v for k, v in mission_kwargs(args).items() if k != "force"})
     elif args.origin is not None:
         from . import CliError
 
@@ -113,6 +113,7 @@ def run(args: argparse.Namespace) -> int:
         with ticker("computing the reference bounds (10 s to a few minutes the first time, cached after)",
                     quiet=args.quiet):
             attach_reference(doc, compute_reference(scenario))
+    mission, refusal = _mission(result, scenario, args, doc)
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     files = [out / "plan.json"]
@@ -127,12 +128,15 @@ def run(args: argparse.Namespace) -> int:
             files.append(write_plan_html(doc, out / "plan.html", scenario=scenario))
         except MissingDependencyError:
             print(f"pcaoa plan: {PLOT_HINT}", file=sys.stderr)
-    if args.export is not None:
-        from ..uav.export import export_files
+    if refusal is not None:  # the plan and its pictures are kept; the mission files are not written
+        from ..uav.export import ExportError
 
-        report: dict[str, Any] = {}
-        files += export_files(result, out, args.export, stem="plan", report=report, **mission_kwargs(args))
-        print_warnings(report)
+        raise ExportError(f"{refusal} ({files[0]} written, no mission files)")
+    if args.export is not None and mission is not None:
+        from ..uav.export import write_mission_files
+
+        files += write_mission_files(mission, out, args.export, stem="plan")
+        print_warnings(mission.report)
     if args.json:
         json.dump(doc, sys.stdout)
         sys.stdout.write("\n")
@@ -158,8 +162,36 @@ def run(args: argparse.Namespace) -> int:
         if "gap_to_ub" in doc and doc["gap_to_ub"] is not None:
             gap, bound = 100 * doc["gap_to_ub"], 100 * doc["gap_bound"]
             print(f"  gap to ub      {gap:.3f} %   (certified gap <= {bound:.3f} %)")
+        if mission is not None:
+            from .export import leg_lines
+
+            for line in leg_lines(mission.report, every=False):
+                print(f"  {line}")
         print("  files          " + ", ".join(str(f) for f in files))
     return 0
+
+
+def _mission(result: Any, scenario: Any, args: argparse.Namespace, doc: dict[str, Any]) -> tuple[Any, str | None]:
+    """The mission as flown and its way home, into ``doc["mission"]`` (with or without ``--export``).
+
+    Without ``--export`` the mission is only a report (built as if forced; an analytic scenario
+    at a stand-in origin). With it, a refused mission gives the reason, raised once plan.json is written.
+    """
+    from ..uav.export import ExportError, build_mission, mission_section
+    from .export import mission_kwargs
+
+    kw = mission_kwargs(args)
+    exporting = args.export is not None
+    stand_in = not exporting and getattr(scenario, "geo", None) is None
+    if not exporting:
+        kw.update(force=True, origin=(0.0, 0.0, 0.0) if stand_in else None)
+    try:
+        mission = build_mission(result, return_kw={"seed": args.seed}, **kw)
+    except ExportError as exc:
+        doc["mission"] = {"error": str(exc)}
+        return None, str(exc) if exporting else None
+    doc["mission"] = mission_section(mission, georeferenced=not stand_in)
+    return mission, None
 
 
 def _cruise(scenario: Any) -> float:

@@ -427,6 +427,10 @@ def plan_page(doc: dict[str, Any], scenario: Scenario | str | None = None, *, gr
             Section("Altitude profile", "", [("figprofile", figure_profile(
                 sc, path, bound=cert.get("clearance_lower_bound")), "")], anchor="profile"),
         ]
+        if doc.get("mission"):  # the legs as flown and the way home (pcaoa.uav.export.mission_section)
+            from .legs_html import legs_section_body
+
+            sections.append(Section("Mission legs as flown", legs_section_body(doc["mission"]), anchor="legs-section"))
         if hist.get("nit"):
             sections.append(Section("Convergence", "", [("figconv", figure_convergence({alg: hist}, infeasible=bad),
                                                          "small")], anchor="convergence"))

@@ -72,6 +72,7 @@ from .mission import (
     ALTITUDE_MODES,
     END_ITEMS,
     MAX_MISSION_ITEMS,
+    SYNTHETIC_NOTE,
     ExportError,
     Mission,
     build_mission,
@@ -85,7 +86,8 @@ if TYPE_CHECKING:
 __all__ = [
     "ExportError", "Mission", "ExportFormat", "FORMATS", "ALTITUDE_MODES", "END_ITEMS", "MAX_MISSION_ITEMS",
     "FIRMWARE", "VEHICLE_TYPES", "build_mission", "render", "export_plan", "export_files", "parse_formats",
-    "register_format", "preflight", "read_plan", "split_options",
+    "register_format", "preflight", "read_plan", "split_options", "write_mission_files", "mission_section",
+    "SECTION_KEYS",
 ]
 
 
@@ -147,11 +149,36 @@ def export_files(plan: Plan | Mapping[str, Any], out_dir: str | Path, formats: s
     list of Path
         The files written, in the order of ``formats``.
     """
-    names = parse_formats(formats)
     build, opts = split_options(kw)
     mission = build_mission(plan, **build)
     if report is not None:
         report.update(mission.report)
+    return write_mission_files(mission, out_dir, formats, stem=stem, **opts)
+
+
+def write_mission_files(mission: Mission, out_dir: str | Path, formats: str | list[str] | tuple[str, ...], *,
+                        stem: str = "mission", **opts: Any) -> list[Path]:
+    """Write a built :class:`Mission` in several formats into ``out_dir`` (all rendered before any is written).
+
+    Parameters
+    ----------
+    mission
+        From :func:`build_mission`.
+    out_dir
+        Folder to write to (created if needed).
+    formats
+        Format names, a comma-separated string, or ``"all"``.
+    stem
+        File name stem.
+    **opts
+        The writers' options; each format gets only its own.
+
+    Returns
+    -------
+    list of Path
+        The files written, in the order of ``formats``.
+    """
+    names = parse_formats(formats)
     texts = [(f, render(mission, f, **_for(f, opts))) for f in names]  # render all before writing any
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
@@ -161,3 +188,35 @@ def export_files(plan: Plan | Mapping[str, Any], out_dir: str | Path, formats: s
         p.write_text(text, encoding="utf-8")
         paths.append(p)
     return paths
+
+
+#: the keys of ``Mission.report`` copied into ``plan.json``'s ``mission`` section
+SECTION_KEYS = ("altitude", "frame", "end", "waypoints", "inserted", "spacing", "check_spacing", "legs_proven",
+                "legs_clear", "min_leg_clearance", "min_leg_margin", "max_leg_agl", "max_climb_deg",
+                "max_descent_deg", "leg_extremes", "legs", "return", "warnings")
+
+
+def mission_section(mission: Mission, *, georeferenced: bool = True) -> dict[str, Any]:
+    """The ``plan.json`` ``mission`` section: the legs as flown and the way home.
+
+    Parameters
+    ----------
+    mission
+        From :func:`build_mission`.
+    georeferenced
+        ``False`` when the mission was built at a stand-in origin (an analytic scenario planned
+        without ``--origin``): its AMSL altitudes are then local ``z`` (the section says so).
+
+    Returns
+    -------
+    dict
+        ``legs`` (one row per flown leg: ``agl_min``/``agl_max`` sampled, ``agl_min_bound``/
+        ``agl_max_bound`` proven, ``climb_deg``/``descent_deg`` and their bounds, margins),
+        ``leg_extremes``, ``return`` (:meth:`~pcaoa.uav.export.home.HomeReturn.to_dict`), and the
+        waypoint counts and options.
+    """
+    out = {k: mission.report[k] for k in SECTION_KEYS if k in mission.report}
+    if not georeferenced:
+        out["warnings"] = [w for w in out.get("warnings", []) if w != SYNTHETIC_NOTE]
+    out["altitudes"] = "amsl" if georeferenced else "local z (no --origin: AMSL = z + the origin's altitude)"
+    return out
