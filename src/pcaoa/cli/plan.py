@@ -141,34 +141,40 @@ def run(args: argparse.Namespace) -> int:
         json.dump(doc, sys.stdout)
         sys.stdout.write("\n")
     elif not args.quiet:
-        print(f"{result.algorithm} on scenario {scenario.name!r} (seed {args.seed})")
-        print(f"  length         {result.length:.3f}   (straight line {float(_dist(scenario)):.3f})")
-        cert = result.certification
-        how = (f"proven: z - terrain >= {cert.clearance_lower_bound:.3f} along the whole curve"
-               if cert.proven and cert.clearance_lower_bound is not None else f"proof: {cert.status}")
-        print(f"  feasible       {result.feasible}   ({how})")
-        if cert.limits is not None:  # the vehicle limits' own proof (feasible needs it too)
-            lim = cert.limits
-            print(f"  limits proven  {cert.limits_proven}   (climb <= {lim['max_climb_deg']:.2f} deg, descent <= "
-                  f"{lim['max_descent_deg']:.2f} deg, turn radius >= {lim['min_turn_radius']:.4g})")
-        reason = result.extra.get("reason") or (None if result.feasible else cert.reason)
-        if reason:
-            print(f"  reason         {reason}")
-        print(f"  min clearance  {result.min_clearance:.3f}   (required {scenario.clearance:g})")
-        print(f"  FEs            {result.nfev}")
-        print(f"  time           {result.time_s:.2f} s")
-        if result.flight is not None:
-            print(f"  flight         {result.flight.summary()}   (cruise speed {_cruise(scenario):g} m/s)")
-        if "gap_to_ub" in doc and doc["gap_to_ub"] is not None:
-            gap, bound = 100 * doc["gap_to_ub"], 100 * doc["gap_bound"]
-            print(f"  gap to ub      {gap:.3f} %   (certified gap <= {bound:.3f} %)")
-        if mission is not None:
-            from .export import leg_lines
-
-            for line in leg_lines(mission.report, every=False):
-                print(f"  {line}")
-        print("  files          " + ", ".join(str(f) for f in files))
+        _print_summary(result, scenario, args, doc, files, mission)
     return 0
+
+
+def _print_summary(result: Any, scenario: Any, args: argparse.Namespace, doc: dict[str, Any], files: list[Path],
+                   mission: Any) -> None:
+    """The human-readable summary of ``pcaoa plan`` (stdout)."""
+    print(f"{result.algorithm} on scenario {scenario.name!r} (seed {args.seed})")
+    print(f"  length         {result.length:.3f}   (straight line {float(_dist(scenario)):.3f})")
+    cert = result.certification
+    how = (f"proven: z - terrain >= {cert.clearance_lower_bound:.3f} along the whole curve"
+           if cert.proven and cert.clearance_lower_bound is not None else f"proof: {cert.status}")
+    print(f"  feasible       {result.feasible}   ({how})")
+    if cert.limits is not None:  # the vehicle limits' own proof (feasible needs it too)
+        lim = cert.limits
+        print(f"  limits proven  {cert.limits_proven}   (climb <= {lim['max_climb_deg']:.2f} deg, descent <= "
+              f"{lim['max_descent_deg']:.2f} deg, turn radius >= {lim['min_turn_radius']:.4g})")
+    reason = result.extra.get("reason") or (None if result.feasible else cert.reason)
+    if reason:
+        print(f"  reason         {reason}")
+    print(f"  min clearance  {result.min_clearance:.3f}   (required {scenario.clearance:g})")
+    print(f"  FEs            {result.nfev}")
+    print(f"  time           {result.time_s:.2f} s")
+    if result.flight is not None:
+        print(f"  flight         {result.flight.summary()}   (cruise speed {_cruise(scenario):g} m/s)")
+    if "gap_to_ub" in doc and doc["gap_to_ub"] is not None:
+        gap, bound = 100 * doc["gap_to_ub"], 100 * doc["gap_bound"]
+        print(f"  gap to ub      {gap:.3f} %   (certified gap <= {bound:.3f} %)")
+    if mission is not None:
+        from .export import leg_lines
+
+        for line in leg_lines(mission.report, every=False):
+            print(f"  {line}")
+    print("  files          " + ", ".join(str(f) for f in files))
 
 
 def _mission(result: Any, scenario: Any, args: argparse.Namespace, doc: dict[str, Any]) -> tuple[Any, str | None]:

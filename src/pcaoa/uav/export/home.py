@@ -259,8 +259,8 @@ def rtl_return(scenario: Any, goal: Any, start: Any, *, spacing: float, alt0: fl
         if ceil_x > 1e-9:
             what.append(f"{ceil_x:.1f} m above the ceiling (alt_max / box top)")
         reason = (f"the return to launch needs a return altitude of {R + alt0:.1f} m AMSL ({R - ground:.1f} m above "
-                  f"home) to clear the terrain on the straight line home, {' and '.join(what)}; use --end return (a return planned through the band), "
-                  "or export anyway with --force")
+                  f"home) to clear the terrain on the straight line home, {' and '.join(what)}; use --end return "
+                  "(a return planned through the band), or export anyway with --force")
     return HomeReturn(end="rtl", path=path, proven=proven, within_band=agl_x <= 1e-9 and ceil_x <= 1e-9,
                       return_z=R, required_z=need, climb=climb, horizontal=horizontal, descent=descent,
                       length=float(climb + horizontal + descent + max(0.0, float(s[2]) - ground)),
