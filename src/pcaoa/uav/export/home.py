@@ -168,7 +168,6 @@ def _ceiling(scenario: Any) -> float:
 
 def _band_excess(scenario: Any, path: FloatArray, h: float) -> tuple[float, float]:
     """Sampled excess of ``path`` above ``agl_max`` (less vertical error), and its excess above the ceiling."""
-    agl = getattr(scenario, "agl_max", None)
     seg = np.linalg.norm(np.diff(path, axis=0), axis=1)
     pts = [path[:1]]
     for a, b, ell in zip(path[:-1], path[1:], seg, strict=True):
@@ -176,10 +175,8 @@ def _band_excess(scenario: Any, path: FloatArray, h: float) -> tuple[float, floa
         pts.append(a + np.linspace(0.0, 1.0, k + 1)[1:, None] * (b - a))
     P = np.vstack(pts)
     ceiling = max(0.0, float(P[:, 2].max() - _ceiling(scenario)))
-    if agl is None:
-        return 0.0, ceiling
-    above = P[:, 2] - np.asarray(scenario.terrain.height(P[:, 0], P[:, 1]), dtype=float)
-    return max(0.0, float(above.max() - (float(agl) - vertical_error_of(scenario)))), ceiling
+    m = validity_of(scenario).term_margins(P)  # its agl margin is the proof's: vertical error, source surface
+    return (max(0.0, -float(m["agl"].min())) if "agl" in m else 0.0), ceiling
 
 
 def _times(scenario: Any, climb: float, horizontal: float, descent: float, ground_drop: float) -> float:

@@ -165,9 +165,15 @@ class _Legs:
             P[:, 2] = self.v.height(P[:, 0], P[:, 1]) + self.agl0[leg] + t * self.dagl[leg]
         return P
 
-    def agl(self, leg: IntArray, t: FloatArray) -> FloatArray:
+    def agl(self, leg: IntArray, t: FloatArray, side: int = 0) -> FloatArray:
+        """``z`` above the working surface; with a source envelope ``(lower, upper, source)`` on the
+        terrain (SPEC 9.10), ``side`` -1 / +1 gives ``z - upper`` / ``z - lower``, which enclose ``z - source``."""
         P = self.points(leg, t)
-        return P[:, 2] - self.v.height(P[:, 0], P[:, 1])
+        env = getattr(self.v.terrain, "envelope", None)
+        if side == 0 or env is None:
+            return P[:, 2] - self.v.height(P[:, 0], P[:, 1])
+        low, high, _ = env(P[:, 0], P[:, 1])
+        return np.asarray(P[:, 2] - (high if side < 0 else low), dtype=float)
 
     def slope(self, leg: IntArray, t0: FloatArray, t1: FloatArray) -> FloatArray:
         """The terrain's slope bound over each piece's disc (per horizontal unit)."""
@@ -175,8 +181,9 @@ class _Legs:
         return np.asarray(self.v.slope_bound(mid[:, 0], mid[:, 1], 0.5 * (t1 - t0) * self.H[leg]), dtype=float)
 
     def lip_agl(self, leg: IntArray, t0: FloatArray, t1: FloatArray) -> FloatArray:
-        if self.terrain_frame:
-            return np.abs(self.dagl[leg])
+        if self.terrain_frame:  # z - T is linear; against an envelope surface it differs by two slopes at most
+            extra = 2.0 * self.slope(leg, t0, t1) * self.H[leg] if hasattr(self.v.terrain, "envelope") else 0.0
+            return np.abs(self.dagl[leg]) + extra
         return np.abs(self.D[leg, 2]) + self.slope(leg, t0, t1) * self.H[leg]
 
     def lip_point(self, leg: IntArray, t0: FloatArray, t1: FloatArray) -> FloatArray:
@@ -244,8 +251,8 @@ def flown_legs(scenario: Any, poly: Any, spacing: float, altitude: str = "amsl")
     P = L.points(idx, frac)
     margins = _terrain_frame_margins(L, k, P) if terrain_frame else v.leg_margins(W, spacing)
     tol = REPORT_TOL * v.scale
-    _, lo = _tent_min(L.agl, L.lip_agl, k, tol)
-    _, hi = _tent_min(lambda leg, t: -L.agl(leg, t), L.lip_agl, k, tol)
+    _, lo = _tent_min(lambda leg, t: L.agl(leg, t, -1), L.lip_agl, k, tol)
+    _, hi = _tent_min(lambda leg, t: -L.agl(leg, t, 1), L.lip_agl, k, tol)
     offs = np.cumsum(k + 1) - (k + 1)
     dz, dh = np.diff(P[:, 2]), np.hypot(*np.diff(P[:, :2], axis=0).T)
     step = np.ones(idx.size - 1, dtype=bool)
