@@ -26,7 +26,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
@@ -76,6 +76,16 @@ class FlownLegs:
     descent_deg_bound: FloatArray
     horizontal: FloatArray
     length: FloatArray
+    _pending: tuple[Any, Any] | None = field(default=None, repr=False)
+
+    def complete(self) -> FlownLegs:
+        """Fill in the AGL bounds left out by ``flown_legs(..., agl_bounds=False)``; returns ``self``."""
+        if self._pending is not None and np.isnan(self.agl_min_bound).any():
+            L, k = self._pending
+            lo, hi = _agl_bounds(L, k, REPORT_TOL * L.v.scale)
+            self.agl_min_bound, self.agl_max_bound = lo, -hi
+        self._pending = None
+        return self
 
     def rows(self, first: int = 0) -> list[dict[str, Any]]:
         """One JSON-friendly dict per leg (``plan.json``'s ``mission.legs``); legs numbered from ``first``."""
@@ -223,7 +233,15 @@ def _terrain_frame_margins(L: _Legs, k: IntArray, P: FloatArray) -> LegMargins:
                       top=np.maximum.reduceat(m["above"], offs), proven=proven)
 
 
-def flown_legs(scenario: Any, poly: Any, spacing: float, altitude: str = "amsl") -> FlownLegs:
+def _agl_bounds(L: _Legs, k: IntArray, tol: float) -> tuple[FloatArray, FloatArray]:
+    """Rigorous lower and upper bounds of ``z - T`` per leg (the upper one as its negative)."""
+    _, lo = _tent_min(lambda leg, t: L.agl(leg, t, -1), L.lip_agl, k, tol)
+    _, hi = _tent_min(lambda leg, t: -L.agl(leg, t, 1), L.lip_agl, k, tol)
+    return lo, hi
+
+
+def flown_legs(scenario: Any, poly: Any, spacing: float, altitude: str = "amsl", *,
+               agl_bounds: bool = True) -> FlownLegs:
     """Prove and measure the legs of the flown polyline ``poly`` ``(m, 3)`` in the frame ``altitude``.
 
     Parameters
@@ -236,6 +254,9 @@ def flown_legs(scenario: Any, poly: Any, spacing: float, altitude: str = "amsl")
         Sample spacing along each leg (its initial proof pieces).
     altitude
         ``"amsl"``, ``"relative"`` (straight 3-D legs) or ``"terrain"`` (terrain-following legs).
+    agl_bounds
+        Compute the proven AGL bounds now; ``False`` leaves them NaN until
+        :meth:`FlownLegs.complete` (the waypoint search needs only the margins).
 
     Returns
     -------
@@ -250,9 +271,7 @@ def flown_legs(scenario: Any, poly: Any, spacing: float, altitude: str = "amsl")
     frac = (np.arange(idx.size) - np.repeat(np.cumsum(k + 1) - (k + 1), k + 1)) / np.repeat(k, k + 1)
     P = L.points(idx, frac)
     margins = _terrain_frame_margins(L, k, P) if terrain_frame else v.leg_margins(W, spacing)
-    tol = REPORT_TOL * v.scale
-    _, lo = _tent_min(lambda leg, t: L.agl(leg, t, -1), L.lip_agl, k, tol)
-    _, hi = _tent_min(lambda leg, t: -L.agl(leg, t, 1), L.lip_agl, k, tol)
+    lo, hi = _agl_bounds(L, k, REPORT_TOL * v.scale) if agl_bounds else (np.full(k.size, np.nan),) * 2
     offs = np.cumsum(k + 1) - (k + 1)
     dz, dh = np.diff(P[:, 2]), np.hypot(*np.diff(P[:, :2], axis=0).T)
     step = np.ones(idx.size - 1, dtype=bool)
@@ -277,7 +296,7 @@ def flown_legs(scenario: Any, poly: Any, spacing: float, altitude: str = "amsl")
         cb, db = climb, descent
         length = np.linalg.norm(L.D, axis=1)
     deg = np.degrees(np.arctan(np.array([climb, descent, cb, db])))
-    return FlownLegs(altitude=altitude, margins=margins, agl_min_bound=lo, agl_max_bound=-hi,
+    return FlownLegs(altitude=altitude, margins=margins, agl_min_bound=lo, agl_max_bound=-hi, _pending=(L, k),
                      climb_deg=np.maximum(deg[0], 0.0), descent_deg=np.maximum(deg[1], 0.0),
                      climb_deg_bound=np.maximum(deg[2], 0.0), descent_deg_bound=np.maximum(deg[3], 0.0),
                      horizontal=L.H, length=length)

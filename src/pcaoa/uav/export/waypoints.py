@@ -51,7 +51,7 @@ def _bad_legs(scenario: Any, poly: NDArray[np.float64], h: float, altitude: str 
     """
     from .legs import flown_legs
 
-    flown = flown_legs(scenario, poly, h, altitude)  # sampled and proven, per leg (SPEC 9.7)
+    flown = flown_legs(scenario, poly, h, altitude, agl_bounds=False)  # sampled and proven, per leg (SPEC 9.7)
     legs = flown.margins
     leg_g = np.minimum(legs.sampled, legs.proven)
     bad = set(np.flatnonzero(leg_g < -_TOL).tolist())
@@ -102,6 +102,7 @@ def _select_waypoints(scenario: Any, path: NDArray[np.float64], spacing: float, 
         bad, worst = _bad_legs(scenario, poly, h, altitude)
         todo = sorted(bad - stuck, reverse=True)
         if not todo:
+            worst["flown"].complete()  # the report's AGL bounds, for the final legs only
             return wp, poly, bad, worst, inserted
         for k in todo:
             a, b = sw[k], sw[k + 1]
