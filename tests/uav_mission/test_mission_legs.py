@@ -106,3 +106,28 @@ def test_proven_agl_bounds_enclose_a_dense_sampling(z0, z1, x1, y1):
     assert f.agl_min_bound[0] >= agl.min() - tol - 1e-6 and f.agl_max_bound[0] <= agl.max() + tol + 1e-6
     ang = math.degrees(math.atan2(z1 - z0, math.hypot(x1, y1)))
     assert f.climb_deg[0] == pytest.approx(max(ang, 0.0)) and f.descent_deg[0] == pytest.approx(max(-ang, 0.0))
+
+
+def test_terrain_frame_mission_over_terrain_steeper_than_the_climb_limit_is_refused():
+    from pcaoa.uav.export import ExportError, build_mission
+
+    # one level leg at z = 60 across the bowl's side, x from 0 to 20: fine in AMSL with a 30 deg limit. In the
+    # terrain frame its AGL goes linearly from 60 to 40, so z = 0.05 x² + 60 - x: dz/dx = 0.1 x - 1, a 45 deg
+    # descent at x = 0 and a 45 deg climb at x = 20
+    limits = types.SimpleNamespace(max_climb_deg=30.0, max_turn_deg=None)
+    sc = _scenario(_Bowl(), BOWL, limits=limits)
+    x = np.linspace(0.0, 20.0, 201)
+    plan = {"scenario": "s", "feasible": True, "path": np.column_stack([x, np.zeros_like(x), np.full_like(x, 60.0)])
+            .tolist()}
+    kw = {"scenario": sc, "origin": (46.5, 7.5, 0.0), "end": "none", "spacing": 20.0}
+    m = build_mission(plan, **kw)
+    assert m.report["legs_clear"] and m.report["max_climb_deg"] == pytest.approx(0.0, abs=1e-9)
+    with pytest.raises(ExportError, match="--altitude amsl"):
+        build_mission(plan, altitude="terrain", **kw)
+    forced = build_mission(plan, altitude="terrain", force=True, **kw)
+    assert forced.report["steep_legs"] == 1 and not forced.report["legs_clear"]
+    (leg,) = forced.report["legs"]
+    assert leg["agl_min"] == pytest.approx(40.0) and leg["agl_max"] == pytest.approx(60.0)
+    assert leg["climb_deg"] == pytest.approx(45.0, abs=0.1) and leg["descent_deg"] == pytest.approx(45.0, abs=0.1)
+    assert leg["climb_deg_bound"] >= leg["climb_deg"] - 1e-9 and leg["descent_deg_bound"] >= leg["descent_deg"]
+    assert leg["climb_deg_bound"] <= math.degrees(math.atan(2.0 - 1.0)) + 1e-6  # slope bound 2, AGL rate -1

@@ -185,3 +185,37 @@ def test_return_proof_sees_a_narrow_peak_between_samples():
     ret = rtl_return(sc, [90.0, 50.0, 25.0], [10.0, 50.0, 25.0], spacing=2.0)
     assert ret.proven
     assert ret.return_z >= _line_max_floor(sc, [90, 50], [10, 50]) - 1e-9
+
+
+def test_plan_cli_records_legs_and_return_and_refuses_only_the_mission_files(tmp_path, capsys):
+    f = tmp_path / "ridge.json"
+    f.write_text(json.dumps(dict(RIDGE_DOC, agl_max=40.0)))
+    out = tmp_path / "o"
+    assert main(["plan", "-s", str(f), "--no-plots", "-o", str(out), "-q"]) == 0  # no export asked: a report
+    doc = json.loads((out / "plan.json").read_text())
+    mis = doc["mission"]
+    assert mis["legs"] and {"agl_min", "agl_max", "agl_min_bound", "agl_max_bound", "climb_deg", "descent_deg",
+                            "climb_deg_bound", "descent_deg_bound", "proven"} <= set(mis["legs"][0])
+    assert mis["return"]["end"] == "rtl" and not mis["return"]["safe"] and "--end return" in mis["return"]["reason"]
+    assert mis["altitudes"].startswith("local z")  # no --origin: a stand-in anchor
+    # asked for mission files, the unsafe return refuses them but keeps plan.json
+    out2 = tmp_path / "o2"
+    code = main(["plan", "-s", str(f), "--no-plots", "-o", str(out2), "-q", "--export", "wpl",
+                 "--origin", "46.5,7.5,500"])
+    err = capsys.readouterr().err.strip().splitlines()
+    assert code == 2 and len(err) == 1 and "no mission files" in err[0]
+    assert (out2 / "plan.json").exists() and not (out2 / "plan.waypoints").exists()
+    out3 = tmp_path / "o3"
+    assert main(["plan", "-s", str(f), "--no-plots", "-o", str(out3), "-q", "--export", "wpl",
+                 "--origin", "46.5,7.5,500", "--end", "return"]) == 0
+    ret = json.loads((out3 / "plan.json").read_text())["mission"]["return"]
+    assert ret["safe"] and ret["end"] == "return" and (out3 / "plan.waypoints").exists()
+    pytest.importorskip("plotly")
+    from pcaoa.viz.plan_html import write_plan_html
+
+    doc3 = json.loads((out3 / "plan.json").read_text())
+    page = write_plan_html(doc3, tmp_path / "plan.html").read_text()
+    table = page[page.index('id="legs"'):]
+    table = table[:table.index("</table>")]
+    assert table.count("<tr>") == 1 + len(doc3["mission"]["legs"]) + len(ret["legs"])  # header, legs, return
+    assert 'id="return"' in page and "proven safe" in page
