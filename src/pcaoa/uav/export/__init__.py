@@ -16,21 +16,27 @@ A plan (a :class:`~pcaoa.uav.planner.Plan`, or its ``plan.json`` document read w
    waypoint is made; :func:`preflight` refuses it before planning from the straight
    start-goal distance.
 3. **Take-off** straight up from the start to the first waypoint's height
-   (``max(z_start, z_1)``), then the waypoints, then an **end item**: return to launch
-   (``"rtl"``, default), ``"land"`` or ``"loiter"`` at the goal, or ``"none"``. A
-   ``DO_CHANGE_SPEED`` item after the take-off sets the cruise speed (the scenario
-   vehicle's, else 10 m/s). The return flight of RTL is the autopilot's own (at its
-   RTL altitude) and is not checked here.
-4. **Leg check.** The autopilot flies straight legs (the first from the take-off
-   point), so every leg is *proven* by the validity model
-   (:meth:`pcaoa.uav.validity.Validity.leg_margins`, SPEC §9.7: every point of the leg,
-   not only samples at ``check_spacing``, default the plan's certification spacing, else
-   0.05) against terrain + clearance, threat cylinders and the altitude band
-   (``agl_max``, ``alt_max``), and its climb angle and the heading change at its end are
-   checked against the scenario's limits. A leg that fails gets the dense-path vertex
-   nearest its middle as an extra waypoint, until every leg passes.
+   (``max(z_start, z_1)``), then the waypoints, then the **way home** or an end item
+   (``end``): ``"rtl"`` (default) climbs over the goal to a return altitude proven clear on
+   the straight line home, then returns to launch; ``"return"`` flies a return path planned
+   through the band as waypoints and lands at home; ``"land"`` or ``"loiter"`` at the goal;
+   ``"none"``. A ``DO_CHANGE_SPEED`` item after the take-off sets the cruise speed (the
+   scenario vehicle's, else 10 m/s). The way home is proven by :mod:`pcaoa.uav.export.home`
+   (SPEC §9.10); one that is not proven, or whose climb leaves the band or the ceiling, is
+   refused unless ``force`` (``report["return"]`` says why and names ``--end return``).
+4. **Leg check.** The autopilot flies each leg as a straight line *in the altitude frame*
+   (:mod:`pcaoa.uav.export.legs`: a 3-D line in AMSL / relative, a line of linearly varying
+   height above ground in the terrain frame), the first from the take-off point. Every leg
+   is *proven* (every point of the leg, not only samples at ``check_spacing``, default the
+   plan's certification spacing, else 0.05) against terrain + clearance, threat cylinders and
+   the altitude band (``agl_max``, ``alt_max``), and its steepest climb and the heading change
+   at its end are checked against the scenario's limits. A leg that fails gets the
+   dense-path vertex nearest its middle as an extra waypoint, until every leg passes.
    ``Mission.report["inserted"]`` says how many were added, ``report["legs_proven"]``
-   whether every leg's proven bound is non-negative.
+   whether every leg's proven bound is non-negative, ``report["legs"]`` gives per leg the
+   lowest and highest height above ground and the steepest climb and descent (sampled, and
+   proven bounds). A terrain-frame leg steeper than the climb limit (the terrain's slope)
+   is refused unless ``force``.
 5. **Geofence** (``.plan``): the scenario box as an inclusion polygon (clockwise, as
    QGroundControl documents it) and each threat cylinder as an exclusion circle, except
    cylinders the mission flies over above their top (a geofence is 2-D; those are listed
