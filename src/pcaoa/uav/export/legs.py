@@ -82,7 +82,7 @@ class FlownLegs:
         """Fill in the AGL bounds left out by ``flown_legs(..., agl_bounds=False)``; returns ``self``."""
         if self._pending is not None and np.isnan(self.agl_min_bound).any():
             L, k = self._pending
-            lo, hi = _agl_bounds(L, k, REPORT_TOL * L.v.scale)
+            lo, hi = _agl_bounds(L, k, REPORT_TOL * L.v.scale, self.margins.proven)
             self.agl_min_bound, self.agl_max_bound = lo, -hi
         self._pending = None
         return self
@@ -233,10 +233,17 @@ def _terrain_frame_margins(L: _Legs, k: IntArray, P: FloatArray) -> LegMargins:
                       top=np.maximum.reduceat(m["above"], offs), proven=proven)
 
 
-def _agl_bounds(L: _Legs, k: IntArray, tol: float) -> tuple[FloatArray, FloatArray]:
-    """Rigorous lower and upper bounds of ``z - T`` per leg (the upper one as its negative)."""
+def _agl_bounds(L: _Legs, k: IntArray, tol: float, proven: FloatArray) -> tuple[FloatArray, FloatArray]:
+    """Rigorous lower and upper bounds of ``z - T`` per leg (the upper one as its negative).
+
+    The tent bounds are tightened by the legs' proven margin ``proven`` (a lower bound of every
+    term): ``z - T >= proven + clearance`` and ``z - T <= agl_max - proven``.
+    """
     _, lo = _tent_min(lambda leg, t: L.agl(leg, t, -1), L.lip_agl, k, tol)
     _, hi = _tent_min(lambda leg, t: -L.agl(leg, t, 1), L.lip_agl, k, tol)
+    lo = np.maximum(lo, proven + L.v.clearance)
+    if L.v.agl_max is not None:
+        hi = np.maximum(hi, proven - L.v.agl_max)
     return lo, hi
 
 
@@ -271,7 +278,7 @@ def flown_legs(scenario: Any, poly: Any, spacing: float, altitude: str = "amsl",
     frac = (np.arange(idx.size) - np.repeat(np.cumsum(k + 1) - (k + 1), k + 1)) / np.repeat(k, k + 1)
     P = L.points(idx, frac)
     margins = _terrain_frame_margins(L, k, P) if terrain_frame else v.leg_margins(W, spacing)
-    lo, hi = _agl_bounds(L, k, REPORT_TOL * v.scale) if agl_bounds else (np.full(k.size, np.nan),) * 2
+    lo, hi = _agl_bounds(L, k, REPORT_TOL * v.scale, margins.proven) if agl_bounds else (np.full(k.size, np.nan),) * 2
     offs = np.cumsum(k + 1) - (k + 1)
     dz, dh = np.diff(P[:, 2]), np.hypot(*np.diff(P[:, :2], axis=0).T)
     step = np.ones(idx.size - 1, dtype=bool)
