@@ -7,6 +7,8 @@ import xml.etree.ElementTree as ET
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from pcaoa.cli import main
 from pcaoa.uav.export import ExportError, build_mission, render
@@ -219,3 +221,19 @@ def test_plan_cli_records_legs_and_return_and_refuses_only_the_mission_files(tmp
     table = table[:table.index("</table>")]
     assert table.count("<tr>") == 1 + len(doc3["mission"]["legs"]) + len(ret["legs"])  # header, legs, return
     assert 'id="return"' in page and "proven safe" in page
+
+
+@settings(max_examples=15, deadline=None)
+@given(peaks=st.lists(st.tuples(st.floats(5, 95), st.floats(5, 95), st.floats(5, 80), st.floats(0.5, 12)),
+                      min_size=1, max_size=5),
+       gx=st.floats(60, 95), gy=st.floats(5, 95))
+def test_rtl_return_altitude_clears_a_dense_sampling_of_the_line_home(peaks, gx, gy):
+    terrain = dict(RIDGE_DOC["terrain"], peaks=[{"x": x, "y": y, "height": h, "sx": s, "sy": s}
+                                                 for x, y, h, s in peaks])
+    sc = scenario_from_dict(dict(RIDGE_DOC, terrain=terrain, bounds={"x": [0, 100], "y": [0, 100], "z": [0, 400]},
+                                 start=[2, 2, 120], goal=[gx, gy, 120]))
+    ret = rtl_return(sc, sc.goal, sc.start, spacing=1.0)
+    assert ret.proven
+    assert ret.return_z >= _line_max_floor(sc, sc.goal, sc.start, n=50_001) - 1e-9
+    assert ret.clearance_lower_bound >= sc.clearance - 1e-9
+    assert ret.climb >= 0 and ret.descent >= 0 and ret.horizontal == pytest.approx(np.hypot(gx - 2, gy - 2))

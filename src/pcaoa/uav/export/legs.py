@@ -208,7 +208,8 @@ def _terrain_frame_margins(L: _Legs, k: IntArray, P: FloatArray) -> LegMargins:
     offs = np.cumsum(k + 1) - (k + 1)
     lin = m["terrain"] if v.agl_max is None else np.minimum(m["terrain"], m["agl"])
     g = lin.copy()
-    others = [key for key in ("threat", "alt") if key in m and np.isfinite(m[key]).any()]
+    # every other term (threats, alt_max, any further constraint of the model) is taken as 1-Lipschitz in the point
+    others = [key for key in m if key not in ("terrain", "agl", "above", "box") and np.isfinite(m[key]).any()]
     for key in others:
         g = np.minimum(g, m[key])
     W0, W1 = L.points(np.arange(k.size), np.zeros(k.size)), L.points(np.arange(k.size), np.ones(k.size))
