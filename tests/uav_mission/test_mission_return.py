@@ -200,13 +200,12 @@ def test_plan_cli_records_legs_and_return_and_refuses_only_the_mission_files(tmp
                             "climb_deg_bound", "descent_deg_bound", "proven"} <= set(mis["legs"][0])
     assert mis["return"]["end"] == "rtl" and not mis["return"]["safe"] and "--end return" in mis["return"]["reason"]
     assert mis["altitudes"].startswith("local z")  # no --origin: a stand-in anchor
-    # asked for mission files, the unsafe return refuses them but keeps plan.json
+    # asked for mission files: the line home does not depend on the plan, so it is refused before any planning
     out2 = tmp_path / "o2"
     code = main(["plan", "-s", str(f), "--no-plots", "-o", str(out2), "-q", "--export", "wpl",
                  "--origin", "46.5,7.5,500"])
     err = capsys.readouterr().err.strip().splitlines()
-    assert code == 2 and len(err) == 1 and "no mission files" in err[0]
-    assert (out2 / "plan.json").exists() and not (out2 / "plan.waypoints").exists()
+    assert code == 2 and len(err) == 1 and "--end return" in err[0] and not out2.exists()
     out3 = tmp_path / "o3"
     assert main(["plan", "-s", str(f), "--no-plots", "-o", str(out3), "-q", "--export", "wpl",
                  "--origin", "46.5,7.5,500", "--end", "return"]) == 0

@@ -96,7 +96,7 @@ def run(args: argparse.Namespace) -> int:
     if args.export is not None:  # refuse bad export options before planning
         from ..uav.export import preflight
 
-        preflight(scenario, args.export, **{k: v for k, v in mission_kwargs(args).items() if k != "force"})
+        preflight(scenario, args.export, **mission_kwargs(args))
     elif args.origin is not None:
         from . import CliError
 

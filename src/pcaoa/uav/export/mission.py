@@ -259,14 +259,15 @@ def _spacing_ok(length: float, spacing: float, what: str = "spacing") -> None:
 
 
 def preflight(scenario: Scenario, formats: Any = None, *, origin: Any = None, spacing: float | None = None,
-              altitude: str = "amsl", end: str = "rtl", cruise_speed: float | None = None) -> None:
+              altitude: str = "amsl", end: str = "rtl", cruise_speed: float | None = None, force: bool = False
+              ) -> None:
     """Check export options against a scenario before any planning is done.
 
     Everything that can be refused without a plan is refused here: unknown or empty
     formats, an altitude mode or end item that does not exist, ``origin`` missing for an
-    analytic scenario (or given for a georeferenced one), a non-positive cruise speed, and
-    a ``spacing`` so small that even the straight line from start to goal (a lower bound of
-    any path's length) would exceed the mission item limit.
+    analytic scenario (or given for a georeferenced one), a non-positive cruise speed, a
+    ``spacing`` so small that even the straight line from start to goal (a lower bound of
+    any path's length) would exceed the mission item limit, and an unsafe return to launch.
 
     Parameters
     ----------
@@ -291,6 +292,10 @@ def preflight(scenario: Scenario, formats: Any = None, *, origin: Any = None, sp
     cruise_speed : float, optional
         Speed to write into the mission (m/s); must be positive and finite. ``None``: the
         export's default (the scenario vehicle's), not checked here.
+    force : bool, default False
+        Without it, ``end="rtl"`` is refused here when the way home (a climb over the goal,
+        then the straight line to the start, :func:`~pcaoa.uav.export.home.rtl_return`) cannot
+        be proven or leaves the band: it does not depend on the plan.
 
     Raises
     ------
@@ -307,10 +312,17 @@ def preflight(scenario: Scenario, formats: Any = None, *, origin: Any = None, sp
         raise ExportError(f"end item {end!r} unknown: use one of {', '.join(END_ITEMS)}")
     if cruise_speed is not None:
         _positive(cruise_speed, "cruise speed")
-    _georef(scenario, origin)
+    geo = _georef(scenario, origin)
     if spacing is not None:
         s = _positive(spacing, "waypoint spacing")
         _spacing_ok(float(np.linalg.norm(np.asarray(scenario.goal) - np.asarray(scenario.start))), s)
+    if end == "rtl" and not force:  # the line home runs from the goal to the start: known before planning
+        from .home import rtl_return
+
+        ret = rtl_return(scenario, scenario.goal, scenario.start, spacing=0.05 * validity_of(scenario).scale,
+                         alt0=geo.alt0)
+        if not ret.safe:
+            raise ExportError(ret.reason or "the return to launch is not proven safe; use --end return")
 
 
 # ------------------------------------------------------------------ checks
