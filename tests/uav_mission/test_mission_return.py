@@ -101,6 +101,15 @@ def test_planned_return_through_the_band_is_proven_and_flown_as_waypoints():
     P = m.return_local
     agl = P[:, 2] - sc.terrain.height(P[:, 0], P[:, 1])
     assert np.all(agl >= 5.0 - 1e-9) and np.all(agl <= 40.0 + 1e-9)
+    # the other formats carry the return too: GeoJSON after return_from, KML as its own line, WPL then LAND
+    gj = json.loads(render(m, "geojson"))
+    assert len(gj["geometry"]["coordinates"]) == gj["properties"]["return_from"] + len(P)
+    root = ET.fromstring(render(m, "kml").encode())
+    ns = {"k": "http://www.opengis.net/kml/2.2"}
+    back = [pm for pm in root.findall("k:Document/k:Placemark", ns) if "return" in pm.find("k:name", ns).text]
+    assert len(back) == 1 and len(back[0].find("k:LineString/k:coordinates", ns).text.split()) == len(P) + 1
+    rows = [r.split("\t") for r in render(m, "wpl").splitlines()[2:]]
+    assert [int(r[3]) for r in rows[-len(P) - 1:]] == [16] * len(P) + [21]
 
 
 def test_every_format_carries_the_return_climb(tmp_path):
@@ -236,3 +245,33 @@ def test_rtl_return_altitude_clears_a_dense_sampling_of_the_line_home(peaks, gx,
     assert ret.return_z >= _line_max_floor(sc, sc.goal, sc.start, n=50_001) - 1e-9
     assert ret.clearance_lower_bound >= sc.clearance - 1e-9
     assert ret.climb >= 0 and ret.descent >= 0 and ret.horizontal == pytest.approx(np.hypot(gx - 2, gy - 2))
+
+
+class _Hill:
+    """T = 40 exp(-((x - 50)² + (y - 50)²) / 60), with an optional DEM vertical error."""
+
+    slope_bound = 40 * np.sqrt(2 / 60) * np.exp(-0.5) * 1.01
+
+    def __init__(self, vertical_error=0.0):
+        self.vertical_error = vertical_error
+
+    def height(self, x, y):
+        x, y = np.broadcast_arrays(np.asarray(x, float), np.asarray(y, float))
+        return 40.0 * np.exp(-((x - 50.0) ** 2 + (y - 50.0) ** 2) / 60.0)
+
+    def to_dict(self):
+        return {"kind": "stand-in"}
+
+
+def test_vertical_error_raises_the_return_altitude_by_its_value():
+    import types
+
+    def sc(ve):
+        return types.SimpleNamespace(name="hill", terrain=_Hill(ve), clearance=2.0, threats=(), geo=None,
+                                     bounds=np.array([[0.0, 100.0], [0.0, 100.0], [0.0, 200.0]]))
+
+    plain = rtl_return(sc(0.0), [90.0, 90.0, 10.0], [5.0, 5.0, 10.0], spacing=0.05)
+    srtm = rtl_return(sc(16.0), [90.0, 90.0, 10.0], [5.0, 5.0, 10.0], spacing=0.05)
+    assert plain.proven and srtm.proven and srtm.vertical_error == 16.0
+    assert srtm.required_z - plain.required_z == pytest.approx(16.0, abs=0.05)
+    assert srtm.required_z >= 40.0 + 2.0 + 16.0 - 1e-9  # the hilltop is on the line home
