@@ -272,7 +272,7 @@ def test_spacings_beyond_the_item_limit_are_refused_before_any_work():
     scen = types.SimpleNamespace(start=np.zeros(3), goal=np.array([3000.0, 4000.0, 0.0]), geo=None)
     with pytest.raises(ExportError, match="at least 0.0763"):
         preflight(scen, "wpl", origin=ORIGIN, spacing=0.05)
-    preflight(scen, "wpl", origin=ORIGIN, spacing=1.0)
+    preflight(scen, "wpl", origin=ORIGIN, spacing=1.0, end="none")  # rtl: its own check needs the terrain
     for bad in ("", " , "):
         with pytest.raises(ExportError, match="no export format"):
             preflight(scen, bad, origin=ORIGIN)
