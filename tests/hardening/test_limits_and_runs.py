@@ -145,7 +145,8 @@ def test_a_refused_export_leaves_no_previous_mission_beside_the_new_plan(tmp_pat
     wall = tmp_path / "wall.json"
     assert main(["scenario", "random", "--seed", "3", "--wall"]) == 0
     wall.write_text(capsys.readouterr().out, encoding="utf-8")
-    code, err = run_cli(["plan", "-s", str(wall), "-a", "pcaoa", "-n", "5", *export], capsys)
+    # --end land: an RTL over the wall would be refused before planning (its line home clears nothing)
+    code, err = run_cli(["plan", "-s", str(wall), "-a", "pcaoa", "-n", "5", *export, "--end", "land"], capsys)
     assert_one_line(code, err, "not certified feasible")
     assert sorted(p.name for p in out.iterdir()) == ["plan.json", MANIFEST_NAME]
     assert json.loads((out / "plan.json").read_text())["feasible"] is False

@@ -15,10 +15,12 @@ LEG_HEADER = ("leg", "length (m)", "AGL min", "AGL max", "AGL proven min", "AGL 
 
 
 def _v(x: Any, nd: int = 1) -> str:
-    return "—" if x is None or not math.isfinite(float(x)) else f"{float(x):.{nd}f}"
+    if isinstance(x, bool) or not isinstance(x, int | float) or not math.isfinite(float(x)):
+        return "—"
+    return f"{float(x):.{nd}f}"
 
 
-def legs_section_body(mission: dict[str, Any]) -> str:
+def legs_section_body(mission: Any) -> str:
     """HTML of the legs table (id ``legs``) and a line on the way home (id ``return``).
 
     Parameters
@@ -29,8 +31,15 @@ def legs_section_body(mission: dict[str, Any]) -> str:
     Returns
     -------
     str
-        The escaped HTML; empty when the section has no legs.
+        The escaped HTML; a note when the section has no legs or is not as written by pcaoa.
     """
+    try:
+        return _body(mission)
+    except (TypeError, ValueError, KeyError, AttributeError):  # a hand-edited plan.json: the rest of the page stands
+        return "<p class=\"note\">The mission section of this plan.json is not as pcaoa writes it.</p>"
+
+
+def _body(mission: dict[str, Any]) -> str:
     legs = mission.get("legs") or []
     ret = mission.get("return") or {}
     if not legs:
