@@ -105,6 +105,10 @@ def summary(report: dict[str, Any]) -> str:
             f"{report['fence']['circles']} circle(s)")
 
 
+#: legs printed one per line by ``pcaoa export`` (beyond it, the extremes only)
+MAX_LEG_LINES = 60
+
+
 def _n(v: Any, fmt: str = ".1f") -> str:
     return "-" if v is None else format(v, fmt)
 
@@ -121,9 +125,18 @@ def leg_lines(report: dict[str, Any], *, every: bool = True) -> list[str]:
                      f" (proven {_n(ext['agl_min_bound'])}..{_n(ext['agl_max_bound'])}), steepest climb "
                      f"{_n(ext['climb_deg'])} deg, descent {_n(ext['descent_deg'])} deg (proven <= "
                      f"{_n(ext['climb_deg_bound'])} / {_n(ext['descent_deg_bound'])})")
-    if every and report.get("legs"):
+    legs = report.get("legs") or []
+    if every and legs:
+        shown = legs
+        if len(legs) > MAX_LEG_LINES:  # the lowest and the highest above ground, and any leg not proven
+            keep = {id(r) for r in sorted(legs, key=lambda r: r["agl_min"])[:MAX_LEG_LINES // 2]}
+            keep |= {id(r) for r in sorted(legs, key=lambda r: -r["agl_max"])[:MAX_LEG_LINES // 4]}
+            keep |= {id(r) for r in legs if not r["proven"]}
+            shown = [r for r in legs if id(r) in keep]
+            lines.append(f"  ({len(shown)} of {len(legs)} legs: the lowest and highest above ground and any not "
+                         "proven; every leg is in --json and plan.json's mission.legs)")
         lines.append("  leg  length_m  agl_min  agl_max  (proven min..max)  climb_deg  descent_deg  proven")
-        for r in report["legs"]:
+        for r in shown:
             lines.append(f"  {r['leg']:>3}  {_n(r['length_m']):>8}  {_n(r['agl_min']):>7}  {_n(r['agl_max']):>7}  "
                          f"({_n(r['agl_min_bound'])}..{_n(r['agl_max_bound'])})  {_n(r['climb_deg']):>9}  "
                          f"{_n(r['descent_deg']):>11}  {'yes' if r['proven'] else 'NO'}")
