@@ -51,9 +51,13 @@ def saddle(rng: int = 0, *, width: float = 3.0, depth: float = 40.0) -> dict[str
     box top, off the direct line."""
     g = np.random.default_rng(rng)
     at = 50.0 + float(g.uniform(10, 25)) * (1 if g.uniform() < 0.5 else -1)
-    peaks = [{"x": 50.0, "y": float(y), "height": 160.0, "sx": 4.0, "sy": 4.0}
-             for y in np.arange(-10.0, 111.0, 5.0) if abs(y - at) > 0.5 * width + 4.0]
-    peaks.append({"x": 50.0, "y": at, "height": 100.0 - depth, "sx": 4.0, "sy": 0.5 * width + 4.0})
+    # a peak of height 160 and width 4 is above the box top (100) within 4 sqrt(ln 1.6) = 2.74 of its
+    # centre; peaks every 5 close the ridge, and the two beside the saddle leave it ``width`` wide
+    edge = 4.0 * float(np.sqrt(np.log(1.6)))
+    offsets = 0.5 * width + edge + 5.0 * np.arange(25)
+    peaks = [{"x": 50.0, "y": float(at + side * o), "height": 160.0, "sx": 4.0, "sy": 4.0}
+             for side in (-1.0, 1.0) for o in offsets]
+    peaks.append({"x": 50.0, "y": at, "height": 100.0 - depth, "sx": 4.0, "sy": 4.0})
     return _doc(f"saddle-{rng}", peaks, start=[10.0, 50.0, 30.0], goal=[90.0, 50.0, 30.0])
 
 

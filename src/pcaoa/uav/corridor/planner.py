@@ -82,6 +82,9 @@ CORRIDOR_PARAMS: dict[str, Any] = {
 #: mission while the band stays 90 m wide, and a floor margin of 36 m closed a 20-degree slope tube that
 #: a 5 m one leaves open (a 30 km mission on the jacksboro DEM)
 MARGIN_OF_BAND = 0.05
+#: when the shortest proven smooth fit is longer than the tightest corridor by more than this fraction, the
+#: corridors' polylines are proven as exact curves too (a narrow saddle: fits 5-10 % above the reference)
+POLYLINE_GAP = 0.005
 FLOOR_MARGIN_OF_BAND = 0.2
 
 
@@ -321,8 +324,12 @@ def corridor_planner(scenario: Any, *, n_control: int | str | None = None, rng: 
             if lifted is None:
                 break
             c = lifted
-    if best_out is None and fixed_n is None:  # narrow passages: the corridor polylines themselves, as curves
-        best_out = _prove_polylines(scenario, corridors, checked, spacing=spacing, ds=ds)
+    taut = min(c.length for c in corridors)
+    if fixed_n is None and (best_out is None or best_out[0] > (1.0 + POLYLINE_GAP) * taut):
+        # narrow passages: no smooth fit proven close to the corridor; the corridor polylines, as exact curves
+        poly = _prove_polylines(scenario, corridors, checked, spacing=spacing, ds=ds,
+                                shorter_than=math.inf if best_out is None else best_out[0])
+        best_out = poly or best_out
     stages["proof"] = {"time_s": time.perf_counter() - t3, "checked": checked}
     if best_out is None:
         ctrl = cands[0][1] if cands else fit_adaptive(scenario, corridors[0].path, tol=1.0, n_control=fixed_n)[0]
@@ -391,7 +398,7 @@ def band_corridors(scenario: Any, corridors: list[Corridor], *,
 
 
 def _prove_polylines(scenario: Any, corridors: list[Corridor], checked: list[dict[str, Any]], *, spacing: float,
-                     ds: float) -> tuple[float, FloatArray, str, int] | None:
+                     ds: float, shorter_than: float = math.inf) -> tuple[float, FloatArray, str, int] | None:
     """The shortest proven of the corridors' polylines (tightened, then the lattice shortcut) as exact curves.
 
     Tried when no fitted curve passed the proof: in a passage narrower than the fit's deviation (a gap
@@ -402,6 +409,8 @@ def _prove_polylines(scenario: Any, corridors: list[Corridor], checked: list[dic
     polys += [(f"poly{k}s", c.info["shortcut"], k) for k, c in enumerate(corridors) if "shortcut" in c.info]
     polys.sort(key=lambda r: polyline_length(r[1]))
     for label, path, k in polys:
+        if polyline_length(path) >= shorter_than:
+            break
         ctrl = polyline_control_points(path)
         ok, length, cinfo = prove(scenario, ctrl, spacing=spacing, ds=ds)
         checked.append({"candidate": label, "attempt": 0, "proven": ok, "length": length, **cinfo})
