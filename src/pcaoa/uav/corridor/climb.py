@@ -197,7 +197,13 @@ def shape_profile(scenario: Any, ctrl: FloatArray, *, tol: float, ds: float, slo
     bounds = np.vstack([np.tile([zlo, zhi], (n, 1)), np.tile([0.0, np.inf], (n, 1))])
     from scipy.optimize import linprog  # only when a lift is needed (0.4 s to import)
 
-    res = linprog(np.r_[np.zeros(n), np.ones(n)], A_ub=A_ub, b_ub=b_ub, bounds=bounds, method="highs")
+    cost = np.r_[np.zeros(n), np.ones(n)]
+    # an infeasible shaping LP (too few control points for the slope limits) took HiGHS' dual simplex 9-18 s
+    # on a 30 km mission before it gave up on numerical difficulties; the interior-point method proves it
+    # infeasible in 0.1 s, so it screens first (a feasible LP is then solved as before)
+    if linprog(cost, A_ub=A_ub, b_ub=b_ub, bounds=bounds, method="highs-ipm").status == 2:
+        return None, {**info, "status": "infeasible", "moved": math.nan}
+    res = linprog(cost, A_ub=A_ub, b_ub=b_ub, bounds=bounds, method="highs")
     if res.status != 0:
         return None, {**info, "status": "infeasible", "moved": math.nan}
     out = ctrl.copy()
