@@ -69,7 +69,7 @@ def _height_grad(terrain: Any, x: FloatArray, y: FloatArray, eps: float
 
 def _project(scenario: Any, Q: FloatArray, margin: float, thr: FloatArray, lo: FloatArray, hi: FloatArray,
              eps: float, newton: int = 2, threat_margin: float | None = None,
-             normal_margin: float = 0.0) -> FloatArray:
+             normal_margin: float = 0.0, threat_passes: int = 1) -> FloatArray:
     """Move points ``Q`` (k, 3) onto the allowed set (in place, returned).
 
     ``newton`` Newton steps along the gradient of ``z - T``, then the points still low are
@@ -105,7 +105,7 @@ def _project(scenario: Any, Q: FloatArray, margin: float, thr: FloatArray, lo: F
         Q[idx, 2] += step
         np.clip(Q, lo, hi, out=Q)
     margin = margin if threat_margin is None else threat_margin
-    for _ in range(THREAT_PASSES):  # overlapping cylinders: a point pushed out of one may land in the next
+    for _ in range(threat_passes):  # overlapping cylinders: a point pushed out of one may land in the next
         moved = False
         for cx, cy, r, top in thr:
             dx, dy = Q[:, 0] - cx, Q[:, 1] - cy
@@ -188,7 +188,9 @@ def tighten(scenario: Any, path: FloatArray, *, margin: float = 0.05, levels: tu
     eps = 1e-4 * scale
     steps: list[int] = []
     length0 = polyline_length(P)
-    project = dict(threat_margin=threat_margin, normal_margin=normal_margin)
+    walls = _overlapping(thr, margin if threat_margin is None else threat_margin)
+    project = dict(threat_margin=threat_margin, normal_margin=normal_margin,
+                   threat_passes=THREAT_PASSES if walls else 1)
 
     def relax(P: FloatArray, n_iter: int, spread: float | None) -> tuple[FloatArray, int]:
         """Heavy-ball Jacobi steps toward the neighbours' midpoints, projected (``spread``: resample)."""
@@ -199,7 +201,7 @@ def tighten(scenario: Any, path: FloatArray, *, margin: float = 0.05, levels: tu
             old = inner.copy()
             inner += 0.5 * (0.5 * (P[:-2] + P[2:]) - inner) + momentum * velocity  # toward the neighbours' midpoint
             _project(scenario, inner, margin, thr, lo, hi, eps, **project)
-            if len(thr) > 1:  # a vertex pushed across a wall of cylinders would change the route: kept back
+            if walls:  # a vertex pushed across a wall of overlapping cylinders would change the route: kept back
                 jumped = _crosses_threat(old, inner, thr)
                 inner[jumped] = old[jumped]
             velocity = inner - old
@@ -242,6 +244,16 @@ def tighten(scenario: Any, path: FloatArray, *, margin: float = 0.05, levels: tu
     return P, out
 
 
+def _overlapping(thr: FloatArray, margin: float) -> bool:
+    """Whether two threat cylinders' discs (widened by ``margin``) overlap: a wall the projection can cross."""
+    if len(thr) < 2:
+        return False
+    c, r = thr[:, :2], thr[:, 2] + margin
+    d = np.hypot(c[:, None, 0] - c[None, :, 0], c[:, None, 1] - c[None, :, 1])
+    np.fill_diagonal(d, np.inf)
+    return bool(np.any(d < r[:, None] + r[None, :]))
+
+
 def _crosses_threat(a: FloatArray, b: FloatArray, thr: FloatArray) -> NDArray[np.bool_]:
     """Whether the move ``a[i] -> b[i]`` passes through the inside of a threat cylinder (below its top)."""
     d = b[:, :2] - a[:, :2]
@@ -258,7 +270,7 @@ def _crosses_threat(a: FloatArray, b: FloatArray, thr: FloatArray) -> NDArray[np
 
 def _repair_segments(scenario: Any, P: FloatArray, margin: float, thr: FloatArray, lo: FloatArray, hi: FloatArray,
                      eps: float, *, threat_margin: float | None, normal_margin: float, spacing: float,
-                     passes: int = 8) -> tuple[FloatArray, int]:
+                     passes: int = 8, threat_passes: int = 1) -> tuple[FloatArray, int]:
     """Insert vertices where a piece of the polyline cuts the floor or a threat (returns the count).
 
     The relaxation keeps only the vertices on the allowed set; between two of them a straight
@@ -294,7 +306,7 @@ def _repair_segments(scenario: Any, P: FloatArray, margin: float, thr: FloatArra
         pick = np.flatnonzero(bad & (depth == worst[owner]))
         pick = pick[np.unique(owner[pick], return_index=True)[1]]  # one sample per piece
         new = _project(scenario, X[pick].copy(), margin, thr, lo, hi, eps, threat_margin=threat_margin,
-                       normal_margin=normal_margin)
+                       normal_margin=normal_margin, threat_passes=threat_passes)
         P = np.insert(P, owner[pick] + 1, new, axis=0)
         inserted += int(pick.size)
     return P, inserted
