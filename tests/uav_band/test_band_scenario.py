@@ -84,7 +84,8 @@ def test_the_export_keeps_every_leg_in_the_band():
     p[0], p[-1] = sc.start, sc.goal
     p[1:-1, 2] = np.maximum(p[1:-1, 2], 2.0)
     plan = {"scenario": "paper", "feasible": True, "path": p.tolist()}
-    m = build_mission(plan, scenario=sc, origin="46.5,7.5,500", spacing=200.0)
+    # end at the goal: a return at one altitude over these ridges would leave the band (its own tests)
+    m = build_mission(plan, scenario=sc, origin="46.5,7.5,500", spacing=200.0, end="land")
     assert m.report["legs_clear"] and m.report["inserted"] > 0
     poly = m.local.copy()
     poly[0, 2] = m.takeoff_z
