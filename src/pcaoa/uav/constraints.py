@@ -12,6 +12,7 @@ candidates across), so one call scores a whole population.
   horizontal heading change beyond ``max_turn`` (radians) times the shorter leg.
 * ``band``: the integral of the height above the altitude band (``agl_max`` above the
   terrain, ``alt_max``), SPEC §9.8.
+* ``no_fly``: the integral of the summed depth inside the no-fly zones (SPEC §9.11).
 * ``radius``: the turn-radius violation of the vehicle's ``min_turn_radius``
   (:func:`pcaoa.uav.vehicle.radius_excess`); :func:`certify` measures a polyline's at its
   own turning vertices (:func:`pcaoa.uav.fillet.ground_vertices`), not at the resampled
@@ -33,17 +34,19 @@ from numpy.typing import ArrayLike, NDArray
 from ..errors import ShapeError
 from .fillet import ground_vertices
 from .spline import SplineKind, control_net, smooth
-from .threats import threat_index_of
+from .safety import decide, kinds
+from .safety import terms as _terms
 from .validity import FEAS_TOL, MAX_DEPTH, MAX_EVALS, Proof, validity_of
-from .vehicle import band_excess, climb_excess, radius_excess
+from .vehicle import climb_excess, radius_excess
 
 if TYPE_CHECKING:
     from .scenario import Scenario
 
 __all__ = ["Certification", "certify", "path_terms", "turn_term", "resample", "TERMS", "FEAS_TOL"]
 
-#: names of the violation terms, in report order
-TERMS = ("terrain", "box", "threat", "climb", "turn", "band", "radius")
+#: names of the violation terms, in report order (the constraint kinds of :mod:`pcaoa.uav.safety` and the
+#: flight limits)
+TERMS = _terms()
 
 HeightFn = Callable[[NDArray[np.float64], NDArray[np.float64]], NDArray[np.float64]]
 
@@ -95,28 +98,15 @@ def path_terms(
     h = (height or scenario.terrain.height)(x, y)
     above = z - h
     viol: dict[str, NDArray[np.float64]] = {}
-    if "terrain" in terms:
-        g = np.subtract(scenario.clearance + margin, above)
-        np.maximum(g, 0.0, out=g)  # Eq. (4): at least `clearance` above the terrain
-        viol["terrain"] = _integrate(g, seg)
-    if "box" in terms:
-        b = np.asarray(scenario.bounds, dtype=float)
-        out2 = np.zeros_like(x)
-        for c, (lo, hi) in zip((x, y, z), b, strict=True):  # Eq. (4): inside the box (3 axes)
-            o = np.maximum(lo - c, 0.0) + np.maximum(c - hi, 0.0)
-            out2 += o * o
-        viol["box"] = _integrate(np.sqrt(out2), seg)
-    if "threat" in terms:
-        index = threat_index_of(scenario)  # spatially indexed: cost grows with the threats near the samples
-        pen = index.penetration(x, y, z) if len(index) else np.zeros_like(x)
-        viol["threat"] = _integrate(pen, seg)
+    for kind in kinds():  # the point constraints (uav/safety): terrain, box, threat, band, no_fly, ...
+        if kind.term in terms:
+            viol[kind.term] = _integrate(kind.violation(x, y, z, above, scenario, margin), seg)
     if "climb" in terms:
         viol["climb"] = climb_excess(dz, np.sqrt(dxy2), seg, scenario)
-    if "band" in terms:
-        viol["band"] = _integrate(band_excess(above, z, scenario), seg)
     if "radius" in terms:
         r = getattr(getattr(scenario, "vehicle", None), "min_turn_radius", None)
         viol["radius"] = np.zeros(x.shape[1]) if r is None else radius_excess(dx, dy, float(r))
+    viol = {k: viol[k] for k in TERMS if k in viol}  # report order
     return length, viol, above
 
 
@@ -299,12 +289,8 @@ def _add_limit_proof(cert: Certification, scenario: Scenario, control_points: Ar
     cert.limits = lim = prove_limits(scenario, control_points, kind)
     if lim is None or lim["proven"]:
         return
-    why = f"vehicle limit not proven on the curve ({'; '.join(lim['unproven'])})"
-    if cert.feasible:  # proven clear of terrain, threats, box and band, but a vehicle limit is not proven
-        cert.reason = why[:-1] + "; the dense samples pass)"
-    else:
-        cert.reason = f"{cert.reason}; {why}" if cert.reason else why
-    cert.feasible = False
+    v = decide(cert.proven, cert.proof.reason if cert.proof is not None else cert.reason, cert.terms, lim)
+    cert.feasible, cert.reason = v.feasible, v.reason
 
 
 def _certification(scenario: Scenario, proof: Proof, pts: NDArray[np.float64], spacing: float,
@@ -319,15 +305,11 @@ def _certification(scenario: Scenario, proof: Proof, pts: NDArray[np.float64], s
     if polyline and radius is not None:  # the turns of a polyline are at its vertices, between whole legs
         d = np.diff(ground_vertices(path), axis=0)
         terms["radius"] = float(radius_excess(d[:, 0:1], d[:, 1:2], float(radius))[0])
-    limits_ok = all(terms[k] <= FEAS_TOL for k in ("climb", "turn", "radius"))
-    reason = proof.reason
-    if proof.proven and not limits_ok:
-        reason = "flight limits exceeded: " + ", ".join(f"{k} {terms[k]:.3g}" for k in ("climb", "turn", "radius")
-                                                        if terms[k] > FEAS_TOL)
+    verdict = decide(proof.proven, proof.reason, terms)
     clear = float(scenario.clearance)
     return Certification(
-        feasible=bool(proof.proven and limits_ok), min_clearance=min(float(above.min()), proof.min_clearance),
+        feasible=verdict.feasible, min_clearance=min(float(above.min()), proof.min_clearance),
         terms=terms, spacing=float(spacing), n_checked=int(pts.shape[0]), worst=list(proof.worst),
         clearance_lower_bound=clear + proof.lower["terrain"], proven=proof.proven, status=proof.status,
-        lower_bounds=dict(proof.lower), sampled_margins=dict(proof.sampled), reason=reason,
+        lower_bounds=dict(proof.lower), sampled_margins=dict(proof.sampled), reason=verdict.reason,
         n_refined=proof.n_evaluated, depth=proof.depth, proof=proof)

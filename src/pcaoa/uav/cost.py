@@ -21,6 +21,7 @@ from numpy.typing import NDArray
 
 from ..errors import ParameterError
 from .constraints import TERMS, path_terms, turn_term
+from .safety import kinds
 from .spline import SplineKind, grid_basis, sub_counts
 from .vehicle import climb_limits
 
@@ -58,18 +59,19 @@ def _groups(counts: NDArray[np.int64], min_group: int = 16, ratio: float = 1.3,
 
 
 def default_weights(scenario: Scenario) -> dict[str, float]:
-    """Term weights: terrain and box always 1; threat / climb / turn / band / radius 1 only if the scenario has them."""
+    """Term weights: 1 for each constraint kind the scenario has (terrain and box always) and each set limit.
+
+    The constraint kinds are those of :func:`pcaoa.uav.safety.kinds` (terrain, box, threat, band,
+    no_fly, ...); the limit terms are ``climb``, ``turn`` and ``radius``.
+    """
     veh = getattr(scenario, "vehicle", None)
-    return {
-        "terrain": 1.0,
-        "box": 1.0,
-        "threat": 1.0 if scenario.threats else 0.0,
+    w = {k.term: 1.0 if k.active(scenario) else 0.0 for k in kinds()}
+    w.update({
         "climb": 1.0 if any(v is not None for v in climb_limits(scenario)) else 0.0,
         "turn": 1.0 if scenario.limits.max_turn_deg is not None else 0.0,
-        "band": 1.0 if getattr(scenario, "agl_max", None) is not None or getattr(scenario, "alt_max", None) is not None
-        else 0.0,
         "radius": 1.0 if getattr(veh, "min_turn_radius", None) is not None else 0.0,
-    }
+    })
+    return {k: w[k] for k in TERMS}
 
 
 def default_margin(scenario: Scenario, ds: float) -> float:

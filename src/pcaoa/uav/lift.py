@@ -18,6 +18,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from .constraints import Certification, certify
+from .safety import kinds, liftable_terms
 from .spline import SplineKind, basis_at, control_net, smooth, smooth_params
 from .validity import FEAS_TOL, validity_of
 
@@ -28,8 +29,11 @@ __all__ = ["LiftResult", "prove_curve", "lift_to_proof", "LIFTABLE"]
 
 FloatArray = NDArray[np.float64]
 
-#: proof terms a lift can repair (raising the curve does not bring it back into the box)
-LIFTABLE = ("terrain", "threat")
+#: proof terms a lift can repair (raising the curve does not bring it back into the box): the liftable
+#: constraint kinds of :mod:`pcaoa.uav.safety`
+LIFTABLE = liftable_terms()
+#: cost terms whose dense samples must pass before a lift is tried
+_DENSE = tuple(k.term for k in kinds() if k.liftable or k.term == "box")
 
 
 @dataclass
@@ -104,7 +108,7 @@ def lift_to_proof(scenario: Scenario, ctrl: FloatArray, *, kind: SplineKind, ds:
     first_cert, first_poly = cert, poly
     total = np.zeros(n)
     if not (cert.proven and poly.proven) and not all(
-            c.terms.get(t, 0.0) <= FEAS_TOL for c in (cert, poly) for t in ("terrain", "box", "threat")):
+            c.terms.get(t, 0.0) <= FEAS_TOL for c in (cert, poly) for t in _DENSE):
         return LiftResult(ctrl, cert, poly, 0, total, "not lifted: the dense samples themselves are invalid; "
                           f"{cert.reason or poly.reason}")
     reason = None

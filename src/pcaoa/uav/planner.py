@@ -37,6 +37,8 @@ from .planners.registry import (
     register_planner,
 )
 from .problem import UAVProblem, check_n_control_cap
+from .safety import decide
+from .safety.settings import proof_settings
 from .scenario import Scenario, load_scenario
 from .spline import SplineKind, fit_control_points, smooth
 from .validity import scale_of
@@ -266,9 +268,8 @@ def plan(
     (3, (5, 3))
     """
     sc = load_scenario(scenario)
-    scale = scale_of(sc)
-    ds = 0.5 * scale if ds is None else float(ds)
-    spacing = 0.05 * scale if spacing is None else float(spacing)
+    settings = proof_settings(sc, spacing=spacing, ds=ds)
+    ds, spacing = settings.ds, settings.spacing
     t0 = time.perf_counter()
     n_req = resolve_n_control(sc, n_control, algorithm)
     n_int = n_req if isinstance(n_req, int) else 5  # corridor with "auto" picks its own (the problem follows)
@@ -326,11 +327,11 @@ def plan(
     elapsed = time.perf_counter() - t0
     if not poly.feasible and cert.feasible:
         extra["polyline_certification"] = poly.to_dict()
-    feasible = cert.feasible and poly.feasible and "reason" not in extra
-    if "reason" in extra:  # the planner proved there is no feasible path (e.g. lb1 = inf)
-        cert.reason = extra["reason"]
-    elif not feasible:
-        cert.reason = lifted.reason or cert.reason or poly.reason
+    verdict = decide(cert.feasible, cert.reason, {}, parts=(poly,), refused=extra.get("reason"),
+                     lift_reason=lifted.reason)  # e.g. refused: lb1 = inf, no feasible path exists
+    feasible = verdict.feasible
+    if not feasible:
+        cert.reason = verdict.reason
     length = float(np.linalg.norm(np.diff(curve, axis=0), axis=1).sum())  # Eq. (3) on the dense curve
     return Plan(
         scenario=sc, algorithm=algorithm, params=run_params, seed=rec_seed, nfev=nfev, time_s=elapsed,

@@ -8,7 +8,12 @@ Everything that decides whether a place or a path is safe goes through :class:`V
   ``threat_cap`` (default 10 × :func:`scale_of`), which keeps it 1-Lipschitz;
 * ``box``: the distance to the nearest face of the box (negative outside);
 * ``agl`` and ``alt`` when the scenario has an altitude band (SPEC §9.8): ``agl_max - (z - T)``
-  and ``alt_max - z``.
+  and ``alt_max - z``;
+* ``no_fly`` when it has no-fly zones (SPEC §9.11): the signed 3-D distance to the zones, capped
+  like the threats (:mod:`pcaoa.uav.safety.zones`).
+
+The terms come from the constraint list of :mod:`pcaoa.uav.safety` (each constraint's margin,
+Lipschitz rule and floor); a new constraint kind registered there is proven here unchanged.
 
 Proof of a curve
 ----------------
@@ -18,7 +23,7 @@ margin that is ``K``-Lipschitz in arc length is at least ``(g0 + g1)/2 - K ℓ/2
 For the terrain and ``agl`` margins ``K = sqrt(1 + L²)`` (``|dz/ds|`` and the horizontal speed are the parts of
 a unit vector, and ``|dT/ds| <= L ×`` horizontal speed; SPEC §9.7's ``1 + L`` is the looser
 triangle-inequality form), with ``L`` the local slope bound (:mod:`pcaoa.uav.slopes`) over the disc
-around the chord's midpoint of radius ``ℓ/2``, which holds the whole piece. For threats, the
+around the chord's midpoint of radius ``ℓ/2``, which holds the whole piece. For threats, zones, the
 box and ``alt`` ``K = 1``. ``ℓ`` is the segment length for a polyline; for a spline it is the piece's
 parameter width times ``(|C'(a)| + |C'(b)| + M2 (b - a)) / 2``, with ``M2`` the largest ``|C''|``
 on the piece's knot span (at one of the span's ends, as ``C''`` is linear there).
@@ -42,6 +47,9 @@ from numpy.typing import ArrayLike, NDArray
 
 from ..errors import ShapeError
 from ._cache import cached_on
+from .safety import kinds
+from .safety.feasible import FEAS_TOL
+from .safety.settings import SPACING_FACTOR, scale_of
 from .slopes import slope_bound_of
 from .spline import SplineKind, basis_at, control_net, derivative_tools, smooth_params
 from .threats import threat_index_of
@@ -51,25 +59,15 @@ if TYPE_CHECKING:
 
 __all__ = ["Validity", "Proof", "LegMargins", "validity_of", "scale_of", "FEAS_TOL", "MAX_DEPTH", "MAX_EVALS"]
 
+#: the proof terms' report order (the built-in ones as before; every other constraint after them)
+_PROOF_ORDER = ("terrain", "threat", "box", "agl", "alt")
+
 FloatArray = NDArray[np.float64]
 
-#: absolute tolerance of the proof (length units)
-FEAS_TOL = 1e-9
 #: largest number of bisections of one piece
 MAX_DEPTH = 48
 #: largest number of points evaluated by one proof (beyond the initial samples)
 MAX_EVALS = 2_000_000
-
-
-def scale_of(scenario: Scenario) -> float:
-    """Length scale of a scenario relative to the 100 × 100 presets (1 for them; below 1 for a smaller box).
-
-    The default spacings (``ds = 0.5``, certification ``0.05``) are in preset units;
-    for a larger box (a DEM in metres) or a smaller one they are multiplied by this scale.
-    """
-    b = np.asarray(scenario.bounds, dtype=float)
-    diag = float(np.hypot(b[0, 1] - b[0, 0], b[1, 1] - b[1, 0]))
-    return diag / (100.0 * math.sqrt(2.0))
 
 
 @dataclass
@@ -217,6 +215,9 @@ class Validity:
         agl, alt = getattr(scenario, "agl_max", None), getattr(scenario, "alt_max", None)  # SPEC §9.8 band
         self.agl_max = None if agl is None else float(agl)
         self.alt_max = None if alt is None else float(alt)
+        found = [c for k in kinds() for c in k.constraints(self)]  # the constraint protocol (uav/safety)
+        rank = {n: i for i, n in enumerate(_PROOF_ORDER)}
+        self.constraints = sorted(found, key=lambda c: rank.get(c.name, len(rank)))
 
     # ------------------------------------------------------------------------------- points
     def height(self, x: ArrayLike, y: ArrayLike) -> FloatArray:
@@ -224,42 +225,46 @@ class Validity:
         return np.asarray(self.terrain.height(x, y), dtype=float)
 
     def term_margins(self, pts: ArrayLike, *, offset: float = 0.0) -> dict[str, FloatArray]:
-        """Margins of points ``(k, 3)``: ``terrain``, ``threat`` (less ``offset``), ``box``; ``above`` = ``z - T``."""
+        """Margins of points ``(k, 3)``, one per constraint (``threat`` always); ``above`` = ``z - T``.
+
+        ``offset`` is subtracted from the margins of the constraints that take it (terrain, threats,
+        zones: a planner's extra distance).
+        """
         P = np.asarray(pts, dtype=float).reshape(-1, 3)
         above = P[:, 2] - self.height(P[:, 0], P[:, 1])
-        out = {"terrain": above - self.clearance - offset, "above": above}
-        out["threat"] = (self.threats.margin(P[:, 0], P[:, 1], P[:, 2], self.threat_cap) - offset
-                         if len(self.threats) else np.full(P.shape[0], math.inf))
-        out["box"] = np.minimum(P - self.lo, self.hi - P).min(axis=1)
-        if self.agl_max is not None:  # SPEC §9.8: z - T <= agl_max (the terrain margin with the sign reversed)
-            out["agl"] = self.agl_max - above
-        if self.alt_max is not None:
-            out["alt"] = self.alt_max - P[:, 2]
+        out = {"above": above}
+        for c in self.constraints:
+            m = c.margin(P, above)
+            out[c.name] = m - offset if c.offset else m
+        out.setdefault("threat", np.full(P.shape[0], math.inf))
         return out
 
     def margins(self, pts: ArrayLike, *, box: bool = False, offset: float = 0.0) -> FloatArray:
-        """Combined margin of points ``(k, 3)``: terrain and threats (and the box if ``box``); ``>= 0`` = valid."""
+        """Combined margin of points ``(k, 3)``: every constraint but the box (and the box if ``box``); ``>= 0`` = valid."""
         m = self.term_margins(pts, offset=offset)
-        g = np.minimum(m["terrain"], m["threat"])
-        for k in ("agl", "alt"):
-            if k in m:
-                g = np.minimum(g, m[k])
-        return np.minimum(g, m["box"]) if box else g
+        g = m["terrain"]
+        for c in self.constraints:
+            if c.name != "terrain" and (box or c.name != "box"):
+                g = np.minimum(g, m[c.name])
+        return g
 
     def points_ok(self, pts: ArrayLike, *, offset: float = 0.0) -> NDArray[np.bool_]:
         """Whether each point is valid (box; terrain + clearance + ``offset``; ``offset`` clear of threats)."""
         return self.margins(pts, box=True, offset=offset) >= -FEAS_TOL
 
     def floor(self, x: ArrayLike, y: ArrayLike, *, threat_pad: float = 0.0) -> FloatArray:
-        """Lowest allowed altitude at ``(x, y)``: terrain + clearance, raised to a threat's top inside it.
+        """Lowest allowed altitude at ``(x, y)``: terrain + clearance, raised by the constraints that raise it.
 
-        ``threat_pad`` widens every threat disc (used when the floor is sampled, so that a straight
-        piece between two samples cannot cut a disc's rim).
+        A threat raises it to its top inside its disc, a no-fly zone to its ceiling inside its polygon
+        (above the box without a ceiling). ``threat_pad`` widens every disc and polygon (used when
+        the floor is sampled, so that a straight piece between two samples cannot cut a rim).
         """
         x, y = np.broadcast_arrays(np.asarray(x, dtype=float), np.asarray(y, dtype=float))
         f = self.height(x, y) + self.clearance
-        if len(self.threats):
-            f = np.maximum(f, self.threats.raised_floor(x, y, threat_pad).reshape(f.shape))
+        for c in self.constraints:
+            raised = c.raised_floor(x, y, threat_pad)
+            if raised is not None:
+                f = np.maximum(f, np.asarray(raised).reshape(f.shape))
         return f
 
     def slope_bound(self, x: ArrayLike, y: ArrayLike, radius: ArrayLike) -> FloatArray:
@@ -275,7 +280,7 @@ class Validity:
         if A.shape != B.shape or A.shape[1] != 3:
             raise ShapeError(f"segment ends must both have shape (k, 3), got {A.shape} and {B.shape}")
         model = _Segments(A, B)
-        h = (0.05 * self.scale) if spacing is None else float(spacing)
+        h = (SPACING_FACTOR * self.scale) if spacing is None else float(spacing)
         k = np.maximum(np.ceil(model.len / h).astype(np.int64), 1)
         seg = np.repeat(np.arange(A.shape[0]), k)
         j = np.arange(seg.size) - np.repeat(np.cumsum(k) - k, k)
@@ -381,7 +386,7 @@ class Validity:
         """
         sc = self.scenario
         net = control_net(np.asarray(control_points, dtype=float).reshape(-1, 3), sc.start, sc.goal)
-        h = (0.05 * self.scale) if spacing is None else float(spacing)
+        h = (SPACING_FACTOR * self.scale) if spacing is None else float(spacing)
         u = smooth_params(net, h, kind)
         model = _Spline(net, kind)
         with_box = not (kind == "bspline" and np.all((net >= self.lo - FEAS_TOL) & (net <= self.hi + FEAS_TOL)))
@@ -394,9 +399,9 @@ class Validity:
     # ------------------------------------------------------------------------------- engine
     def _prove(self, model: Any, seg: NDArray[np.intp], t0: FloatArray, t1: FloatArray, *, n_seg: int,
                offset: float, with_box: bool, max_depth: int, max_evals: int, tightness: float) -> Proof:
-        names = (["terrain"] + (["threat"] if len(self.threats) else []) + (["box"] if with_box else [])
-                 + (["agl"] if self.agl_max is not None else []) + (["alt"] if self.alt_max is not None else []))
-        slope_terms = [i for i, k in enumerate(names) if k in ("terrain", "agl")]
+        used = [c for c in self.constraints if with_box or c.name != "box"]
+        names = [c.name for c in used]
+        slope_terms = [i for i, c in enumerate(used) if c.slope]
         T = len(names)
         tol = FEAS_TOL
 

@@ -1,0 +1,23 @@
+"""Safety: what "safe" means, said once (the constraint issue).
+
+* :mod:`.constraint`: the :class:`Constraint` protocol and the ordered list of constraint kinds;
+* :mod:`.builtin`: terrain + clearance, the box, the threat cylinders, the altitude band;
+* :mod:`.zones`: no-fly zones (SPEC §9.11), the first constraint added through the protocol;
+* :mod:`.settings`: :class:`ProofSettings`, the proof's and the cost's default spacings;
+* :mod:`.feasible`: :func:`decide`, the one function that says feasible (and why not).
+
+The proof engine itself is :class:`pcaoa.uav.validity.Validity`, which reads the constraints of
+its scenario from this list.
+"""
+
+from __future__ import annotations
+
+from . import builtin as _builtin  # noqa: F401  (registers the built-in kinds, in rank order)
+from . import zones as _zones  # noqa: F401
+from .constraint import LIMIT_TERMS, Constraint, ConstraintKind, kinds, liftable_terms, register_kind, terms
+from .feasible import Verdict, decide
+from .settings import ProofSettings, proof_settings
+from .zones import NoFlyZone, NoFlyZones, zone_index_of
+
+__all__ = ["Constraint", "ConstraintKind", "LIMIT_TERMS", "kinds", "terms", "liftable_terms", "register_kind",
+           "ProofSettings", "proof_settings", "Verdict", "decide", "NoFlyZone", "NoFlyZones", "zone_index_of"]

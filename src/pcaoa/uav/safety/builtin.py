@@ -1,0 +1,185 @@
+"""The built-in constraint kinds: terrain + clearance, the box, the threat cylinders, the altitude band.
+
+Each kind implements :class:`~pcaoa.uav.safety.constraint.ConstraintKind` with the margins of
+:mod:`pcaoa.uav.validity`'s docstring and the cost terms of :mod:`pcaoa.uav.constraints`'s:
+
+========  ==========  ==========================  ==============  ========
+cost      proof       margin                      Lipschitz       lift
+========  ==========  ==========================  ==============  ========
+terrain   terrain     ``z - T - clearance``       ``sqrt(1+L²)``  yes
+box       box         distance to the nearest     1               no
+                      face (negative outside)
+threat    threat      ``min_t max(d_t - r_t,      1               yes
+                      z - top_t)``, capped
+band      agl, alt    ``agl_max - (z - T)``,      ``sqrt(1+L²)``, no
+                      ``alt_max - z``             1
+========  ==========  ==========================  ==============  ========
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from ..threats import threat_index_of
+from ..vehicle import band_excess
+from .constraint import Constraint, register_kind
+
+__all__ = ["TERRAIN", "BOX", "THREAT", "BAND"]
+
+FloatArray = NDArray[np.float64]
+
+
+@dataclass
+class _Terrain:
+    validity: Any
+    name: str = "terrain"
+    slope: bool = True
+    liftable: bool = True
+    offset: bool = True
+
+    def margin(self, P: FloatArray, above: FloatArray) -> FloatArray:
+        return above - self.validity.clearance  # type: ignore[no-any-return]
+
+    def raised_floor(self, x: FloatArray, y: FloatArray, pad: float) -> FloatArray | None:
+        return None  # the terrain + clearance is the floor itself
+
+
+@dataclass
+class _Box:
+    lo: FloatArray
+    hi: FloatArray
+    name: str = "box"
+    slope: bool = False
+    liftable: bool = False
+    offset: bool = False
+
+    def margin(self, P: FloatArray, above: FloatArray) -> FloatArray:
+        return np.minimum(P - self.lo, self.hi - P).min(axis=1)  # type: ignore[no-any-return]
+
+    def raised_floor(self, x: FloatArray, y: FloatArray, pad: float) -> FloatArray | None:
+        return None
+
+
+@dataclass
+class _Threats:
+    index: Any
+    cap: float
+    name: str = "threat"
+    slope: bool = False
+    liftable: bool = True
+    offset: bool = True
+
+    def margin(self, P: FloatArray, above: FloatArray) -> FloatArray:
+        return self.index.margin(P[:, 0], P[:, 1], P[:, 2], self.cap)  # type: ignore[no-any-return]
+
+    def raised_floor(self, x: FloatArray, y: FloatArray, pad: float) -> FloatArray | None:
+        return self.index.raised_floor(x, y, pad)  # type: ignore[no-any-return]
+
+
+@dataclass
+class _Agl:
+    agl_max: float
+    name: str = "agl"
+    slope: bool = True
+    liftable: bool = False
+    offset: bool = False
+
+    def margin(self, P: FloatArray, above: FloatArray) -> FloatArray:
+        return self.agl_max - above  # SPEC §9.8: z - T <= agl_max (the terrain margin with the sign reversed)
+
+    def raised_floor(self, x: FloatArray, y: FloatArray, pad: float) -> FloatArray | None:
+        return None
+
+
+@dataclass
+class _Alt:
+    alt_max: float
+    name: str = "alt"
+    slope: bool = False
+    liftable: bool = False
+    offset: bool = False
+
+    def margin(self, P: FloatArray, above: FloatArray) -> FloatArray:
+        return self.alt_max - P[:, 2]  # type: ignore[no-any-return]
+
+    def raised_floor(self, x: FloatArray, y: FloatArray, pad: float) -> FloatArray | None:
+        return None
+
+
+class _TerrainKind:
+    term, rank, liftable, proof_terms = "terrain", 0.0, True, ("terrain",)
+
+    def active(self, scenario: Any) -> bool:
+        return True
+
+    def violation(self, x: FloatArray, y: FloatArray, z: FloatArray, above: FloatArray, scenario: Any,
+                  margin: float) -> FloatArray:
+        g = np.subtract(scenario.clearance + margin, above)
+        np.maximum(g, 0.0, out=g)  # Eq. (4): at least `clearance` above the terrain
+        return g
+
+    def constraints(self, validity: Any) -> list[Constraint]:
+        return [_Terrain(validity)]
+
+
+class _BoxKind:
+    term, rank, liftable, proof_terms = "box", 1.0, False, ("box",)
+
+    def active(self, scenario: Any) -> bool:
+        return True
+
+    def violation(self, x: FloatArray, y: FloatArray, z: FloatArray, above: FloatArray, scenario: Any,
+                  margin: float) -> FloatArray:
+        b = np.asarray(scenario.bounds, dtype=float)
+        out2 = np.zeros_like(x)
+        for c, (lo, hi) in zip((x, y, z), b, strict=True):  # Eq. (4): inside the box (3 axes)
+            o = np.maximum(lo - c, 0.0) + np.maximum(c - hi, 0.0)
+            out2 += o * o
+        return np.sqrt(out2)  # type: ignore[no-any-return]
+
+    def constraints(self, validity: Any) -> list[Constraint]:
+        return [_Box(validity.lo, validity.hi)]
+
+
+class _ThreatKind:
+    term, rank, liftable, proof_terms = "threat", 2.0, True, ("threat",)
+
+    def active(self, scenario: Any) -> bool:
+        return bool(getattr(scenario, "threats", ()))
+
+    def violation(self, x: FloatArray, y: FloatArray, z: FloatArray, above: FloatArray, scenario: Any,
+                  margin: float) -> FloatArray:
+        index = threat_index_of(scenario)  # spatially indexed: cost grows with the threats near the samples
+        return index.penetration(x, y, z) if len(index) else np.zeros_like(x)  # type: ignore[no-any-return]
+
+    def constraints(self, validity: Any) -> list[Constraint]:
+        return [_Threats(validity.threats, validity.threat_cap)] if len(validity.threats) else []
+
+
+class _BandKind:
+    term, rank, liftable, proof_terms = "band", 5.0, False, ("agl", "alt")
+
+    def active(self, scenario: Any) -> bool:
+        return getattr(scenario, "agl_max", None) is not None or getattr(scenario, "alt_max", None) is not None
+
+    def violation(self, x: FloatArray, y: FloatArray, z: FloatArray, above: FloatArray, scenario: Any,
+                  margin: float) -> FloatArray:
+        return band_excess(above, z, scenario)
+
+    def constraints(self, validity: Any) -> list[Constraint]:
+        out: list[Constraint] = []
+        if validity.agl_max is not None:
+            out.append(_Agl(validity.agl_max))
+        if validity.alt_max is not None:
+            out.append(_Alt(validity.alt_max))
+        return out
+
+
+TERRAIN = register_kind(_TerrainKind())
+BOX = register_kind(_BoxKind())
+THREAT = register_kind(_ThreatKind())
+BAND = register_kind(_BandKind())
