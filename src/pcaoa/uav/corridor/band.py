@@ -28,8 +28,13 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ..threats import threat_index_of
+from ..validity import validity_of
 
-__all__ = ["tighten", "resample_arclength", "polyline_length"]
+__all__ = ["tighten", "resample_arclength", "polyline_length", "ZONE_ROUNDING"]
+
+#: extra distance (times the scale) the band keeps from a no-fly zone: the taut string then turns round a
+#: zone's corner on an arc of about this radius (as round a threat), which the spline fit can follow
+ZONE_ROUNDING = 1.0
 
 FloatArray = NDArray[np.float64]
 
@@ -117,8 +122,15 @@ def _project(scenario: Any, Q: FloatArray, margin: float, thr: FloatArray, lo: F
         scale = (r + margin) / safe
         Q[side, 0] = cx + dx[side] * scale
         Q[side, 1] = cy + dy[side] * scale
+    for c in _obstacles(scenario):  # other constraints that push points out (no-fly zones), as the threats
+        c.project(Q, margin + ZONE_ROUNDING * validity_of(scenario).scale, hi[2])
     np.clip(Q, lo, hi, out=Q)
     return Q
+
+
+def _obstacles(scenario: Any) -> list[Any]:
+    """The scenario's constraints with a ``project`` rule (uav/safety: the no-fly zones)."""
+    return [c for c in validity_of(scenario).constraints if hasattr(c, "project")]
 
 
 def tighten(scenario: Any, path: FloatArray, *, margin: float = 0.05, levels: tuple[float, ...] = (4.0, 2.0),
@@ -260,6 +272,10 @@ def _repair_segments(scenario: Any, P: FloatArray, margin: float, thr: FloatArra
         for cx, cy, r, top in thr:
             pen = np.minimum(r - np.hypot(X[:, 0] - cx, X[:, 1] - cy), top - X[:, 2])
             depth = np.maximum(depth, pen)
+        keep = 0.9 * ((margin if threat_margin is None else threat_margin)  # a chord may not cut a zone's corner
+                      + ZONE_ROUNDING * validity_of(scenario).scale)
+        for c in _obstacles(scenario):
+            depth = np.maximum(depth, keep - c.margin(X, X[:, 2]))
         bad = depth > 0
         if not np.any(bad):
             break

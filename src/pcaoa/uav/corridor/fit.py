@@ -19,6 +19,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ..spline import basis_at, control_net, fit_control_points, sample_count
+from ..validity import validity_of
 
 __all__ = ["fit_adaptive", "lift_control_points", "sample_floor", "fit_deviation", "CONTROL_LADDER"]
 
@@ -92,6 +93,11 @@ def sample_floor(scenario: Any, X: FloatArray, tol: float) -> FloatArray:
     for th in tuple(getattr(scenario, "threats", ()) or ()):  # flying over a cylinder clears it
         over = np.hypot(X[:, 0] - th.x, X[:, 1] - th.y) < th.radius + tol
         need = np.where(over, np.maximum(need, th.top + tol), need)
+    for c in validity_of(scenario).constraints:  # the others that raise the floor (no-fly zones: their ceiling)
+        if c.name not in ("terrain", "threat"):
+            raised = c.raised_floor(X[:, 0], X[:, 1], tol)
+            if raised is not None:
+                need = np.maximum(need, np.asarray(raised) + tol)
     return need
 
 

@@ -39,7 +39,7 @@ from .._cache import cached_on
 from .constraint import Constraint, register_kind
 
 __all__ = ["NoFlyZone", "NoFlyZones", "NO_FLY", "polygon_distance", "zones_of", "zone_index_of", "check_polygon",
-           "zone_containing"]
+           "zone_containing", "zones_from_geojson", "with_zones"]
 
 FloatArray = NDArray[np.float64]
 
@@ -249,9 +249,6 @@ def check_polygon(points: Sequence[Sequence[float]]) -> str | None:
         return "needs at least 3 [x, y] vertices"
     if np.allclose(V[0], V[-1]) and V.shape[0] > 3:
         V = V[:-1]
-    area = 0.5 * float(np.sum(V[:, 0] * np.roll(V[:, 1], -1) - np.roll(V[:, 0], -1) * V[:, 1]))
-    if not abs(area) > 0:
-        return "has zero area"
     n = V.shape[0]
     for i in range(n):  # simple: no two non-adjacent edges cross (zones have few vertices)
         a, b = V[i], V[(i + 1) % n]
@@ -260,6 +257,9 @@ def check_polygon(points: Sequence[Sequence[float]]) -> str | None:
                 continue
             if _segments_cross(a, b, V[j], V[(j + 1) % n]):
                 return f"is not simple: edges {i} and {j} cross"
+    area = 0.5 * float(np.sum(V[:, 0] * np.roll(V[:, 1], -1) - np.roll(V[:, 0], -1) * V[:, 1]))
+    if not abs(area) > 0:
+        return "has zero area"
     return None
 
 
@@ -306,6 +306,10 @@ class _NoFly:
     def raised_floor(self, x: FloatArray, y: FloatArray, pad: float) -> FloatArray | None:
         return self.index.raised_floor(x, y, pad, self.above_box)
 
+    def project(self, Q: FloatArray, margin: float, zmax: float) -> FloatArray:
+        """Push points ``margin`` out of the zones (the corridor's taut string, as around threats)."""
+        return self.index.project(Q, margin, zmax)
+
 
 class _NoFlyKind:
     """Cost term ``no_fly``: the summed depth inside the zones, integrated along the path."""
@@ -329,3 +333,91 @@ class _NoFlyKind:
 
 
 NO_FLY = register_kind(_NoFlyKind())
+
+
+def zones_from_geojson(doc: Any, geo: Any, *, source: str = "GeoJSON") -> tuple[NoFlyZone, ...]:
+    """No-fly zones from a GeoJSON document: Polygon / MultiPolygon features (SPEC §9.11).
+
+    Parameters
+    ----------
+    doc
+        A ``FeatureCollection``, a ``Feature`` or a bare ``Polygon`` / ``MultiPolygon`` geometry, in
+        longitude/latitude (RFC 7946). Feature properties: ``name``, ``floor_m`` and ``ceiling_m``
+        (metres AMSL; absent or null: the ground / no top). Holes are filled (the zone is their
+        outer ring: conservative).
+    geo
+        The scenario's georeference (:class:`~pcaoa.uav.geo.Georef`): ``from_lonlat`` and ``alt0``.
+    source
+        Named in error messages (the file name).
+
+    Raises
+    ------
+    ScenarioError
+        Not GeoJSON polygons, no georeference (an analytic scenario), a bad ring.
+    """
+    from ...errors import ScenarioError
+
+    def fail(msg: str) -> ScenarioError:
+        return ScenarioError(f"{source}: {msg}")
+
+    if geo is None:
+        raise fail("no-fly zones in GeoJSON (longitude/latitude) need a geographic (DEM) scenario; analytic "
+                   "scenarios take \"no_fly\": [{\"polygon\": [[x, y], ...]}] in local coordinates")
+    if not isinstance(doc, dict) or "type" not in doc:
+        raise fail("not a GeoJSON object (needs \"type\")")
+    feats = doc.get("features") if doc["type"] == "FeatureCollection" else [doc]
+    if not isinstance(feats, list):
+        raise fail("a FeatureCollection needs a \"features\" list")
+    out: list[NoFlyZone] = []
+    alt0 = float(getattr(geo, "alt0", 0.0))
+    for i, feat in enumerate(feats):
+        geom = feat.get("geometry") if isinstance(feat, dict) and feat.get("type") == "Feature" else feat
+        props = (feat.get("properties") or {}) if isinstance(feat, dict) and feat.get("type") == "Feature" else {}
+        if not isinstance(geom, dict) or geom.get("type") not in ("Polygon", "MultiPolygon"):
+            got = geom.get("type") if isinstance(geom, dict) else type(geom).__name__
+            raise fail(f"feature {i}: only Polygon and MultiPolygon geometries are no-fly zones, got {got!r}")
+        polys = [geom.get("coordinates")] if geom["type"] == "Polygon" else list(geom.get("coordinates") or [])
+        lim = {}
+        for key in ("floor_m", "ceiling_m"):
+            v = props.get(key)
+            if v is not None and (isinstance(v, bool) or not isinstance(v, int | float) or not math.isfinite(v)):
+                raise fail(f"feature {i}: property {key} must be a number (metres AMSL) or null, got {v!r}")
+            lim[key] = None if v is None else float(v) - alt0
+        if lim["floor_m"] is not None and lim["ceiling_m"] is not None and not lim["floor_m"] < lim["ceiling_m"]:
+            raise fail(f"feature {i}: ceiling_m must be above floor_m")
+        name = str(props.get("name") or f"zone {i}")
+        for j, rings in enumerate(polys):
+            try:
+                ring = np.asarray(rings[0], dtype=float)[:, :2]
+            except (TypeError, ValueError, IndexError):
+                raise fail(f"feature {i}: polygon {j} has no [[lon, lat], ...] outer ring") from None
+            if ring.shape[0] > 3 and np.allclose(ring[0], ring[-1]):
+                ring = ring[:-1]
+            why = check_polygon(ring)
+            if why is not None or not np.all(np.isfinite(ring)):
+                raise fail(f"feature {i}: polygon {j} {why or 'has non-finite coordinates'}")
+            x, y = geo.from_lonlat(ring[:, 0], ring[:, 1])
+            out.append(NoFlyZone(name=name if len(polys) == 1 else f"{name} [{j}]",
+                                 polygon=tuple((float(a), float(b)) for a, b in zip(x, y, strict=True)),
+                                 floor=lim["floor_m"], ceiling=lim["ceiling_m"]))
+    return tuple(out)
+
+
+def with_zones(scenario: Any, zones: Sequence[NoFlyZone]) -> Any:
+    """The scenario with more no-fly zones; a start or goal inside one is refused with its name.
+
+    Raises
+    ------
+    ScenarioError
+        The start or the goal lies inside one of the zones.
+    """
+    import dataclasses
+
+    from ...errors import ScenarioError
+
+    for key in ("start", "goal"):
+        z = zone_containing(zones, getattr(scenario, key))
+        if z is not None:
+            raise ScenarioError(f"the {key} lies inside the no-fly zone {z.name!r}: every path would be infeasible; "
+                                "move the point or the zone")
+    return dataclasses.replace(scenario, no_fly=tuple(zones_of(scenario)) + tuple(zones))

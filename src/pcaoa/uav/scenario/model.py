@@ -13,6 +13,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from ..safety.zones import NoFlyZone
 from ..terrain import Terrain
 from ..vehicle import DEFAULT_VEHICLE, Vehicle, band_to_doc
 
@@ -84,6 +85,8 @@ class Scenario:
         ceiling (local ``z``); ``None``: no limit.
     vehicle
         Flight limits and flight-model parameters (:mod:`pcaoa.uav.vehicle`).
+    no_fly
+        No-fly zones (SPEC §9.11, :class:`~pcaoa.uav.safety.zones.NoFlyZone`), local ``z``.
     """
 
     name: str
@@ -99,6 +102,7 @@ class Scenario:
     agl_max: float | None = None
     alt_max: float | None = None
     vehicle: Vehicle = DEFAULT_VEHICLE
+    no_fly: tuple[NoFlyZone, ...] = ()
 
     def to_dict(self) -> dict[str, Any]:
         """The scenario as a JSON document (SPEC §9.2, ``"version": 1``)."""
@@ -116,6 +120,8 @@ class Scenario:
             "limits": self.limits.to_dict(),
         })
         doc.update(band_to_doc(self.agl_max, self.alt_max, self.vehicle, getattr(self.geo, "alt0", 0.0)))
+        if self.no_fly:
+            doc["no_fly"] = [z.to_dict(getattr(self.geo, "alt0", 0.0)) for z in self.no_fly]
         if self.geo is not None and hasattr(self.geo, "to_dict"):
             doc["geo"] = self.geo.to_dict()
         return doc

@@ -11,7 +11,10 @@ latitude/longitude) through the same typed field layer
 * the world: a box at least ``MIN_BOX_WIDTH`` wide on every axis, peak widths that a
   path sampling can see (:func:`_peak_width`), threats with a radius > 0;
 * the mission: start and goal inside the box, at least ``clearance`` above the
-  terrain, outside every threat cylinder and distinct.
+  terrain, outside every threat cylinder and every no-fly zone (named), and distinct;
+* ``no_fly`` (SPEC §9.11): ``[{"name", "polygon": [[x, y], ...], "floor", "ceiling",
+  "active": [t0, t1]}]``, ``polygon_lonlat`` ``[[lon, lat], ...]`` instead in DEM scenarios
+  (``floor``/``ceiling`` AMSL there, local ``z`` in analytic ones; ``null``: ground / no top).
 
 Every failure raises :class:`~pcaoa.errors.ScenarioError` naming the field and the fix.
 DEM-specific parts (terrain file, geographic points, ``bbox``) are in
@@ -28,19 +31,21 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ...errors import ScenarioError
+from ..safety.zones import NoFlyZone, check_polygon, zone_containing
 from ..terrain import BASE_KEYS, AnalyticTerrain, Peak, Terrain
 from ..vehicle import BAND_KEYS, band_endpoint_error, band_from_doc
 from . import geographic
 from .fields import MIN_BOX_WIDTH, Field, Obj, check_depth, read_bounds, show
 from .model import SCHEMA_VERSION, Limits, Scenario, Threat
 
-__all__ = ["scenario_from_dict", "terrain_from_dict", "MIN_BOX_WIDTH", "MIN_PEAK_WIDTH_RATIO"]
+__all__ = ["scenario_from_dict", "terrain_from_dict", "check_outside_zones", "MIN_BOX_WIDTH", "MIN_PEAK_WIDTH_RATIO"]
 
 #: a peak's ``sx``/``sy`` must be at least this fraction of the scene's horizontal scale
 MIN_PEAK_WIDTH_RATIO = 1e-6
 
 _COMMON_KEYS = ("version", "name", "description", "bounds", "start", "goal", "terrain", "clearance", "threats",
-                "limits", *BAND_KEYS)
+                "limits", "no_fly", *BAND_KEYS)
+_ZONE_KEYS = ("name", "polygon", "polygon_lonlat", "floor", "ceiling", "active")
 _ANALYTIC_KEYS = _COMMON_KEYS
 _DEM_KEYS = (*_COMMON_KEYS, "bbox", "z_margin", "geo")
 _TERRAIN_KEYS = ("kind", "combine", "base", "peaks")
@@ -109,8 +114,10 @@ def scenario_from_dict(doc: Any, base_dir: Path | str | None = None) -> Scenario
         threats = _threats(top, ("x", "y", "radius", "top"), _local_center)
         top_offset = 0.0
     threats = tuple(Threat(x=t.x, y=t.y, radius=t.radius, top=t.top - top_offset) for t in threats)
+    no_fly = _no_fly(top, geo, top_offset)  # SPEC 9.11
     for key, p in (("start", start), ("goal", goal)):
         check_endpoint(top[key], p, bounds, terrain, clearance, threats)
+        check_outside_zones(top[key], p, no_fly)
     _check_distinct(top, start, goal, bounds)
     agl_max, alt_max, vehicle = band_from_doc(doc, clearance, top_offset)  # SPEC 9.8
     for key, p in (("start", start), ("goal", goal)):
@@ -121,7 +128,7 @@ def scenario_from_dict(doc: Any, base_dir: Path | str | None = None) -> Scenario
         arr.setflags(write=False)
     return Scenario(name=name, bounds=bounds, start=start, goal=goal, terrain=terrain, clearance=clearance,
                     threats=threats, limits=limits, geo=geo, description=description, agl_max=agl_max,
-                    alt_max=alt_max, vehicle=vehicle)
+                    alt_max=alt_max, vehicle=vehicle, no_fly=no_fly)
 
 
 # ------------------------------------------------------------------- parts
@@ -198,6 +205,45 @@ def _threats(top: Obj, keys: tuple[str, ...], center: Callable[[Obj], tuple[floa
         x, y = center(obj)
         out.append(Threat(x=x, y=y, radius=obj.number("radius", low=0.0, low_open=True), top=obj.number("top")))
     return tuple(out)
+
+
+def _no_fly(top: Obj, geo: Any, alt_offset: float) -> tuple[NoFlyZone, ...]:
+    """``no_fly``: zones with a local ``polygon`` or (geographic scenarios) a ``polygon_lonlat`` (SPEC 9.11)."""
+    if not top.has("no_fly") or top.data["no_fly"] is None:
+        return ()
+    out = []
+    for zf in top["no_fly"].items():
+        obj = zf.obj(_ZONE_KEYS)
+        if obj.has("polygon") == obj.has("polygon_lonlat"):
+            raise zf.fail("needs exactly one of polygon ([[x, y], ...] local) and polygon_lonlat ([[lon, lat], ...])")
+        key = "polygon" if obj.has("polygon") else "polygon_lonlat"
+        if key == "polygon_lonlat" and geo is None:
+            raise obj[key].fail("needs a DEM (geographic) scenario; analytic scenarios take polygon [[x, y], ...]")
+        pts = np.array([f.vector(2, "[x, y]" if key == "polygon" else "[lon, lat]") for f in obj[key].items()])
+        if key == "polygon_lonlat":
+            pts = np.column_stack(geo.from_lonlat(pts[:, 0], pts[:, 1]))
+        why = check_polygon(pts)
+        if why is not None:
+            raise obj[key].fail(why)
+        floor, ceiling = (obj.number(k, None, nullable=True) for k in ("floor", "ceiling"))
+        if floor is not None and ceiling is not None and not floor < ceiling:
+            raise obj["ceiling"].fail(f"must be above the floor ({floor:g}), got {ceiling:g}")
+        active = obj["active"].interval() if obj.has("active") and obj.data["active"] is not None else None
+        out.append(NoFlyZone(name=obj.string("name", f"no_fly[{len(out)}]", nonempty=True),
+                             polygon=tuple((float(x), float(y)) for x, y in pts),
+                             floor=None if floor is None else floor - alt_offset,
+                             ceiling=None if ceiling is None else ceiling - alt_offset, active=active))
+    return tuple(out)
+
+
+def check_outside_zones(f: Field, p: NDArray[np.float64], zones: tuple[NoFlyZone, ...]) -> None:
+    """Refuse an endpoint inside a no-fly zone, naming the zone."""
+    z = zone_containing(zones, p)
+    if z is not None:
+        lo = "the ground" if z.floor is None else f"{z.floor:g}"
+        hi = "no top" if z.ceiling is None else f"{z.ceiling:g}"
+        raise f.fail(f"lies inside the no-fly zone {z.name!r} (altitudes {lo} to {hi}): every path would be "
+                     "infeasible; move the point or the zone")
 
 
 def _limits(top: Obj) -> Limits:
