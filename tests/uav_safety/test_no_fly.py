@@ -180,3 +180,21 @@ def test_geojson_polygons_need_a_georeference_and_read_properties():
     bad = {"type": "Feature", "properties": {}, "geometry": {"type": "Point", "coordinates": [7, 46]}}
     with pytest.raises(ScenarioError, match="only Polygon"):
         zones_from_geojson(bad, Geo())
+
+
+def test_zones_are_exported_as_qgc_exclusion_polygons():
+    import json
+
+    from pcaoa.uav.export import export_plan
+
+    doc = _doc(ceiling=60.0)
+    doc["no_fly"].append({"name": "far", "polygon": [[80, 5], [95, 5], [95, 20]], "floor": None, "ceiling": None})
+    sc = scenario_from_dict(doc)
+    p = plan(sc, "corridor", seed=1)
+    qgc = json.loads(export_plan(p, "qgc-plan", origin="46.5,7.25,1000", scenario=sc))
+    polys = qgc["geoFence"]["polygons"]
+    excl = [q for q in polys if not q["inclusion"]]
+    assert [q["inclusion"] for q in polys][0] is True and len(excl) >= 1
+    lats = [pt[0] for q in excl for pt in q["polygon"]]
+    assert all(45 < a < 48 for a in lats)  # [lat, lon], near the origin
+    assert len(excl[-1]["polygon"]) == 3  # the zone "far" (never crossed) is fenced

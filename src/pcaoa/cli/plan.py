@@ -62,6 +62,9 @@ def add_parser(sub: Any) -> None:
     from .export import add_mission_options
 
     add_mission_options(p, prefix="export-")  # --altitude, --export-spacing, --origin, --end, --cruise-speed
+    p.add_argument("--no-fly", default=None, metavar="FILE.geojson",
+                   help="no-fly zones: GeoJSON Polygon/MultiPolygon features (properties name, floor_m, ceiling_m "
+                   "AMSL); geographic (DEM) scenarios only")
     p.add_argument("--deconfliction", choices=("negotiate", "prioritized", "none"), default="negotiate",
                    help="fleet scenarios only: how conflicts between vehicles are resolved (default: negotiate)")
     add_json(p, "print the plan JSON to stdout")
@@ -91,7 +94,9 @@ def run(args: argparse.Namespace) -> int:
         from . import fleet as fleet_cli
 
         return fleet_cli.run(args, *fleet)
-    scenario = load_scenario(args.scenario)
+    from ..uav.safety.zones import add_zone_file
+
+    scenario = add_zone_file(load_scenario(args.scenario), getattr(args, "no_fly", None))
     params = parse_params(args.param)
     if args.export is not None:  # refuse bad export options before planning
         from ..uav.export import preflight

@@ -176,7 +176,9 @@ def _qgc_plan(m: Mission, *, firmware: str | int = "px4", vehicle: str | int = "
         "circles": [{"circle": {"center": [_r(c["center"][0], 8), _r(c["center"][1], 8)], "radius": _r(c["radius"], 3)},
                      "inclusion": False, "version": 1} for c in m.fence.get("circles", [])],
         "polygons": ([{"inclusion": True, "polygon": [[_r(a, 8), _r(b, 8)] for a, b in m.fence["polygon"]],
-                       "version": 1}] if m.fence.get("polygon") else []),
+                       "version": 1}] if m.fence.get("polygon") else [])
+        + [{"inclusion": False, "polygon": [[_r(a, 8), _r(b, 8)] for a, b in z["polygon"]], "version": 1}
+           for z in m.fence.get("zones", [])],  # no-fly zones (SPEC 9.11): exclusion polygons
         "version": 2,
     }
     doc = {

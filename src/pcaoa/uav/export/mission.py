@@ -14,6 +14,7 @@ from numpy.typing import NDArray
 
 from ...errors import PcaoaError
 from ..geo import Georef, enu_georef, parse_origin
+from ..safety.zones import zone_fences
 from ..validity import validity_of
 from ..vehicle import climb_limits
 
@@ -72,8 +73,10 @@ class Mission:
         Speed written into the mission (m/s).
     fence
         ``{"polygon": [[lat, lon], ...] (clockwise), "circles": [{"center": [lat, lon], "radius": r}],
-        "skipped": [...]}``: the scenario box as the inclusion polygon and the threat cylinders
-        the mission does not fly over as exclusion circles.
+        "zones": [{"polygon": [[lat, lon], ...], "zone": name, "note": ...}], "skipped": [...]}``: the
+        scenario box as the inclusion polygon, the threat cylinders the mission does not fly over as
+        exclusion circles and the no-fly zones it does not fly over as exclusion polygons
+        (:func:`pcaoa.uav.safety.zones.zone_fences`).
     synthetic
         The terrain is analytic (placed at an ``origin``), not real ground.
     report
@@ -373,6 +376,7 @@ def _fence(scenario: Any, geo: Georef, poly: NDArray[np.float64]) -> dict[str, A
             continue
         tlon, tlat = geo.to_lonlat(t.x, t.y)
         out["circles"].append({"center": [float(tlat), float(tlon)], "radius": float(t.radius), "threat": i})
+    out["zones"] = zone_fences(scenario, geo, poly, out["skipped"])
     return out
 
 
@@ -514,7 +518,8 @@ def build_mission(
         "warnings": [SYNTHETIC_NOTE] if synthetic else [],
     }
     fence = _fence(scenario, geo, poly)
-    report["fence"] = {"circles": len(fence["circles"]), "skipped": fence["skipped"]}
+    report["fence"] = {"circles": len(fence["circles"]), "zones": len(fence.get("zones", [])),
+                       "skipped": fence["skipped"]}
     return Mission(local=wp, lon=np.asarray(lon, float), lat=np.asarray(lat, float), amsl=geo.amsl(wp[:, 2]),
                    ground=geo.amsl(ground_local), home=home, altitude=altitude, name=parts.name,
                    takeoff_z=float(poly[0, 2]), end=end, cruise_speed=speed, fence=fence, synthetic=synthetic,

@@ -161,7 +161,8 @@ class _Validity:
     """OMPL's state and motion checks: :class:`pcaoa.uav.validity.Validity` with the planning margin.
 
     A state needs ``margin`` (tapering to 0 within ``10 * margin`` of the start and the goal) above
-    the clearance and outside every threat; a motion (straight segment) is *proven* to keep half
+    the clearance and outside every threat and no-fly zone, and to satisfy the other constraints
+    of :mod:`pcaoa.uav.safety` (box, band); a motion (straight segment) is *proven* to keep half
     the smallest tapered margin of the segment everywhere (the validity model's continuous
     segment proof, not samples).
     """
@@ -184,8 +185,8 @@ class _Validity:
         """All rows of ``P`` (k, 3) are valid with the tapered margin."""
         d = np.sqrt(np.minimum(((P - self.ends[0]) ** 2).sum(axis=1), ((P - self.ends[1]) ** 2).sum(axis=1)))
         g = self.validity.term_margins(P)
-        m = self._tapered(d)
-        return bool(np.all(g["box"] >= 0) and np.all(g["terrain"] >= m) and np.all(g["threat"] >= m))
+        m = self._tapered(d)  # on the terms that take a planner's offset (terrain, threats, zones); 0 on the others
+        return all(bool(np.all(g[c.name] >= (m if c.offset else 0.0))) for c in self.validity.constraints)
 
     def state(self, s: Any) -> bool:
         self.state_checks += 1

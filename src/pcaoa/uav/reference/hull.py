@@ -13,7 +13,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 from numpy.typing import NDArray
 
-from ..constraints import resample
+from ..constraints import certify, resample
 from ..validity import validity_of
 
 if TYPE_CHECKING:
@@ -31,8 +31,9 @@ FloatArray = NDArray[np.float64]
 def polyline_certificate(scenario: Scenario, path: Any, *, spacing: float = 0.05) -> dict[str, Any]:
     """Prove a polyline valid and report clearance, box, threats and flight limits.
 
-    Returns a dict with ``feasible`` (the proof of :class:`pcaoa.uav.validity.Validity`: every point
-    of every segment valid), ``dense_feasible`` (every sample at spacing ``<= spacing`` valid),
+    Returns a dict with ``feasible`` (the one decision of :func:`pcaoa.uav.safety.decide`: the proof
+    of :class:`pcaoa.uav.validity.Validity`, every point of every segment valid, and the sampled
+    flight limits of :func:`pcaoa.uav.constraints.certify`), ``proven`` (the proof alone), ``dense_feasible`` (every sample at spacing ``<= spacing`` valid),
     ``min_clearance`` (smallest sampled ``z - T``), ``clearance_lower_bound`` (proven bound of
     ``z - T``), ``length``, ``max_climb_deg``, ``max_turn_deg``.
     """
@@ -41,7 +42,9 @@ def polyline_certificate(scenario: Scenario, path: Any, *, spacing: float = 0.05
     lens = np.linalg.norm(seg, axis=1)
     keep = lens > 0
     v = validity_of(scenario)
-    proof = v.prove_polyline(path, spacing=spacing)
+    full = certify(scenario, path, spacing)
+    proof = full.proof
+    assert proof is not None
     samples = resample(path, spacing)
     dense_ok = bool(np.all(v.points_ok(samples)))
     horiz = np.hypot(seg[:, 0], seg[:, 1])
@@ -50,10 +53,11 @@ def polyline_certificate(scenario: Scenario, path: Any, *, spacing: float = 0.05
     cosang = np.clip(np.einsum("ij,ij->i", u[:-1], u[1:]), -1.0, 1.0)
     turn = np.degrees(np.arccos(cosang))
     return {
-        "feasible": bool(proof.proven),
+        "feasible": bool(full.feasible),
+        "proven": bool(proof.proven),
         "dense_feasible": bool(dense_ok),
         "status": proof.status,
-        "reason": proof.reason,
+        "reason": full.reason,
         "spacing": float(spacing),
         "min_clearance": float(proof.min_clearance),
         "clearance_lower_bound": float(v.clearance + proof.lower["terrain"]),

@@ -39,7 +39,7 @@ from .._cache import cached_on
 from .constraint import Constraint, register_kind
 
 __all__ = ["NoFlyZone", "NoFlyZones", "NO_FLY", "polygon_distance", "zones_of", "zone_index_of", "check_polygon",
-           "zone_containing", "zones_from_geojson", "with_zones"]
+           "zone_containing", "zones_from_geojson", "with_zones", "zone_fences", "add_zone_file"]
 
 FloatArray = NDArray[np.float64]
 
@@ -421,3 +421,57 @@ def with_zones(scenario: Any, zones: Sequence[NoFlyZone]) -> Any:
             raise ScenarioError(f"the {key} lies inside the no-fly zone {z.name!r}: every path would be infeasible; "
                                 "move the point or the zone")
     return dataclasses.replace(scenario, no_fly=tuple(zones_of(scenario)) + tuple(zones))
+
+
+def zone_fences(scenario: Any, geo: Any, poly: FloatArray, skipped: list[dict[str, Any]]) -> list[dict[str, Any]]:
+    """The no-fly zones as QGC exclusion polygons (SPEC §9.11): ``[{"polygon": [[lat, lon], ...], "zone", "note"}]``.
+
+    A zone whose polygon the mission's ground track ``poly`` ``(m, 3)`` crosses (it flies over the
+    zone's ceiling, or under its floor) is not fenced, since a 2-D fence would be breached; it goes
+    to ``skipped`` with the reason. A fenced zone with a floor or a ceiling carries a note: QGC
+    fences have no altitude limits.
+    """
+    out: list[dict[str, Any]] = []
+    P = np.asarray(poly, dtype=float)
+    seg = np.linalg.norm(np.diff(P[:, :2], axis=0), axis=1)
+    step = max(float(seg.sum()) / 4000.0, 1e-9)
+    t = [np.linspace(0.0, 1.0, max(2, int(math.ceil(s / step)) + 1)) for s in seg]
+    X = np.vstack([P[i, :2] + ti[:, None] * (P[i + 1, :2] - P[i, :2]) for i, ti in enumerate(t)]) if t else P[:, :2]
+    for i, z in enumerate(zones_of(scenario)):
+        _, inside = polygon_distance(z.vertices, X[:, 0], X[:, 1])
+        if np.any(inside):
+            skipped.append({"zone": z.name, "index": i, "reason": "flown over or under (its polygon is crossed "
+                            "outside its altitudes)"})
+            continue
+        lon, lat = geo.to_lonlat(z.vertices[:, 0], z.vertices[:, 1])
+        entry: dict[str, Any] = {"polygon": [[float(a), float(b)] for a, b in zip(lat, lon, strict=True)],
+                                 "zone": z.name}
+        if z.floor is not None or z.ceiling is not None:
+            entry["note"] = "QGC fences have no altitude limits: the zone's floor/ceiling are not enforced"
+        out.append(entry)
+    return out
+
+
+def add_zone_file(scenario: Any, path: str | None) -> Any:
+    """The scenario with the zones of a GeoJSON file (``pcaoa plan --no-fly FILE``); ``None``: unchanged.
+
+    Raises
+    ------
+    ScenarioError
+        The file cannot be read or is not GeoJSON polygons (see :func:`zones_from_geojson`), or an
+        endpoint lies in a zone.
+    """
+    if path is None:
+        return scenario
+    import json
+
+    from ...errors import ScenarioError
+
+    try:
+        with open(path, encoding="utf-8") as fh:
+            doc = json.load(fh)
+    except OSError as exc:
+        raise ScenarioError(f"--no-fly {path}: cannot be read ({exc.strerror})") from None
+    except (UnicodeDecodeError, json.JSONDecodeError) as exc:
+        raise ScenarioError(f"--no-fly {path}: not a JSON (GeoJSON) file ({exc})") from None
+    return with_zones(scenario, zones_from_geojson(doc, getattr(scenario, "geo", None), source=f"--no-fly {path}"))
