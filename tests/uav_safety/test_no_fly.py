@@ -198,3 +198,16 @@ def test_zones_are_exported_as_qgc_exclusion_polygons():
     lats = [pt[0] for q in excl for pt in q["polygon"]]
     assert all(45 < a < 48 for a in lats)  # [lat, lon], near the origin
     assert len(excl[-1]["polygon"]) == 3  # the zone "far" (never crossed) is fenced
+
+
+def test_viewer_draws_zones_and_marks_samples_inside_them():
+    pytest.importorskip("plotly")
+    from pcaoa.viz.plan_html import plan_page
+    from pcaoa.viz.uav import violations
+
+    sc = scenario_from_dict(_doc(ceiling=60.0))
+    p = plan(sc, "corridor", seed=1)
+    page = plan_page(p.to_dict())
+    assert "no-fly zone" in page and "airfield" in page
+    through = np.array([[55.0, 60.0, 30.0], [55.0, 60.0, 65.0]])  # inside the zone, then above its ceiling
+    assert violations(sc, through).tolist() == [True, False]

@@ -22,6 +22,7 @@ from numpy.typing import NDArray
 from ..errors import PcaoaError
 from .html import Section, display_range, page, plotly_modules, rounded, summary_table
 from .terrain2d import colorize, contour_lines, nice_levels, png_data_uri
+from .zones import zone_traces_3d, zone_traces_top
 
 if TYPE_CHECKING:
     from ..uav.scenario import Scenario
@@ -145,6 +146,7 @@ def figure_3d(scenario: Scenario, paths: dict[str, NDArray[np.float64]], *, grid
                                legendgroup="threats", showlegend=k == 0, showscale=False, opacity=0.35,
                                colorscale=[[0, "#e03030"], [1, "#e03030"]],
                                hovertemplate=f"threat r {t.radius:g}, top {t.top:g}<extra></extra>"))
+    data += zone_traces_3d(go, scenario)  # SPEC 9.11
     for i, (name, p) in enumerate(paths.items()):
         bad = name in infeasible
         data.append(go.Scatter3d(x=rounded(p[:, 0], 6), y=rounded(p[:, 1], 6), z=rounded(p[:, 2], 6), mode="lines",
@@ -195,6 +197,7 @@ def figure_top(scenario: Scenario, paths: dict[str, NDArray[np.float64]], *, gri
         data.append(go.Scatter(x=rounded(t.x + t.radius * np.cos(a), 3), y=rounded(t.y + t.radius * np.sin(a), 3),
                                mode="lines", name="threat", legendgroup="threats", showlegend=k == 0,
                                line={"color": "#e03030", "dash": "dash", "width": 2}, hoverinfo="name"))
+    data += zone_traces_top(go, scenario)
     for i, (name, p) in enumerate(paths.items()):
         bad = name in infeasible
         data.append(go.Scatter(x=rounded(p[:, 0], 4), y=rounded(p[:, 1], 4), mode="lines",
@@ -391,6 +394,8 @@ def summary_rows(doc: dict[str, Any], scenario: Scenario) -> list[tuple[str, str
         rows.append(("band", "altitude band", f"agl_max {_num(agl, 2)}, alt_max {_num(alt, 2)}"))
     if scenario.threats:
         rows.append(("threats", "threats", f"{len(scenario.threats)} no-fly cylinders"))
+    if getattr(scenario, "no_fly", ()):
+        rows.append(("zones", "no-fly zones", ", ".join(z.name for z in scenario.no_fly)))
     return rows
 
 

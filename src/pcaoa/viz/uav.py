@@ -65,13 +65,14 @@ INFEASIBLE_TAG = "(infeasible)"
 
 
 def violations(scenario: Scenario, p: NDArray[np.float64]) -> NDArray[np.bool_]:
-    """Samples of a path that break a hard constraint: below terrain + clearance, outside the box, in a threat."""
-    ground = np.asarray(scenario.terrain.height(p[:, 0], p[:, 1]), dtype=float)
-    b = np.asarray(scenario.bounds, dtype=float)
-    bad = (p[:, 2] < ground + scenario.clearance - 1e-9) | np.any((p < b[:, 0] - 1e-9) | (p > b[:, 1] + 1e-9), axis=1)
-    for t in scenario.threats:
-        bad |= (np.hypot(p[:, 0] - t.x, p[:, 1] - t.y) < t.radius) & (p[:, 2] <= t.top)
-    return bad
+    """Samples of a path that break a point constraint (terrain + clearance, box, threats, band, no-fly zones).
+
+    The rule of the proof's point margins (:meth:`pcaoa.uav.validity.Validity.points_ok`), so the
+    marks agree with the certification.
+    """
+    from ..uav.validity import validity_of
+
+    return ~validity_of(scenario).points_ok(np.asarray(p, dtype=float).reshape(-1, 3))
 
 
 def _styled(scenario: Scenario, paths: dict[str, NDArray[np.float64]], infeasible: Collection[str]
