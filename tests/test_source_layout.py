@@ -1,4 +1,8 @@
-"""Source layout rules of docs/STYLE.md: no file over 600 lines, no import cycle between modules."""
+"""Source layout rules of docs/STYLE.md: no file over 600 lines, no import cycle between modules.
+
+Imports inside functions count too (a lazy import that closes a cycle is still a cycle: the two
+modules cannot be understood or changed apart); only ``if TYPE_CHECKING:`` blocks are left out.
+"""
 
 from __future__ import annotations
 
@@ -21,16 +25,23 @@ def _modules() -> dict[str, Path]:
     return {_module_name(p): p for p in PKG.rglob("*.py")}
 
 
-def _imports(name: str, path: Path, known: set[str]) -> set[str]:
-    """Modules of the package imported at module level (not inside functions, not under TYPE_CHECKING)."""
+def _import_nodes(tree: ast.AST, *, module_level: bool) -> list[ast.Import | ast.ImportFrom]:
+    """The import statements of a module (all of them, or the module-level ones), not under TYPE_CHECKING."""
+    skip: set[int] = set()
+    for node in ast.walk(tree):
+        if isinstance(node, ast.If) and "TYPE_CHECKING" in ast.unparse(node.test):
+            skip |= {id(n) for n in ast.walk(node)}
+    nodes = tree.body if module_level else list(ast.walk(tree))  # type: ignore[attr-defined]
+    return [n for n in nodes if isinstance(n, (ast.Import, ast.ImportFrom)) and id(n) not in skip]
+
+
+def _imports(name: str, path: Path, known: set[str], *, module_level: bool = False) -> set[str]:
+    """Modules of the package that ``name`` imports (inside functions too unless ``module_level``)."""
     tree = ast.parse(path.read_text())
     is_pkg = path.name == "__init__.py"
     out: set[str] = set()
-    for node in tree.body:
-        if isinstance(node, ast.If) and "TYPE_CHECKING" in ast.unparse(node.test):
-            continue
-        stmts = [node] if isinstance(node, (ast.Import, ast.ImportFrom)) else []
-        for st in stmts:
+    for node in [tree]:
+        for st in _import_nodes(node, module_level=module_level):
             if isinstance(st, ast.Import):
                 out |= {a.name for a in st.names if a.name in known}
                 continue
@@ -56,10 +67,10 @@ def test_no_source_file_exceeds_600_lines():
     assert not long, f"files over {MAX_LINES} lines: {long}"
 
 
-def test_module_level_import_graph_has_no_cycle():
+def _cycles(module_level: bool) -> list[list[str]]:
     mods = _modules()
     known = set(mods)
-    graph = {m: _imports(m, p, known) for m, p in mods.items()}
+    graph = {m: _imports(m, p, known, module_level=module_level) for m, p in mods.items()}
     state: dict[str, int] = {}
     cycles: list[list[str]] = []
 
@@ -77,4 +88,14 @@ def test_module_level_import_graph_has_no_cycle():
     for m in sorted(graph):
         if m not in state:
             visit(m, [])
+    return cycles
+
+
+def test_module_level_import_graph_has_no_cycle():
+    cycles = _cycles(module_level=True)
     assert not cycles, "import cycles: " + "; ".join(" -> ".join(c) for c in cycles)
+
+
+def test_import_graph_has_no_cycle_counting_imports_inside_functions():
+    cycles = _cycles(module_level=False)
+    assert not cycles, "import cycles (function-level imports included): " + "; ".join(" -> ".join(c) for c in cycles)

@@ -1,4 +1,9 @@
-"""An explicit registry of optimizers: ``@register`` refuses duplicate names."""
+"""The optimizers' registry: ``@register`` refuses a taken name (one name space with planners and formats).
+
+The entries live in the generic :class:`pcaoa.registries.Registry` of kind ``"optimizer"``; the
+built-in optimizers are registered by importing :mod:`pcaoa.optimizers`, which the registry does on
+first use (:data:`pcaoa.registries.BUILTIN`).
+"""
 
 from __future__ import annotations
 
@@ -7,14 +12,21 @@ from collections.abc import Callable
 from typing import TYPE_CHECKING, Any, TypeVar
 
 from .errors import RegistryError, UnknownAlgorithmError
+from .registries import Registry
 
 if TYPE_CHECKING:
     from .optimizers.base import Optimizer
 
 __all__ = ["register", "register_lazy", "get_optimizer", "list_optimizers", "describe_optimizers"]
 
-_REGISTRY: dict[str, type[Optimizer]] = {}
-_LAZY: dict[str, tuple[Callable[[], type[Optimizer]], str, str]] = {}
+_OPTIMIZERS = Registry.of("optimizer")
+
+
+class _Lazy:
+    """An optimizer whose module needs an optional dependency: loaded on first use."""
+
+    def __init__(self, loader: Callable[[], type[Optimizer]], description: str, reference: str) -> None:
+        self.loader, self.description, self.reference = loader, description, reference
 
 T = TypeVar("T", bound="type[Optimizer]")
 
@@ -24,9 +36,7 @@ def register(cls: T) -> T:
     name = getattr(cls, "name", None)
     if not isinstance(name, str) or not name:
         raise RegistryError(f"{cls.__name__} needs a non-empty class attribute 'name'")
-    if name in _REGISTRY or name in _LAZY:
-        raise RegistryError(f"an optimizer named {name!r} is already registered")
-    _REGISTRY[name] = cls
+    _OPTIMIZERS.add(name, cls)
     return cls
 
 
@@ -38,13 +48,7 @@ def register_lazy(name: str, loader: Callable[[], type[Optimizer]], description:
     :class:`~pcaoa.errors.MissingDependencyError` naming the install command when the
     extra is missing.
     """
-    if name in _REGISTRY or name in _LAZY:
-        raise RegistryError(f"an optimizer named {name!r} is already registered")
-    _LAZY[name] = (loader, description, reference)
-
-
-def _ensure_loaded() -> None:
-    from . import optimizers  # noqa: F401  (registers the built-in optimizers)
+    _OPTIMIZERS.add(name, _Lazy(loader, description, reference))
 
 
 def get_optimizer(name: str) -> type[Optimizer]:
@@ -62,12 +66,11 @@ def get_optimizer(name: str) -> type[Optimizer]:
     MissingDependencyError
         If the optimizer needs an optional extra that is not installed.
     """
-    _ensure_loaded()
-    if name in _REGISTRY:
-        return _REGISTRY[name]
-    if name in _LAZY:
-        cls = _LAZY[name][0]()
-        return cls
+    entry = _OPTIMIZERS.get(name) if isinstance(name, str) else None
+    if isinstance(entry, _Lazy):
+        return entry.loader()
+    if entry is not None:
+        return entry  # type: ignore[no-any-return]
     close = difflib.get_close_matches(str(name), list_optimizers(), n=3)
     hint = f" Did you mean {', '.join(map(repr, close))}?" if close else ""
     raise UnknownAlgorithmError(
@@ -77,20 +80,14 @@ def get_optimizer(name: str) -> type[Optimizer]:
 
 def list_optimizers() -> list[str]:
     """Names of every registered optimizer, sorted."""
-    _ensure_loaded()
-    return sorted([*_REGISTRY, *_LAZY])
+    return sorted(_OPTIMIZERS)
 
 
 def describe_optimizers() -> list[dict[str, Any]]:
     """Name, one-line description and reference of each optimizer."""
-    _ensure_loaded()
     rows = []
     for name in list_optimizers():
-        if name in _REGISTRY:
-            cls = _REGISTRY[name]
-            rows.append({"name": name, "description": cls.description,
-                         "reference": cls.reference, "optional": False})
-        else:
-            _, desc, ref = _LAZY[name]
-            rows.append({"name": name, "description": desc, "reference": ref, "optional": True})
+        e = _OPTIMIZERS[name]
+        rows.append({"name": name, "description": e.description, "reference": e.reference,
+                     "optional": isinstance(e, _Lazy)})
     return rows

@@ -202,7 +202,7 @@ def test_zones_are_exported_as_qgc_exclusion_polygons():
 
 def test_viewer_draws_zones_and_marks_samples_inside_them():
     pytest.importorskip("plotly")
-    from pcaoa.viz.plan_html import plan_page
+    from pcaoa.viz.plan_page import plan_page
     from pcaoa.viz.uav import violations
 
     sc = scenario_from_dict(_doc(ceiling=60.0))

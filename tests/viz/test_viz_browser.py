@@ -15,7 +15,7 @@ from _viz_support import fleet_doc, quick_plan_doc, write_json
 
 from pcaoa.viz.browser import Browser, find_chromium
 from pcaoa.viz.fleet_html import FRAMES, positions_at
-from pcaoa.viz.plan_html import write_plan_html
+from pcaoa.viz.plan_page import write_plan_html
 from pcaoa.viz.report_html import write_report_html
 
 pytest.importorskip("plotly")

@@ -14,7 +14,8 @@ from hypothesis import strategies as st
 from pcaoa.cli import main
 from pcaoa.viz.fleet_html import FRAMES, min_separation_over_time, positions_at
 from pcaoa.viz.html import display_range, markdown_to_html, page, plotly_bundle, verdict_class
-from pcaoa.viz.plan_html import PlanViewError, plan_page, write_plan_html
+from pcaoa.viz.plan_html import PlanViewError
+from pcaoa.viz.plan_page import plan_page, write_plan_html
 from pcaoa.viz.report_html import ReportError, report_page
 
 pytest.importorskip("plotly")

@@ -37,7 +37,7 @@ def run(args: argparse.Namespace, doc: dict[str, Any], base_dir: Path) -> int:
         from ..viz.fleet import write_fleet_figures
 
         files += write_fleet_figures(fp, out)
-        from ..viz.plan_html import write_plan_html  # every vehicle with a time slider (issue 16)
+        from ..viz.plan_page import write_plan_html  # every vehicle with a time slider (issue 16)
 
         files.append(write_plan_html(d, out / "plan.html", scenario=fleet.world))
     if args.export:

@@ -127,7 +127,7 @@ def run(args: argparse.Namespace) -> int:
             from ..viz.uav import write_plan_figures
 
             files += write_plan_figures(result, out)
-            from ..viz.plan_html import write_plan_html  # one offline page of everything above (issue 16)
+            from ..viz.plan_page import write_plan_html  # one offline page of everything above (issue 16)
 
             files.append(write_plan_html(doc, out / "plan.html", scenario=scenario))
         except MissingDependencyError:

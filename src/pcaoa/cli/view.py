@@ -23,7 +23,7 @@ def add_parser(sub: Any) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from ..viz.plan_html import write_plan_html
+    from ..viz.plan_page import write_plan_html
 
     path = write_plan_html(args.plan, args.out, scenario=args.scenario)
     if not args.quiet:

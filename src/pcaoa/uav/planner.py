@@ -22,6 +22,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ..errors import ParameterError, UnknownAlgorithmError
+from ..registries import kind_of
 from ..result import History, _jsonable
 from .constraints import Certification
 from .flight import Flight, flight_of
@@ -277,7 +278,7 @@ def plan(
     extra: dict[str, Any] = {}
     if n_control == "auto" and algorithm != "corridor":
         extra["n_control_auto"] = n_int
-    if algorithm in planner_names():
+    if kind_of(algorithm) == "planner":  # one name space: a name is an optimizer or a planner, never both
         if max_evals is not None:
             raise ParameterError(f"max_evals applies to optimizers; planner {algorithm!r} takes max_iter / "
                                  "time_limit")

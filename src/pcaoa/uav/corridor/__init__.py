@@ -16,7 +16,7 @@ __all__ = ["corridor_planner", "auto_control_points", "prove", "CORRIDOR_PARAMS"
 
 
 def _register() -> None:
-    from ..planner import register_planner
+    from ..planners.registry import register_planner
 
     register_planner(
         "corridor", corridor_planner,

@@ -162,7 +162,7 @@ def corridor_planner(scenario: Any, *, n_control: int | str | None = None, rng: 
     -------
     pcaoa.uav.planner.PlannerOutput
     """
-    from ..planner import PlannerOutput
+    from ..planners.registry import PlannerOutput
 
     p = _options(params)
     if time_limit is not None and not (isinstance(time_limit, (int, float)) and time_limit > 0):
@@ -414,7 +414,7 @@ def _refit_shaped(scenario: Any, track: FloatArray, n_fit: int, max_control: int
 def _no_profile(scenario: Any, dropped: list[str], stages: dict[str, Any], p: dict[str, Any], fixed_n: int | None,
                 time_limit: float | None, cut: list[str], t0: float) -> Any:
     """The plan when no corridor's ground track has an altitude profile within the climb limits."""
-    from ..planner import PlannerOutput
+    from ..planners.registry import PlannerOutput
 
     S, G = np.asarray(scenario.start, dtype=float), np.asarray(scenario.goal, dtype=float)
     n = fixed_n or 5

@@ -13,7 +13,9 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from .mission import MAV_FRAME, SYNTHETIC_NOTE, ExportError, Mission
+from ...errors import RegistryError
+from ...registries import Registry
+from .mission import MAV_FRAME, SYNTHETIC_NOTE, ExportError, Mission, parse_formats
 
 __all__ = ["ExportFormat", "FORMATS", "register_format", "render", "parse_formats", "mission_items",
            "ellipsoidal_heights", "FIRMWARE", "VEHICLE_TYPES", "QGC_ALT_MODE"]
@@ -56,7 +58,8 @@ class ExportFormat:
     description: str = ""
 
 
-FORMATS: dict[str, ExportFormat] = {}
+#: the formats (the generic registry of kind ``"format"``: a read-only mapping ``name -> ExportFormat``)
+FORMATS = Registry.of("format")
 
 
 def register_format(fmt: ExportFormat) -> None:
@@ -71,28 +74,12 @@ def register_format(fmt: ExportFormat) -> None:
     Raises
     ------
     ExportError
-        A format named ``fmt.name`` is already registered.
+        The name ``fmt.name`` is already registered (as a format, an optimizer or a planner).
     """
-    if fmt.name in FORMATS:
-        raise ExportError(f"an export format named {fmt.name!r} is already registered")
-    FORMATS[fmt.name] = fmt
-
-
-def parse_formats(formats: str | list[str] | tuple[str, ...]) -> list[str]:
-    """Normalise ``"all"`` / ``"wpl,kml"`` / ``["wpl", "kml"]`` to a list of known format names."""
-    items = formats.split(",") if isinstance(formats, str) else list(formats)
-    names: list[str] = []
-    for f in (str(x).strip() for x in items):
-        if not f:
-            continue
-        for g in (FORMATS if f == "all" else [f]):
-            if g not in FORMATS:
-                raise ExportError(f"format {g!r} unknown: use one of {', '.join(FORMATS)} or all")
-            if g not in names:
-                names.append(g)
-    if not names:
-        raise ExportError(f"no export format given: use one of {', '.join(FORMATS)} or all")
-    return names
+    try:
+        FORMATS.add(fmt.name, fmt)
+    except RegistryError as exc:
+        raise ExportError(str(exc)) from None
 
 
 def render(mission: Mission, fmt: str, **options: Any) -> str:

@@ -13,6 +13,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ...errors import PcaoaError
+from ...registries import Registry
 from ..geo import Georef, enu_georef, parse_origin
 from ..safety.zones import zone_fences
 from ..validity import validity_of
@@ -282,8 +283,6 @@ def preflight(scenario: Scenario, formats: Any = None, *, origin: Any = None, sp
         The first option refused, with the fix in the message.
     """
     if formats is not None:
-        from .formats import parse_formats
-
         parse_formats(formats)
     if altitude not in ALTITUDE_MODES:
         raise ExportError(f"altitude {altitude!r} unknown: use one of {', '.join(ALTITUDE_MODES)}")
@@ -378,6 +377,24 @@ def _fence(scenario: Any, geo: Georef, poly: NDArray[np.float64]) -> dict[str, A
         out["circles"].append({"center": [float(tlat), float(tlon)], "radius": float(t.radius), "threat": i})
     out["zones"] = zone_fences(scenario, geo, poly, out["skipped"])
     return out
+
+
+def parse_formats(formats: str | list[str] | tuple[str, ...]) -> list[str]:
+    """Normalise ``"all"`` / ``"wpl,kml"`` / ``["wpl", "kml"]`` to a list of known format names."""
+    known = Registry.of("format")  # the formats registered by pcaoa.uav.export.formats (imported on first use)
+    items = formats.split(",") if isinstance(formats, str) else list(formats)
+    names: list[str] = []
+    for f in (str(x).strip() for x in items):
+        if not f:
+            continue
+        for g in (known if f == "all" else [f]):
+            if g not in known:
+                raise ExportError(f"format {g!r} unknown: use one of {', '.join(known)} or all")
+            if g not in names:
+                names.append(g)
+    if not names:
+        raise ExportError(f"no export format given: use one of {', '.join(known)} or all")
+    return names
 
 
 # ------------------------------------------------------------------ building

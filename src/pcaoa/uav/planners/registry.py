@@ -6,15 +6,15 @@ Every optimizer of :func:`pcaoa.list_optimizers` is a planner through
 :func:`pcaoa.registry.register`). Their parameters are declared with the optimizers'
 :class:`~pcaoa.optimizers.params.Param` specs and checked before the planner runs.
 
-The built-in planner modules are an explicit list (:data:`PLANNER_MODULES`), imported on first
-use; ``corridor`` (package :mod:`pcaoa.uav.corridor`) is imported when that package exists.
+The entries live in the generic :class:`pcaoa.registries.Registry` of kind ``"planner"`` (one name
+space with the optimizers and the export formats: a planner cannot take an optimizer's name). The
+built-in planner modules are the explicit list :data:`pcaoa.registries.BUILTIN` (``aca``,
+``reference``, ``ompl``, ``terrain_follow`` and the ``corridor`` package), imported on first use.
 """
 
 from __future__ import annotations
 
 import difflib
-import importlib
-import importlib.util
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 from typing import Any
@@ -24,6 +24,7 @@ from numpy.typing import NDArray
 
 from ...errors import ParameterError, RegistryError, UnknownAlgorithmError
 from ...optimizers.params import Param
+from ...registries import Registry
 
 __all__ = ["PlannerOutput", "PlannerSpec", "register_planner", "get_planner", "planner_spec", "planner_names",
            "describe_planners", "check_planner_params", "PLANNER_MODULES", "OPTIONAL_PLANNER_PACKAGES"]
@@ -73,13 +74,12 @@ class PlannerSpec:
     params: Mapping[str, Param] | None = None
 
 
-#: the built-in planner modules of :mod:`pcaoa.uav.planners`, imported on first use
+#: the built-in planner modules of :mod:`pcaoa.uav.planners` (:data:`pcaoa.registries.BUILTIN` imports them)
 PLANNER_MODULES = ("aca", "reference", "ompl", "terrain_follow")
 #: planner packages of :mod:`pcaoa.uav` imported when they exist (they register themselves)
 OPTIONAL_PLANNER_PACKAGES = ("corridor",)
 
-_PLANNERS: dict[str, PlannerSpec] = {}
-_loaded = False
+_PLANNERS = Registry.of("planner")
 
 
 def register_planner(name: str, fn: PlannerFn, description: str, reference: str,
@@ -107,28 +107,12 @@ def register_planner(name: str, fn: PlannerFn, description: str, reference: str,
     """
     if not isinstance(name, str) or not name:
         raise RegistryError("a planner needs a non-empty name")
-    if name in _PLANNERS:
-        raise RegistryError(f"a planner named {name!r} is already registered")
-    _PLANNERS[name] = PlannerSpec(name, fn, str(description), str(reference),
-                                  None if params is None else dict(params))
-
-
-def _ensure_loaded() -> None:
-    global _loaded
-    if _loaded:
-        return
-    _loaded = True
-    from . import aca, ompl, reference, terrain_follow  # noqa: F401  (PLANNER_MODULES: each registers its planners)
-
-    root = __package__.rsplit(".", 1)[0]  # pcaoa.uav
-    for pkg in OPTIONAL_PLANNER_PACKAGES:
-        if importlib.util.find_spec(f"{root}.{pkg}") is not None:
-            importlib.import_module(f"{root}.{pkg}")
+    _PLANNERS.add(name, PlannerSpec(name, fn, str(description), str(reference),
+                                    None if params is None else dict(params)))
 
 
 def planner_spec(name: str) -> PlannerSpec:
     """The :class:`PlannerSpec` registered under ``name`` (not the optimizers)."""
-    _ensure_loaded()
     if name not in _PLANNERS:
         close = difflib.get_close_matches(str(name), list(_PLANNERS), n=3)
         hint = f" Did you mean {', '.join(map(repr, close))}?" if close else ""
@@ -143,13 +127,11 @@ def get_planner(name: str) -> PlannerFn:
 
 def planner_names() -> list[str]:
     """Names of the registered (non-optimizer) planners, sorted."""
-    _ensure_loaded()
     return sorted(_PLANNERS)
 
 
 def describe_planners() -> list[dict[str, Any]]:
     """Name, description, reference and parameters (name: default, doc) of each non-optimizer planner."""
-    _ensure_loaded()
     return [{"name": s.name, "description": s.description, "reference": s.reference,
              "params": {k: {"default": p.default, "doc": p.doc} for k, p in (s.params or {}).items()}}
             for _, s in sorted(_PLANNERS.items())]

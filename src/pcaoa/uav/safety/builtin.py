@@ -33,8 +33,15 @@ __all__ = ["TERRAIN", "BOX", "THREAT", "BAND"]
 FloatArray = NDArray[np.float64]
 
 
+class _NoFloor:
+    """Constraints that raise no floor beyond the terrain + clearance (which is the floor itself)."""
+
+    def raised_floor(self, x: FloatArray, y: FloatArray, pad: float) -> FloatArray | None:
+        return None
+
+
 @dataclass
-class _Terrain:
+class _Terrain(_NoFloor):
     validity: Any
     name: str = "terrain"
     slope: bool = True
@@ -44,12 +51,9 @@ class _Terrain:
     def margin(self, P: FloatArray, above: FloatArray) -> FloatArray:
         return above - self.validity.clearance  # type: ignore[no-any-return]
 
-    def raised_floor(self, x: FloatArray, y: FloatArray, pad: float) -> FloatArray | None:
-        return None  # the terrain + clearance is the floor itself
-
 
 @dataclass
-class _Box:
+class _Box(_NoFloor):
     lo: FloatArray
     hi: FloatArray
     name: str = "box"
@@ -59,9 +63,6 @@ class _Box:
 
     def margin(self, P: FloatArray, above: FloatArray) -> FloatArray:
         return np.minimum(P - self.lo, self.hi - P).min(axis=1)  # type: ignore[no-any-return]
-
-    def raised_floor(self, x: FloatArray, y: FloatArray, pad: float) -> FloatArray | None:
-        return None
 
 
 @dataclass
@@ -81,7 +82,7 @@ class _Threats:
 
 
 @dataclass
-class _Agl:
+class _Agl(_NoFloor):
     agl_max: float
     name: str = "agl"
     slope: bool = True
@@ -91,12 +92,9 @@ class _Agl:
     def margin(self, P: FloatArray, above: FloatArray) -> FloatArray:
         return self.agl_max - above  # SPEC §9.8: z - T <= agl_max (the terrain margin with the sign reversed)
 
-    def raised_floor(self, x: FloatArray, y: FloatArray, pad: float) -> FloatArray | None:
-        return None
-
 
 @dataclass
-class _Alt:
+class _Alt(_NoFloor):
     alt_max: float
     name: str = "alt"
     slope: bool = False
@@ -105,9 +103,6 @@ class _Alt:
 
     def margin(self, P: FloatArray, above: FloatArray) -> FloatArray:
         return self.alt_max - P[:, 2]  # type: ignore[no-any-return]
-
-    def raised_floor(self, x: FloatArray, y: FloatArray, pad: float) -> FloatArray | None:
-        return None
 
 
 class _TerrainKind:
