@@ -86,7 +86,6 @@ def run(args: argparse.Namespace) -> int:
     from ..errors import MissingDependencyError
     from ..uav.fleet.scenario import fleet_doc_of
     from ..uav.planner import plan
-    from ..uav.scenario import load_scenario
     from .export import mission_kwargs, print_warnings
 
     fleet = fleet_doc_of(args.scenario)
@@ -94,18 +93,8 @@ def run(args: argparse.Namespace) -> int:
         from . import fleet as fleet_cli
 
         return fleet_cli.run(args, *fleet)
-    from ..uav.safety.zones import add_zone_file
-
-    scenario = add_zone_file(load_scenario(args.scenario), getattr(args, "no_fly", None))
+    scenario = _scenario(args)
     params = parse_params(args.param)
-    if args.export is not None:  # refuse bad export options before planning
-        from ..uav.export import preflight
-
-        preflight(scenario, args.export, **mission_kwargs(args))
-    elif args.origin is not None:
-        from . import CliError
-
-        raise CliError("--origin only applies with --export; add --export FORMATS or drop --origin")
     from ..uav.planner import DEFAULT_ALGORITHM
 
     result = plan(scenario, args.algorithm or DEFAULT_ALGORITHM, seed=args.seed, max_iter=args.iterations,
@@ -165,6 +154,24 @@ def run(args: argparse.Namespace) -> int:
             print(f"  gap to ub      {gap:.3f} %   (certified gap <= {bound:.3f} %)")
         print("  files          " + ", ".join(str(f) for f in files))
     return 0
+
+
+def _scenario(args: argparse.Namespace) -> Any:
+    """The scenario of ``--scenario`` with the ``--no-fly`` zones; bad export options refused before planning."""
+    from ..uav.safety.zones import add_zone_file
+    from ..uav.scenario import load_scenario
+    from .export import mission_kwargs
+
+    scenario = add_zone_file(load_scenario(args.scenario), getattr(args, "no_fly", None))
+    if args.export is not None:  # refuse bad export options before planning
+        from ..uav.export import preflight
+
+        preflight(scenario, args.export, **mission_kwargs(args))
+    elif args.origin is not None:
+        from . import CliError
+
+        raise CliError("--origin only applies with --export; add --export FORMATS or drop --origin")
+    return scenario
 
 
 def _cruise(scenario: Any) -> float:

@@ -33,9 +33,9 @@ from numpy.typing import ArrayLike, NDArray
 
 from ..errors import ShapeError
 from .fillet import ground_vertices
-from .spline import SplineKind, control_net, smooth
 from .safety import decide, kinds
 from .safety import terms as _terms
+from .spline import SplineKind, control_net, smooth
 from .validity import FEAS_TOL, MAX_DEPTH, MAX_EVALS, Proof, validity_of
 from .vehicle import climb_excess, radius_excess
 

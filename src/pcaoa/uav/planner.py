@@ -12,9 +12,10 @@ proof needs it (:mod:`pcaoa.uav.lift`).
 
 from __future__ import annotations
 
+import inspect
 import json
 import time
-from collections.abc import Callable, Mapping
+from collections.abc import Mapping
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -27,6 +28,7 @@ from ..result import History, _jsonable
 from .constraints import Certification
 from .flight import Flight, flight_of
 from .lift import lift_to_proof
+from .plandoc import PLAN_SCHEMA_VERSION, PlanDocument
 from .planners.registry import (
     PLANNER_MODULES,
     PlannerOutput,
@@ -38,8 +40,8 @@ from .planners.registry import (
     register_planner,
 )
 from .problem import UAVProblem, check_n_control_cap
+from .request import PlanRequest, make_request
 from .safety import decide
-from .safety.settings import proof_settings
 from .scenario import Scenario, load_scenario
 from .spline import SplineKind, fit_control_points, smooth
 from .validity import scale_of
@@ -126,9 +128,10 @@ class Plan:
     extra: dict[str, Any] = field(default_factory=dict)
     flight: Flight | None = None  # time and energy at the scenario vehicle's cruise speed (SPEC 9.8)
 
-    def to_dict(self) -> dict[str, Any]:
-        """JSON-friendly dict: the ``plan.json`` document."""
+    def to_dict(self) -> PlanDocument:
+        """JSON-friendly dict: the ``plan.json`` document (:class:`~pcaoa.uav.plandoc.PlanDocument`)."""
         d: dict[str, Any] = {
+            "schema_version": PLAN_SCHEMA_VERSION,
             "scenario": self.scenario.name,
             "scenario_doc": self.scenario.to_dict(),
             "algorithm": self.algorithm,
@@ -153,7 +156,7 @@ class Plan:
         if self.extra:
             d["extra"] = _jsonable({k: (np.asarray(v).tolist() if isinstance(v, np.ndarray) else v)
                                     for k, v in self.extra.items()})
-        return d
+        return PlanDocument(d)
 
     def to_json(self, **kw: Any) -> str:
         return json.dumps(self.to_dict(), **kw)
@@ -167,13 +170,52 @@ class Plan:
                 + (f"; flight {self.flight.summary()}" if self.flight is not None else ""))
 
 
-def _time_callback(time_limit: float | None) -> Callable[[dict[str, Any]], bool] | None:
-    if time_limit is None:
-        return None
-    if not time_limit > 0:
-        raise ParameterError(f"time_limit must be > 0 seconds, got {time_limit!r}")
-    t0 = time.perf_counter()
-    return lambda info: time.perf_counter() - t0 >= time_limit
+_Run = tuple[int, Any, dict[str, Any], int | None]  # nfev, history, params, recorded seed
+
+
+def _run_planner(req: PlanRequest, algorithm: str, n_req: int | str | None, n_int: int, kind: SplineKind,
+                 params: dict[str, Any], extra: dict[str, Any]) -> tuple[NDArray[np.float64], _Run]:
+    """Run a registered planner on the request; its control points (a polyline is fitted) and run record."""
+    sc, term = req.scenario, req.termination
+    if term.max_evals is not None:
+        raise ParameterError(f"max_evals applies to optimizers; planner {algorithm!r} takes max_iter / time_limit")
+    fn = planner_spec(algorithm).fn
+    params = check_planner_params(algorithm, params)
+    if "request" in inspect.signature(fn).parameters:  # a planner that takes the request gets it whole
+        params["request"] = req
+    out = fn(sc, n_control=n_req, rng=req.rng, max_iter=term.max_iter, time_limit=term.time_limit, **params)
+    if out.control_points is None:
+        if out.path is None:
+            raise ParameterError(f"planner {algorithm!r} returned neither control points nor a path")
+        ctrl = fit_control_points(out.path, n_int, sc.start, sc.goal, kind=kind, bounds=sc.bounds)
+        extra["polyline"] = np.asarray(out.path, dtype=float)
+    else:
+        ctrl = np.asarray(out.control_points, dtype=float).reshape(-1, 3)
+        if out.path is not None:
+            extra["polyline"] = np.asarray(out.path, dtype=float)
+    run_params = dict(out.params)
+    if run_params.get("reason"):  # the planner knows why there is no feasible path
+        extra["reason"] = str(run_params["reason"])
+    return ctrl, (int(out.nfev), out.history, run_params, req.seed)
+
+
+def _run_optimizer(req: PlanRequest, algorithm: str, problem: UAVProblem, params: dict[str, Any],
+                   extra: dict[str, Any]) -> tuple[NDArray[np.float64], _Run]:
+    """Run a registered optimizer through :func:`pcaoa.minimize` (which owns its seeding and budget)."""
+    from ..minimize import minimize
+    from ..registry import get_optimizer
+
+    try:
+        get_optimizer(algorithm)
+    except UnknownAlgorithmError:
+        raise UnknownAlgorithmError(
+            f"unknown algorithm {algorithm!r}; optimizers and planners are: {', '.join(list_planners())}"
+        ) from None
+    term = req.termination
+    res = minimize(problem, algorithm=algorithm, max_iter=term.max_iter, max_evals=term.max_evals, rng=req.seed,
+                   callback=term.callback(), **params)
+    extra["message"] = res.message
+    return problem.control_points(res.x), (res.nfev, res.history, dict(res.params), res.seed)
 
 
 def resolve_n_control(scenario: Scenario, n_control: NControl, algorithm: str) -> int | str | None:
@@ -269,8 +311,9 @@ def plan(
     (3, (5, 3))
     """
     sc = load_scenario(scenario)
-    settings = proof_settings(sc, spacing=spacing, ds=ds)
-    ds, spacing = settings.ds, settings.spacing
+    req = make_request(sc, seed=seed, max_iter=max_iter, max_evals=max_evals, time_limit=time_limit,
+                       spacing=spacing, ds=ds, n_control=n_control)
+    ds, spacing = req.proof.ds, req.proof.spacing
     t0 = time.perf_counter()
     n_req = resolve_n_control(sc, n_control, algorithm)
     n_int = n_req if isinstance(n_req, int) else 5  # corridor with "auto" picks its own (the problem follows)
@@ -279,42 +322,10 @@ def plan(
     if n_control == "auto" and algorithm != "corridor":
         extra["n_control_auto"] = n_int
     if kind_of(algorithm) == "planner":  # one name space: a name is an optimizer or a planner, never both
-        if max_evals is not None:
-            raise ParameterError(f"max_evals applies to optimizers; planner {algorithm!r} takes max_iter / "
-                                 "time_limit")
-        ss = np.random.SeedSequence(seed)
-        rec_seed = int(ss.entropy) if isinstance(ss.entropy, int) else None
-        fn = planner_spec(algorithm).fn
-        params = check_planner_params(algorithm, params)
-        out = fn(sc, n_control=n_req, rng=np.random.default_rng(ss), max_iter=max_iter, time_limit=time_limit,
-                 **params)
-        if out.control_points is None:
-            if out.path is None:
-                raise ParameterError(f"planner {algorithm!r} returned neither control points nor a path")
-            ctrl = fit_control_points(out.path, n_int, sc.start, sc.goal, kind=kind, bounds=sc.bounds)
-            extra["polyline"] = np.asarray(out.path, dtype=float)
-        else:
-            ctrl = np.asarray(out.control_points, dtype=float).reshape(-1, 3)
-            if out.path is not None:
-                extra["polyline"] = np.asarray(out.path, dtype=float)
-        nfev, history, run_params = int(out.nfev), out.history, dict(out.params)
-        if run_params.get("reason"):  # the planner knows why there is no feasible path
-            extra["reason"] = str(run_params["reason"])
+        ctrl, run = _run_planner(req, algorithm, n_req, n_int, kind, params, extra)
     else:
-        from ..minimize import minimize
-        from ..registry import get_optimizer
-
-        try:
-            get_optimizer(algorithm)
-        except UnknownAlgorithmError:
-            raise UnknownAlgorithmError(
-                f"unknown algorithm {algorithm!r}; optimizers and planners are: {', '.join(list_planners())}"
-            ) from None
-        res = minimize(problem, algorithm=algorithm, max_iter=max_iter, max_evals=max_evals, rng=seed,
-                       callback=_time_callback(time_limit), **params)
-        ctrl = problem.control_points(res.x)
-        nfev, history, run_params, rec_seed = res.nfev, res.history, dict(res.params), res.seed
-        extra["message"] = res.message
+        ctrl, run = _run_optimizer(req, algorithm, problem, params, extra)
+    nfev, history, run_params, rec_seed = run
     n_used = ctrl.shape[0]
     if n_used != problem.n_control:  # a planner chose its own number of control points
         problem = UAVProblem(sc, n_used, ds, kind=kind, penalty=penalty, margin=margin, weights=weights)

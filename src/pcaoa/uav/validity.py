@@ -240,7 +240,7 @@ class Validity:
         return out
 
     def margins(self, pts: ArrayLike, *, box: bool = False, offset: float = 0.0) -> FloatArray:
-        """Combined margin of points ``(k, 3)``: every constraint but the box (and the box if ``box``); ``>= 0`` = valid."""
+        """Combined margin of points ``(k, 3)``: every constraint but the box (and it if ``box``); ``>= 0``: valid."""
         m = self.term_margins(pts, offset=offset)
         g = m["terrain"]
         for c in self.constraints:

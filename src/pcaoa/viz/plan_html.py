@@ -11,7 +11,6 @@ with terrain, clearance and band; the convergence curve; and a summary. Fleet pl
 from __future__ import annotations
 
 import html
-import json
 import math
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
@@ -20,7 +19,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ..errors import PcaoaError
-from .html import Section, display_range, page, plotly_modules, rounded, summary_table
+from .html import display_range, plotly_modules, rounded
 from .terrain2d import colorize, contour_lines, nice_levels, png_data_uri
 from .zones import zone_traces_3d, zone_traces_top
 
@@ -50,15 +49,9 @@ def load_plan_doc(path: str | Path) -> dict[str, Any]:
     PlanViewError
         If the file is not JSON or not a plan document.
     """
-    p = Path(path)
-    try:
-        doc = json.loads(p.read_text(encoding="utf-8"))
-    except json.JSONDecodeError as exc:
-        raise PlanViewError(f"{p} is not JSON ({exc}); give the plan.json that `pcaoa plan` wrote") from None
-    if not isinstance(doc, dict) or ("path" not in doc and "fleet" not in doc):
-        raise PlanViewError(f"{p} is not a plan document (no 'path' or 'fleet'); give the plan.json that "
-                            "`pcaoa plan` wrote")
-    return doc
+    from ..uav.plandoc import PlanDocument
+
+    return PlanDocument.read(path, error=PlanViewError)
 
 
 def scenario_of(doc: dict[str, Any], scenario: Scenario | str | None = None) -> Scenario:

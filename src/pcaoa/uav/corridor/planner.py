@@ -40,6 +40,7 @@ from ...errors import ParameterError
 from ..band_path import band_control_points, band_profile, has_band, without_band
 from ..lift import prove_curve
 from ..problem import scale_of
+from ..safety.settings import proof_settings
 from ..spline import smooth
 from ..vehicle import climb_limits, turn_limits
 from .band import polyline_length
@@ -134,8 +135,15 @@ def _infeasible(scenario: Any, scale: float, stages: dict[str, Any], t0: float) 
             "passage narrower than the lattice spacing"), lb1
 
 
+def _spacings(scenario: Any, request: Any) -> tuple[float, float]:
+    """The proof's and the cost's spacings: the request's (``plan()``'s own), else the defaults."""
+    proof = proof_settings(scenario) if request is None else request.proof
+    return proof.spacing, proof.ds
+
+
 def corridor_planner(scenario: Any, *, n_control: int | str | None = None, rng: Any = None,
-                     max_iter: int | None = None, time_limit: float | None = None, **params: Any) -> Any:
+                     max_iter: int | None = None, time_limit: float | None = None, request: Any = None,
+                     **params: Any) -> Any:
     """The ``corridor`` planner (see the module docstring).
 
     Parameters
@@ -155,6 +163,9 @@ def corridor_planner(scenario: Any, *, n_control: int | str | None = None, rng: 
         the limit has passed, the remaining corridors are not fitted, the polish is skipped
         (or gets only the time left) and the proof returns the first proven candidate. The
         stages the limit cut are listed in ``params["time_limit_cut"]``.
+    request
+        The :class:`~pcaoa.uav.request.PlanRequest` of :func:`~pcaoa.uav.planner.plan`: its proof
+        settings are the ones the candidates are proven with.
     **params
         See :data:`CORRIDOR_PARAMS`.
 
@@ -172,7 +183,7 @@ def corridor_planner(scenario: Any, *, n_control: int | str | None = None, rng: 
     deadline = math.inf if time_limit is None else t0 + float(time_limit)
     cut: list[str] = []
     scale = scale_of(scenario)
-    spacing, ds = 0.05 * scale, 0.5 * scale
+    spacing, ds = _spacings(scenario, request)  # prove as plan() will
     margin = float(p["margin"]) * scale
     stages: dict[str, Any] = {}
     banded = has_band(scenario)  # SPEC 9.8: search the floor only, then re-profile the tracks inside the band

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import json
 import math
 from collections.abc import Mapping
 from dataclasses import dataclass, field
@@ -143,27 +142,18 @@ def read_plan(path: str | Path) -> dict[str, Any]:
 
     Returns
     -------
-    dict
-        The plan document: a JSON object with at least a ``path`` key, as read (not
-        otherwise validated; :func:`build_mission` checks the rest).
+    PlanDocument
+        The plan document (:class:`pcaoa.uav.plandoc.PlanDocument`, a dict): a JSON object with
+        at least a ``path`` key and a readable schema version (:func:`build_mission` checks the rest).
 
     Raises
     ------
     ExportError
         The file is not JSON or not a plan.
     """
-    p = Path(path)
-    if p.is_dir():
-        raise ExportError(f"{p} is a directory; give a plan.json written by pcaoa plan")
-    if not p.is_file():
-        raise ExportError(f"{p} does not exist; give a plan.json written by pcaoa plan")
-    try:
-        doc = json.loads(p.read_text(encoding="utf-8"))
-    except (ValueError, UnicodeDecodeError, RecursionError) as exc:  # ValueError: bad JSON, 4,300+ digit integers
-        raise ExportError(f"{p} is not JSON ({exc}); give a plan.json written by pcaoa plan") from None
-    if not isinstance(doc, dict) or "path" not in doc:
-        raise ExportError(f"{p} is not a plan (no 'path'); give a plan.json written by pcaoa plan")
-    return doc
+    from ..plandoc import PlanDocument
+
+    return PlanDocument.read(path, error=ExportError)
 
 
 @dataclass
@@ -535,8 +525,7 @@ def build_mission(
         "warnings": [SYNTHETIC_NOTE] if synthetic else [],
     }
     fence = _fence(scenario, geo, poly)
-    report["fence"] = {"circles": len(fence["circles"]), "zones": len(fence.get("zones", [])),
-                       "skipped": fence["skipped"]}
+    report["fence"] = {"circles": len(fence["circles"]), "zones": len(fence["zones"]), "skipped": fence["skipped"]}
     return Mission(local=wp, lon=np.asarray(lon, float), lat=np.asarray(lat, float), amsl=geo.amsl(wp[:, 2]),
                    ground=geo.amsl(ground_local), home=home, altitude=altitude, name=parts.name,
                    takeoff_z=float(poly[0, 2]), end=end, cruise_speed=speed, fence=fence, synthetic=synthetic,

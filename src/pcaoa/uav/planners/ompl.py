@@ -65,7 +65,8 @@ from numpy.typing import NDArray
 
 from ...errors import BudgetError, MissingDependencyError, ParameterError
 from ...optimizers.params import Bool, Float, Int, Param
-from ..validity import scale_of, validity_of
+from ..safety.settings import ProofSettings, proof_settings
+from ..validity import validity_of
 from .registry import PlannerOutput, register_planner
 
 if TYPE_CHECKING:
@@ -395,17 +396,18 @@ def solve_ompl(scenario: Scenario, planner: str = "InformedRRTstar", *, seed: in
                         params={**p, "extra_clearance": margin, "check_spacing": val.h})
 
 
-def _plan_feasible(scenario: Scenario, ctrl: NDArray[np.float64]) -> bool:
+def _plan_feasible(scenario: Scenario, ctrl: NDArray[np.float64], proof: ProofSettings | None = None) -> bool:
     """The check :func:`pcaoa.uav.planner.plan` applies: the curve and its ``ds`` polyline, proven."""
     from ..lift import prove_curve
 
-    scale = scale_of(scenario)
-    cert, poly, _ = prove_curve(scenario, ctrl, kind="bspline", ds=0.5 * scale, spacing=0.05 * scale)
+    proof = proof_settings(scenario) if proof is None else proof
+    cert, poly, _ = prove_curve(scenario, ctrl, kind="bspline", ds=proof.ds, spacing=proof.spacing)
     return bool(cert.feasible and poly.feasible)
 
 
 def fit_and_lift(scenario: Scenario, path: NDArray[np.float64], n_control: int, *, tol: float = 0.01,
-                 ds: float = 0.02, attempts: int = 4) -> tuple[NDArray[np.float64], bool]:
+                 ds: float = 0.02, attempts: int = 4, proof: ProofSettings | None = None
+                 ) -> tuple[NDArray[np.float64], bool]:
     """Control points of the B-spline model following ``path``, lifted until the curve clears the ground.
 
     The least-squares fit (:func:`pcaoa.uav.spline.fit_control_points`) of a polyline that
@@ -434,6 +436,8 @@ def fit_and_lift(scenario: Scenario, path: NDArray[np.float64], n_control: int, 
         Arc spacing of the constrained samples.
     attempts
         Lifts tried before giving up.
+    proof
+        The plan's proof settings (default: :func:`~pcaoa.uav.safety.settings.proof_settings`).
 
     Returns
     -------
@@ -450,13 +454,13 @@ def fit_and_lift(scenario: Scenario, path: NDArray[np.float64], n_control: int, 
     ctrl0 = fit_control_points(path, n_control, S, G, bounds=b)
     ctrl = ctrl0.copy()
     for attempt in range(attempts):
-        if _plan_feasible(scenario, ctrl):
+        if _plan_feasible(scenario, ctrl, proof):
             return ctrl, True
         lifted = lift_control_points(scenario, ctrl0, tol=tol * 2**attempt, ds=ds)
         if lifted is None:  # no lift within the box clears the ground (e.g. a dip right at an end point)
             return ctrl0, False
         ctrl = lifted
-    return ctrl, _plan_feasible(scenario, ctrl)
+    return ctrl, _plan_feasible(scenario, ctrl, proof)
 
 
 def ompl_planner(name: str) -> Any:
@@ -464,7 +468,7 @@ def ompl_planner(name: str) -> Any:
     cls_name = OMPL_PLANNERS[name][0]
 
     def fn(scenario: Scenario, *, n_control: int = 5, rng: Any = None, max_iter: int | None = None,
-           time_limit: float | None = None, **params: Any) -> Any:
+           time_limit: float | None = None, request: Any = None, **params: Any) -> Any:
         sol = solve_ompl(scenario, cls_name, seed=_seed_from(rng), time_limit=time_limit, max_iter=max_iter,
                          **params)
         info = {"ompl_planner": cls_name, "ompl_seed": sol.seed, "exact": sol.exact, "iterations": sol.iterations,
@@ -474,7 +478,8 @@ def ompl_planner(name: str) -> Any:
         ctrl = None
         if sol.exact and sol.params["lift"]:
             t0 = time.perf_counter()
-            ctrl, info["lift_certified"] = fit_and_lift(scenario, sol.path, n_control)
+            ctrl, info["lift_certified"] = fit_and_lift(scenario, sol.path, n_control,
+                                                        proof=None if request is None else request.proof)
             info["lift_time"] = time.perf_counter() - t0
         return PlannerOutput(control_points=ctrl, path=sol.path, nfev=sol.state_checks + sol.motion_checks,
                              params=info)

@@ -19,6 +19,7 @@ from ...optimizers.params import Bool, Float, Int, Param
 from ..lift import prove_curve
 from ..problem import UAVProblem
 from ..reference.compute import compute_reference
+from ..safety.settings import ProofSettings, proof_settings
 from ..spline import fit_control_points, smooth
 from ..validity import scale_of
 from .registry import PlannerOutput, register_planner
@@ -53,7 +54,8 @@ def _lift_until_feasible(scenario: Scenario, ctrl: FloatArray, ds: float, spacin
 
 
 def fit_reference_spline(scenario: Scenario, path: FloatArray, n_control: int, *, restarts: int = 6,
-                         maxfev: int = 2000, time_limit: float | None = None) -> tuple[FloatArray, dict[str, Any]]:
+                         maxfev: int = 2000, time_limit: float | None = None, proof: ProofSettings | None = None
+                         ) -> tuple[FloatArray, dict[str, Any]]:
     """Control points of the path model that follow the reference path and are certified feasible.
 
     1. Least-squares fit of the ``n_control`` interior control points to the polyline
@@ -79,7 +81,8 @@ def fit_reference_spline(scenario: Scenario, path: FloatArray, n_control: int, *
 
     t0 = time.perf_counter()
     scale = scale_of(scenario)
-    ds, spacing = 0.5 * scale, 0.05 * scale
+    proof = proof_settings(scenario) if proof is None else proof
+    ds, spacing = proof.ds, proof.spacing
     fit = fit_control_points(path, n_control, scenario.start, scenario.goal, bounds=scenario.bounds)
     lifts = tuple(0.25 * scale * 2.0 ** k for k in range(10))
     base = _lift_until_feasible(scenario, fit, ds, spacing, (0.0, *lifts))
@@ -121,7 +124,7 @@ def fit_reference_spline(scenario: Scenario, path: FloatArray, n_control: int, *
 def reference_planner(scenario: Scenario, *, n_control: int = 5, rng: Any = None, max_iter: int | None = None,
                       time_limit: float | None = None, cache_dir: str | Path | None = None,
                       use_cache: bool = True, polish_restarts: int = 6, polish_fev: int = 2000,
-                      **params: Any) -> PlannerOutput:
+                      request: Any = None, **params: Any) -> PlannerOutput:
     """The ``reference`` planner: the certified ``ub`` path, fitted by the spline model and polished.
 
     ``max_iter`` (if given) overrides ``polish_restarts``, the number of Nelder-Mead restarts (of
@@ -133,7 +136,7 @@ def reference_planner(scenario: Scenario, *, n_control: int = 5, rng: Any = None
     ref = compute_reference(scenario, cache_dir=cache_dir, use_cache=use_cache, **params)
     restarts = polish_restarts if max_iter is None else int(max_iter)
     ctrl, info = fit_reference_spline(scenario, ref.path, n_control, restarts=restarts, maxfev=polish_fev,
-                                      time_limit=time_limit)
+                                      time_limit=time_limit, proof=None if request is None else request.proof)
     return PlannerOutput(control_points=ctrl, path=np.asarray(ref.path, dtype=float), nfev=int(info["nfev"]),
                          params={"lb0": ref.lb0, "lb1": ref.lb1, "ub": ref.ub, "reference_cached": ref.cached,
                                  "polish_restarts": restarts, "polish_fev": polish_fev, "fit": info})

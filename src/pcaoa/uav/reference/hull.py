@@ -33,7 +33,8 @@ def polyline_certificate(scenario: Scenario, path: Any, *, spacing: float = 0.05
 
     Returns a dict with ``feasible`` (the one decision of :func:`pcaoa.uav.safety.decide`: the proof
     of :class:`pcaoa.uav.validity.Validity`, every point of every segment valid, and the sampled
-    flight limits of :func:`pcaoa.uav.constraints.certify`), ``proven`` (the proof alone), ``dense_feasible`` (every sample at spacing ``<= spacing`` valid),
+    flight limits of :func:`pcaoa.uav.constraints.certify`), ``proven`` (the proof alone),
+    ``dense_feasible`` (every sample at spacing ``<= spacing`` valid),
     ``min_clearance`` (smallest sampled ``z - T``), ``clearance_lower_bound`` (proven bound of
     ``z - T``), ``length``, ``max_climb_deg``, ``max_turn_deg``.
     """
