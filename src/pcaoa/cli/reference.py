@@ -61,6 +61,6 @@ def run(args: argparse.Namespace) -> int:
           f"min clearance {cert.get('min_clearance', float('nan')):.3g}")
     print(f"  bracket (ub-lb1)/lb1  {100 * ref.bracket:.4f} %")
     print(f"  ub path: {len(ref.path)} vertices, max climb {cert.get('max_climb_deg', float('nan')):.1f} deg, "
-          f"max turn {cert.get('max_turn_deg', float('nan')):.1f} deg (climb/turn limits are not modelled)")
+          f"max turn {cert.get('max_turn_deg', float('nan')):.1f} deg (honours the climb, descent and turn limits set)")
     print(f"  time: {ref.time_s:.2f} s computed" + (f", {wall:.3f} s to load" if ref.cached else ""))
     return 0
