@@ -22,9 +22,11 @@ __all__ = ["Registry", "BUILTIN", "KINDS", "load_builtins", "kind_of", "all_name
 #: the kinds of registered things
 KINDS = ("optimizer", "planner", "format")
 
-#: the modules that register the built-ins of each kind, imported on first use (in this order)
+#: the modules that register the built-ins of each kind, imported on first use (in this order);
+#: ``"module:function"`` imports the module and calls the function (the optimizers' loader, which also
+#: imports the user plugins of ``--import`` and the ``pcaoa.optimizers`` entry points)
 BUILTIN: dict[str, tuple[str, ...]] = {
-    "optimizer": ("pcaoa.optimizers",),
+    "optimizer": ("pcaoa.registry:load_all",),
     "planner": ("pcaoa.uav.planners.aca", "pcaoa.uav.planners.reference", "pcaoa.uav.planners.ompl",
                 "pcaoa.uav.planners.terrain_follow", "pcaoa.uav.corridor"),
     "format": ("pcaoa.uav.export.formats",),
@@ -40,8 +42,11 @@ def load_builtins(kind: str | None = None) -> None:
             continue
         _loaded.add(k)
         try:
-            for mod in BUILTIN[k]:
-                importlib.import_module(mod)
+            for item in BUILTIN[k]:
+                mod, _, fn = item.partition(":")
+                module = importlib.import_module(mod)
+                if fn:
+                    getattr(module, fn)()
         except BaseException:
             _loaded.discard(k)
             raise

@@ -1,14 +1,25 @@
 """The optimizers' registry: ``@register`` refuses a taken name (one name space with planners and formats).
 
-The entries live in the generic :class:`pcaoa.registries.Registry` of kind ``"optimizer"``; the
-built-in optimizers are registered by importing :mod:`pcaoa.optimizers`, which the registry does on
-first use (:data:`pcaoa.registries.BUILTIN`).
+The entries live in the generic :class:`pcaoa.registries.Registry` of kind ``"optimizer"`` (a
+planner or an export format cannot take an optimizer's name, nor the reverse).
+
+User optimizers join it by being imported: :func:`import_plugins` (the CLI's ``--import MODULE``)
+imports modules or ``.py`` files and records them in the environment variable
+:data:`IMPORT_ENV`, which worker processes inherit and import too; and every module named by an
+entry point of the group :data:`ENTRY_POINT_GROUP` (``pcaoa.optimizers``) is imported the first
+time the registry is used, in every process.
 """
 
 from __future__ import annotations
 
 import difflib
-from collections.abc import Callable
+import importlib
+import importlib.util
+import os
+import sys
+import warnings
+from collections.abc import Callable, Iterable
+from pathlib import Path
 from typing import TYPE_CHECKING, Any, TypeVar
 
 from .errors import RegistryError, UnknownAlgorithmError
@@ -17,7 +28,14 @@ from .registries import Registry
 if TYPE_CHECKING:
     from .optimizers.base import Optimizer
 
-__all__ = ["register", "register_lazy", "get_optimizer", "list_optimizers", "describe_optimizers"]
+__all__ = ["register", "register_lazy", "get_optimizer", "list_optimizers", "describe_optimizers", "import_plugins",
+           "ENTRY_POINT_GROUP", "IMPORT_ENV"]
+
+#: entry-point group of installed packages that register optimizers (value: the module to import)
+ENTRY_POINT_GROUP = "pcaoa.optimizers"
+#: environment variable listing the modules / files given to ``--import`` (``os.pathsep``-separated)
+IMPORT_ENV = "PCAOA_IMPORT"
+_PLUGINS_DONE = False
 
 _OPTIMIZERS = Registry.of("optimizer")
 
@@ -51,6 +69,85 @@ def register_lazy(name: str, loader: Callable[[], type[Optimizer]], description:
     _OPTIMIZERS.add(name, _Lazy(loader, description, reference))
 
 
+def _ensure_loaded() -> None:
+    from .optimizers import load_builtins
+
+    load_builtins()  # registers the built-in optimizers (once: modules are imported once)
+
+    global _PLUGINS_DONE
+    if not _PLUGINS_DONE:
+        _PLUGINS_DONE = True
+        _load_entry_points()
+        env = os.environ.get(IMPORT_ENV, "")
+        for item in filter(None, env.split(os.pathsep)):
+            _import_one(item)
+
+
+def load_all() -> None:
+    """Register the built-in optimizers and the user plugins (what the shared registry's first read does)."""
+    _ensure_loaded()
+
+
+def _load_entry_points() -> None:
+    from importlib.metadata import entry_points
+
+    for ep in entry_points(group=ENTRY_POINT_GROUP):
+        try:
+            ep.load()
+        except Exception as exc:  # a broken third-party plugin must not break pcaoa; say which one
+            warnings.warn(f"pcaoa: the {ENTRY_POINT_GROUP} entry point {ep.name!r} ({ep.value}) failed to load: "
+                          f"{type(exc).__name__}: {exc}", RuntimeWarning, stacklevel=3)
+
+
+def _import_one(item: str) -> None:
+    """Import a module name or a ``.py`` file (registering the optimizers it defines)."""
+    try:
+        if item.endswith(".py") or os.sep in item:
+            path = Path(item)
+            name = f"pcaoa_user_{path.stem}"
+            if name in sys.modules:
+                return
+            if not path.is_file():
+                raise RegistryError(f"--import {item}: no such file; give a module name or a .py file")
+            spec = importlib.util.spec_from_file_location(name, path)
+            assert spec is not None and spec.loader is not None
+            module = importlib.util.module_from_spec(spec)
+            sys.modules[name] = module
+            try:
+                spec.loader.exec_module(module)
+            except BaseException:
+                sys.modules.pop(name, None)
+                raise
+        else:
+            importlib.import_module(item)
+    except RegistryError:
+        raise
+    except Exception as exc:
+        raise RegistryError(f"--import {item}: the module failed to import ({type(exc).__name__}: {exc}); "
+                            "check that it is on PYTHONPATH (or give the .py file) and runs") from None
+
+
+def import_plugins(items: Iterable[str]) -> None:
+    """Import user modules (names or ``.py`` files) that register optimizers, here and in worker processes.
+
+    Each item is imported now and appended to :data:`IMPORT_ENV`, so that processes started later (the
+    ``bench`` worker pool) import it too.
+
+    Raises
+    ------
+    RegistryError
+        If a module cannot be imported (the message names it).
+    """
+    items = [os.path.abspath(i) if i.endswith(".py") or os.sep in i else i for i in items]
+    if not items:
+        return
+    _ensure_loaded()
+    for item in items:
+        _import_one(item)
+    known = [i for i in os.environ.get(IMPORT_ENV, "").split(os.pathsep) if i]
+    os.environ[IMPORT_ENV] = os.pathsep.join(known + [i for i in items if i not in known])
+
+
 def get_optimizer(name: str) -> type[Optimizer]:
     """The optimizer class registered under ``name``.
 
@@ -66,7 +163,8 @@ def get_optimizer(name: str) -> type[Optimizer]:
     MissingDependencyError
         If the optimizer needs an optional extra that is not installed.
     """
-    entry = _OPTIMIZERS.get(name) if isinstance(name, str) else None
+    _ensure_loaded()
+    entry = _OPTIMIZERS.registered().get(name) if isinstance(name, str) else None
     if isinstance(entry, _Lazy):
         return entry.loader()
     if entry is not None:
@@ -80,14 +178,17 @@ def get_optimizer(name: str) -> type[Optimizer]:
 
 def list_optimizers() -> list[str]:
     """Names of every registered optimizer, sorted."""
-    return sorted(_OPTIMIZERS)
+    _ensure_loaded()
+    return sorted(_OPTIMIZERS.registered())
 
 
 def describe_optimizers() -> list[dict[str, Any]]:
     """Name, one-line description and reference of each optimizer."""
+    _ensure_loaded()
     rows = []
+    entries = _OPTIMIZERS.registered()
     for name in list_optimizers():
-        e = _OPTIMIZERS[name]
+        e = entries[name]
         rows.append({"name": name, "description": e.description, "reference": e.reference,
                      "optional": isinstance(e, _Lazy)})
     return rows

@@ -2,9 +2,9 @@
 
 :class:`PlanDocument` is the JSON object itself (a ``dict``, so it serialises as it is and a reader
 that only needs ``doc["path"]`` keeps working) with a schema version, one reader
-(:meth:`PlanDocument.from_dict`, :meth:`PlanDocument.read`) that checks what every consumer needs,
-and typed accessors. :meth:`pcaoa.uav.planner.Plan.to_dict` writes one; a fleet plan is one with a
-``fleet`` list.
+(:meth:`PlanDocument.from_dict`, :meth:`PlanDocument.read`, on the validation of
+:mod:`pcaoa.uav.plan_io`) that checks what every consumer needs, and typed accessors.
+:meth:`pcaoa.uav.planner.Plan.to_dict` writes one; a fleet plan is one with a ``fleet`` list.
 
 Keys (schema version 1): ``schema_version``, ``scenario``, ``scenario_doc``, ``algorithm``,
 ``params``, ``seed``, ``nfev``, ``time_s``, ``length``, ``feasible``, ``min_clearance``,
@@ -16,7 +16,6 @@ as version 1.
 
 from __future__ import annotations
 
-import json
 from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
@@ -25,6 +24,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ..errors import PcaoaError, ScenarioError
+from .plan_io import PlanFileError, read_plan_file, validate_plan
 
 __all__ = ["PlanDocument", "PLAN_SCHEMA_VERSION", "PlanDocumentError"]
 
@@ -40,28 +40,30 @@ class PlanDocument(dict[str, Any]):
     """A ``plan.json`` document (see the module docstring)."""
 
     @classmethod
-    def from_dict(cls, doc: Any, *, error: type[Exception] = PlanDocumentError, where: str = "the plan") \
+    def from_dict(cls, doc: Any, *, error: type[Exception] = PlanDocumentError, where: str = "plan") \
             -> PlanDocument:
-        """Check a plan document and wrap it.
+        """Check a plan document (:func:`pcaoa.uav.plan_io.validate_plan` and the schema version) and wrap it.
 
         Parameters
         ----------
         doc
             The JSON object (a mapping with ``path``, or ``fleet`` for a fleet plan).
         error
-            The exception type raised (a reader's own, e.g. the export's).
+            The exception type raised (a reader's own, e.g. the export's or the viewer's).
         where
             Names the document in messages (a file name).
 
         Raises
         ------
         error
-            Not a mapping, no ``path`` (nor ``fleet``), or a schema version this pcaoa cannot read.
+            A field of the wrong shape (named), or a schema version this pcaoa cannot read.
         """
         if isinstance(doc, PlanDocument):
             return doc
-        if not isinstance(doc, Mapping) or ("path" not in doc and "fleet" not in doc):
-            raise error(f"{where} is not a plan (no 'path'); give a plan.json written by pcaoa plan")
+        try:
+            validate_plan(dict(doc) if isinstance(doc, Mapping) else doc, where)
+        except PlanFileError as exc:
+            raise error(str(exc)) from None
         version = doc.get("schema_version", PLAN_SCHEMA_VERSION)
         if isinstance(version, bool) or not isinstance(version, int) or version < 1:
             raise error(f"{where}: schema_version must be a positive integer, got {version!r}")
@@ -72,23 +74,18 @@ class PlanDocument(dict[str, Any]):
 
     @classmethod
     def read(cls, path: str | Path, *, error: type[Exception] = PlanDocumentError) -> PlanDocument:
-        """Read and check a ``plan.json`` file.
+        """Read and check a ``plan.json`` file (:func:`pcaoa.uav.plan_io.read_plan_file`: size, JSON, fields).
 
         Raises
         ------
         error
-            The path is a directory or missing, the file is not UTF-8 JSON, or not a plan.
+            The path is a folder or missing, the file is too large, not UTF-8 JSON, or not a plan.
         """
-        p = Path(path)
-        if p.is_dir():
-            raise error(f"{p} is a directory; give a plan.json written by pcaoa plan")
-        if not p.is_file():
-            raise error(f"{p} does not exist; give a plan.json written by pcaoa plan")
         try:
-            doc = json.loads(p.read_text(encoding="utf-8"))
-        except (ValueError, UnicodeDecodeError, RecursionError) as exc:  # ValueError: bad JSON, huge integers
-            raise error(f"{p} is not JSON ({exc}); give a plan.json written by pcaoa plan") from None
-        return cls.from_dict(doc, error=error, where=str(p))
+            doc = read_plan_file(path)
+        except PlanFileError as exc:
+            raise error(str(exc)) from None
+        return cls.from_dict(doc, error=error, where=str(path))
 
     def to_dict(self) -> dict[str, Any]:
         """The JSON object, with ``schema_version``."""

@@ -15,6 +15,12 @@ Everything that decides whether a place or a path is safe goes through :class:`V
 The terms come from the constraint list of :mod:`pcaoa.uav.safety` (each constraint's margin,
 Lipschitz rule and floor); a new constraint kind registered there is proven here unchanged.
 
+Against the source DEM (SPEC §9.10): a terrain with ``envelope(x, y) -> (lower, upper, source)``
+(a coarsened :class:`~pcaoa.uav.dem.DEMTerrain`) has its terrain margin taken above ``upper``
+and its ``agl`` margin below ``lower``, both Lipschitz grids with ``lower <= source <= upper``;
+``z - T`` is reported against ``source``. A terrain's ``vertical_error`` is added to the
+clearance and taken from ``agl_max`` (:attr:`Validity.clearance`, :attr:`Validity.agl_max`).
+
 Proof of a curve
 ----------------
 A curve (a polyline, or the project's spline through a control net) is cut into pieces by
@@ -23,8 +29,8 @@ margin that is ``K``-Lipschitz in arc length is at least ``(g0 + g1)/2 - K ℓ/2
 For the terrain and ``agl`` margins ``K = sqrt(1 + L²)`` (``|dz/ds|`` and the horizontal speed are the parts of
 a unit vector, and ``|dT/ds| <= L ×`` horizontal speed; SPEC §9.7's ``1 + L`` is the looser
 triangle-inequality form), with ``L`` the local slope bound (:mod:`pcaoa.uav.slopes`) over the disc
-around the chord's midpoint of radius ``ℓ/2``, which holds the whole piece. For threats, zones, the
-box and ``alt`` ``K = 1``. ``ℓ`` is the segment length for a polyline; for a spline it is the piece's
+around the chord's midpoint of radius ``ℓ/2``, which holds the whole piece. For threats, zones,
+the box and ``alt`` ``K = 1``. ``ℓ`` is the segment length for a polyline; for a spline it is the piece's
 parameter width times ``(|C'(a)| + |C'(b)| + M2 (b - a)) / 2``, with ``M2`` the largest ``|C''|``
 on the piece's knot span (at one of the span's ends, as ``C''`` is linear there).
 
@@ -48,10 +54,11 @@ from numpy.typing import ArrayLike, NDArray
 from ..errors import ShapeError
 from ._cache import cached_on
 from .safety import kinds
+from .safety.constraint import Ground
 from .safety.feasible import FEAS_TOL
 from .safety.settings import SPACING_FACTOR, scale_of
 from .slopes import slope_bound_of
-from .spline import SplineKind, basis_at, control_net, derivative_tools, smooth_params
+from .spline import SplineKind, control_net, curve_points, smooth_params, span_bounds
 from .threats import threat_index_of
 
 if TYPE_CHECKING:
@@ -166,16 +173,14 @@ class _Spline:
 
     def __init__(self, net: FloatArray, kind: SplineKind) -> None:
         self.net, self.kind, self.n = net, kind, net.shape[0] - 2
-        d1, knots, D2 = derivative_tools(self.n, kind)
-        self.d1, self.knots = d1, np.asarray(knots)
-        V2 = np.linalg.norm(np.einsum("sqm,mc->sqc", D2, net), axis=2).max(axis=0)  # |C''| at the knots
-        self.M2 = np.maximum(V2[:-1], V2[1:])  # per knot span
+        knots, self.M2 = span_bounds(net, kind)  # |C''| per knot span (local basis: linear in the net)
+        self.knots = np.asarray(knots)
 
     def points(self, seg: NDArray[np.intp], t: FloatArray) -> FloatArray:
-        return basis_at(t, self.n, self.kind) @ self.net
+        return curve_points(self.net, t, self.kind)
 
     def speeds(self, seg: NDArray[np.intp], t: FloatArray) -> FloatArray:
-        return np.linalg.norm(np.asarray(self.d1(np.clip(t, 0.0, 1.0))) @ self.net, axis=1)
+        return np.linalg.norm(curve_points(self.net, np.clip(t, 0.0, 1.0), self.kind, der=1), axis=1)
 
     def curvature(self, seg: NDArray[np.intp], t0: FloatArray) -> FloatArray:
         span = np.clip(np.searchsorted(self.knots, t0, side="right") - 1, 0, self.M2.size - 1)
@@ -193,6 +198,14 @@ class Validity:
         Required height above the terrain (default: the scenario's).
     threat_cap
         Cap of the threat margin (default ``10 × scale_of(scenario)``).
+
+    Attributes
+    ----------
+    clearance, agl_max
+        What the proof requires: the clearance plus the terrain's ``vertical_error``, and
+        ``agl_max`` less it (SPEC §9.10); planners aiming at the proven band use these.
+    vertical_error
+        The terrain's vertical error (0 for terrains without one).
 
     Examples
     --------
@@ -213,7 +226,10 @@ class Validity:
         self.threat_cap = 10.0 * self.scale if threat_cap is None else float(threat_cap)
         self.slope = slope_bound_of(scenario.terrain)
         agl, alt = getattr(scenario, "agl_max", None), getattr(scenario, "alt_max", None)  # SPEC §9.8 band
-        self.agl_max = None if agl is None else float(agl)
+        self.vertical_error = float(getattr(self.terrain, "vertical_error", 0.0) or 0.0)  # SPEC §9.10
+        self.clearance += self.vertical_error
+        self.agl_max = None if agl is None else float(agl) - self.vertical_error
+        self._envelope = getattr(self.terrain, "envelope", None)
         self.alt_max = None if alt is None else float(alt)
         found = [c for k in kinds() for c in k.constraints(self)]  # the constraint protocol (uav/safety)
         rank = {n: i for i, n in enumerate(_PROOF_ORDER)}
@@ -231,10 +247,16 @@ class Validity:
         zones: a planner's extra distance).
         """
         P = np.asarray(pts, dtype=float).reshape(-1, 3)
-        above = P[:, 2] - self.height(P[:, 0], P[:, 1])
+        if self._envelope is None:
+            low = high = self.height(P[:, 0], P[:, 1])
+            above = P[:, 2] - low
+        else:  # SPEC §9.10: clearance above the upper envelope, agl_max below the lower, AGL of the source
+            low, high, src = self._envelope(P[:, 0], P[:, 1])
+            above = P[:, 2] - src
         out = {"above": above}
-        for c in self.constraints:
-            m = c.margin(P, above)
+        ground = Ground(low=low, high=high, above=above)
+        for c in self.constraints:  # the constraint protocol (uav/safety): terrain, threat, box, agl, alt, no_fly
+            m = c.margin(P, ground)
             out[c.name] = m - offset if c.offset else m
         out.setdefault("threat", np.full(P.shape[0], math.inf))
         return out
@@ -256,12 +278,12 @@ class Validity:
         """Lowest allowed altitude at ``(x, y)``: terrain + clearance, raised by the constraints that raise it.
 
         A threat raises it to its top inside its disc, a no-fly zone to its ceiling inside its polygon
-        (above the box without a ceiling). ``threat_pad`` widens every disc and polygon (used when
-        the floor is sampled, so that a straight piece between two samples cannot cut a rim).
+        (above the box without a ceiling). ``threat_pad`` widens every disc and polygon (used when the
+        floor is sampled, so that a straight piece between two samples cannot cut a rim).
         """
         x, y = np.broadcast_arrays(np.asarray(x, dtype=float), np.asarray(y, dtype=float))
-        f = self.height(x, y) + self.clearance
-        for c in self.constraints:
+        f = (self.height(x, y) if self._envelope is None else self._envelope(x, y)[1]) + self.clearance
+        for c in self.constraints:  # a threat raises it to its top inside its disc, a zone to its ceiling
             raised = c.raised_floor(x, y, threat_pad)
             if raised is not None:
                 f = np.maximum(f, np.asarray(raised).reshape(f.shape))

@@ -42,14 +42,15 @@ class PlanViewError(PcaoaError, ValueError):
 
 
 def load_plan_doc(path: str | Path) -> dict[str, Any]:
-    """Read a ``plan.json`` file.
+    """Read a ``plan.json`` file with the validating reader of ``pcaoa export``
+    (:func:`pcaoa.uav.plan_io.read_plan_file`: bounded size and depth, every field used here checked).
 
     Raises
     ------
     PlanViewError
-        If the file is not JSON or not a plan document.
+        If the file is not a plan document (the message names the field and the fix).
     """
-    from ..uav.plandoc import PlanDocument
+    from ..uav.plandoc import PlanDocument  # the validating reader of uav/plan_io.py, as the plan document type
 
     return PlanDocument.read(path, error=PlanViewError)
 
@@ -350,6 +351,8 @@ def summary_rows(doc: dict[str, Any], scenario: Scenario) -> list[tuple[str, str
             ("seed", "seed", html.escape(str(doc.get("seed")))),
             ("nfev", "function evaluations", html.escape(str(doc.get("nfev", "—")))),
             ("time", "planning time", f"{_num(doc.get('time_s'), 2)} s")]
+    if doc.get("run_id"):
+        rows.append(("run_id", "run id (plan.json, run.json)", html.escape(str(doc["run_id"]))))
     if "length" in doc:
         d0 = float(np.linalg.norm(np.asarray(scenario.goal, float) - np.asarray(scenario.start, float)))
         rows.append(("length", "length", f"{_num(doc['length'])} (straight line {d0:.3f})"))

@@ -13,10 +13,12 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from ..uav.plandoc import PlanDocument
 from .fleet_html import fleet_sections
 from .html import Section, page, summary_table
 from .plan_html import (
     GRID_MAX,
+    PlanViewError,
     figure_3d,
     figure_convergence,
     figure_profile,
@@ -40,6 +42,7 @@ def plan_page(doc: dict[str, Any], scenario: Scenario | str | None = None, *, gr
     ``full_bundle`` inlines the full plotly.js instead of the partial one that draws
     every figure of a plan (for comparison; see :func:`pcaoa.viz.html.plotly_bundle`).
     """
+    doc = PlanDocument.from_dict(doc, error=PlanViewError)  # the fields view needs (uav/plan_io.py)
     sc = scenario_of(doc, scenario)
     grid = terrain_grid(sc, grid_max)
     alg = str(doc.get("algorithm", "plan"))

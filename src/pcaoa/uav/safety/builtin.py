@@ -26,7 +26,7 @@ from numpy.typing import NDArray
 
 from ..threats import threat_index_of
 from ..vehicle import band_excess
-from .constraint import Constraint, register_kind
+from .constraint import Constraint, Ground, register_kind
 
 __all__ = ["TERRAIN", "BOX", "THREAT", "BAND"]
 
@@ -48,8 +48,9 @@ class _Terrain(_NoFloor):
     liftable: bool = True
     offset: bool = True
 
-    def margin(self, P: FloatArray, above: FloatArray) -> FloatArray:
-        return above - self.validity.clearance  # type: ignore[no-any-return]
+    def margin(self, P: FloatArray, ground: Ground | None) -> FloatArray:
+        assert ground is not None
+        return P[:, 2] - ground.high - self.validity.clearance  # type: ignore[no-any-return]
 
 
 @dataclass
@@ -61,7 +62,7 @@ class _Box(_NoFloor):
     liftable: bool = False
     offset: bool = False
 
-    def margin(self, P: FloatArray, above: FloatArray) -> FloatArray:
+    def margin(self, P: FloatArray, ground: Ground | None) -> FloatArray:
         return np.minimum(P - self.lo, self.hi - P).min(axis=1)  # type: ignore[no-any-return]
 
 
@@ -74,7 +75,7 @@ class _Threats:
     liftable: bool = True
     offset: bool = True
 
-    def margin(self, P: FloatArray, above: FloatArray) -> FloatArray:
+    def margin(self, P: FloatArray, ground: Ground | None) -> FloatArray:
         return self.index.margin(P[:, 0], P[:, 1], P[:, 2], self.cap)  # type: ignore[no-any-return]
 
     def raised_floor(self, x: FloatArray, y: FloatArray, pad: float) -> FloatArray | None:
@@ -89,8 +90,9 @@ class _Agl(_NoFloor):
     liftable: bool = False
     offset: bool = False
 
-    def margin(self, P: FloatArray, above: FloatArray) -> FloatArray:
-        return self.agl_max - above  # SPEC §9.8: z - T <= agl_max (the terrain margin with the sign reversed)
+    def margin(self, P: FloatArray, ground: Ground | None) -> FloatArray:
+        assert ground is not None  # SPEC §9.8: z - T <= agl_max (the terrain margin with the sign reversed)
+        return self.agl_max - (P[:, 2] - ground.low)
 
 
 @dataclass
@@ -101,7 +103,7 @@ class _Alt(_NoFloor):
     liftable: bool = False
     offset: bool = False
 
-    def margin(self, P: FloatArray, above: FloatArray) -> FloatArray:
+    def margin(self, P: FloatArray, ground: Ground | None) -> FloatArray:
         return self.alt_max - P[:, 2]  # type: ignore[no-any-return]
 
 

@@ -24,17 +24,29 @@ Adding a constraint is one module with a kind (see CONTRIBUTING.md).
 
 from __future__ import annotations
 
-from typing import Any, Protocol, runtime_checkable
+from typing import Any, NamedTuple, Protocol, runtime_checkable
 
 import numpy as np
 from numpy.typing import NDArray
 
-__all__ = ["Constraint", "ConstraintKind", "LIMIT_TERMS", "register_kind", "kinds", "terms", "liftable_terms"]
+__all__ = ["Constraint", "ConstraintKind", "Ground", "LIMIT_TERMS", "register_kind", "kinds", "terms", "liftable_terms"]
 
 FloatArray = NDArray[np.float64]
 
 #: flight-limit cost terms (not point constraints) and their report ranks
 LIMIT_TERMS: dict[str, float] = {"climb": 3.0, "turn": 4.0, "radius": 6.0}
+
+
+class Ground(NamedTuple):
+    """The ground under points, as the proof sees it (SPEC §9.10).
+
+    ``low``/``high``: the lower and upper envelopes of the terrain (the terrain itself without a
+    source-raster bound); ``above``: ``z`` minus the source terrain (the reported clearance).
+    """
+
+    low: FloatArray
+    high: FloatArray
+    above: FloatArray
 
 
 @runtime_checkable
@@ -59,8 +71,9 @@ class Constraint(Protocol):
     liftable: bool
     offset: bool
 
-    def margin(self, P: FloatArray, above: FloatArray) -> FloatArray:
-        """Margin of points ``P`` ``(k, 3)`` (``above`` = ``z - T(x, y)``, already computed)."""
+    def margin(self, P: FloatArray, ground: Ground | None) -> FloatArray:
+        """Margin of points ``P`` ``(k, 3)`` (``ground``: the terrain under them, already computed; a
+        constraint that does not read the terrain accepts ``None``)."""
         ...
 
     def raised_floor(self, x: FloatArray, y: FloatArray, pad: float) -> FloatArray | None:

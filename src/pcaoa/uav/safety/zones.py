@@ -36,7 +36,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from .._cache import cached_on
-from .constraint import Constraint, register_kind
+from .constraint import Constraint, Ground, register_kind
 
 __all__ = ["NoFlyZone", "NoFlyZones", "NO_FLY", "polygon_distance", "zones_of", "zone_index_of", "check_polygon",
            "zone_containing", "zones_from_geojson", "with_zones", "zone_fences", "add_zone_file"]
@@ -300,7 +300,7 @@ class _NoFly:
     liftable: bool = True
     offset: bool = True
 
-    def margin(self, P: FloatArray, above: FloatArray) -> FloatArray:
+    def margin(self, P: FloatArray, ground: Ground | None) -> FloatArray:
         return self.index.margin(P[:, 0], P[:, 1], P[:, 2], self.cap)
 
     def raised_floor(self, x: FloatArray, y: FloatArray, pad: float) -> FloatArray | None:

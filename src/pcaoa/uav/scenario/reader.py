@@ -99,7 +99,7 @@ def scenario_from_dict(doc: Any, base_dir: Path | str | None = None) -> Scenario
     limits = _limits(top)
     if kind == "dem":
         world = geographic.read_world(top, clearance, base_dir)  # alt_max is AMSL there
-        name = top.string("name", Path(world.terrain.spec.get("path", "dem")).stem or "dem", nonempty=True)
+        name = top.string("name", _dem_name(world.terrain.spec.get("path", "dem")), nonempty=True)
         bounds, terrain, start, goal, geo = world.bounds, world.terrain, world.start, world.goal, world.geo
         threats = _threats(top, geographic.THREAT_KEYS, lambda t: geographic.threat_center(t, world.geo))
         top_offset = world.geo.alt0
@@ -114,14 +114,22 @@ def scenario_from_dict(doc: Any, base_dir: Path | str | None = None) -> Scenario
         threats = _threats(top, ("x", "y", "radius", "top"), _local_center)
         top_offset = 0.0
     threats = tuple(Threat(x=t.x, y=t.y, radius=t.radius, top=t.top - top_offset) for t in threats)
+    ve = float(getattr(terrain, "vertical_error", 0.0))  # SPEC 9.10: what the proof will require of the ends
+    agl = doc.get("agl_max")
+    if ve and isinstance(agl, int | float) and not isinstance(agl, bool) and agl - ve <= clearance + ve:
+        raise top["terrain"].fail(f"vertical_error {ve:g} leaves no altitude band: the proof needs clearance + "
+                                  f"vertical_error < agl_max - vertical_error ({clearance + ve:g} >= "
+                                  f"{agl - ve:g}); widen the band or give the DEM's error at a lower "
+                                  "confidence")
     no_fly = _no_fly(top, geo, top_offset)  # SPEC 9.11
     for key, p in (("start", start), ("goal", goal)):
-        check_endpoint(top[key], p, bounds, terrain, clearance, threats)
+        check_endpoint(top[key], p, bounds, terrain, clearance + ve, threats)
         check_outside_zones(top[key], p, no_fly)
     _check_distinct(top, start, goal, bounds)
     agl_max, alt_max, vehicle = band_from_doc(doc, clearance, top_offset)  # SPEC 9.8
     for key, p in (("start", start), ("goal", goal)):
-        why = band_endpoint_error(key, float(p[2]), float(terrain.height(p[0], p[1])), agl_max, alt_max)
+        why = band_endpoint_error(key, float(p[2]), float(terrain.height(p[0], p[1])),
+                                  None if agl_max is None else agl_max - ve, alt_max)
         if why is not None:
             raise Field(None, f"{key}[2]").fail(why)
     for arr in (bounds, start, goal):
@@ -290,3 +298,10 @@ def _check_distinct(top: Obj, start: NDArray[np.float64], goal: NDArray[np.float
     span = float(np.linalg.norm(bounds[:, 1] - bounds[:, 0]))
     if float(np.linalg.norm(goal - start)) <= 1e-9 * span:
         raise top["goal"].fail("is the start point: a path needs two distinct ends; move the goal")
+
+
+def _dem_name(path: object) -> str:
+    """A default scenario name from a DEM ``path``: a file's stem, or the first tile's for a list of tiles."""
+    if isinstance(path, (list, tuple)):
+        path = path[0] if path else "dem"
+    return Path(str(path)).stem or "dem"
