@@ -22,7 +22,7 @@ import numpy as np
 
 from ...errors import ParameterError
 from ..presets import preset_doc
-from ..scenario import scenario_from_dict
+from ..scenario.reader import scenario_from_dict
 
 __all__ = ["crossing_doc", "fleet_preset_doc", "fleet_preset_names", "FLEET_PRESETS", "random_fleet_scenario"]
 
