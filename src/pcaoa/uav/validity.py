@@ -432,18 +432,8 @@ class Validity:
             m = self.term_margins(P, offset=offset)
             return P, np.column_stack([m[k] for k in names]), m["above"], model.speeds(sg, t)
 
-        # the initial samples: piece ends (shared ends are evaluated once per side, which is cheap)
-        ts = np.concatenate([t0, t1[-1:]]) if n_seg == 1 else None
-        if ts is not None:
-            P, G, above, S = evaluate(np.zeros(ts.size, dtype=np.intp), ts)
-            pa, pb, ga, gb, sa, sb = P[:-1], P[1:], G[:-1], G[1:], S[:-1], S[1:]
-            samples_p, samples_g, samples_above = P, G, above
-        else:
-            Pa, Ga, Aa, Sa = evaluate(seg, t0)
-            Pb, Gb, Ab, Sb = evaluate(seg, t1)
-            pa, pb, ga, gb, sa, sb = Pa, Pb, Ga, Gb, Sa, Sb
-            samples_p, samples_g = np.vstack([Pa, Pb]), np.vstack([Ga, Gb])
-            samples_above = np.concatenate([Aa, Ab])
+        (pa, pb, ga, gb, sa, sb), (samples_p, samples_g, samples_above) = _initial_samples(evaluate, seg, t0, t1,
+                                                                                          n_seg)
         sampled = samples_g.min(axis=0) if samples_g.size else np.full(T, math.inf)
         comb = samples_g.min(axis=1)
         iw = int(np.argmin(comb))
@@ -499,28 +489,46 @@ class Validity:
             ga, gb = np.concatenate([ga, Gm]), np.concatenate([Gm, gb])
             sa, sb = np.concatenate([sa, Sm]), np.concatenate([Sm, sb])
         lower = np.minimum(lower, sampled)  # a valid bound never exceeds a sample; guards rounding
-        lo = {k: float(lower[i]) for i, k in enumerate(names)}
-        sm = {k: float(sampled[i]) for i, k in enumerate(names)}
-        if np.any(sampled < -tol):
-            i = int(np.argmin(sampled))  # the most violated term (every violated one is < -tol)
-            status = "violated"
-            reason = f"violated: sampled {names[i]} margin {sampled[i]:.6g} at {np.round(worst, 6).tolist()}"
-        elif np.all(lower >= -tol):
-            status, reason = "proven", None
-        else:
-            i = int(np.argmin(lower))
-            why = "depth" if depth >= max_depth else "work"
-            status = "unproven"
-            reason = (f"unproven: {names[i]} bound {lower[i]:.3g} < 0 when the {why} limit was reached "
-                      f"(depth {depth}, {n_eval} points)" if limit_hit else
-                      f"unproven: {names[i]} bound {lower[i]:.3g} < 0")
+        status, reason = _verdict(names, lower, sampled, worst, tol, depth=depth, max_depth=max_depth,
+                                  n_eval=n_eval, limit_hit=limit_hit)
         if fails:
             fseg, ft, fd, fterm = (np.concatenate([f[j] for f in fails]) for j in range(4))
         else:
             fseg, ft, fd, fterm = (np.zeros(0, dtype=np.intp), np.zeros(0), np.zeros(0), np.zeros(0, dtype=np.intp))
-        return Proof(status=status, lower=lo, sampled=sm, min_clearance=min_above, worst=worst, reason=reason,
-                     depth=depth, n_evaluated=n_eval, fail_seg=fseg, fail_t=ft, fail_deficit=fd,
-                     fail_term=[names[int(k)] for k in fterm], seg_lower=seg_lower)
+        return Proof(status=status, lower={k: float(lower[i]) for i, k in enumerate(names)},
+                     sampled={k: float(sampled[i]) for i, k in enumerate(names)}, min_clearance=min_above,
+                     worst=worst, reason=reason, depth=depth, n_evaluated=n_eval, fail_seg=fseg, fail_t=ft,
+                     fail_deficit=fd, fail_term=[names[int(k)] for k in fterm], seg_lower=seg_lower)
+
+
+def _initial_samples(evaluate: Any, seg: NDArray[np.intp], t0: FloatArray, t1: FloatArray, n_seg: int
+                     ) -> tuple[tuple[FloatArray, ...], tuple[FloatArray, FloatArray, FloatArray]]:
+    """The pieces' end samples ``(pa, pb, ga, gb, sa, sb)`` and all samples ``(points, margins, above)``.
+
+    One curve: its pieces share their ends, evaluated once; segments: both ends of each.
+    """
+    if n_seg == 1:
+        ts = np.concatenate([t0, t1[-1:]])
+        P, G, above, S = evaluate(np.zeros(ts.size, dtype=np.intp), ts)
+        return (P[:-1], P[1:], G[:-1], G[1:], S[:-1], S[1:]), (P, G, above)
+    Pa, Ga, Aa, Sa = evaluate(seg, t0)
+    Pb, Gb, Ab, Sb = evaluate(seg, t1)
+    return (Pa, Pb, Ga, Gb, Sa, Sb), (np.vstack([Pa, Pb]), np.vstack([Ga, Gb]), np.concatenate([Aa, Ab]))
+
+
+def _verdict(names: list[str], lower: FloatArray, sampled: FloatArray, worst: list[float], tol: float, *,
+             depth: int, max_depth: int, n_eval: int, limit_hit: bool) -> tuple[str, str | None]:
+    """The proof's status and reason from the per-term bounds and sampled minima."""
+    if np.any(sampled < -tol):
+        i = int(np.argmin(sampled))  # the most violated term (every violated one is < -tol)
+        return "violated", f"violated: sampled {names[i]} margin {sampled[i]:.6g} at {np.round(worst, 6).tolist()}"
+    if np.all(lower >= -tol):
+        return "proven", None
+    i = int(np.argmin(lower))
+    why = "depth" if depth >= max_depth else "work"
+    return "unproven", (f"unproven: {names[i]} bound {lower[i]:.3g} < 0 when the {why} limit was reached "
+                        f"(depth {depth}, {n_eval} points)" if limit_hit else
+                        f"unproven: {names[i]} bound {lower[i]:.3g} < 0")
 
 
 def validity_of(scenario: Scenario) -> Validity:
