@@ -23,7 +23,11 @@ def guide_blocks() -> list[str]:
 @pytest.fixture
 def clean_registry(monkeypatch):
     """Names registered by a test are removed afterwards; plugins from the environment are not re-imported."""
-    monkeypatch.setattr(registry, "_REGISTRY", dict(registry._REGISTRY))
+    from pcaoa.registries import Registry
+
+    registry.list_optimizers()  # the built-ins first, so that only the test's own names are dropped
+    optimizers = Registry.of("optimizer")
+    monkeypatch.setattr(optimizers, "_items", dict(optimizers.registered()))
     monkeypatch.setattr(registry, "_PLUGINS_DONE", True)
     monkeypatch.setenv(registry.IMPORT_ENV, "")  # recorded, so what --import adds is undone after the test
 

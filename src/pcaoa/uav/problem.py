@@ -12,6 +12,7 @@ from ..errors import ParameterError
 from ..problem import Problem
 from .constraints import Certification, certify
 from .cost import PathCost
+from .safety.settings import DS_FACTOR
 from .scenario import Scenario, load_scenario
 from .spline import SplineKind, smooth
 from .validity import scale_of
@@ -90,7 +91,7 @@ class UAVProblem(Problem):
             raise ParameterError(f"kind must be 'bspline' or 'interp', got {kind!r}")
         self.scenario = sc
         self.n_control = int(n_control)
-        self.ds = 0.5 * scale_of(sc) if ds is None else float(ds)
+        self.ds = DS_FACTOR * scale_of(sc) if ds is None else float(ds)
         self.kind: SplineKind = kind
         self.cost = PathCost(sc, self.n_control, self.ds, kind, float(penalty), margin, weights)
         b = np.asarray(sc.bounds, dtype=float)

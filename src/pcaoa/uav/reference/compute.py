@@ -49,6 +49,7 @@ from numpy.typing import NDArray
 from ..band_path import band_ub, has_band
 from ..constraints import certify
 from ..fillet import fillet_track, track_turn_radius
+from ..safety.settings import SPACING_FACTOR, proof_settings
 from ..validity import scale_of
 from ..vehicle import climb_limits, turn_limits
 from .bound import CutPlane, cut_lower_bound
@@ -237,7 +238,7 @@ def _ub_path(scenario: Scenario, *, spacing: float, opt_step: float, final_step:
     """Best certified route: lattice -> shortcut -> ground-track refinement -> lifted hull profile."""
     S, G = np.asarray(scenario.start, dtype=float), np.asarray(scenario.goal, dtype=float)
     straight = np.vstack([S, G])
-    cert = polyline_certificate(scenario, straight, spacing=0.05 * scale)
+    cert = polyline_certificate(scenario, straight, spacing=SPACING_FACTOR * scale)
     if cert["feasible"]:
         return straight, {"routes": [{"route": "straight", "length": cert["length"]}], "lift": 0.0}
     t0 = time.perf_counter()
@@ -249,7 +250,7 @@ def _ub_path(scenario: Scenario, *, spacing: float, opt_step: float, final_step:
     for k, route in enumerate(routes):
         sc = shortcut(scenario, route)
         sc_len = float(np.linalg.norm(np.diff(sc, axis=0), axis=1).sum())
-        if polyline_certificate(scenario, sc, spacing=0.05 * scale)["feasible"]:
+        if polyline_certificate(scenario, sc, spacing=SPACING_FACTOR * scale)["feasible"]:
             candidates.append((sc_len, sc))
         inner0 = sc[1:-1, :2]
         length, inner = refine_track(scenario, inner0, step=opt_step, max_vertices=max(1, len(inner0)),
@@ -273,7 +274,7 @@ def _ub_path(scenario: Scenario, *, spacing: float, opt_step: float, final_step:
         lift = 1e-4 * scale
         for _ in range(8):
             _, path = track_profile_path(scenario, track, step=final_step, lift=lift)
-            c = polyline_certificate(scenario, path, spacing=0.05 * scale)
+            c = polyline_certificate(scenario, path, spacing=SPACING_FACTOR * scale)
             if c["feasible"]:
                 candidates.append((c["length"], path))
                 notes[k]["lift"] = lift
@@ -299,7 +300,7 @@ def _rounded_ub(scenario: Scenario, path: FloatArray, *, final_step: float, scal
         _, out = track_profile_path(scenario, track[:, :2], step=final_step, lift=lift)
         if has_band(scenario):
             out = band_ub(scenario, out)
-        if polyline_certificate(scenario, out, spacing=0.05 * scale)["feasible"]:
+        if polyline_certificate(scenario, out, spacing=SPACING_FACTOR * scale)["feasible"]:
             info["lift"] = lift
             break
         lift *= 4.0
@@ -310,7 +311,7 @@ def _core_certificate(scenario: Scenario, path: FloatArray) -> dict[str, Any] | 
     """The UAV core's certification of ``path`` (all flight terms); ``None`` for a scenario without limits."""
     if getattr(scenario, "limits", None) is None:  # a duck-typed scenario (tests): no flight terms to check
         return None
-    c = certify(scenario, path, 0.05 * scale_of(scenario))
+    c = certify(scenario, path, proof_settings(scenario).spacing)
     return {"feasible": bool(c.feasible), "min_clearance": float(c.min_clearance),
             "terms": {k: float(v) for k, v in c.terms.items()}, "spacing": float(c.spacing)}
 
@@ -409,7 +410,7 @@ def compute_reference(
     if radius is not None or max_turn is not None:  # turn limits (SPEC 9.8): round the track's corners
         path, path_info["rounded"] = _rounded_ub(scenario, path, final_step=final_step * scale, scale=scale)
     t_ub = time.perf_counter() - t0
-    cert = polyline_certificate(scenario, path, spacing=0.05 * scale)  # the proof covers the band too
+    cert = polyline_certificate(scenario, path, spacing=SPACING_FACTOR * scale)  # the proof covers the band too
     core = _core_certificate(scenario, path)
     if core is not None:
         cert["core"] = core
