@@ -61,7 +61,7 @@ def add_parser(sub: Any) -> None:
                    "analytic scenarios need --origin")
     from .export import add_mission_options
 
-    add_mission_options(p, prefix="export-")  # --altitude, --export-spacing, --origin, --end, --cruise-speed
+    add_mission_options(p, prefix="export-")  # --altitude, --export-spacing, --origin, --end, --cruise-speed, --force
     p.add_argument("--no-fly", default=None, metavar="FILE.geojson",
                    help="no-fly zones: GeoJSON Polygon/MultiPolygon features (properties name, floor_m, ceiling_m "
                    "AMSL); geographic (DEM) scenarios only")
@@ -106,14 +106,15 @@ def run(args: argparse.Namespace) -> int:
     params = parse_params(args.param)
     _preflight(args, scenario)
     result, doc = _plan(args, scenario, params)
+    mission, error = _mission(result, scenario, args, doc)
     with RunFolder(args.out) as folder:  # files of one run only, moved into --out at the end
         doc["run_id"] = folder.run_id
-        error = _write(args, result, doc, scenario, folder.stage)
+        _write(args, result, doc, scenario, folder.stage, None if error is not None else mission)
         files = folder.commit()
     if error is not None:
         raise type(error)(f"{error} (plan.json and the figures of this run were written to {args.out}, no "
                           "mission files)") from None
-    _report(args, result, doc, scenario, files)
+    _report(args, result, doc, scenario, files, mission)
     return 0
 
 
@@ -147,12 +148,35 @@ def _plan(args: argparse.Namespace, scenario: Any, params: dict[str, Any]) -> tu
     return result, doc
 
 
-def _write(args: argparse.Namespace, result: Any, doc: dict[str, Any], scenario: Any, out: Path
-           ) -> Exception | None:
-    """Write plan.json, the figures and the missions into ``out``; a refused export is returned, not raised."""
+def _mission(result: Any, scenario: Any, args: argparse.Namespace, doc: dict[str, Any]
+             ) -> tuple[Any, Exception | None]:
+    """The mission as flown and its way home, into ``doc["mission"]`` (with or without ``--export``).
+
+    Without ``--export`` the mission is only a report (built as if forced; an analytic scenario
+    at a stand-in origin). With it, a refused mission is returned, to be raised once plan.json is written.
+    """
+    from ..uav.export import ExportError, build_mission, mission_section
+    from .export import mission_kwargs
+
+    kw = mission_kwargs(args)
+    exporting = args.export is not None
+    stand_in = not exporting and getattr(scenario, "geo", None) is None
+    if not exporting:
+        kw.update(force=True, origin=(0.0, 0.0, 0.0) if stand_in else None)
+    try:
+        mission = build_mission(result, return_kw={"seed": args.seed}, **kw)
+    except ExportError as exc:
+        doc["mission"] = {"error": str(exc)}
+        return None, exc if exporting else None
+    doc["mission"] = mission_section(mission, georeferenced=not stand_in)
+    return mission, None
+
+
+def _write(args: argparse.Namespace, result: Any, doc: dict[str, Any], scenario: Any, out: Path, mission: Any
+           ) -> None:
+    """Write plan.json, the figures and (with ``--export`` and a ``mission``) the mission files into ``out``."""
     from ..errors import MissingDependencyError
-    from ..uav.export import ExportError
-    from .export import mission_kwargs, print_warnings
+    from .export import print_warnings
 
     (out / "plan.json").write_text(json.dumps(doc, indent=1) + "\n", encoding="utf-8")
     if not args.no_plots:
@@ -165,19 +189,15 @@ def _write(args: argparse.Namespace, result: Any, doc: dict[str, Any], scenario:
             write_plan_html(doc, out / "plan.html", scenario=scenario)
         except MissingDependencyError:
             print(f"pcaoa plan: {PLOT_HINT}", file=sys.stderr)
-    if args.export is not None:
-        from ..uav.export import export_files
+    if args.export is not None and mission is not None:
+        from ..uav.export import write_mission_files
 
-        report: dict[str, Any] = {}
-        try:
-            export_files(result, out, args.export, stem="plan", report=report, **mission_kwargs(args))
-        except ExportError as exc:
-            return exc
-        print_warnings(report)
-    return None
+        write_mission_files(mission, out, args.export, stem="plan")
+        print_warnings(mission.report)
 
 
-def _report(args: argparse.Namespace, result: Any, doc: dict[str, Any], scenario: Any, files: list[Path]) -> None:
+def _report(args: argparse.Namespace, result: Any, doc: dict[str, Any], scenario: Any, files: list[Path],
+            mission: Any = None) -> None:
     if args.json:
         json.dump(doc, sys.stdout)
         sys.stdout.write("\n")
@@ -197,7 +217,9 @@ def _report(args: argparse.Namespace, result: Any, doc: dict[str, Any], scenario
     reason = result.extra.get("reason") or (None if result.feasible else cert.reason)
     if reason:
         print(f"  reason         {reason}")
-    print(f"  min clearance  {result.min_clearance:.3f}   (required {scenario.clearance:g})")
+    ve = float(getattr(scenario.terrain, "vertical_error", 0.0))  # SPEC 9.10: the proof requires both
+    also = f" + DEM vertical error {ve:g}" if ve else ""
+    print(f"  min clearance  {result.min_clearance:.3f}   (required {scenario.clearance:g}{also})")
     stages = result.params.get("stages") if result.nfev == 0 else None
     if isinstance(stages, dict) and stages:  # a planner: stage times instead of cost evaluations
         times = ", ".join(f"{k} {v['time_s']:.2f} s" for k, v in stages.items()
@@ -211,6 +233,11 @@ def _report(args: argparse.Namespace, result: Any, doc: dict[str, Any], scenario
     if "gap_to_ub" in doc and doc["gap_to_ub"] is not None:
         gap, bound = 100 * doc["gap_to_ub"], 100 * doc["gap_bound"]
         print(f"  gap to ub      {gap:.3f} %   (certified gap <= {bound:.3f} %)")
+    if mission is not None:  # the legs as flown and the way home (plan.json's mission section)
+        from .export import leg_lines
+
+        for line in leg_lines(mission.report, every=False):
+            print(f"  {line}")
     print("  files          " + ", ".join(str(f) for f in files))
 
 

@@ -306,7 +306,7 @@ def _certification(scenario: Scenario, proof: Proof, pts: NDArray[np.float64], s
         d = np.diff(ground_vertices(path), axis=0)
         terms["radius"] = float(radius_excess(d[:, 0:1], d[:, 1:2], float(radius))[0])
     verdict = decide(proof.proven, proof.reason, terms)
-    clear = float(scenario.clearance)
+    clear = float(scenario.clearance) + float(getattr(scenario.terrain, "vertical_error", 0.0))  # SPEC 9.10
     return Certification(
         feasible=verdict.feasible, min_clearance=min(float(above.min()), proof.min_clearance),
         terms=terms, spacing=float(spacing), n_checked=int(pts.shape[0]), worst=list(proof.worst),
