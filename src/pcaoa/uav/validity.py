@@ -8,7 +8,12 @@ Everything that decides whether a place or a path is safe goes through :class:`V
   ``threat_cap`` (default 10 × :func:`scale_of`), which keeps it 1-Lipschitz;
 * ``box``: the distance to the nearest face of the box (negative outside);
 * ``agl`` and ``alt`` when the scenario has an altitude band (SPEC §9.8): ``agl_max - (z - T)``
-  and ``alt_max - z``.
+  and ``alt_max - z``;
+* ``no_fly`` when it has no-fly zones (SPEC §9.11): the signed 3-D distance to the zones, capped
+  like the threats (:mod:`pcaoa.uav.safety.zones`).
+
+The terms come from the constraint list of :mod:`pcaoa.uav.safety` (each constraint's margin,
+Lipschitz rule and floor); a new constraint kind registered there is proven here unchanged.
 
 Against the source DEM (SPEC §9.10): a terrain with ``envelope(x, y) -> (lower, upper, source)``
 (a coarsened :class:`~pcaoa.uav.dem.DEMTerrain`) has its terrain margin taken above ``upper``
@@ -24,8 +29,8 @@ margin that is ``K``-Lipschitz in arc length is at least ``(g0 + g1)/2 - K ℓ/2
 For the terrain and ``agl`` margins ``K = sqrt(1 + L²)`` (``|dz/ds|`` and the horizontal speed are the parts of
 a unit vector, and ``|dT/ds| <= L ×`` horizontal speed; SPEC §9.7's ``1 + L`` is the looser
 triangle-inequality form), with ``L`` the local slope bound (:mod:`pcaoa.uav.slopes`) over the disc
-around the chord's midpoint of radius ``ℓ/2``, which holds the whole piece. For threats, the
-box and ``alt`` ``K = 1``. ``ℓ`` is the segment length for a polyline; for a spline it is the piece's
+around the chord's midpoint of radius ``ℓ/2``, which holds the whole piece. For threats, zones,
+the box and ``alt`` ``K = 1``. ``ℓ`` is the segment length for a polyline; for a spline it is the piece's
 parameter width times ``(|C'(a)| + |C'(b)| + M2 (b - a)) / 2``, with ``M2`` the largest ``|C''|``
 on the piece's knot span (at one of the span's ends, as ``C''`` is linear there).
 
@@ -48,6 +53,10 @@ from numpy.typing import ArrayLike, NDArray
 
 from ..errors import ShapeError
 from ._cache import cached_on
+from .safety import kinds
+from .safety.constraint import Ground
+from .safety.feasible import FEAS_TOL
+from .safety.settings import SPACING_FACTOR, scale_of
 from .slopes import slope_bound_of
 from .spline import SplineKind, control_net, curve_points, smooth_params, span_bounds
 from .threats import threat_index_of
@@ -57,25 +66,15 @@ if TYPE_CHECKING:
 
 __all__ = ["Validity", "Proof", "LegMargins", "validity_of", "scale_of", "FEAS_TOL", "MAX_DEPTH", "MAX_EVALS"]
 
+#: the proof terms' report order (the built-in ones as before; every other constraint after them)
+_PROOF_ORDER = ("terrain", "threat", "box", "agl", "alt")
+
 FloatArray = NDArray[np.float64]
 
-#: absolute tolerance of the proof (length units)
-FEAS_TOL = 1e-9
 #: largest number of bisections of one piece
 MAX_DEPTH = 48
 #: largest number of points evaluated by one proof (beyond the initial samples)
 MAX_EVALS = 2_000_000
-
-
-def scale_of(scenario: Scenario) -> float:
-    """Length scale of a scenario relative to the 100 × 100 presets (1 for them; below 1 for a smaller box).
-
-    The default spacings (``ds = 0.5``, certification ``0.05``) are in preset units;
-    for a larger box (a DEM in metres) or a smaller one they are multiplied by this scale.
-    """
-    b = np.asarray(scenario.bounds, dtype=float)
-    diag = float(np.hypot(b[0, 1] - b[0, 0], b[1, 1] - b[1, 0]))
-    return diag / (100.0 * math.sqrt(2.0))
 
 
 @dataclass
@@ -232,6 +231,9 @@ class Validity:
         self.agl_max = None if agl is None else float(agl) - self.vertical_error
         self._envelope = getattr(self.terrain, "envelope", None)
         self.alt_max = None if alt is None else float(alt)
+        found = [c for k in kinds() for c in k.constraints(self)]  # the constraint protocol (uav/safety)
+        rank = {n: i for i, n in enumerate(_PROOF_ORDER)}
+        self.constraints = sorted(found, key=lambda c: rank.get(c.name, len(rank)))
 
     # ------------------------------------------------------------------------------- points
     def height(self, x: ArrayLike, y: ArrayLike) -> FloatArray:
@@ -239,7 +241,11 @@ class Validity:
         return np.asarray(self.terrain.height(x, y), dtype=float)
 
     def term_margins(self, pts: ArrayLike, *, offset: float = 0.0) -> dict[str, FloatArray]:
-        """Margins of points ``(k, 3)``: ``terrain``, ``threat`` (less ``offset``), ``box``; ``above`` = ``z - T``."""
+        """Margins of points ``(k, 3)``, one per constraint (``threat`` always); ``above`` = ``z - T``.
+
+        ``offset`` is subtracted from the margins of the constraints that take it (terrain, threats,
+        zones: a planner's extra distance).
+        """
         P = np.asarray(pts, dtype=float).reshape(-1, 3)
         if self._envelope is None:
             low = high = self.height(P[:, 0], P[:, 1])
@@ -247,39 +253,40 @@ class Validity:
         else:  # SPEC §9.10: clearance above the upper envelope, agl_max below the lower, AGL of the source
             low, high, src = self._envelope(P[:, 0], P[:, 1])
             above = P[:, 2] - src
-        out = {"terrain": P[:, 2] - high - self.clearance - offset, "above": above}
-        out["threat"] = (self.threats.margin(P[:, 0], P[:, 1], P[:, 2], self.threat_cap) - offset
-                         if len(self.threats) else np.full(P.shape[0], math.inf))
-        out["box"] = np.minimum(P - self.lo, self.hi - P).min(axis=1)
-        if self.agl_max is not None:  # SPEC §9.8: z - T <= agl_max (the terrain margin with the sign reversed)
-            out["agl"] = self.agl_max - (P[:, 2] - low)
-        if self.alt_max is not None:
-            out["alt"] = self.alt_max - P[:, 2]
+        out = {"above": above}
+        ground = Ground(low=low, high=high, above=above)
+        for c in self.constraints:  # the constraint protocol (uav/safety): terrain, threat, box, agl, alt, no_fly
+            m = c.margin(P, ground)
+            out[c.name] = m - offset if c.offset else m
+        out.setdefault("threat", np.full(P.shape[0], math.inf))
         return out
 
     def margins(self, pts: ArrayLike, *, box: bool = False, offset: float = 0.0) -> FloatArray:
-        """Combined margin of points ``(k, 3)``: terrain and threats (and the box if ``box``); ``>= 0`` = valid."""
+        """Combined margin of points ``(k, 3)``: every constraint but the box (and it if ``box``); ``>= 0``: valid."""
         m = self.term_margins(pts, offset=offset)
-        g = np.minimum(m["terrain"], m["threat"])
-        for k in ("agl", "alt"):
-            if k in m:
-                g = np.minimum(g, m[k])
-        return np.minimum(g, m["box"]) if box else g
+        g = m["terrain"]
+        for c in self.constraints:
+            if c.name != "terrain" and (box or c.name != "box"):
+                g = np.minimum(g, m[c.name])
+        return g
 
     def points_ok(self, pts: ArrayLike, *, offset: float = 0.0) -> NDArray[np.bool_]:
         """Whether each point is valid (box; terrain + clearance + ``offset``; ``offset`` clear of threats)."""
         return self.margins(pts, box=True, offset=offset) >= -FEAS_TOL
 
     def floor(self, x: ArrayLike, y: ArrayLike, *, threat_pad: float = 0.0) -> FloatArray:
-        """Lowest allowed altitude at ``(x, y)``: terrain + clearance, raised to a threat's top inside it.
+        """Lowest allowed altitude at ``(x, y)``: terrain + clearance, raised by the constraints that raise it.
 
-        ``threat_pad`` widens every threat disc (used when the floor is sampled, so that a straight
-        piece between two samples cannot cut a disc's rim).
+        A threat raises it to its top inside its disc, a no-fly zone to its ceiling inside its polygon
+        (above the box without a ceiling). ``threat_pad`` widens every disc and polygon (used when the
+        floor is sampled, so that a straight piece between two samples cannot cut a rim).
         """
         x, y = np.broadcast_arrays(np.asarray(x, dtype=float), np.asarray(y, dtype=float))
         f = (self.height(x, y) if self._envelope is None else self._envelope(x, y)[1]) + self.clearance
-        if len(self.threats):
-            f = np.maximum(f, self.threats.raised_floor(x, y, threat_pad).reshape(f.shape))
+        for c in self.constraints:  # a threat raises it to its top inside its disc, a zone to its ceiling
+            raised = c.raised_floor(x, y, threat_pad)
+            if raised is not None:
+                f = np.maximum(f, np.asarray(raised).reshape(f.shape))
         return f
 
     def slope_bound(self, x: ArrayLike, y: ArrayLike, radius: ArrayLike) -> FloatArray:
@@ -295,7 +302,7 @@ class Validity:
         if A.shape != B.shape or A.shape[1] != 3:
             raise ShapeError(f"segment ends must both have shape (k, 3), got {A.shape} and {B.shape}")
         model = _Segments(A, B)
-        h = (0.05 * self.scale) if spacing is None else float(spacing)
+        h = (SPACING_FACTOR * self.scale) if spacing is None else float(spacing)
         k = np.maximum(np.ceil(model.len / h).astype(np.int64), 1)
         seg = np.repeat(np.arange(A.shape[0]), k)
         j = np.arange(seg.size) - np.repeat(np.cumsum(k) - k, k)
@@ -401,7 +408,7 @@ class Validity:
         """
         sc = self.scenario
         net = control_net(np.asarray(control_points, dtype=float).reshape(-1, 3), sc.start, sc.goal)
-        h = (0.05 * self.scale) if spacing is None else float(spacing)
+        h = (SPACING_FACTOR * self.scale) if spacing is None else float(spacing)
         u = smooth_params(net, h, kind)
         model = _Spline(net, kind)
         with_box = not (kind == "bspline" and np.all((net >= self.lo - FEAS_TOL) & (net <= self.hi + FEAS_TOL)))
@@ -414,9 +421,9 @@ class Validity:
     # ------------------------------------------------------------------------------- engine
     def _prove(self, model: Any, seg: NDArray[np.intp], t0: FloatArray, t1: FloatArray, *, n_seg: int,
                offset: float, with_box: bool, max_depth: int, max_evals: int, tightness: float) -> Proof:
-        names = (["terrain"] + (["threat"] if len(self.threats) else []) + (["box"] if with_box else [])
-                 + (["agl"] if self.agl_max is not None else []) + (["alt"] if self.alt_max is not None else []))
-        slope_terms = [i for i, k in enumerate(names) if k in ("terrain", "agl")]
+        used = [c for c in self.constraints if with_box or c.name != "box"]
+        names = [c.name for c in used]
+        slope_terms = [i for i, c in enumerate(used) if c.slope]
         T = len(names)
         tol = FEAS_TOL
 
@@ -425,18 +432,8 @@ class Validity:
             m = self.term_margins(P, offset=offset)
             return P, np.column_stack([m[k] for k in names]), m["above"], model.speeds(sg, t)
 
-        # the initial samples: piece ends (shared ends are evaluated once per side, which is cheap)
-        ts = np.concatenate([t0, t1[-1:]]) if n_seg == 1 else None
-        if ts is not None:
-            P, G, above, S = evaluate(np.zeros(ts.size, dtype=np.intp), ts)
-            pa, pb, ga, gb, sa, sb = P[:-1], P[1:], G[:-1], G[1:], S[:-1], S[1:]
-            samples_p, samples_g, samples_above = P, G, above
-        else:
-            Pa, Ga, Aa, Sa = evaluate(seg, t0)
-            Pb, Gb, Ab, Sb = evaluate(seg, t1)
-            pa, pb, ga, gb, sa, sb = Pa, Pb, Ga, Gb, Sa, Sb
-            samples_p, samples_g = np.vstack([Pa, Pb]), np.vstack([Ga, Gb])
-            samples_above = np.concatenate([Aa, Ab])
+        (pa, pb, ga, gb, sa, sb), (samples_p, samples_g, samples_above) = _initial_samples(evaluate, seg, t0, t1,
+                                                                                          n_seg)
         sampled = samples_g.min(axis=0) if samples_g.size else np.full(T, math.inf)
         comb = samples_g.min(axis=1)
         iw = int(np.argmin(comb))
@@ -492,28 +489,46 @@ class Validity:
             ga, gb = np.concatenate([ga, Gm]), np.concatenate([Gm, gb])
             sa, sb = np.concatenate([sa, Sm]), np.concatenate([Sm, sb])
         lower = np.minimum(lower, sampled)  # a valid bound never exceeds a sample; guards rounding
-        lo = {k: float(lower[i]) for i, k in enumerate(names)}
-        sm = {k: float(sampled[i]) for i, k in enumerate(names)}
-        if np.any(sampled < -tol):
-            i = int(np.argmin(sampled))  # the most violated term (every violated one is < -tol)
-            status = "violated"
-            reason = f"violated: sampled {names[i]} margin {sampled[i]:.6g} at {np.round(worst, 6).tolist()}"
-        elif np.all(lower >= -tol):
-            status, reason = "proven", None
-        else:
-            i = int(np.argmin(lower))
-            why = "depth" if depth >= max_depth else "work"
-            status = "unproven"
-            reason = (f"unproven: {names[i]} bound {lower[i]:.3g} < 0 when the {why} limit was reached "
-                      f"(depth {depth}, {n_eval} points)" if limit_hit else
-                      f"unproven: {names[i]} bound {lower[i]:.3g} < 0")
+        status, reason = _verdict(names, lower, sampled, worst, tol, depth=depth, max_depth=max_depth,
+                                  n_eval=n_eval, limit_hit=limit_hit)
         if fails:
             fseg, ft, fd, fterm = (np.concatenate([f[j] for f in fails]) for j in range(4))
         else:
             fseg, ft, fd, fterm = (np.zeros(0, dtype=np.intp), np.zeros(0), np.zeros(0), np.zeros(0, dtype=np.intp))
-        return Proof(status=status, lower=lo, sampled=sm, min_clearance=min_above, worst=worst, reason=reason,
-                     depth=depth, n_evaluated=n_eval, fail_seg=fseg, fail_t=ft, fail_deficit=fd,
-                     fail_term=[names[int(k)] for k in fterm], seg_lower=seg_lower)
+        return Proof(status=status, lower={k: float(lower[i]) for i, k in enumerate(names)},
+                     sampled={k: float(sampled[i]) for i, k in enumerate(names)}, min_clearance=min_above,
+                     worst=worst, reason=reason, depth=depth, n_evaluated=n_eval, fail_seg=fseg, fail_t=ft,
+                     fail_deficit=fd, fail_term=[names[int(k)] for k in fterm], seg_lower=seg_lower)
+
+
+def _initial_samples(evaluate: Any, seg: NDArray[np.intp], t0: FloatArray, t1: FloatArray, n_seg: int
+                     ) -> tuple[tuple[FloatArray, ...], tuple[FloatArray, FloatArray, FloatArray]]:
+    """The pieces' end samples ``(pa, pb, ga, gb, sa, sb)`` and all samples ``(points, margins, above)``.
+
+    One curve: its pieces share their ends, evaluated once; segments: both ends of each.
+    """
+    if n_seg == 1:
+        ts = np.concatenate([t0, t1[-1:]])
+        P, G, above, S = evaluate(np.zeros(ts.size, dtype=np.intp), ts)
+        return (P[:-1], P[1:], G[:-1], G[1:], S[:-1], S[1:]), (P, G, above)
+    Pa, Ga, Aa, Sa = evaluate(seg, t0)
+    Pb, Gb, Ab, Sb = evaluate(seg, t1)
+    return (Pa, Pb, Ga, Gb, Sa, Sb), (np.vstack([Pa, Pb]), np.vstack([Ga, Gb]), np.concatenate([Aa, Ab]))
+
+
+def _verdict(names: list[str], lower: FloatArray, sampled: FloatArray, worst: list[float], tol: float, *,
+             depth: int, max_depth: int, n_eval: int, limit_hit: bool) -> tuple[str, str | None]:
+    """The proof's status and reason from the per-term bounds and sampled minima."""
+    if np.any(sampled < -tol):
+        i = int(np.argmin(sampled))  # the most violated term (every violated one is < -tol)
+        return "violated", f"violated: sampled {names[i]} margin {sampled[i]:.6g} at {np.round(worst, 6).tolist()}"
+    if np.all(lower >= -tol):
+        return "proven", None
+    i = int(np.argmin(lower))
+    why = "depth" if depth >= max_depth else "work"
+    return "unproven", (f"unproven: {names[i]} bound {lower[i]:.3g} < 0 when the {why} limit was reached "
+                        f"(depth {depth}, {n_eval} points)" if limit_hit else
+                        f"unproven: {names[i]} bound {lower[i]:.3g} < 0")
 
 
 def validity_of(scenario: Scenario) -> Validity:
