@@ -20,25 +20,53 @@ that of four 9.4-inch (0.239 m) propellers, 4 π (0.1195 m)² = 0.179 m². The e
 drag area ``C_D A = 0.03 m²`` and the cruise speed 10 m/s are assumptions, not
 measurements. Replace every value by your own vehicle's.
 
+Energy reserve (SPEC §9.12): ``battery_wh`` (usable energy, Wh; ``null``: no energy check) and
+``reserve`` (the fraction kept back, default 0.2): a plan is feasible only when the mission's
+energy plus the return's fits in ``battery_wh × (1 − reserve)`` (:mod:`pcaoa.uav.energy`).
+
+Fixed wing (``"type": "fixed_wing"``; the default ``"multirotor"``): ``cruise_speed`` is the
+airspeed, ``stall_speed`` must be below it, ``max_bank_deg`` sets the turn radius
+``R = v² / (g tan φ)`` with ``v = cruise_speed + |wind|`` (the largest ground speed in any
+heading, SPEC §9.12), and ``min_turn_radius`` becomes ``max(min_turn_radius, R)``, so every
+planner and proof that honours a turn radius honours the aircraft's. The power is a drag
+polar (:mod:`pcaoa.uav.flight`) with ``wing_area`` ``S``, ``aspect_ratio`` ``AR``, ``cd0``
+``C_D0`` and ``oswald`` ``e``. Defaults of a fixed wing (:data:`FIXED_WING_DEFAULTS`): a
+Skywalker X8 class flying wing, mass 3.364 kg, wing area 0.75 m², span 2.1 m (``AR = 5.88``),
+as modelled by Gryte et al. [2]_; ``C_D0 = 0.02`` and ``e = 0.8`` are assumptions in the
+usual ranges for such airframes (Raymer [3]_ gives ``e`` of 0.7 to 0.85 for straight wings),
+``η = 0.6`` (motor, controller and propeller together) an assumption; cruise 20 m/s, stall
+12 m/s, bank 30°; climb and descent angles of 30°, PX4's default pitch limits
+``FW_P_LIM_MAX`` / ``FW_P_LIM_MIN`` [4]_.
+
 References
 ----------
 .. [1] DJI, *Phantom 4 User Manual* v1.6, 2017, "Specifications".
+.. [2] K. Gryte et al., "Aerodynamic modeling of the Skywalker X8 fixed-wing unmanned aerial
+   vehicle", *International Conference on Unmanned Aircraft Systems (ICUAS)*, 2018.
+.. [3] D. P. Raymer, *Aircraft Design: A Conceptual Approach*, 5th ed., AIAA, 2012, ch. 12.
+.. [4] PX4 Autopilot, *Parameter Reference*, ``FW_P_LIM_MAX``, ``FW_P_LIM_MIN``.
 """
 
 from __future__ import annotations
 
 import math
-from dataclasses import asdict, dataclass
+from dataclasses import asdict, dataclass, fields, replace
 from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
 
 from ..errors import ScenarioError
+from .wind import Wind, wind_from_doc
 
 __all__ = ["Vehicle", "VehicleError", "vehicle_from_dict", "VEHICLE_KEYS", "DEFAULT_VEHICLE", "BAND_KEYS",
            "band_from_doc", "band_to_doc", "band_endpoint_error", "climb_limits", "turn_limits", "band_excess",
-           "climb_excess", "radius_excess"]
+           "climb_excess", "radius_excess", "VEHICLE_TYPES", "FIXED_WING_DEFAULTS", "bank_turn_radius",
+           "G"]
+
+G = 9.80665  # m/s²
+#: the kinds of vehicle a scenario may name
+VEHICLE_TYPES = ("multirotor", "fixed_wing")
 
 
 class VehicleError(ScenarioError):
@@ -67,6 +95,20 @@ class Vehicle:
         Drag coefficient times frontal area ``C_D A`` (m²).
     efficiency
         Electrical-to-thrust power efficiency ``η`` (0, 1].
+    type
+        ``"multirotor"`` (default) or ``"fixed_wing"``.
+    battery_wh
+        Usable battery energy (Wh); ``None``: no energy check.
+    reserve
+        Fraction of ``battery_wh`` kept back (default 0.2).
+    stall_speed, max_bank_deg
+        Fixed wing: stall airspeed (m/s) and steepest bank angle (degrees).
+    wing_area, aspect_ratio, cd0, oswald
+        Fixed wing drag polar: ``S`` (m²), ``AR``, ``C_D0``, Oswald factor ``e``.
+    wind
+        The wind the vehicle flies in (the scenario's top-level ``wind``, :mod:`pcaoa.uav.wind`),
+        kept here because ground speed, time, energy and a fixed wing's turn radius depend on
+        both; ``None``: calm air.
     """
 
     cruise_speed: float = 10.0
@@ -79,9 +121,29 @@ class Vehicle:
     rotor_area: float = 0.179
     drag_area: float = 0.03
     efficiency: float = 0.43
+    type: str = "multirotor"
+    battery_wh: float | None = None
+    reserve: float = 0.2
+    stall_speed: float | None = None
+    max_bank_deg: float | None = None
+    wing_area: float = 0.75
+    aspect_ratio: float = 5.88
+    cd0: float = 0.02
+    oswald: float = 0.8
+    wind: Wind | None = None
 
     def to_dict(self) -> dict[str, Any]:
-        return asdict(self)
+        """The vehicle's fields (the wind, a scenario-level field, is not among them)."""
+        return {f.name: getattr(self, f.name) for f in fields(self) if f.name != "wind"}
+
+    @property
+    def fixed_wing(self) -> bool:
+        return self.type == "fixed_wing"
+
+    @property
+    def wind_speed(self) -> float:
+        """The strongest wind speed (m/s) of the wind the vehicle flies in (0 in calm air)."""
+        return 0.0 if self.wind is None else self.wind.max_speed
 
     @property
     def limited(self) -> bool:
@@ -103,11 +165,35 @@ _RANGES: dict[str, tuple[float, float, bool, bool]] = {
     "rotor_area": (0.0, math.inf, False, False),
     "drag_area": (0.0, math.inf, False, True),
     "efficiency": (0.0, 1.0, False, False),
+    "battery_wh": (0.0, 1e7, True, False),
+    "reserve": (0.0, 1.0, False, True),
+    "stall_speed": (0.0, math.inf, True, False),
+    "max_bank_deg": (0.0, 89.0, True, False),
+    "wing_area": (0.0, math.inf, False, False),
+    "aspect_ratio": (0.0, math.inf, False, False),
+    "cd0": (0.0, 1.0, False, False),
+    "oswald": (0.0, 1.0, False, False),
 }
-VEHICLE_KEYS = tuple(_RANGES)
+VEHICLE_KEYS = (*_RANGES, "type")
+
+#: what ``"type": "fixed_wing"`` changes in the defaults (sources in the module doc)
+FIXED_WING_DEFAULTS: dict[str, float] = {"cruise_speed": 20.0, "stall_speed": 12.0, "max_bank_deg": 30.0,
+                                         "max_climb_deg": 30.0, "max_descent_deg": 30.0, "mass": 3.364,
+                                         "efficiency": 0.6}
 
 
-def vehicle_from_dict(doc: Any, name: str = "vehicle") -> Vehicle:
+def bank_turn_radius(speed: float, bank_deg: float) -> float:
+    """Turn radius ``v² / (g tan φ)`` of a coordinated turn at ground speed ``speed`` and bank ``bank_deg``.
+
+    Examples
+    --------
+    >>> round(bank_turn_radius(20.0, 30.0), 2)
+    70.65
+    """
+    return speed**2 / (G * math.tan(math.radians(bank_deg)))
+
+
+def vehicle_from_dict(doc: Any, name: str = "vehicle", wind: Wind | None = None) -> Vehicle:
     """Validate a scenario's ``vehicle`` object (missing fields take the defaults).
 
     Parameters
@@ -119,6 +205,8 @@ def vehicle_from_dict(doc: Any, name: str = "vehicle") -> Vehicle:
         :data:`DEFAULT_VEHICLE`.
     name : str, default "vehicle"
         The field name used in error messages (``'<name>.<key>'``).
+    wind : Wind, optional
+        The wind the vehicle flies in (a fixed wing's turn radius depends on it).
 
     Returns
     -------
@@ -131,15 +219,20 @@ def vehicle_from_dict(doc: Any, name: str = "vehicle") -> Vehicle:
         Unknown keys, non-numbers, values out of range (the message names the field).
     """
     if doc is None:
-        return DEFAULT_VEHICLE
+        return DEFAULT_VEHICLE if wind is None else replace(DEFAULT_VEHICLE, wind=wind)
     if not isinstance(doc, dict):
         raise VehicleError(f"scenario field {name!r}: must be an object, got {type(doc).__name__}")
-    unknown = sorted(set(doc) - set(_RANGES))
+    unknown = sorted(set(doc) - set(VEHICLE_KEYS))
     if unknown:
         raise VehicleError(f"scenario field '{name}.{unknown[0]}': unknown key; allowed keys are "
                            f"{', '.join(VEHICLE_KEYS)}")
-    vals: dict[str, float | None] = {}
+    kind = doc.get("type", "multirotor")
+    if kind not in VEHICLE_TYPES:
+        raise VehicleError(f"scenario field '{name}.type': must be one of {', '.join(VEHICLE_TYPES)}, got {kind!r}")
+    vals: dict[str, Any] = dict(FIXED_WING_DEFAULTS) if kind == "fixed_wing" else {}
     for key, v in doc.items():
+        if key == "type":
+            continue
         lo, hi, nullable, lo_ok = _RANGES[key]
         if v is None and nullable:
             vals[key] = None
@@ -152,13 +245,25 @@ def vehicle_from_dict(doc: Any, name: str = "vehicle") -> Vehicle:
             span = f"{'[' if lo_ok else '('}{lo:g}, {'inf)' if hi == math.inf else f'{hi:g}]'}"
             raise VehicleError(f"scenario field '{name}.{key}': must be in {span}, got {fv:g}")
         vals[key] = fv
-    return Vehicle(**vals)  # type: ignore[arg-type]
+    veh = Vehicle(**vals, type=kind, wind=wind)
+    return _fixed_wing(veh, name) if kind == "fixed_wing" else veh
+
+
+def _fixed_wing(veh: Vehicle, name: str) -> Vehicle:
+    """Check a fixed wing's speeds and give it the turn radius of its bank in the strongest wind."""
+    if veh.stall_speed is None or veh.max_bank_deg is None:
+        raise VehicleError(f"scenario field '{name}': a fixed wing needs stall_speed and max_bank_deg (numbers)")
+    if not veh.cruise_speed > veh.stall_speed:
+        raise VehicleError(f"scenario field '{name}.cruise_speed': a fixed wing must cruise above its stall speed "
+                           f"({veh.stall_speed:g} m/s), got {veh.cruise_speed:g}")
+    radius = bank_turn_radius(veh.cruise_speed + veh.wind_speed, veh.max_bank_deg)
+    return replace(veh, min_turn_radius=max(radius, veh.min_turn_radius or 0.0))
 
 
 # ------------------------------------------------------------------ altitude band
 
 #: the scenario fields this module reads
-BAND_KEYS = ("agl_max", "alt_max", "vehicle")
+BAND_KEYS = ("agl_max", "alt_max", "vehicle", "wind")
 
 
 def band_from_doc(doc: dict[str, Any], clearance: float, alt_offset: float = 0.0
@@ -190,7 +295,8 @@ def band_from_doc(doc: dict[str, Any], clearance: float, alt_offset: float = 0.0
                            f"exceed the clearance ({clearance:g}), the smallest")
     if alt_max is not None:
         alt_max -= alt_offset
-    return agl_max, alt_max, vehicle_from_dict(doc.get("vehicle"))
+    wind = wind_from_doc(doc.get("wind"), alt_offset)  # SPEC 9.12
+    return agl_max, alt_max, vehicle_from_dict(doc.get("vehicle"), wind=wind)
 
 
 def band_to_doc(agl_max: float | None, alt_max: float | None, vehicle: Vehicle, alt_offset: float = 0.0
@@ -201,8 +307,10 @@ def band_to_doc(agl_max: float | None, alt_max: float | None, vehicle: Vehicle, 
         out["agl_max"] = float(agl_max)
     if alt_max is not None:
         out["alt_max"] = float(alt_max + alt_offset)
-    if vehicle != DEFAULT_VEHICLE:
+    if replace(vehicle, wind=None) != DEFAULT_VEHICLE:
         out["vehicle"] = {k: v for k, v in vehicle.to_dict().items() if v != getattr(DEFAULT_VEHICLE, k)}
+    if vehicle.wind is not None:
+        out["wind"] = vehicle.wind.to_doc(alt_offset)
     return out
 
 
