@@ -24,8 +24,10 @@ from numpy.typing import NDArray
 from ..errors import ParameterError, UnknownAlgorithmError
 from ..result import History, _jsonable
 from .constraints import Certification
-from .flight import Flight, flight_of
+from .energy import END_MODES, plan_flight
+from .flight import Flight
 from .lift import lift_to_proof
+from .objective import check_objective
 from .planners.registry import (
     PLANNER_MODULES,
     PlannerOutput,
@@ -217,6 +219,8 @@ def plan(
     weights: Mapping[str, float] | None = None,
     spacing: float | None = None,
     lift_attempts: int = 5,
+    end: str = "rtl",
+    objective: str = "length",
     **params: Any,
 ) -> Plan:
     """Plan a path with a registered optimizer or planner and certify it.
@@ -252,6 +256,14 @@ def plan(
         touches the terrain too closely to prove), the interior control points are lifted by the
         unproven amount and the curve proven again, at most this many times
         (:func:`pcaoa.uav.lift.lift_to_proof`); ``0`` only proves.
+    end
+        What the vehicle does after the goal (``"rtl"``, ``"land"``, ``"loiter"``, ``"none"``):
+        decides the return energy of the reserve check and, for ``"loiter"``, adds a proven loiter
+        circle (``extra["loiter"]``; :mod:`pcaoa.uav.energy`, :mod:`pcaoa.uav.loiter`).
+    objective
+        ``"length"`` (default), ``"time"`` or ``"energy"``: with another than ``"length"``, the
+        planned curve is polished for flight time or energy in the wind and kept when it is
+        proven and better (:mod:`pcaoa.uav.objective`).
     **params
         Algorithm parameters (validated by the algorithm).
 
@@ -266,6 +278,9 @@ def plan(
     (3, (5, 3))
     """
     sc = load_scenario(scenario)
+    check_objective(objective)
+    if end not in END_MODES:
+        raise ParameterError(f"end must be one of {', '.join(END_MODES)}, got {end!r}")
     scale = scale_of(sc)
     ds = 0.5 * scale if ds is None else float(ds)
     spacing = 0.05 * scale if spacing is None else float(spacing)
@@ -317,6 +332,11 @@ def plan(
     if n_used != problem.n_control:  # a planner chose its own number of control points
         problem = UAVProblem(sc, n_used, ds, kind=kind, penalty=penalty, margin=margin, weights=weights)
     lifted = lift_to_proof(sc, ctrl, kind=kind, ds=ds, spacing=spacing, attempts=lift_attempts)
+    if objective != "length":
+        from .objective import polish_objective
+
+        lifted = polish_objective(problem, lifted, objective, spacing=spacing, lift_attempts=lift_attempts,
+                                  extra=extra)
     if lifted.attempts:
         extra["lift"] = lifted.info()
     ctrl, cert, poly = lifted.control_points, lifted.curve, lifted.polyline
@@ -332,6 +352,11 @@ def plan(
     elif not feasible:
         cert.reason = lifted.reason or cert.reason or poly.reason
     length = float(np.linalg.norm(np.diff(curve, axis=0), axis=1).sum())  # Eq. (3) on the dense curve
+    flight, loiter, why_not = plan_flight(sc, curve, end)  # SPEC 9.12: wind, energy reserve, loiter
+    if loiter is not None:
+        extra["loiter"] = loiter
+    if why_not is not None and feasible:
+        feasible, cert.reason = False, why_not
     return Plan(
         scenario=sc, algorithm=algorithm, params=run_params, seed=rec_seed, nfev=nfev, time_s=elapsed,
         length=length, feasible=bool(feasible), min_clearance=min(cert.min_clearance, poly.min_clearance),
@@ -339,5 +364,5 @@ def plan(
         problem={"n_control": n_used, "ds": ds, "kind": kind, "penalty": penalty,
                  "margin": float(problem.cost.margin or 0.0), "weights": dict(problem.cost.w),
                  "certification_spacing": spacing},
-        extra=extra, flight=flight_of(curve, getattr(sc, "vehicle", None)),
+        extra=extra, flight=flight,
     )
