@@ -62,6 +62,9 @@ def add_parser(sub: Any) -> None:
     from .export import add_mission_options
 
     add_mission_options(p, prefix="export-")  # --altitude, --export-spacing, --origin, --end, --cruise-speed
+    p.add_argument("--objective", choices=("length", "time", "energy"), default="length",
+                   help="what the plan minimises: length (default), or flight time / energy in the scenario's "
+                   "wind (the planner's proven curve polished, kept only when proven and better)")
     p.add_argument("--deconfliction", choices=("negotiate", "prioritized", "none"), default="negotiate",
                    help="fleet scenarios only: how conflicts between vehicles are resolved (default: negotiate)")
     add_json(p, "print the plan JSON to stdout")
@@ -105,7 +108,8 @@ def run(args: argparse.Namespace) -> int:
 
     result = plan(scenario, args.algorithm or DEFAULT_ALGORITHM, seed=args.seed, max_iter=args.iterations,
                   max_evals=args.evals,
-                  n_control=args.control_points, time_limit=args.time_limit, kind=args.spline, **params)
+                  n_control=args.control_points, time_limit=args.time_limit, kind=args.spline, end=args.end,
+                  objective=args.objective, **params)
     doc = result.to_dict()
     if args.reference:
         from ..uav.reference import attach_reference, compute_reference

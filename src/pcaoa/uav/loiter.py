@@ -108,7 +108,7 @@ def find_loiter(scenario: Scenario, curve: ArrayLike, radius: float | None = Non
     """
     P = np.asarray(curve, dtype=float)
     goal = P[-1]
-    turn = getattr(scenario.vehicle, "min_turn_radius", None) or 0.0
+    turn = getattr(getattr(scenario, "vehicle", None), "min_turn_radius", None) or 0.0
     r0 = max(float(radius if radius is not None else 0.0), float(turn))
     if r0 <= 0.0:
         return {"center": goal[:2].tolist(), "z": float(goal[2]), "radius": 0.0, "clockwise": False,

@@ -138,11 +138,30 @@ def mission_items(m: Mission) -> list[dict[str, Any]]:
                       "params": [0, 0, 0, None, _r(m.lat[i], 8), _r(m.lon[i], 8), _up(alt[i])]})
     if m.end == "rtl":
         items.append({"command": MAV_CMD["rtl"], "frame": MAV_FRAME_MISSION, "nav": False, "params": [0] * 7})
-    elif m.end in ("land", "loiter"):
-        a = float(m.to_mode(m.ground[-1], m.ground[-1])) if m.end == "land" else float(alt[-1])
+    elif m.end == "loiter":
+        items.append(loiter_item(m, frame, float(alt[-1])))
+    elif m.end == "land":
+        a = float(m.to_mode(m.ground[-1], m.ground[-1]))
         items.append({"command": MAV_CMD[m.end], "frame": frame, "nav": True,
                       "params": [0, 0, 0, None, _r(m.lat[-1], 8), _r(m.lon[-1], 8), _up(a)]})
     return items
+
+
+def loiter_item(m: Mission, frame: int, alt: float) -> dict[str, Any]:
+    """``NAV_LOITER_UNLIM`` (17) at the goal's height around the mission's proven loiter circle.
+
+    param3 is the radius (metres; positive: clockwise, negative: counter-clockwise, as MAVLink
+    defines it); without a loiter circle (``m.loiter`` ``None``) the item loiters at the goal with
+    the autopilot's default radius (param3 0).
+    """
+    lo = m.loiter
+    if lo is None or not lo.get("radius"):
+        lat, lon, radius = m.lat[-1], m.lon[-1], 0.0
+    else:
+        lat, lon = lo["lat"], lo["lon"]
+        radius = float(lo["radius"]) if lo.get("clockwise") else -float(lo["radius"])
+    return {"command": MAV_CMD["loiter"], "frame": frame, "nav": True,
+            "params": [0, 0, _r(radius, 2), None, _r(lat, 8), _r(lon, 8), _up(alt)]}
 
 
 def _notes(m: Mission) -> dict[str, Any]:

@@ -79,6 +79,9 @@ class Mission:
     report
         ``waypoints``, ``inserted``, ``min_leg_clearance``, ``min_leg_margin``,
         ``check_spacing``, ``legs_proven``, ``spacing``, ``length``, ...
+    loiter
+        With ``end="loiter"``: the proven loiter circle (:func:`loiter_of`): ``lat``, ``lon`` of
+        its centre, ``radius`` (m), ``clockwise``.
     """
 
     local: NDArray[np.float64]
@@ -96,6 +99,7 @@ class Mission:
     synthetic: bool = False
     geo: Georef | None = None
     report: dict[str, Any] = field(default_factory=dict)
+    loiter: dict[str, Any] | None = None  # end "loiter": lat, lon, radius, clockwise of the proven circle
 
     def to_mode(self, amsl: Any, ground: Any) -> NDArray[np.float64]:
         """AMSL altitudes (over ground AMSL ``ground``) in the mission's altitude mode."""
@@ -515,7 +519,33 @@ def build_mission(
     }
     fence = _fence(scenario, geo, poly)
     report["fence"] = {"circles": len(fence["circles"]), "skipped": fence["skipped"]}
+    loiter = loiter_of(plan, scenario, path, geo, force) if end == "loiter" else None
+    if loiter is not None:
+        report["loiter"] = loiter
     return Mission(local=wp, lon=np.asarray(lon, float), lat=np.asarray(lat, float), amsl=geo.amsl(wp[:, 2]),
                    ground=geo.amsl(ground_local), home=home, altitude=altitude, name=parts.name,
                    takeoff_z=float(poly[0, 2]), end=end, cruise_speed=speed, fence=fence, synthetic=synthetic,
-                   geo=geo, report=report)
+                   geo=geo, report=report, loiter=loiter)
+
+
+def loiter_of(plan: Any, scenario: Scenario, path: NDArray[np.float64], geo: Georef, force: bool
+              ) -> dict[str, Any]:
+    """The plan's proven loiter circle (``extra.loiter``; found and proven now if the plan has none), georeferenced.
+
+    Raises
+    ------
+    ExportError
+        No loiter circle could be proven (and not ``force``).
+    """
+    extra = plan.get("extra") if isinstance(plan, Mapping) else getattr(plan, "extra", None)
+    lo = (extra or {}).get("loiter") if isinstance(extra or {}, Mapping) else None
+    if not isinstance(lo, Mapping) or not {"center", "radius", "proven"} <= set(lo):
+        from ..loiter import find_loiter
+
+        lo = find_loiter(scenario, path)
+    if not lo["proven"] and not force:
+        raise ExportError(f"{lo.get('reason') or 'the loiter circle is not proven'}; plan with --end loiter, end "
+                          "with another item, or export anyway with --force")
+    lon, lat = geo.to_lonlat(np.array([float(lo["center"][0])]), np.array([float(lo["center"][1])]))
+    return {"lat": float(lat[0]), "lon": float(lon[0]), "radius": float(lo["radius"]),
+            "clockwise": bool(lo.get("clockwise", False)), "proven": bool(lo["proven"])}

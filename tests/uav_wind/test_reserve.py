@@ -1,0 +1,82 @@
+"""The energy reserve: a battery that just fits and one that does not, the return and the point of no return."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from pcaoa.uav.energy import energy_report, plan_flight, return_heights
+from pcaoa.uav.flight import power_w
+
+from _wind_scen import scenario
+
+PATH = np.column_stack([np.linspace(10, 90, 81), np.zeros(81), np.full(81, 20.0)])  # along y = 0, T = 0
+
+
+def _by_hand(v):
+    out = float(power_w(v, 10.0, 0.0)) * 8.0  # 80 m at 10 m/s
+    # back: already at the return height 20 (terrain 0 + clearance 5 < 20), 80 m home at 10 m/s,
+    # then 20 m down at 3 m/s (6.67 s, 3 m/s along the path, no climb power)
+    back = float(power_w(v, 10.0, 0.0)) * 8.0 + float(power_w(v, 3.0, -3.0)) * 20.0 / 3.0
+    return out / 3600.0, back / 3600.0
+
+
+def test_return_height_is_the_path_height_over_low_ground():
+    sc = scenario()
+    assert return_heights(sc, PATH[[0, 40, 80]]) == pytest.approx([20.0, 20.0, 20.0])
+    low = PATH[[80]].copy()
+    low[0, 2] = 2.0  # below the start: the return climbs at least to the start's height
+    assert return_heights(sc, low)[0] == pytest.approx(20.0)
+
+
+@pytest.mark.parametrize(("factor", "fits"), [(1.0 + 1e-6, True), (1.0 - 1e-3, False)])
+def test_a_battery_that_just_fits_and_one_that_does_not(factor, fits):
+    sc0 = scenario()
+    out, back = _by_hand(sc0.vehicle)
+    battery = (out + back) / 0.75 * factor  # a 25 % reserve
+    sc = scenario(vehicle={"battery_wh": battery, "reserve": 0.25})
+    rep = energy_report(sc, PATH, "rtl")
+    assert rep["energy_out_wh"] == pytest.approx(out, rel=1e-9)
+    assert rep["energy_back_wh"] == pytest.approx(back, rel=1e-9)
+    assert rep["budget_wh"] == pytest.approx(0.75 * battery)
+    assert rep["reserve_left_wh"] == pytest.approx(battery - out - back)
+    assert rep["fits"] is fits
+    flight, _, why = plan_flight(sc, PATH, "rtl")
+    assert flight.to_dict()["fits"] is fits
+    if fits:
+        assert why is None and rep["point_of_no_return"]["at_goal"]
+    else:
+        assert why is not None and why.startswith("energy:") and "battery_wh" in why
+
+
+def test_landing_at_the_goal_needs_only_the_descent():
+    sc = scenario(vehicle={"battery_wh": 100.0})
+    rep = energy_report(sc, PATH, "land")
+    v = sc.vehicle
+    assert rep["energy_back_wh"] == pytest.approx(float(power_w(v, 3.0, -3.0)) * 20 / 3 / 3600)
+
+
+def test_point_of_no_return_is_the_last_point_with_enough_energy_to_come_home():
+    sc0 = scenario()
+    out, back = _by_hand(sc0.vehicle)
+    battery = (0.5 * out + 0.5 * back) / 0.8  # enough for about half the way there and back
+    sc = scenario(vehicle={"battery_wh": battery})
+    rep = energy_report(sc, PATH, "rtl")
+    pnr = rep["point_of_no_return"]
+    assert rep["fits"] is False and pnr is not None and not pnr["at_goal"]
+    # flying out x metres and back x metres costs about 2 x P(10) / 10 plus the landing
+    assert pnr["energy_so_far_wh"] + pnr["energy_home_wh"] <= rep["budget_wh"]
+    nxt = PATH[pnr["index"] + 1]
+    assert 10.0 < pnr["point"][0] < nxt[0] < 90.0
+    assert pnr["s"] == pytest.approx(pnr["point"][0] - 10.0)
+    assert energy_report(scenario(), PATH)["point_of_no_return"] is None  # no battery, no point of no return
+
+
+def test_a_plan_whose_battery_is_too_small_is_infeasible_by_energy():
+    from pcaoa.uav.planner import plan
+
+    ok = plan(scenario(vehicle={"battery_wh": 50.0}), seed=1)
+    assert ok.feasible and ok.to_dict()["flight"]["fits"] is True
+    bad = plan(scenario(vehicle={"battery_wh": 0.5}), seed=1)
+    assert not bad.feasible and bad.certification.reason.startswith("energy:")
+    assert bad.length == pytest.approx(ok.length)  # the same path: only the energy decides
