@@ -8,12 +8,12 @@ which minimises
 
 over the interior control points ``x`` from the planner's ``x₀``: ``F`` is the flight time or
 the energy of :func:`pcaoa.uav.flight.flight_of` (in the wind, at the cost's sample spacing)
-and ``violation`` the weighted constraint terms of the length cost (the same penalty,
-converted to ``F``'s units). The descent is a projected gradient with forward differences
-(evaluated as one batch) and a backtracking line search, for at most ``max_iter`` steps. The
-result is proven like any plan (:func:`pcaoa.uav.lift.lift_to_proof`) and kept only when it is
-feasible and its ``F`` on the dense curve is lower than the planner's; otherwise the points of
-the segment between them are tried (halfway, a quarter), and else the planner's curve stays.
+and ``violation`` the weighted constraint terms of the length cost without its safety margin
+(the same penalty, converted to ``F``'s units; the proof afterwards is what decides). The
+search (:func:`_descend`) takes at most ``max_iter`` steps of a gradient step and random moves
+evaluated as one batch (seeded: the same seed gives the same polish). The result is proven like any plan (:func:`pcaoa.uav.lift.lift_to_proof`) and kept only when it is
+feasible and its ``F`` on the dense curve is lower than the planner's; otherwise earlier iterates
+are tried (the one halfway along the descent, a quarter, ...), and else the planner's curve stays.
 So ``--objective time`` never gives a longer flight time than ``--objective length`` for the
 same planner and seed. Where the corridor's route choice is made (which side of a mountain), the
 objective does not enter: the polish is local.
@@ -21,7 +21,7 @@ objective does not enter: the polish is local.
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING, Any
+from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
@@ -31,8 +31,7 @@ from .flight import flight_of
 from .lift import LiftResult, lift_to_proof
 from .spline import smooth
 
-if TYPE_CHECKING:
-    from .problem import UAVProblem
+from .problem import UAVProblem
 
 __all__ = ["OBJECTIVES", "objective_value", "polish_objective", "check_objective"]
 
@@ -40,6 +39,8 @@ FloatArray = NDArray[np.float64]
 
 #: what ``--objective`` accepts
 OBJECTIVES = ("length", "time", "energy")
+#: random moves per step of the local search
+BATCH = 16
 
 
 def check_objective(objective: str) -> str:
@@ -65,30 +66,51 @@ def _batch(problem: UAVProblem, X: FloatArray, objective: str, lam: float) -> Fl
     return np.where(np.isfinite(F), F + lam * viol, np.inf)
 
 
-def _descend(problem: UAVProblem, x0: FloatArray, objective: str, lam: float, max_iter: int) -> FloatArray:
+def _descend(problem: UAVProblem, x0: FloatArray, objective: str, lam: float, max_iter: int,
+             rng: np.random.Generator) -> list[FloatArray]:
+    """The improving iterates of a local search from ``x0`` (``x0`` first).
+
+    Each step evaluates, as one batch, the forward-difference gradient step at a few lengths and
+    :data:`BATCH` random moves of scale ``σ`` (one random control point, or all of them); the best
+    candidate is taken when it lowers ``J``. ``σ`` doubles after a random move wins and halves after
+    a failed step: the penalty has kinks where the curve touches the terrain, where a gradient alone
+    stalls.
+    """
     lo, hi = problem.bounds[:, 0], problem.bounds[:, 1]
-    h = 1e-4 * float(np.max(hi - lo))
+    span = float(np.max(hi - lo))
+    h, sigma = 1e-4 * span, 0.005 * span
     x, J = x0.copy(), float(_batch(problem, x0[None], objective, lam)[0])
-    step = 0.02 * float(np.max(hi - lo))
+    iterates = [x]
+    n = x.size // 3
     for _ in range(max_iter):
+        if sigma < 1e-6 * span:
+            break
         Xf = np.clip(x[None] + h * np.eye(x.size), lo, hi)
         g = (_batch(problem, Xf, objective, lam) - J) / np.maximum(np.diag(Xf - x[None]), 1e-300)
-        if not np.all(np.isfinite(g)) or not np.any(g):
-            break
-        d = -g / np.linalg.norm(g)
-        trial = np.clip(x[None] + (step * 0.5 ** np.arange(8))[:, None] * d[None], lo, hi)
-        Jt = _batch(problem, trial, objective, lam)
-        k = int(np.argmin(Jt))
-        if not Jt[k] < J:
-            break
-        x, J = trial[k], float(Jt[k])
-        step = 2.0 * step * 0.5**k
-    return x
+        cands = []
+        if np.all(np.isfinite(g)) and np.any(g):
+            cands.append(x[None] - (sigma * 2.0 ** np.arange(-2, 3))[:, None] * (g / np.linalg.norm(g))[None])
+        moves = rng.normal(scale=sigma, size=(BATCH, x.size))
+        one = rng.integers(0, n, size=BATCH // 2)
+        mask = np.zeros((BATCH // 2, n, 3))
+        mask[np.arange(BATCH // 2), one] = 1.0
+        moves[:BATCH // 2] *= 4.0 * mask.reshape(BATCH // 2, -1)  # a single point moved further
+        cands.append(x[None] + moves)
+        C = np.clip(np.vstack(cands), lo, hi)
+        Jc = _batch(problem, C, objective, lam)
+        k = int(np.argmin(Jc))
+        if Jc[k] < J:
+            x, J = C[k], float(Jc[k])
+            iterates.append(x)
+            sigma *= 2.0 if k >= C.shape[0] - BATCH else 1.0
+        else:
+            sigma *= 0.5
+    return iterates
 
 
 def polish_objective(problem: UAVProblem, lifted: LiftResult, objective: str, *, spacing: float,
-                     lift_attempts: int = 5, extra: dict[str, Any] | None = None, max_iter: int = 25
-                     ) -> LiftResult:
+                     lift_attempts: int = 5, extra: dict[str, Any] | None = None, max_iter: int = 60,
+                     seed: int | np.random.Generator | None = 0) -> LiftResult:
     """The planner's proven curve polished for ``objective`` (see the module doc); ``lifted`` if not better."""
     check_objective(objective)
     sc = problem.scenario
@@ -106,17 +128,24 @@ def polish_objective(problem: UAVProblem, lifted: LiftResult, objective: str, *,
     info["planner_value"] = f0
     if not np.isfinite(f0):
         return lifted
-    x0 = problem.encode(base)
-    len0 = objective_value(problem, dense(base), "length")
-    lam = problem.cost.penalty * f0 / max(len0, 1e-12)
-    x1 = _descend(problem, x0, objective, lam, max_iter)
-    for t in (1.0, 0.5, 0.25):
-        ctrl = problem.control_points(x0 + t * (x1 - x0))
-        cand = lift_to_proof(sc, ctrl, kind=problem.kind, ds=problem.ds, spacing=spacing, attempts=lift_attempts)
-        if not (cand.curve.feasible and cand.polyline.feasible):
-            continue
-        f1 = objective_value(problem, dense(cand.control_points), objective)
-        if f1 < f0:
-            info.update(kept="polished", step=t, value=f1, gain=(f0 - f1) / f0)
-            return cand
+    # the penalty without the cost's safety margin: the planner's proven curve may sit closer to the terrain
+    # than that margin, and pushing it away would only cost time
+    flat = UAVProblem(sc, problem.n_control, problem.ds, kind=problem.kind, penalty=problem.cost.penalty,
+                      margin=0.0, weights=problem.cost.w)
+    x0 = flat.encode(base)
+    len0 = objective_value(flat, dense(base), "length")
+    lam = flat.cost.penalty * f0 / max(len0, 1e-12)
+    its = _descend(flat, x0, objective, lam, max_iter, np.random.default_rng(seed))
+    k = len(its) - 1
+    tried: set[int] = set()
+    while k >= 1 and k not in tried:  # the last iterate, else back along the descent by halves
+        tried.add(k)
+        cand = lift_to_proof(sc, problem.control_points(its[k]), kind=problem.kind, ds=problem.ds, spacing=spacing,
+                             attempts=lift_attempts)
+        if cand.curve.feasible and cand.polyline.feasible:
+            f1 = objective_value(problem, dense(cand.control_points), objective)
+            if f1 < f0:
+                info.update(kept="polished", iterations=k, value=f1, gain=(f0 - f1) / f0)
+                return cand
+        k //= 2
     return lifted

@@ -336,7 +336,7 @@ def plan(
         from .objective import polish_objective
 
         lifted = polish_objective(problem, lifted, objective, spacing=spacing, lift_attempts=lift_attempts,
-                                  extra=extra)
+                                  extra=extra, seed=0 if seed is None else seed)
     if lifted.attempts:
         extra["lift"] = lifted.info()
     ctrl, cert, poly = lifted.control_points, lifted.curve, lifted.polyline
