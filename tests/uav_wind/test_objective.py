@@ -51,3 +51,24 @@ def test_cli_objective_and_loiter(tmp_path, capsys):
     with pytest.raises(SystemExit) as exc:
         main(["plan", "-s", str(f), "--objective", "speed", "--no-plots", "-o", str(out)])
     assert exc.value.code == 2
+
+
+def test_figures_with_wind_and_energy(tmp_path):
+    pytest.importorskip("matplotlib")
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from pcaoa.viz.wind import draw_energy, draw_wind
+
+    p = plan(scenario(wind=SHEAR, vehicle={"battery_wh": 0.5}), seed=1)
+    fig, ax = plt.subplots()
+    draw_wind(ax, p.scenario)
+    assert len(ax.collections) == 1  # the arrows
+    assert "wind layers" in ax.get_legend_handles_labels()[1][0]
+    ax2 = draw_energy(ax, p.scenario, p.path, p.flight)
+    labels = ax2.get_legend_handles_labels()[1]
+    assert any("usable" in s for s in labels) and "point of no return" in labels
+    plt.close(fig)
+    assert draw_energy(ax, scenario(), p.path, plan(scenario(), seed=1).flight) is None  # nothing to draw

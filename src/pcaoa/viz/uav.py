@@ -118,6 +118,9 @@ def _draw_top(ax: Any, scenario: Scenario, paths: dict[str, NDArray[np.float64]]
     ax.contour(X, Y, Z, levels=20, colors="k", linewidths=0.3, alpha=0.5)
     for t in scenario.threats:
         ax.add_patch(_circle(t.x, t.y, t.radius))
+    from .wind import draw_wind  # SPEC 9.12: arrows of the wind, when the scenario has one
+
+    draw_wind(ax, scenario)
     for i, (name, p, flag, bad) in enumerate(_styled(scenario, paths, infeasible)):
         ax.plot(p[:, 0], p[:, 1], color=_COLORS[i % len(_COLORS)], lw=lw, label=name, ls="--" if flag else "-")
         if bad.any():
@@ -211,6 +214,9 @@ def plot_profile(scenario: Scenario, path_xyz: ArrayLike, path: str | Path, *, t
     default = f"altitude profile (height above ground {float(above.min()):.3f} to {float(above.max()):.3f})"
     if flight is not None:
         default += f"\nflight {flight.summary()}"
+        from .wind import draw_energy  # SPEC 9.12: energy along the path, the budget, the point of no return
+
+        draw_energy(ax, scenario, p, flight)
     ax.set_title(title or default, fontsize=10)
     return _save(fig, path, dpi)
 
