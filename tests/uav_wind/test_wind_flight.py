@@ -119,3 +119,17 @@ def test_fixed_wing_drag_polar_by_hand():
     f = flight_of(LEG, windy(5.0, 90.0, v))
     assert f.time_s == pytest.approx(1000 / 15)
     assert f.energy_wh == pytest.approx((parasite + induced) / 0.5 * 1000 / 15 / 3600)
+
+
+def test_ground_speed_bound_for_trajectories():
+    from pcaoa.uav.flight import segment_times
+    from pcaoa.uav.wind import leg_ground_speeds, max_ground_speed
+
+    v = windy(5.0, 45.0)
+    assert max_ground_speed(10.0, v.wind) == 15.0 and max_ground_speed(10.0, None) == 10.0
+    ring = np.column_stack([np.cos(np.linspace(0, 2 * np.pi, 73)), np.sin(np.linspace(0, 2 * np.pi, 73)),
+                            np.zeros(73)]) * [100, 100, 1]
+    vg = leg_ground_speeds(ring, 10.0, v.wind)
+    assert vg.max() <= 15.0 and vg.min() >= 5.0 and vg.max() == pytest.approx(15.0, abs=0.01)
+    t, ell, _ = segment_times(ring, v)
+    assert t == pytest.approx(ell / vg)  # level legs: no rate limit binds

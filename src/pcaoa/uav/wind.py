@@ -39,7 +39,7 @@ from numpy.typing import ArrayLike, NDArray
 from ..errors import ScenarioError
 
 __all__ = ["Wind", "WindLayer", "WindError", "wind_from_doc", "wind_vector", "ground_speed", "leg_ground_speeds",
-           "wind_reason", "MAX_WIND"]
+           "wind_reason", "max_ground_speed", "MAX_WIND"]
 
 FloatArray = NDArray[np.float64]
 
@@ -216,3 +216,12 @@ def wind_reason(path: ArrayLike, airspeed: float, wind: Wind | None) -> str | No
     return (f"wind: {bad.size} leg(s) cannot be flown at airspeed {airspeed:g} m/s, the first at "
             f"{np.round(P[k], 2).tolist()} heading {heading:.0f} deg in a wind of {math.hypot(*w):.3g} m/s "
             "(cross wind >= airspeed or blown backwards); raise cruise_speed or fly another day")
+
+
+def max_ground_speed(airspeed: float, wind: Wind | None) -> float:
+    """The largest ground speed in any heading, ``v_a + |w|`` over the layers: the speed bound of a trajectory.
+
+    A fleet's separation proof (SPEC §9.9) bounds ``|d dist/dt|`` by the two vehicles' speeds; in a
+    wind their ground speeds, at most this, are what moves them.
+    """
+    return float(airspeed) + (0.0 if wind is None else wind.max_speed)
