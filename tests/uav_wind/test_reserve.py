@@ -80,3 +80,14 @@ def test_a_plan_whose_battery_is_too_small_is_infeasible_by_energy():
     bad = plan(scenario(vehicle={"battery_wh": 0.5}), seed=1)
     assert not bad.feasible and bad.certification.reason.startswith("energy:")
     assert bad.length == pytest.approx(ok.length)  # the same path: only the energy decides
+
+
+def test_a_wind_stronger_than_the_airspeed_makes_the_plan_infeasible_by_name():
+    import json
+
+    from pcaoa.uav.planner import plan
+
+    p = plan(scenario(wind={"speed": 11.0, "from_deg": 90.0}), seed=1)  # a head wind above 10 m/s airspeed
+    assert not p.feasible and p.certification.reason.startswith("wind:")
+    d = json.loads(json.dumps(p.to_dict(), allow_nan=False))  # strict JSON: no Infinity
+    assert d["flight"]["time_s"] is None and d["flight"]["energy_out_wh"] is None

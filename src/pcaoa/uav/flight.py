@@ -98,12 +98,13 @@ class Flight:
     energy: dict[str, Any] | None = None
 
     def to_dict(self) -> dict[str, Any]:
+        """The ``flight`` object of ``plan.json`` (the energy report merged in; ``inf`` written as ``null``)."""
         d = asdict(self)
         if d["energy"] is None:
             del d["energy"]
         else:
             d.update(d.pop("energy"))
-        return d
+        return _finite(d)
 
     def summary(self) -> str:
         out = (f"{self.time_s / 60:.1f} min, {self.energy_wh:.1f} Wh, climb {self.climb_m:.0f} m, "
@@ -112,6 +113,16 @@ class Flight:
         if e.get("reserve_left_wh") is not None:
             out += f", back {e['energy_back_wh']:.1f} Wh, reserve left {e['reserve_left_wh']:.1f} Wh"
         return out
+
+
+def _finite(obj: Any) -> Any:
+    if isinstance(obj, dict):
+        return {k: _finite(v) for k, v in obj.items()}
+    if isinstance(obj, list):
+        return [_finite(v) for v in obj]
+    if isinstance(obj, float) and not math.isfinite(obj):
+        return None
+    return obj
 
 
 def hover_power_w(v: Vehicle = DEFAULT_VEHICLE) -> float:
