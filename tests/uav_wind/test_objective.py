@@ -72,3 +72,12 @@ def test_figures_with_wind_and_energy(tmp_path):
     assert any("usable" in s for s in labels) and "point of no return" in labels
     plt.close(fig)
     assert draw_energy(ax, scenario(), p.path, plan(scenario(), seed=1).flight) is None  # nothing to draw
+
+
+def test_plan_page_shows_the_reserve():
+    pytest.importorskip("plotly")
+    from pcaoa.viz.plan_html import plan_page
+
+    p = plan(scenario(vehicle={"battery_wh": 5.0}), seed=1)
+    page = plan_page(p.to_dict(), p.scenario)
+    assert "point of no return" in page and "reserve left" in page

@@ -386,6 +386,13 @@ def summary_rows(doc: dict[str, Any], scenario: Scenario) -> list[tuple[str, str
     if flight.get("climb_m") is not None or flight.get("descent_m") is not None:
         rows.append(("climb", "climb / descent",
                      f"{_num(flight.get('climb_m'), 1)} / {_num(flight.get('descent_m'), 1)}"))
+    if flight.get("reserve_left_wh") is not None:  # SPEC 9.12: the energy reserve
+        pnr = flight.get("point_of_no_return")
+        rows.append(("reserve", "energy back / reserve left",
+                     f"{_num(flight.get('energy_back_wh'), 2)} Wh ({flight.get('end')}) / "
+                     f"{_num(flight['reserve_left_wh'], 2)} Wh of {_num(flight.get('battery_wh'), 1)} Wh"))
+        rows.append(("pnr", "point of no return", "none" if pnr is None else
+                     "the goal" if pnr.get("at_goal") else f"{_num(pnr.get('s'), 1)} along the path"))
     agl, alt = _band(scenario)
     if agl is not None or alt is not None:
         rows.append(("band", "altitude band", f"agl_max {_num(agl, 2)}, alt_max {_num(alt, 2)}"))
