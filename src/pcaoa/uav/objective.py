@@ -13,7 +13,8 @@ and ``violation`` the weighted constraint terms of the length cost without its s
 search (:func:`_descend`) takes at most ``max_iter`` steps of a gradient step and random moves
 evaluated as one batch (seeded: the same seed gives the same polish). The result is proven like any plan (:func:`pcaoa.uav.lift.lift_to_proof`) and kept only when it is
 feasible and its ``F`` on the dense curve is lower than the planner's; otherwise earlier iterates
-are tried (the one halfway along the descent, a quarter, ...), and else the planner's curve stays.
+are tried (the one halfway along the descent, a quarter, ...; each raised by twice its dip first
+where its dense samples dip below the terrain), and else the planner's curve stays.
 So ``--objective time`` never gives a longer flight time than ``--objective length`` for the
 same planner and seed. Where the corridor's route choice is made (which side of a mountain), the
 objective does not enter: the polish is local.
@@ -108,6 +109,20 @@ def _descend(problem: UAVProblem, x0: FloatArray, objective: str, lam: float, ma
     return iterates
 
 
+def _proven(problem: UAVProblem, ctrl: FloatArray, spacing: float, lift_attempts: int) -> LiftResult:
+    """Prove (and lift) ``ctrl``; where its dense samples dip below the terrain, raise it by twice the dip first."""
+    sc, kw = problem.scenario, {"kind": problem.kind, "ds": problem.ds, "spacing": spacing, "attempts": lift_attempts}
+    cand = lift_to_proof(sc, ctrl, **kw)
+    if cand.curve.feasible and cand.polyline.feasible:
+        return cand
+    dip = -min(cand.curve.sampled_margins.get("terrain", 0.0), cand.polyline.sampled_margins.get("terrain", 0.0))
+    if not dip > 0:
+        return cand
+    raised = ctrl.copy()
+    raised[:, 2] = np.minimum(raised[:, 2] + 2.0 * dip, float(np.asarray(sc.bounds)[2, 1]))
+    return lift_to_proof(sc, raised, **kw)
+
+
 def polish_objective(problem: UAVProblem, lifted: LiftResult, objective: str, *, spacing: float,
                      lift_attempts: int = 5, extra: dict[str, Any] | None = None, max_iter: int = 60,
                      seed: int | np.random.Generator | None = 0) -> LiftResult:
@@ -130,7 +145,7 @@ def polish_objective(problem: UAVProblem, lifted: LiftResult, objective: str, *,
         return lifted
     # the penalty without the cost's safety margin: the planner's proven curve may sit closer to the terrain
     # than that margin, and pushing it away would only cost time
-    flat = UAVProblem(sc, problem.n_control, problem.ds, kind=problem.kind, penalty=problem.cost.penalty,
+    flat = UAVProblem(sc, problem.n_control, problem.ds / 4.0, kind=problem.kind, penalty=problem.cost.penalty,
                       margin=0.0, weights=problem.cost.w)
     x0 = flat.encode(base)
     len0 = objective_value(flat, dense(base), "length")
@@ -140,8 +155,7 @@ def polish_objective(problem: UAVProblem, lifted: LiftResult, objective: str, *,
     tried: set[int] = set()
     while k >= 1 and k not in tried:  # the last iterate, else back along the descent by halves
         tried.add(k)
-        cand = lift_to_proof(sc, problem.control_points(its[k]), kind=problem.kind, ds=problem.ds, spacing=spacing,
-                             attempts=lift_attempts)
+        cand = _proven(problem, problem.control_points(its[k]), spacing, lift_attempts)
         if cand.curve.feasible and cand.polyline.feasible:
             f1 = objective_value(problem, dense(cand.control_points), objective)
             if f1 < f0:
