@@ -4,7 +4,10 @@ A scenario's ``vehicle`` object (all fields optional)::
 
     "vehicle": {"cruise_speed": 10, "max_climb_deg": 30, "max_descent_deg": 30,
                 "min_turn_radius": 20, "climb_rate": 5, "descent_rate": 3,
-                "mass": 1.38, "rotor_area": 0.18, "drag_area": 0.03, "efficiency": 0.43}
+                "mass": 1.38, "rotor_area": 0.18, "drag_area": 0.03, "efficiency": 0.43,
+                "battery_wh": 81.3, "reserve": 0.2}
+    "vehicle": {"type": "fixed_wing", "cruise_speed": 20, "stall_speed": 12, "max_bank_deg": 30,
+                "wing_area": 0.75, "aspect_ratio": 5.88, "cd0": 0.02, "oswald": 0.8}
 
 ``cruise_speed``, ``climb_rate`` and ``descent_rate`` are in metres (scenario length
 units) per second, angles in degrees, ``mass`` in kg, areas in m². A limit set to
