@@ -2,15 +2,18 @@
 
 Usage::
 
-    PYTHONPATH=src python benchmarks/wind_objective.py [out.json] [n_seeds]   # about 5 min for 12 seeds
+    PYTHONPATH=src python benchmarks/wind_objective.py [out.json] [n_seeds]   # about 4 min for 10 seeds, unloaded
 
 Generated scenarios (:func:`pcaoa.uav.random_scenarios.random_scenario`, seeds 0..n-1, a 1000 m
 box, 10 peaks, clearance 10 m) are flown by a multirotor at 15 m/s airspeed in a wind of 0, 3,
 6, 9 or 12 m/s from a direction drawn per case (seeded), growing with height (layers: a quarter
 of it in the lowest quarter of the box, all of it in the top quarter), so that the time
 objective can trade height and heading for ground speed. The vertical rate limits are set to
-the airspeed so that they never bind (time is then length over ground speed, leg by leg). Both objectives plan with ``corridor`` (seed 1); every row records the two
-flight times, lengths, energies and whether both plans are proven feasible, and the CPU time.
+the airspeed so that they never bind (time is then length over ground speed, leg by leg).
+Both objectives plan with ``corridor`` (seed 1), in one run: ``objective="time"`` polishes the
+planner's proven curve, which is the ``objective="length"`` plan (same seed, same curve), and
+records its flight time first; every row records both flight times, whether the plan is proven
+feasible, the polished plan's length and energy, and the CPU time.
 """
 
 from __future__ import annotations
@@ -41,12 +44,19 @@ def _doc(seed: int, speed: float, rng: np.random.Generator) -> dict:
     return doc
 
 
-def _run(sc, objective: str) -> dict:
+def _run(sc) -> tuple[dict, dict]:
+    """Both objectives from one run: ``objective="time"`` records the planner's own (length-optimised) curve's
+    flight time before its polish (the same seed gives the same curve as ``objective="length"``)."""
     c0 = time.process_time()
-    p = plan(sc, "corridor", seed=1, objective=objective)
+    p = plan(sc, "corridor", seed=1, objective="time")
     cpu = time.process_time() - c0
-    return {"time_s": p.flight.time_s, "length": p.length, "energy_wh": p.flight.energy_wh,
-            "feasible": p.feasible, "cpu_s": cpu, "objective": p.extra.get("objective")}
+    info = p.extra.get("objective") or {}
+    b = {"time_s": p.flight.time_s, "length": p.length, "energy_wh": p.flight.energy_wh, "feasible": p.feasible,
+         "cpu_s": cpu, "objective": info}
+    polished = info.get("kept") == "polished"
+    a = {"time_s": info.get("planner_value", p.flight.time_s), "feasible": p.feasible,
+         "length": info.get("planner_length", p.length) if polished else p.length}
+    return a, b
 
 
 def main(out: str, n_seeds: int) -> None:
@@ -57,7 +67,9 @@ def main(out: str, n_seeds: int) -> None:
         for speed in WINDS:
             doc = _doc(seed, speed, rng)
             sc = load_scenario(doc)
-            a, b = _run(sc, "length"), _run(sc, "time")
+            a, b = _run(sc)
+            if seed == 0:  # the claim of _run, checked: a separate objective="length" plan flies the same time
+                a["separate_length_plan_time_s"] = plan(sc, "corridor", seed=1).flight.time_s
             rows.append({"seed": seed, "wind": speed, "from_deg": doc["wind"]["layers"][0]["from_deg"], "length": a,
                          "time": b,
                          "gain": (a["time_s"] - b["time_s"]) / a["time_s"]})
@@ -72,7 +84,6 @@ def main(out: str, n_seeds: int) -> None:
     summary = {"load_before": load, "load_after": os.getloadavg(), "cases": len(rows), "both_feasible": len(both),
                "never_longer": all(g >= -1e-12 for g in gains), "shorter": sum(g > 1e-9 for g in gains),
                "median_gain": statistics.median(gains), "max_gain": max(gains), "per_wind": per_wind,
-               "median_cpu_length_s": statistics.median(r["length"]["cpu_s"] for r in rows),
                "median_cpu_time_s": statistics.median(r["time"]["cpu_s"] for r in rows), "rows": rows}
     with open(out, "w", encoding="utf-8") as f:
         json.dump(summary, f, indent=1)
@@ -80,4 +91,4 @@ def main(out: str, n_seeds: int) -> None:
 
 
 if __name__ == "__main__":
-    main(sys.argv[1] if len(sys.argv) > 1 else "wind_objective.json", int(sys.argv[2]) if len(sys.argv) > 2 else 12)
+    main(sys.argv[1] if len(sys.argv) > 1 else "wind_objective.json", int(sys.argv[2]) if len(sys.argv) > 2 else 10)

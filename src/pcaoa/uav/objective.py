@@ -149,6 +149,7 @@ def polish_objective(problem: UAVProblem, lifted: LiftResult, objective: str, *,
                       margin=0.0, weights=problem.cost.w)
     x0 = flat.encode(base)
     len0 = objective_value(flat, dense(base), "length")
+    info["planner_length"] = len0
     lam = flat.cost.penalty * f0 / max(len0, 1e-12)
     its = _descend(flat, x0, objective, lam, max_iter, np.random.default_rng(seed))
     k = len(its) - 1
