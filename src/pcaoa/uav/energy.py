@@ -8,8 +8,8 @@ With ``vehicle.battery_wh`` set, a plan is feasible only when
 ``E_back`` depends on what the vehicle does after the goal (``end``, the export's end item):
 
 * ``"land"``: the descent from the goal to the ground under it;
-* ``"rtl"`` and ``"none"``: the return home, :func:`return_path` from the goal (with ``"none"``
-  the vehicle still has to come back: the conservative reading);
+* ``"rtl"``, ``"return"`` and ``"none"``: the return home, :func:`return_path` from the goal
+  (with ``"none"`` the vehicle still has to come back: the conservative reading);
 * ``"loiter"``: one lap of the loiter circle (:mod:`pcaoa.uav.loiter`) and then the return home
   (a loiter is left by the autopilot's return, on a battery failsafe at the latest).
 
@@ -47,8 +47,8 @@ __all__ = ["END_MODES", "return_path", "return_heights", "energy_report", "fligh
 
 FloatArray = NDArray[np.float64]
 
-#: what the vehicle does after the goal (the export's end items)
-END_MODES = ("rtl", "land", "loiter", "none")
+#: what the vehicle does after the goal (the export's end items; "return", a planned way home, counts as "rtl")
+END_MODES = ("rtl", "return", "land", "loiter", "none")
 #: largest number of path points the point of no return is searched among
 MAX_PNR_POINTS = 400
 _RETURN_SAMPLES = 200
