@@ -6,8 +6,8 @@ Usage::
 
 The ``paper`` preset flown by a fixed wing at 10 m/s (stall 6 m/s, bank 45°) in a 2 m/s wind
 from the east: turn radius ``(10 + 2)² / (g tan 45°) = 14.68``, climb and descent at most 30°.
-Every registered planner and two optimizers (60 iterations) plan it with seed 1 and a 20 s time
-limit; a plan is feasible only when its curve is proven with that turn radius and those angles,
+Every registered planner and two optimizers (60 iterations) plan it with seed 1 (the OMPL ones
+with a 20 s time limit); a plan is feasible only when its curve is proven with that turn radius and those angles,
 else its reason names the limit it breaks.
 """
 
@@ -31,7 +31,8 @@ def main(out: str) -> None:
     rows = []
     for name in [*sorted(planner_names()), "pcaoa", "pso"]:
         c0 = time.process_time()
-        p = plan(sc, name, seed=1, max_iter=60 if name in ("pcaoa", "pso", "aca") else None, time_limit=20)
+        p = plan(sc, name, seed=1, max_iter=60 if name in ("pcaoa", "pso", "aca") else None,
+                 time_limit=20 if name.startswith("ompl") else None)
         lim = p.certification.limits or {}
         rows.append({"planner": name, "feasible": p.feasible, "length": p.length, "cpu_s": time.process_time() - c0,
                      "turn_radius_bound": lim.get("min_turn_radius"), "climb_bound_deg": lim.get("max_climb_deg"),
