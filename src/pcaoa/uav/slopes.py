@@ -16,7 +16,10 @@ steepest slope); these bounds are local:
   ``y``), so ``|∇T| <= hypot(max |x-edge diff| / dx, max |y-edge diff| / dy)`` per cell; a
   max-pyramid of those per-cell bounds answers a disc query with four look-ups (the disc's
   bounding square is covered by at most 2 x 2 blocks of the right level). Outside the grid the
-  height is clamped, which cannot steepen it.
+  height is clamped, which cannot steepen it. A coarsened DEM's proof envelopes
+  (``upper_heights``, ``lower_heights``: :meth:`~pcaoa.uav.dem.DEMTerrain.envelope`) are
+  bilinear grids on the same nodes: the per-cell bound is the largest of the three grids', so
+  one bound serves the clearance (upper envelope) and the band's top (lower envelope).
 * Any other terrain: its global ``slope_bound``.
 """
 
@@ -58,20 +61,36 @@ class SlopeBound:
             self._combine = terrain.combine
             self._kind = "analytic"
         elif all(hasattr(terrain, k) for k in ("heights", "dx", "dy")):
-            self._build_pyramid(np.asarray(terrain.heights, dtype=float), float(terrain.dx), float(terrain.dy))
+            grids = [np.asarray(terrain.heights, dtype=float)]
+            for name in ("upper_heights", "lower_heights"):
+                g = getattr(terrain, name, None)
+                if g is not None and g is not terrain.heights:
+                    grids.append(np.asarray(g, dtype=float))
+            self.global_bound = max(self.global_bound, float(getattr(terrain, "envelope_slope_bound", 0.0)))
+            self._build_pyramid(grids, float(terrain.dx), float(terrain.dy))
             self._kind = "grid"
 
     # ------------------------------------------------------------------------------ grids
-    def _build_pyramid(self, h: FloatArray, dx: float, dy: float) -> None:
-        ex = np.abs(np.diff(h, axis=1)) / dx  # (ny, nx-1): x-edges
-        ey = np.abs(np.diff(h, axis=0)) / dy  # (ny-1, nx): y-edges
-        cell = np.hypot(np.maximum(ex[:-1], ex[1:]), np.maximum(ey[:, :-1], ey[:, 1:]))  # (ny-1, nx-1)
+    def _build_pyramid(self, grids: list[FloatArray], dx: float, dy: float) -> None:
+        ny, nx = grids[0].shape
+        cell = np.zeros((ny - 1, nx - 1))
+        rows = max(1, 2_000_000 // nx)  # blocks of rows: the temporaries stay small on a large mosaic
+        for j0 in range(0, ny - 1, rows):
+            j1 = min(ny - 1, j0 + rows)
+            for g in grids:
+                h = g[j0:j1 + 1]
+                ex = np.abs(np.diff(h, axis=1)) / dx  # x-edges of the block's rows
+                ey = np.abs(np.diff(h, axis=0)) / dy  # y-edges
+                c = np.hypot(np.maximum(ex[:-1], ex[1:]), np.maximum(ey[:, :-1], ey[:, 1:]))
+                np.maximum(cell[j0:j1], c, out=cell[j0:j1])
         levels = [cell]
         while max(levels[-1].shape) > 1:
             a = levels[-1]
-            ny, nx = a.shape
-            b = np.pad(a, ((0, ny % 2), (0, nx % 2)), mode="edge")
-            levels.append(np.maximum.reduce([b[0::2, 0::2], b[1::2, 0::2], b[0::2, 1::2], b[1::2, 1::2]]))
+            rows = a[0::2].copy()  # pairs of rows, then of columns (an odd last one stands alone)
+            np.maximum(rows[:a.shape[0] // 2], a[1::2], out=rows[:a.shape[0] // 2])
+            b = rows[:, 0::2].copy()
+            np.maximum(b[:, :a.shape[1] // 2], rows[:, 1::2], out=b[:, :a.shape[1] // 2])
+            levels.append(b)
         self._levels = levels
         self._dx, self._dy = dx, dy
 
