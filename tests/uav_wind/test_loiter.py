@@ -7,10 +7,9 @@ import math
 
 import numpy as np
 import pytest
+from _wind_scen import FLAT_ALONG_Y0, scenario
 
 from pcaoa.uav.loiter import find_loiter, prove_circle
-
-from _wind_scen import FLAT_ALONG_Y0, scenario
 
 PATH = np.column_stack([np.linspace(10, 70, 61), np.zeros(61), np.full(61, 20.0)])  # ends 30 from the box edge
 

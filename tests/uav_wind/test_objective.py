@@ -5,12 +5,11 @@ from __future__ import annotations
 import json
 
 import pytest
+from _wind_scen import FLAT_ALONG_Y0, scenario
 
 from pcaoa.cli import main
 from pcaoa.errors import ParameterError
 from pcaoa.uav.planner import plan
-
-from _wind_scen import FLAT_ALONG_Y0, scenario
 
 SHEAR = {"layers": [{"alt": 0, "speed": 1.0, "from_deg": 300}, {"alt": 30, "speed": 8.0, "from_deg": 300}]}
 

@@ -4,11 +4,10 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from _wind_scen import scenario
 
 from pcaoa.uav.energy import energy_report, plan_flight, return_heights
 from pcaoa.uav.flight import power_w
-
-from _wind_scen import scenario
 
 PATH = np.column_stack([np.linspace(10, 90, 81), np.zeros(81), np.full(81, 20.0)])  # along y = 0, T = 0
 

@@ -181,7 +181,7 @@ def segment_times(path: ArrayLike, v: Vehicle = DEFAULT_VEHICLE) -> tuple[NDArra
 
 def segment_energy(path: ArrayLike, v: Vehicle = DEFAULT_VEHICLE) -> tuple[NDArray[np.float64],
                                                                          NDArray[np.float64]]:
-    """Time (s) and electrical energy (J) of each segment of a polyline ``(m, 3)`` (``inf`` where it cannot be flown)."""
+    """Time (s) and electrical energy (J) of each segment of a polyline ``(m, 3)`` (``inf``: it cannot be flown)."""
     p = np.asarray(path, dtype=float)
     t, ell, dz = segment_times(p, v)
     ok = np.isfinite(t) & (t > 0)
