@@ -71,3 +71,23 @@ def test_export_writes_the_loiter_item_with_its_radius():
     lat, lon = m.geo.to_lonlat(np.array([lo["center"][0]]), np.array([lo["center"][1]]))[::-1]
     assert item["params"][4:6] == pytest.approx([lat[0], lon[0]], abs=1e-7)
     assert FLAT_ALONG_Y0["clearance"] == 5.0
+
+
+def test_loiter_moves_to_a_band_height_over_rising_ground():
+    from pcaoa.uav.export import build_mission, render
+
+    # a hill on the far side of the circle: at the goal's height 6 the circle is 2.4 m too low there
+    terrain = dict(FLAT_ALONG_Y0["terrain"], peaks=[{"x": 70.0, "y": 22.0, "height": 3.0, "sx": 4.0, "sy": 4.0}])
+    sc = scenario(terrain=terrain, start=[10.0, 0.0, 6.0], goal=[70.0, 0.0, 6.0], agl_max=12.0,
+                  vehicle={"min_turn_radius": 10.0})
+    path = np.column_stack([np.linspace(10, 70, 61), np.zeros(61), np.full(61, 6.0)])
+    flat = prove_circle(sc, [70.0, 10.0], 10.0, 6.0)
+    assert not flat["proven"]
+    lo = find_loiter(sc, path)
+    assert lo["proven"] and lo["entry_z"] == 6.0 and lo["z"] > 6.0 and lo["laps_to_alt"] > 0
+    assert lo["way_lower_bounds"]["terrain"] >= 0.0 and lo["lower_bounds"]["agl"] >= 0.0
+    m = build_mission({"path": path.tolist(), "feasible": True, "extra": {"loiter": lo}}, scenario=sc,
+                      origin=(46.5, 7.25, 500.0), end="loiter", altitude="amsl")
+    items = json.loads(render(m, "qgc-plan"))["mission"]["items"]
+    assert [it["command"] for it in items[-2:]] == [31, 17]
+    assert items[-1]["params"][6] - m.amsl[-1] == pytest.approx(lo["z"] - 6.0, abs=1e-3)

@@ -22,7 +22,7 @@ __all__ = ["ExportFormat", "FORMATS", "register_format", "render", "parse_format
 QGC_ALT_MODE = {"amsl": 2, "relative": 1, "terrain": 4}
 KML_ALT_MODE = {"amsl": "absolute", "relative": "absolute", "terrain": "relativeToGround"}
 #: MAV_CMD values [2]
-MAV_CMD = {"waypoint": 16, "loiter": 17, "rtl": 20, "land": 21, "takeoff": 22, "speed": 178}
+MAV_CMD = {"waypoint": 16, "loiter": 17, "rtl": 20, "land": 21, "takeoff": 22, "loiter_to_alt": 31, "speed": 178}
 MAV_FRAME_MISSION = 2
 #: MAV_AUTOPILOT values and MAV_TYPE values accepted by name
 FIRMWARE = {"generic": 0, "ardupilot": 3, "px4": 12}
@@ -139,7 +139,7 @@ def mission_items(m: Mission) -> list[dict[str, Any]]:
     if m.end == "rtl":
         items.append({"command": MAV_CMD["rtl"], "frame": MAV_FRAME_MISSION, "nav": False, "params": [0] * 7})
     elif m.end == "loiter":
-        items.append(loiter_item(m, frame, float(alt[-1])))
+        items.extend(loiter_items(m, frame, float(alt[-1])))
     elif m.end == "land":
         a = float(m.to_mode(m.ground[-1], m.ground[-1]))
         items.append({"command": MAV_CMD[m.end], "frame": frame, "nav": True,
@@ -147,21 +147,28 @@ def mission_items(m: Mission) -> list[dict[str, Any]]:
     return items
 
 
-def loiter_item(m: Mission, frame: int, alt: float) -> dict[str, Any]:
-    """``NAV_LOITER_UNLIM`` (17) at the goal's height around the mission's proven loiter circle.
+def loiter_items(m: Mission, frame: int, alt: float) -> list[dict[str, Any]]:
+    """``NAV_LOITER_UNLIM`` (17) around the mission's proven loiter circle, after ``LOITER_TO_ALT`` (31) if it moves.
 
-    param3 is the radius (metres; positive: clockwise, negative: counter-clockwise, as MAVLink
-    defines it); without a loiter circle (``m.loiter`` ``None``) the item loiters at the goal with
-    the autopilot's default radius (param3 0).
+    The radius is signed as MAVLink defines it (param3 of 17, param2 of 31: positive clockwise,
+    negative counter-clockwise). A loiter whose height differs from the goal's (``m.loiter["climb"]``)
+    first spirals there with ``LOITER_TO_ALT``. Without a loiter circle (``m.loiter`` ``None``) the
+    item loiters at the goal with the autopilot's default radius (param3 0).
     """
     lo = m.loiter
     if lo is None or not lo.get("radius"):
-        lat, lon, radius = m.lat[-1], m.lon[-1], 0.0
-    else:
-        lat, lon = lo["lat"], lo["lon"]
-        radius = float(lo["radius"]) if lo.get("clockwise") else -float(lo["radius"])
-    return {"command": MAV_CMD["loiter"], "frame": frame, "nav": True,
-            "params": [0, 0, _r(radius, 2), None, _r(lat, 8), _r(lon, 8), _up(alt)]}
+        return [{"command": MAV_CMD["loiter"], "frame": frame, "nav": True,
+                 "params": [0, 0, 0, None, _r(m.lat[-1], 8), _r(m.lon[-1], 8), _up(alt)]}]
+    lat, lon = _r(lo["lat"], 8), _r(lo["lon"], 8)
+    radius = _r(float(lo["radius"]) if lo.get("clockwise") else -float(lo["radius"]), 2)
+    top = _up(alt + float(lo.get("climb", 0.0)))
+    out = []
+    if abs(float(lo.get("climb", 0.0))) > 1e-9:
+        out.append({"command": MAV_CMD["loiter_to_alt"], "frame": frame, "nav": True,
+                    "params": [0, radius, 0, 0, lat, lon, top]})
+    out.append({"command": MAV_CMD["loiter"], "frame": frame, "nav": True,
+                "params": [0, 0, radius, None, lat, lon, top]})
+    return out
 
 
 def _notes(m: Mission) -> dict[str, Any]:

@@ -585,5 +585,6 @@ def loiter_of(plan: Any, scenario: Scenario, path: NDArray[np.float64], geo: Geo
         raise ExportError(f"{lo.get('reason') or 'the loiter circle is not proven'}; plan with --end loiter, end "
                           "with another item, or export anyway with --force")
     lon, lat = geo.to_lonlat(np.array([float(lo["center"][0])]), np.array([float(lo["center"][1])]))
+    climb = float(lo["z"]) - float(lo["entry_z"]) if lo.get("entry_z") is not None else 0.0
     return {"lat": float(lat[0]), "lon": float(lon[0]), "radius": float(lo["radius"]),
-            "clockwise": bool(lo.get("clockwise", False)), "proven": bool(lo["proven"])}
+            "clockwise": bool(lo.get("clockwise", False)), "proven": bool(lo["proven"]), "climb": climb}
