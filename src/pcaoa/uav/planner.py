@@ -260,7 +260,7 @@ def plan(
         unproven amount and the curve proven again, at most this many times
         (:func:`pcaoa.uav.lift.lift_to_proof`); ``0`` only proves.
     end
-        What the vehicle does after the goal (``"rtl"``, ``"land"``, ``"loiter"``, ``"none"``):
+        What the vehicle does after the goal (``"rtl"``, ``"return"``, ``"land"``, ``"loiter"``, ``"none"``):
         decides the return energy of the reserve check and, for ``"loiter"``, adds a proven loiter
         circle (``extra["loiter"]``; :mod:`pcaoa.uav.energy`, :mod:`pcaoa.uav.loiter`).
     objective
