@@ -232,12 +232,17 @@ def test_an_optimizer_not_yet_started_pickles_and_runs_the_same():
 
 def test_kernels_that_cannot_be_built_fall_back_to_numpy_with_a_warning(monkeypatch):
     """A numba that is installed but cannot build the kernels must not break PCAOA (same results on NumPy)."""
+    pcaoa.list_optimizers()  # the registry imports its modules now, before import_module is broken below
     monkeypatch.delenv("PCAOA_NUMBA", raising=False)
     monkeypatch.setattr(compact, "_KERNELS", None)
     monkeypatch.setattr(compact.importlib.util, "find_spec", lambda name: object())
 
+    real = compact.importlib.import_module
+
     def broken(name, package=None):
-        raise RuntimeError("LLVM cannot link erfinv")
+        if "kernels" in name or name.startswith("numba"):
+            raise RuntimeError("LLVM cannot link erfinv")
+        return real(name, package)  # the registry imports the optimizer modules with it too
 
     monkeypatch.setattr(compact.importlib, "import_module", broken)
     with pytest.warns(RuntimeWarning, match="NumPy path"):

@@ -28,7 +28,12 @@ def add_mission_options(p: argparse.ArgumentParser, *, prefix: str = "") -> None
     p.add_argument("--origin", default=None, metavar="LAT,LON,ALT",
                    help="geographic anchor of an analytic scenario's (0, 0, 0) (x east, y north, metres)")
     p.add_argument("--end", choices=END_ITEMS, default="rtl",
-                   help="item after the last waypoint: return to launch (default), land or loiter at the goal, none")
+                   help="after the last waypoint: rtl (default: climb to a return altitude proven clear on the "
+                   "straight line home, then return to launch), return (a return path planned through the band, "
+                   "flown as waypoints, then land at home), land or loiter at the goal, none")
+    p.add_argument("--force", action="store_true",
+                   help="write the mission even if the plan, a leg or the way home is not proven safe (warns); "
+                   "pcaoa export: also overwrite an existing --out file (never the input plan or a results database)")
     p.add_argument("--cruise-speed", type=float, default=None, metavar="M/S",
                    help="speed written into the mission (default: the scenario vehicle's, else 10 m/s)")
 
@@ -36,7 +41,7 @@ def add_mission_options(p: argparse.ArgumentParser, *, prefix: str = "") -> None
 def mission_kwargs(args: argparse.Namespace) -> dict[str, Any]:
     """:func:`pcaoa.uav.export.build_mission` keywords from the options of :func:`add_mission_options`."""
     return {"altitude": args.altitude, "spacing": args.spacing, "origin": args.origin, "end": args.end,
-            "cruise_speed": args.cruise_speed}
+            "cruise_speed": args.cruise_speed, "force": args.force}
 
 
 def add_parser(sub: Any) -> None:
@@ -46,9 +51,11 @@ def add_parser(sub: Any) -> None:
         "export",
         help="write a plan as a QGroundControl .plan, QGC WPL 110, GeoJSON or KML mission",
         description="Turn a plan.json (written by pcaoa plan) into a mission file: take-off to the first "
-        "waypoint's height, waypoints along the dense path at --spacing, an end item (--end), and in .plan a "
-        "geofence. Every straight leg is rechecked densely against terrain + clearance, threats, the altitude "
-        "band and the climb and turn limits, and waypoints are inserted until all legs pass. DEM scenarios are "
+        "waypoint's height, waypoints along the dense path at --spacing, the way home (--end), and in .plan a "
+        "geofence. Every leg, as flown in the --altitude frame, is proven against terrain + clearance, threats, "
+        "the altitude band and the climb and turn limits (waypoints are inserted until all legs pass), and the "
+        "table of legs gives each leg's lowest and highest height above ground and steepest climb and descent. "
+        "The way home is proven too; an unsafe one is refused unless --force. DEM scenarios are "
         "georeferenced; analytic ones need --origin LAT,LON,ALT (x east, y north in metres, AMSL = z + ALT).",
     )
     p.add_argument("plan", help="plan.json written by pcaoa plan")
@@ -61,9 +68,6 @@ def add_parser(sub: Any) -> None:
     p.add_argument("--firmware", default="px4", help=f"qgc-plan firmwareType: {', '.join(FIRMWARE)} (default px4)")
     p.add_argument("--vehicle", default="quadrotor",
                    help=f"qgc-plan vehicleType: {', '.join(VEHICLE_TYPES)} (default quadrotor)")
-    p.add_argument("--force", action="store_true",
-                   help="export even if the plan or a leg is not clear; overwrite an existing --out file (never "
-                   "the input plan or a results database)")
     add_json(p, "print the export report (waypoints, clearances, files) as JSON")
     add_quiet(p, "print nothing but errors (and --json)")
     p.set_defaults(run=run)
@@ -89,6 +93,9 @@ def print_warnings(report: dict[str, Any]) -> None:
     if not report.get("legs_clear", True):
         print("pcaoa: warning: some legs break a limit (terrain + clearance, threats, band, climb or turn; --force)",
               file=sys.stderr)
+    ret = report.get("return")
+    if ret and not ret.get("safe", True) and not any(w.startswith("unsafe return") for w in report.get("warnings", [])):
+        print(f"pcaoa: warning: unsafe return: {ret.get('reason')}", file=sys.stderr)
 
 
 def summary(report: dict[str, Any]) -> str:
@@ -96,6 +103,54 @@ def summary(report: dict[str, Any]) -> str:
             f"{report['min_leg_clearance']:.3f}, altitude {report['altitude']} (frame {report['frame']}), "
             f"take-off to {_takeoff(report)}, end {report['end']}, geofence "
             f"{report['fence']['circles']} circle(s)")
+
+
+#: legs printed one per line by ``pcaoa export`` (beyond it, the extremes only)
+MAX_LEG_LINES = 60
+
+
+def _n(v: Any, fmt: str = ".1f") -> str:
+    return "-" if v is None else format(v, fmt)
+
+
+def leg_lines(report: dict[str, Any], *, every: bool = True) -> list[str]:
+    """The legs as flown (AGL lowest / highest, sampled and proven; steepest climb / descent) and the way home.
+
+    ``every``: one line per leg (``pcaoa export``); else the extremes only (``pcaoa plan``).
+    """
+    lines = []
+    ext = report.get("leg_extremes")
+    if ext:
+        lines.append(f"legs ({ext['legs']}, {report['altitude']} frame): AGL {_n(ext['agl_min'])}..{_n(ext['agl_max'])}"
+                     f" (proven {_n(ext['agl_min_bound'])}..{_n(ext['agl_max_bound'])}), steepest climb "
+                     f"{_n(ext['climb_deg'])} deg, descent {_n(ext['descent_deg'])} deg (proven <= "
+                     f"{_n(ext['climb_deg_bound'])} / {_n(ext['descent_deg_bound'])})")
+    legs = report.get("legs") or []
+    if every and legs:
+        shown = legs
+        if len(legs) > MAX_LEG_LINES:  # the lowest and the highest above ground, and any leg not proven
+            keep = {id(r) for r in sorted(legs, key=lambda r: r["agl_min"])[:MAX_LEG_LINES // 2]}
+            keep |= {id(r) for r in sorted(legs, key=lambda r: -r["agl_max"])[:MAX_LEG_LINES // 4]}
+            keep |= {id(r) for r in legs if not r["proven"]}
+            shown = [r for r in legs if id(r) in keep]
+            lines.append(f"  ({len(shown)} of {len(legs)} legs: the lowest and highest above ground and any not "
+                         "proven; every leg is in --json and plan.json's mission.legs)")
+        lines.append("  leg  length_m  agl_min  agl_max  (proven min..max)  climb_deg  descent_deg  proven")
+        for r in shown:
+            lines.append(f"  {r['leg']:>3}  {_n(r['length_m']):>8}  {_n(r['agl_min']):>7}  {_n(r['agl_max']):>7}  "
+                         f"({_n(r['agl_min_bound'])}..{_n(r['agl_max_bound'])})  {_n(r['climb_deg']):>9}  "
+                         f"{_n(r['descent_deg']):>11}  {'yes' if r['proven'] else 'NO'}")
+    ret = report.get("return")
+    if ret:
+        how = (f"climb to {ret['return_alt_amsl']:.1f} m AMSL ({_n(ret.get('rtl_alt_above_home'))} m above home: "
+               "set the autopilot's RTL altitude to this), then RTL" if ret["end"] == "rtl"
+               else "planned return through the band, then land at home")
+        state = "proven safe" if ret["safe"] else "NOT SAFE"
+        lines.append(f"return ({ret['end']}): {how}; {state}, clearance >= {_n(ret['clearance_lower_bound'])} m, "
+                     f"{ret['length_m']:.0f} m, {ret['time_s']:.0f} s")
+        if ret.get("reason"):
+            lines.append(f"  {ret['reason']}")
+    return lines
 
 
 def check_targets(targets: list[Path], plan_path: Path, *, explicit: bool, force: bool) -> None:
@@ -132,6 +187,7 @@ def _targets(args: argparse.Namespace, plan_path: Path, formats: list[str]) -> l
         raise CliError(f"--out {out} is a file; several formats need a folder")
     return [out / (plan_path.stem + FORMATS[f].extension) for f in formats]
 
+
 def _takeoff(report: dict[str, Any]) -> str:
     alt = report.get("takeoff_alt")
     if alt is None:  # a report without the frame's value: the local height
@@ -155,7 +211,8 @@ def run(args: argparse.Namespace) -> int:
     from ._outdir import check_run
 
     check_run(plan_path, plan)
-    mission = build_mission(plan, force=args.force, base_dir=plan_path.parent, **mission_kwargs(args))
+    mission = build_mission(plan, base_dir=plan_path.parent, return_kw={"seed": plan.get("seed")},
+                            **mission_kwargs(args))
     opts = {"firmware": args.firmware, "vehicle": args.vehicle}
     texts = [(f, render(mission, f, **{k: v for k, v in opts.items() if k in FORMATS[f].options}))
              for f in formats]
@@ -174,4 +231,5 @@ def run(args: argparse.Namespace) -> int:
         print(json.dumps({"files": [str(t) for t in targets], "report": rep}, default=str))
     elif not args.quiet:
         print(summary(rep))
+        print("\n".join(leg_lines(rep)))
     return 0

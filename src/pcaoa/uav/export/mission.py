@@ -15,7 +15,10 @@ from ...errors import PcaoaError
 from ..geo import Georef, enu_georef, parse_origin
 from ..plan_io import PlanFileError, check_endpoints, read_plan_file, validate_plan
 from ..validity import validity_of
-from ..vehicle import climb_limits
+from ._common import _TOL, EXTRA_ITEMS, MAX_MISSION_ITEMS, ExportError
+from .home import HomeReturn
+from .loiter import loiter_of
+from .waypoints import _home_return, _select_waypoints, refuse_legs
 
 if TYPE_CHECKING:
     from ..planner import Plan
@@ -27,22 +30,14 @@ __all__ = ["ExportError", "Mission", "build_mission", "preflight", "read_plan", 
 ALTITUDE_MODES = ("amsl", "relative", "terrain")
 #: MAV_FRAME of each altitude mode
 MAV_FRAME = {"amsl": 0, "relative": 3, "terrain": 10}
-#: what the vehicle does after the last waypoint: return to launch, land at the goal, loiter there, nothing
-END_ITEMS = ("rtl", "land", "loiter", "none")
-#: a MAVLink mission holds at most 65,535 items (``MISSION_COUNT.count`` is a uint16)
-MAX_MISSION_ITEMS = 65_535
-#: items besides the waypoints after the start: WPL home row, take-off, speed change, end item
-EXTRA_ITEMS = 4
+#: what the vehicle does after the last waypoint: return to launch (proven, with a climb), fly a planned return
+#: and land at home, land at the goal, loiter there, nothing
+END_ITEMS = ("rtl", "return", "land", "loiter", "none")
 DEFAULT_LEGS = 40
 MAX_CHECK_SAMPLES = 2_000_000
 DEFAULT_CRUISE_SPEED = 10.0
 SYNTHETIC_NOTE = ("synthetic terrain: this mission was planned over an analytic (made-up) terrain placed at --origin; "
                   "its altitudes do not refer to the real ground there")
-_TOL = 1e-9
-
-
-class ExportError(PcaoaError, ValueError):
-    """A plan cannot be exported as asked (no georeference, infeasible, bad option)."""
 
 
 @dataclass
@@ -78,10 +73,16 @@ class Mission:
         The terrain is analytic (placed at an ``origin``), not real ground.
     report
         ``waypoints``, ``inserted``, ``min_leg_clearance``, ``min_leg_margin``,
-        ``check_spacing``, ``legs_proven``, ``spacing``, ``length``, ...
+        ``check_spacing``, ``legs_proven``, ``spacing``, ``length``, ``legs`` (one row per flown
+        leg, :meth:`~pcaoa.uav.export.legs.FlownLegs.rows`), ``leg_extremes``, ``return``
+        (:meth:`~pcaoa.uav.export.home.HomeReturn.to_dict`), ...
+    home_return
+        The proven way home of ``end="rtl"`` / ``"return"`` (:class:`~pcaoa.uav.export.home.HomeReturn`).
+    return_local, return_ground
+        ``(k, 3)`` local points of the way home after the goal (:meth:`return_track`) and the
+        local terrain height under them.
     loiter
-        With ``end="loiter"``: the proven loiter circle (:func:`loiter_of`): ``lat``, ``lon`` of
-        its centre, ``radius`` (m), ``clockwise``.
+        With ``end="loiter"``: the proven loiter circle (:func:`~pcaoa.uav.export.loiter.loiter_of`).
     """
 
     local: NDArray[np.float64]
@@ -99,7 +100,10 @@ class Mission:
     synthetic: bool = False
     geo: Georef | None = None
     report: dict[str, Any] = field(default_factory=dict)
-    loiter: dict[str, Any] | None = None  # end "loiter": lat, lon, radius, clockwise of the proven circle
+    home_return: HomeReturn | None = None
+    return_local: NDArray[np.float64] = field(default_factory=lambda: np.zeros((0, 3)))
+    return_ground: NDArray[np.float64] = field(default_factory=lambda: np.zeros(0))
+    loiter: dict[str, Any] | None = None  # end "loiter": the proven circle, georeferenced
 
     def to_mode(self, amsl: Any, ground: Any) -> NDArray[np.float64]:
         """AMSL altitudes (over ground AMSL ``ground``) in the mission's altitude mode."""
@@ -128,6 +132,21 @@ class Mission:
         """``lon, lat, amsl`` of the flown polyline: the take-off point, then waypoints 1..m-1."""
         amsl = np.concatenate([[self.takeoff_amsl], self.amsl[1:]])
         return self.lon, self.lat, amsl
+
+    def return_track(self) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64],
+                                    NDArray[np.float64]]:
+        """``lon, lat, amsl, ground`` of the way home after the goal (empty without one).
+
+        ``"rtl"``: the top of the climb over the goal, the point over home at the return
+        altitude, the start; ``"return"``: the planned return's waypoints (the start last).
+        """
+        P = np.asarray(self.return_local, dtype=float).reshape(-1, 3)
+        if P.shape[0] == 0 or self.geo is None:
+            e = np.zeros(0)
+            return e, e, e, e
+        lon, lat = self.geo.to_lonlat(P[:, 0], P[:, 1])
+        return (np.asarray(lon, float), np.asarray(lat, float), self.geo.amsl(P[:, 2]),
+                self.geo.amsl(np.asarray(self.return_ground, dtype=float)))
 
 
 # ------------------------------------------------------------------ inputs
@@ -211,6 +230,9 @@ def _checked_doc(doc: Mapping[str, Any]) -> None:
         validate_plan(dict(doc))
     except PlanFileError as exc:
         raise ExportError(str(exc)) from None
+    if "fleet" in doc:
+        raise ExportError("this plan.json is a fleet plan: its missions (one per vehicle, plan-<id>.*) are written "
+                          "by pcaoa plan -s FLEET --export FORMATS")
 
 
 def _check_ends(path: NDArray[np.float64], scenario: Any) -> None:
@@ -241,6 +263,15 @@ def _flight_numbers(origin_alt: float | None, speed: float) -> None:
     if speed > MAX_MISSION_SPEED:
         raise ExportError(f"cruise speed {speed:g} m/s is above the {MAX_MISSION_SPEED:g} m/s a mission may "
                           "request; give --cruise-speed in m/s (e.g. 10)")
+
+
+def _mission_speed(scenario: Any, cruise_speed: float | None, origin: Any) -> float:
+    """The cruise speed written into the mission (default: the vehicle's), with the origin altitude checked."""
+    if cruise_speed is None:
+        cruise_speed = getattr(getattr(scenario, "vehicle", None), "cruise_speed", None) or DEFAULT_CRUISE_SPEED
+    speed = _positive(cruise_speed, "cruise speed")
+    _flight_numbers(None if origin is None else parse_origin(origin)[2], speed)
+    return speed
 
 
 def _georef(scenario: Any, origin: Any) -> Georef:
@@ -280,14 +311,15 @@ def _spacing_ok(length: float, spacing: float, what: str = "spacing") -> None:
 
 
 def preflight(scenario: Scenario, formats: Any = None, *, origin: Any = None, spacing: float | None = None,
-              altitude: str = "amsl", end: str = "rtl", cruise_speed: float | None = None) -> None:
+              altitude: str = "amsl", end: str = "rtl", cruise_speed: float | None = None, force: bool = False
+              ) -> None:
     """Check export options against a scenario before any planning is done.
 
     Everything that can be refused without a plan is refused here: unknown or empty
     formats, an altitude mode or end item that does not exist, ``origin`` missing for an
-    analytic scenario (or given for a georeferenced one), a non-positive cruise speed, and
-    a ``spacing`` so small that even the straight line from start to goal (a lower bound of
-    any path's length) would exceed the mission item limit.
+    analytic scenario (or given for a georeferenced one), a non-positive cruise speed, a
+    ``spacing`` so small that even the straight line from start to goal (a lower bound of
+    any path's length) would exceed the mission item limit, and an unsafe return to launch.
 
     Parameters
     ----------
@@ -312,6 +344,10 @@ def preflight(scenario: Scenario, formats: Any = None, *, origin: Any = None, sp
     cruise_speed : float, optional
         Speed to write into the mission (m/s); must be positive and finite. ``None``: the
         export's default (the scenario vehicle's), not checked here.
+    force : bool, default False
+        Without it, ``end="rtl"`` is refused here when the way home (a climb over the goal,
+        then the straight line to the start, :func:`~pcaoa.uav.export.home.rtl_return`) cannot
+        be proven or leaves the band: it does not depend on the plan.
 
     Raises
     ------
@@ -328,10 +364,17 @@ def preflight(scenario: Scenario, formats: Any = None, *, origin: Any = None, sp
         raise ExportError(f"end item {end!r} unknown: use one of {', '.join(END_ITEMS)}")
     if cruise_speed is not None:
         _positive(cruise_speed, "cruise speed")
-    _georef(scenario, origin)
+    geo = _georef(scenario, origin)
     if spacing is not None:
         s = _positive(spacing, "waypoint spacing")
         _spacing_ok(float(np.linalg.norm(np.asarray(scenario.goal) - np.asarray(scenario.start))), s)
+    if end == "rtl" and not force:  # the line home runs from the goal to the start: known before planning
+        from .home import rtl_return
+
+        ret = rtl_return(scenario, scenario.goal, scenario.start, spacing=0.05 * validity_of(scenario).scale,
+                         alt0=geo.alt0)
+        if not ret.safe:
+            raise ExportError(ret.reason or "the return to launch is not proven safe; use --end return")
 
 
 # ------------------------------------------------------------------ checks
@@ -339,59 +382,6 @@ def preflight(scenario: Scenario, formats: Any = None, *, origin: Any = None, sp
 
 def _band(scenario: Any) -> tuple[float | None, float | None]:
     return getattr(scenario, "agl_max", None), getattr(scenario, "alt_max", None)
-
-
-def _leg_angles(poly: NDArray[np.float64]) -> NDArray[np.float64]:
-    """Climb angle of each leg in degrees (positive up)."""
-    d = np.diff(poly, axis=0)
-    return np.degrees(np.arctan2(d[:, 2], np.hypot(d[:, 0], d[:, 1])))
-
-
-def _turns(poly: NDArray[np.float64]) -> NDArray[np.float64]:
-    """Horizontal heading change (degrees) at each interior vertex; 0 where a leg has no horizontal extent."""
-    leg = np.diff(poly[:, :2], axis=0)
-    a, b = leg[:-1], leg[1:]
-    cross = a[:, 0] * b[:, 1] - a[:, 1] * b[:, 0]
-    return np.degrees(np.abs(np.arctan2(cross, np.einsum("kc,kc->k", a, b))))
-
-
-def _fillet_room(poly: NDArray[np.float64], radius: float) -> NDArray[np.float64]:
-    """At each interior vertex: half the shorter adjacent leg (horizontal) minus the
-    tangent length ``R tan(θ/2)`` a turn of radius ``R`` through heading change ``θ`` needs (>= 0: it fits)."""
-    if poly.shape[0] < 3:
-        return np.zeros(0)
-    theta = np.radians(_turns(poly))  # vertices 1..m-2 (the take-off point has no heading before it)
-    h = np.hypot(*np.diff(poly[:, :2], axis=0).T)
-    half = 0.5 * np.minimum(h[:-1], h[1:])
-    return np.asarray(half - radius * np.tan(np.minimum(theta, np.radians(179.0)) / 2.0), dtype=float)
-
-
-def _bad_legs(scenario: Any, poly: NDArray[np.float64], h: float) -> tuple[set[int], dict[str, Any]]:
-    """Legs that are not clear, too steep, or end in a turn sharper than the limit, and the worst values."""
-    legs = validity_of(scenario).leg_margins(poly, h)  # sampled and proven, per leg (SPEC 9.7)
-    leg_g = np.minimum(legs.sampled, legs.proven)
-    bad = set(np.flatnonzero(leg_g < -_TOL).tolist())
-    ang = _leg_angles(poly)
-    up, down = climb_limits(scenario)
-    if up is not None:
-        bad |= set(np.flatnonzero(ang > up + 1e-9).tolist())
-    if down is not None:
-        bad |= set(np.flatnonzero(-ang > down + 1e-9).tolist())
-    turn = _turns(poly) if poly.shape[0] > 2 else np.zeros(0)  # vertices 1..m-2
-    max_turn = getattr(getattr(scenario, "limits", None), "max_turn_deg", None)
-    if max_turn is not None:
-        for v in np.flatnonzero(turn > max_turn + 1e-9) + 1:  # vertex index in poly
-            bad |= {int(v) - 1, int(v)}
-    radius = getattr(getattr(scenario, "vehicle", None), "min_turn_radius", None)
-    fillet = _fillet_room(poly, float(radius)) if radius is not None else np.zeros(0)
-    # a turn of that radius must fit in half of each adjacent leg (more waypoints do not help: checked, not fixed)
-    worst = {"leg_g": leg_g, "min_leg_proven": float(np.min(legs.proven)),
-             "min_fillet_room": float(fillet.min()) if fillet.size else None,
-             "tight_turns": int(np.sum(fillet < -1e-9)),
-             "min_leg_clearance": float(np.min(legs.clearance)), "max_leg_agl": float(np.max(legs.top)),
-             "max_climb_deg": float(max(ang.max(), 0.0)), "max_descent_deg": float(max(-ang.min(), 0.0)),
-             "max_turn_deg": float(turn.max()) if turn.size else 0.0}
-    return bad, worst
 
 
 def _fence(scenario: Any, geo: Georef, poly: NDArray[np.float64]) -> dict[str, Any]:
@@ -419,6 +409,13 @@ def _fence(scenario: Any, geo: Georef, poly: NDArray[np.float64]) -> dict[str, A
 # ------------------------------------------------------------------ building
 
 
+def _path_length(path: NDArray[np.float64]) -> float:
+    length = float(np.sum(np.linalg.norm(np.diff(path, axis=0), axis=1)))
+    if not length > 0:
+        raise ExportError("the plan's path has zero length")
+    return length
+
+
 def build_mission(
     plan: Plan | Mapping[str, Any],
     *,
@@ -431,6 +428,7 @@ def build_mission(
     base_dir: Path | str | None = None,
     end: str = "rtl",
     cruise_speed: float | None = None,
+    return_kw: Mapping[str, Any] | None = None,
 ) -> Mission:
     """Turn a plan into a georeferenced, leg-checked waypoint list.
 
@@ -461,6 +459,9 @@ def build_mission(
         ``"loiter"`` (unlimited, at the goal) or ``"none"``.
     cruise_speed
         Speed written into the mission (default: the scenario vehicle's, else 10 m/s).
+    return_kw
+        ``end="return"``: keywords of :func:`~pcaoa.uav.export.home.planned_return` (``algorithm``,
+        ``seed``, the planner's options).
 
     Returns
     -------
@@ -479,66 +480,21 @@ def build_mission(
     parts = _plan_parts(plan, scenario, base_dir)
     scenario, path = parts.scenario, parts.path
     geo = _georef(scenario, origin)
-    if cruise_speed is None:
-        cruise_speed = getattr(getattr(scenario, "vehicle", None), "cruise_speed", None) or DEFAULT_CRUISE_SPEED
-    speed = _positive(cruise_speed, "cruise speed")
-    _flight_numbers(None if origin is None else parse_origin(origin)[2], speed)
+    speed = _mission_speed(scenario, cruise_speed, origin)
     if parts.feasible is False and not force:
         raise ExportError(f"the plan is not certified feasible ({parts.why}); re-plan, or export anyway with --force")
-    seg = np.linalg.norm(np.diff(path, axis=0), axis=1)
-    s = np.concatenate([[0.0], np.cumsum(seg)])
-    length = float(s[-1])
-    if not length > 0:
-        raise ExportError("the plan's path has zero length")
+    length = _path_length(path)
     spacing = length / DEFAULT_LEGS if spacing is None else _positive(spacing, "waypoint spacing")
     _spacing_ok(length, spacing)
-    n = max(1, math.ceil(length / spacing - 1e-9))
-    sw = list(np.linspace(0.0, length, n + 1))  # waypoints: arc positions of a uniform split or dense vertices
     h = _positive(check_spacing if check_spacing is not None else (parts.check_spacing or 0.05), "check spacing")
     h = max(h, length / MAX_CHECK_SAMPLES)
-
-    def checked(arcs: list[float]) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
-        a = np.asarray(arcs)
-        wp = np.column_stack([np.interp(a, s, path[:, j]) for j in range(3)])
-        poly = wp.copy()
-        poly[0, 2] = max(wp[0, 2], wp[1, 2])  # take off straight up to the first waypoint's height
-        return wp, poly
-
-    inserted = 0
-    stuck: set[int] = set()
-    while True:
-        wp, poly = checked(sw)
-        bad, worst = _bad_legs(scenario, poly, h)
-        todo = sorted(bad - stuck, reverse=True)
-        if not todo:
-            break
-        for k in todo:
-            a, b = sw[k], sw[k + 1]
-            inner = np.flatnonzero((s > a + 1e-12) & (s < b - 1e-12))
-            if inner.size == 0:  # the leg is one dense-path segment: the path itself is at fault
-                stuck.add(k)
-                continue
-            j = inner[np.argmin(np.abs(s[inner] - 0.5 * (a + b)))]
-            sw.insert(k + 1, float(s[j]))
-            inserted += 1
-            stuck = {q + 1 if q > k else q for q in stuck}
-        if len(sw) + EXTRA_ITEMS > MAX_MISSION_ITEMS:
-            raise ExportError(f"more than {MAX_MISSION_ITEMS} mission items would be needed to keep every leg "
-                              "clear; the plan's path is too tight for a waypoint mission")
+    wp, poly, bad, worst, inserted = _select_waypoints(scenario, path, spacing, h, altitude, takeoff=True)
     leg_g = worst.pop("leg_g")
-    if worst["tight_turns"] and not force:
-        raise ExportError(
-            f"{worst['tight_turns']} waypoint turn(s) are tighter than the vehicle's min_turn_radius "
-            f"{scenario.vehicle.min_turn_radius:g} (short by {-worst['min_fillet_room']:.3g} of the legs' half "
-            "length); re-plan, use a larger --spacing, or export anyway with --force")
-    worst_margin = float(np.min(leg_g))
-    if bad and not force:
-        raise ExportError(
-            f"{len(bad)} leg(s) of the dense path break a limit (worst margin {worst_margin:.3g}: terrain + "
-            f"clearance, threats, altitude band; steepest climb {worst['max_climb_deg']:.3g} deg, descent "
-            f"{worst['max_descent_deg']:.3g} deg, sharpest turn {worst['max_turn_deg']:.3g} deg); the plan's path "
-            "is not feasible at the check spacing; re-plan, or export anyway with --force"
-        )
+    flown = worst.pop("flown")
+    refuse_legs(scenario, bad, worst, leg_g, force)
+    home_return = None
+    if end in ("rtl", "return"):
+        home_return = _home_return(scenario, end, wp, poly, spacing, h, altitude, force, geo.alt0, return_kw)
     point_g = validity_of(scenario).margins(wp)
     ground_local = np.asarray(scenario.terrain.height(wp[:, 0], wp[:, 1]), dtype=float)
     lon, lat = geo.to_lonlat(wp[:, 0], wp[:, 1])
@@ -547,44 +503,31 @@ def build_mission(
     report: dict[str, Any] = {
         "waypoints": int(wp.shape[0]), "inserted": int(inserted), "spacing": float(spacing),
         "length": length, "check_spacing": float(h), "min_waypoint_margin": float(point_g.min()),
-        "min_leg_margin": worst_margin, **worst, "takeoff_z": float(poly[0, 2]),
-        "legs_proven": bool(worst["min_leg_proven"] >= -_TOL), "legs_clear": not bad and not worst["tight_turns"],
+        "min_leg_margin": float(np.min(leg_g)), **worst, "takeoff_z": float(poly[0, 2]),
+        "legs_proven": bool(worst["min_leg_proven"] >= -_TOL),
+        "legs_clear": not bad and not worst["tight_turns"] and not worst["steep_legs"],
         "altitude": altitude, "frame": MAV_FRAME[altitude], "clearance": float(scenario.clearance),
         "vertical_error": float(getattr(scenario.terrain, "vertical_error", 0.0)),  # SPEC 9.10, in every proof
         "agl_max": _band(scenario)[0], "alt_max": _band(scenario)[1], "end": end, "cruise_speed": speed,
         "terrain": "synthetic" if synthetic else "dem", "georef": geo.to_dict(),
         "warnings": [SYNTHETIC_NOTE] if synthetic else [],
     }
-    fence = _fence(scenario, geo, poly)
+    report["legs"] = flown.rows()
+    report["leg_extremes"] = flown.summary()
+    fence = _fence(scenario, geo, poly if home_return is None else np.vstack([poly, home_return.path]))
     report["fence"] = {"circles": len(fence["circles"]), "skipped": fence["skipped"]}
+    ret_local = np.zeros((0, 3))
+    if home_return is not None:
+        ret_local = home_return.path[1:] if end == "rtl" else home_return.waypoints
+        report["return"] = home_return.to_dict(geo.alt0, home[2])
+        if not home_return.safe:
+            report["warnings"].append(f"unsafe return (--force): {home_return.reason}")
     loiter = loiter_of(plan, scenario, path, geo, force) if end == "loiter" else None
     if loiter is not None:
         report["loiter"] = loiter
     return Mission(local=wp, lon=np.asarray(lon, float), lat=np.asarray(lat, float), amsl=geo.amsl(wp[:, 2]),
                    ground=geo.amsl(ground_local), home=home, altitude=altitude, name=parts.name,
                    takeoff_z=float(poly[0, 2]), end=end, cruise_speed=speed, fence=fence, synthetic=synthetic,
-                   geo=geo, report=report, loiter=loiter)
-
-
-def loiter_of(plan: Any, scenario: Scenario, path: NDArray[np.float64], geo: Georef, force: bool
-              ) -> dict[str, Any]:
-    """The plan's proven loiter circle (``extra.loiter``; found and proven now if the plan has none), georeferenced.
-
-    Raises
-    ------
-    ExportError
-        No loiter circle could be proven (and not ``force``).
-    """
-    extra = plan.get("extra") if isinstance(plan, Mapping) else getattr(plan, "extra", None)
-    lo = (extra or {}).get("loiter") if isinstance(extra or {}, Mapping) else None
-    if not isinstance(lo, Mapping) or not {"center", "radius", "proven"} <= set(lo):
-        from ..loiter import find_loiter
-
-        lo = find_loiter(scenario, path)
-    if not lo["proven"] and not force:
-        raise ExportError(f"{lo.get('reason') or 'the loiter circle is not proven'}; plan with --end loiter, end "
-                          "with another item, or export anyway with --force")
-    lon, lat = geo.to_lonlat(np.array([float(lo["center"][0])]), np.array([float(lo["center"][1])]))
-    climb = float(lo["z"]) - float(lo["entry_z"]) if lo.get("entry_z") is not None else 0.0
-    return {"lat": float(lat[0]), "lon": float(lon[0]), "radius": float(lo["radius"]),
-            "clockwise": bool(lo.get("clockwise", False)), "proven": bool(lo["proven"]), "climb": climb}
+                   geo=geo, report=report, home_return=home_return, return_local=ret_local,
+                   return_ground=np.asarray(scenario.terrain.height(ret_local[:, 0], ret_local[:, 1]), dtype=float),
+                   loiter=loiter)
