@@ -122,6 +122,17 @@ def energy_report(scenario: Scenario, curve: ArrayLike, end: str = "rtl", loiter
                   ) -> dict[str, Any]:
     """The energy reserve of a path ``curve`` ``(m, 3)`` flown by the scenario's vehicle (see the module doc).
 
+    Parameters
+    ----------
+    scenario
+        The scenario (its vehicle, wind, terrain and start).
+    curve
+        The planned path ``(m, 3)``, start to goal.
+    end
+        What follows the goal, one of :data:`END_MODES`.
+    loiter
+        The loiter circle of :func:`pcaoa.uav.loiter.find_loiter` (``end="loiter"``).
+
     Returns
     -------
     dict
@@ -172,6 +183,15 @@ def plan_flight(scenario: Scenario, curve: ArrayLike, end: str = "rtl"
     The energy report (:func:`energy_report`) is attached to the :class:`~pcaoa.uav.flight.Flight`
     when there is something to report: a battery, a wind, a fixed wing or a loiter; a plain
     multirotor plan in calm air without a battery keeps its flight numbers only.
+
+    Parameters
+    ----------
+    scenario
+        The scenario.
+    curve
+        The planned dense curve ``(m, 3)``.
+    end
+        What follows the goal, one of :data:`END_MODES`.
 
     Returns
     -------

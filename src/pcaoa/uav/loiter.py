@@ -75,6 +75,27 @@ def prove_circle(scenario: Scenario, centre: ArrayLike, radius: float, z: float,
     With ``z_end``, the helix of ``laps`` laps from ``z`` to ``z_end`` instead (the way to another
     loiter height).
 
+    Parameters
+    ----------
+    scenario
+        The scenario (its validity model: terrain, threats, box, band).
+    centre
+        ``(x, y)`` of the centre.
+    radius
+        The radius.
+    z
+        The height (the helix's first).
+    theta0
+        Angle of the first point (radians from ``+x``).
+    clockwise
+        The direction flown.
+    spacing
+        Initial arc length of the pieces (default ``0.05 × scale_of``).
+    z_end
+        The helix's last height (``None``: a flat circle).
+    laps
+        Laps of the helix (a fraction allowed).
+
     Returns
     -------
     dict

@@ -126,7 +126,32 @@ def _proven(problem: UAVProblem, ctrl: FloatArray, spacing: float, lift_attempts
 def polish_objective(problem: UAVProblem, lifted: LiftResult, objective: str, *, spacing: float,
                      lift_attempts: int = 5, extra: dict[str, Any] | None = None, max_iter: int = 60,
                      seed: int | np.random.Generator | None = 0) -> LiftResult:
-    """The planner's proven curve polished for ``objective`` (see the module doc); ``lifted`` if not better."""
+    """The planner's proven curve polished for ``objective`` (see the module doc); ``lifted`` if not better.
+
+    Parameters
+    ----------
+    problem
+        The plan's :class:`~pcaoa.uav.problem.UAVProblem` (scenario, control points, sample spacing).
+    lifted
+        The planner's proven (possibly lifted) curve.
+    objective
+        ``"time"`` or ``"energy"`` (``"length"`` returns ``lifted``).
+    spacing
+        The proof's initial spacing.
+    lift_attempts
+        Lifts tried per candidate proof.
+    extra
+        The plan's ``extra``: receives ``objective`` (what was kept, the values, the gain).
+    max_iter
+        Steps of the local search.
+    seed
+        Seed of its random moves.
+
+    Returns
+    -------
+    LiftResult
+        The polished curve when proven and better, else ``lifted``.
+    """
     check_objective(objective)
     sc = problem.scenario
     base = lifted.control_points.reshape(-1, 3)

@@ -190,6 +190,18 @@ FIXED_WING_DEFAULTS: dict[str, float] = {"cruise_speed": 20.0, "stall_speed": 12
 def bank_turn_radius(speed: float, bank_deg: float) -> float:
     """Turn radius ``v² / (g tan φ)`` of a coordinated turn at ground speed ``speed`` and bank ``bank_deg``.
 
+    Parameters
+    ----------
+    speed
+        The speed ``v`` (m/s): for a proven radius in a wind, ``cruise_speed + |w|``.
+    bank_deg
+        The bank angle ``φ`` (degrees, in ``(0, 90)``).
+
+    Returns
+    -------
+    float
+        The radius (m).
+
     Examples
     --------
     >>> round(bank_turn_radius(20.0, 30.0), 2)

@@ -170,7 +170,19 @@ def wind_from_doc(doc: Any, alt_offset: float = 0.0) -> Wind | None:
 def ground_speed(airspeed: float, wind_xy: ArrayLike, direction: ArrayLike) -> FloatArray:
     """Ground speed along unit directions ``direction`` ``(k, 2|3)`` in winds ``wind_xy`` ``(k, 2)`` (Eq. 9.12a).
 
-    Returns ``nan`` where the leg cannot be flown (``|w × d| >= v_a`` or ``v_g <= 0``).
+    Parameters
+    ----------
+    airspeed
+        The airspeed ``v_a`` (m/s).
+    wind_xy
+        Wind vectors ``(k, 2)`` or one ``(2,)`` (m/s, east and north).
+    direction
+        Unit directions of the legs, horizontal ``(k, 2)`` or 3-D ``(k, 3)``.
+
+    Returns
+    -------
+    ndarray
+        ``(k,)`` ground speeds; ``nan`` where the leg cannot be flown (``|w × d| >= v_a`` or ``v_g <= 0``).
 
     Examples
     --------
@@ -190,7 +202,19 @@ def ground_speed(airspeed: float, wind_xy: ArrayLike, direction: ArrayLike) -> F
 def leg_ground_speeds(path: ArrayLike, airspeed: float, wind: Wind | None) -> FloatArray:
     """Ground speed on each leg of a polyline ``(m, 3)``: ``nan`` on a leg that cannot be flown.
 
-    Without wind every leg's ground speed is ``airspeed``. Zero-length legs get ``airspeed``.
+    Parameters
+    ----------
+    path
+        The polyline ``(m, 3)``.
+    airspeed
+        The airspeed (m/s).
+    wind
+        The wind (``None``: calm; every leg's ground speed is then ``airspeed``).
+
+    Returns
+    -------
+    ndarray
+        ``(m - 1,)`` ground speeds (zero-length legs get ``airspeed``).
     """
     P = np.asarray(path, dtype=float)
     D = np.diff(P, axis=0)
@@ -220,6 +244,18 @@ def wind_reason(path: ArrayLike, airspeed: float, wind: Wind | None) -> str | No
 
 def max_ground_speed(airspeed: float, wind: Wind | None) -> float:
     """The largest ground speed in any heading, ``v_a + |w|`` over the layers: the speed bound of a trajectory.
+
+    Parameters
+    ----------
+    airspeed
+        The airspeed ``v_a`` (m/s).
+    wind
+        The wind (``None``: calm).
+
+    Returns
+    -------
+    float
+        ``v_a`` plus the strongest layer's speed.
 
     A fleet's separation proof (SPEC §9.9) bounds ``|d dist/dt|`` by the two vehicles' speeds; in a
     wind their ground speeds, at most this, are what moves them.
