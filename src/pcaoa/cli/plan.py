@@ -65,6 +65,9 @@ def add_parser(sub: Any) -> None:
     p.add_argument("--objective", choices=("length", "time", "energy"), default="length",
                    help="what the plan minimises: length (default), or flight time / energy in the scenario's "
                    "wind (the planner's proven curve polished, kept only when proven and better)")
+    p.add_argument("--no-fly", default=None, metavar="FILE.geojson",
+                   help="no-fly zones: GeoJSON Polygon/MultiPolygon features (properties name, floor_m, ceiling_m "
+                   "AMSL); geographic (DEM) scenarios only")
     p.add_argument("--deconfliction", choices=("negotiate", "prioritized", "none"), default=None,
                    help="fleet scenarios only: how conflicts between vehicles are resolved (default: negotiate)")
     add_json(p, "print the plan JSON to stdout")
@@ -84,6 +87,7 @@ def control_points(text: str) -> int | str:
 
 def run(args: argparse.Namespace) -> int:
     from ..uav.fleet.scenario import fleet_doc_of
+    from ..uav.safety.zones import add_zone_file
     from ..uav.scenario import load_scenario
     from ._outdir import RunFolder
 
@@ -101,7 +105,7 @@ def run(args: argparse.Namespace) -> int:
 
         raise CliError(f"--deconfliction applies to fleet scenarios; {args.scenario!r} has one vehicle: drop "
                        "--deconfliction")
-    scenario = load_scenario(args.scenario)
+    scenario = add_zone_file(load_scenario(args.scenario), args.no_fly)
     params = parse_params(args.param)
     _preflight(args, scenario)
     result, doc = _plan(args, scenario, params)
@@ -184,7 +188,7 @@ def _write(args: argparse.Namespace, result: Any, doc: dict[str, Any], scenario:
             from ..viz.uav import write_plan_figures
 
             write_plan_figures(result, out)
-            from ..viz.plan_html import write_plan_html  # one offline page of everything above (issue 16)
+            from ..viz.plan_page import write_plan_html  # one offline page of everything above (issue 16)
 
             write_plan_html(doc, out / "plan.html", scenario=scenario)
         except MissingDependencyError:

@@ -25,7 +25,8 @@ def add_parser(sub: Any) -> None:
 def run(args: argparse.Namespace) -> int:
     from pathlib import Path
 
-    from ..viz.plan_html import load_plan_doc, write_plan_html
+    from ..viz.plan_html import load_plan_doc
+    from ..viz.plan_page import write_plan_html
     from ._outdir import check_run
 
     src = Path(args.plan)

@@ -41,6 +41,7 @@ from ...errors import ParameterError
 from ..band_path import SlopeError, band_control_points, band_profile, has_band, without_band
 from ..lift import prove_curve
 from ..problem import scale_of
+from ..safety.settings import proof_settings
 from ..spline import smooth
 from ..vehicle import climb_limits, turn_limits
 from .band import polyline_length
@@ -155,8 +156,15 @@ def _infeasible(scenario: Any, scale: float, stages: dict[str, Any], t0: float) 
             f"{lb1:.6g} is finite: a path may exist through a passage narrower than the finest spacing"), lb1
 
 
+def _spacings(scenario: Any, request: Any) -> tuple[float, float]:
+    """The proof's and the cost's spacings: the request's (``plan()``'s own), else the defaults."""
+    proof = proof_settings(scenario) if request is None else request.proof
+    return proof.spacing, proof.ds
+
+
 def corridor_planner(scenario: Any, *, n_control: int | str | None = None, rng: Any = None,
-                     max_iter: int | None = None, time_limit: float | None = None, **params: Any) -> Any:
+                     max_iter: int | None = None, time_limit: float | None = None, request: Any = None,
+                     **params: Any) -> Any:
     """The ``corridor`` planner (see the module docstring).
 
     Parameters
@@ -176,6 +184,9 @@ def corridor_planner(scenario: Any, *, n_control: int | str | None = None, rng: 
         the limit has passed, the remaining corridors are not fitted, the polish is skipped
         (or gets only the time left) and the proof returns the first proven candidate. The
         stages the limit cut are listed in ``params["time_limit_cut"]``.
+    request
+        The :class:`~pcaoa.uav.request.PlanRequest` of :func:`~pcaoa.uav.planner.plan`: its proof
+        settings are the ones the candidates are proven with.
     **params
         See :data:`CORRIDOR_PARAMS`.
 
@@ -183,7 +194,7 @@ def corridor_planner(scenario: Any, *, n_control: int | str | None = None, rng: 
     -------
     pcaoa.uav.planner.PlannerOutput
     """
-    from ..planner import PlannerOutput
+    from ..planners.registry import PlannerOutput
 
     p = _options(params)
     if time_limit is not None and not (isinstance(time_limit, (int, float)) and time_limit > 0):
@@ -193,7 +204,7 @@ def corridor_planner(scenario: Any, *, n_control: int | str | None = None, rng: 
     deadline = math.inf if time_limit is None else t0 + float(time_limit)
     cut: list[str] = []
     scale = scale_of(scenario)
-    spacing, ds = 0.05 * scale, 0.5 * scale
+    spacing, ds = _spacings(scenario, request)  # prove as plan() will
     stages: dict[str, Any] = {}
     banded = has_band(scenario)
     room = _band_room(scenario)  # the margins are lengths of the box's scale, kept small beside a narrow band
@@ -489,7 +500,7 @@ def _refit_shaped(scenario: Any, track: FloatArray, n_fit: int, max_control: int
 def _no_profile(scenario: Any, dropped: list[str], stages: dict[str, Any], p: dict[str, Any], fixed_n: int | None,
                 time_limit: float | None, cut: list[str], t0: float) -> Any:
     """The plan when no corridor's ground track has an altitude profile within the climb limits."""
-    from ..planner import PlannerOutput
+    from ..planners.registry import PlannerOutput
 
     S, G = np.asarray(scenario.start, dtype=float), np.asarray(scenario.goal, dtype=float)
     n = fixed_n or 5

@@ -12,8 +12,10 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ...errors import PcaoaError
+from ...registries import Registry
 from ..geo import Georef, enu_georef, parse_origin
-from ..plan_io import PlanFileError, check_endpoints, read_plan_file, validate_plan
+from ..plan_io import PlanFileError, check_endpoints, validate_plan
+from ..safety.zones import zone_fences
 from ..validity import validity_of
 from ._common import _TOL, EXTRA_ITEMS, MAX_MISSION_ITEMS, ExportError
 from .home import HomeReturn
@@ -67,8 +69,10 @@ class Mission:
         Speed written into the mission (m/s).
     fence
         ``{"polygon": [[lat, lon], ...] (clockwise), "circles": [{"center": [lat, lon], "radius": r}],
-        "skipped": [...]}``: the scenario box as the inclusion polygon and the threat cylinders
-        the mission does not fly over as exclusion circles.
+        "zones": [{"polygon": [[lat, lon], ...], "zone": name, "note": ...}], "skipped": [...]}``: the
+        scenario box as the inclusion polygon, the threat cylinders the mission does not fly over as
+        exclusion circles and the no-fly zones it does not fly over as exclusion polygons
+        (:func:`pcaoa.uav.safety.zones.zone_fences`).
     synthetic
         The terrain is analytic (placed at an ``origin``), not real ground.
     report
@@ -162,20 +166,19 @@ def read_plan(path: str | Path) -> dict[str, Any]:
 
     Returns
     -------
-    dict
-        The plan document, its fields checked by :func:`pcaoa.uav.plan_io.read_plan_file`
-        (the reader ``pcaoa view`` uses too); :func:`build_mission` checks the rest.
+    PlanDocument
+        The plan document (:class:`pcaoa.uav.plandoc.PlanDocument`, a dict), its fields checked by
+        :func:`pcaoa.uav.plan_io.read_plan_file` (the reader ``pcaoa view`` uses too) and its schema
+        version; :func:`build_mission` checks the rest.
 
     Raises
     ------
     ExportError
         The file is not a regular UTF-8 file of at most 32 MiB, not JSON, or not a plan.
     """
-    try:
-        doc = read_plan_file(path)
-    except PlanFileError as exc:
-        raise ExportError(str(exc)) from None
-    return doc
+    from ..plandoc import PlanDocument
+
+    return PlanDocument.read(path, error=ExportError)
 
 
 @dataclass
@@ -355,8 +358,6 @@ def preflight(scenario: Scenario, formats: Any = None, *, origin: Any = None, sp
         The first option refused, with the fix in the message.
     """
     if formats is not None:
-        from .formats import parse_formats
-
         parse_formats(formats)
     if altitude not in ALTITUDE_MODES:
         raise ExportError(f"altitude {altitude!r} unknown: use one of {', '.join(ALTITUDE_MODES)}")
@@ -403,7 +404,26 @@ def _fence(scenario: Any, geo: Georef, poly: NDArray[np.float64]) -> dict[str, A
             continue
         tlon, tlat = geo.to_lonlat(t.x, t.y)
         out["circles"].append({"center": [float(tlat), float(tlon)], "radius": float(t.radius), "threat": i})
+    out["zones"] = zone_fences(scenario, geo, poly, out["skipped"])
     return out
+
+
+def parse_formats(formats: str | list[str] | tuple[str, ...]) -> list[str]:
+    """Normalise ``"all"`` / ``"wpl,kml"`` / ``["wpl", "kml"]`` to a list of known format names."""
+    known = Registry.of("format")  # the formats registered by pcaoa.uav.export.formats (imported on first use)
+    items = formats.split(",") if isinstance(formats, str) else list(formats)
+    names: list[str] = []
+    for f in (str(x).strip() for x in items):
+        if not f:
+            continue
+        for g in (known if f == "all" else [f]):
+            if g not in known:
+                raise ExportError(f"format {g!r} unknown: use one of {', '.join(known)} or all")
+            if g not in names:
+                names.append(g)
+    if not names:
+        raise ExportError(f"no export format given: use one of {', '.join(known)} or all")
+    return names
 
 
 # ------------------------------------------------------------------ building
@@ -515,7 +535,7 @@ def build_mission(
     report["legs"] = flown.rows()
     report["leg_extremes"] = flown.summary()
     fence = _fence(scenario, geo, poly if home_return is None else np.vstack([poly, home_return.path]))
-    report["fence"] = {"circles": len(fence["circles"]), "skipped": fence["skipped"]}
+    report["fence"] = {"circles": len(fence["circles"]), "zones": len(fence["zones"]), "skipped": fence["skipped"]}
     ret_local = np.zeros((0, 3))
     if home_return is not None:
         ret_local = home_return.path[1:] if end == "rtl" else home_return.waypoints
