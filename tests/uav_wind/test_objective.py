@@ -75,7 +75,7 @@ def test_figures_with_wind_and_energy(tmp_path):
 
 def test_plan_page_shows_the_reserve():
     pytest.importorskip("plotly")
-    from pcaoa.viz.plan_html import plan_page
+    from pcaoa.viz.plan_page import plan_page
 
     p = plan(scenario(vehicle={"battery_wh": 5.0}), seed=1)
     page = plan_page(p.to_dict(), p.scenario)
