@@ -91,3 +91,14 @@ def test_loiter_moves_to_a_band_height_over_rising_ground():
     items = json.loads(render(m, "qgc-plan"))["mission"]["items"]
     assert [it["command"] for it in items[-2:]] == [31, 17]
     assert items[-1]["params"][6] - m.amsl[-1] == pytest.approx(lo["z"] - 6.0, abs=1e-3)
+
+
+def test_loiter_keeps_clear_of_no_fly_zones():
+    # a zone over the counter-clockwise circle (left of the eastbound path): the clockwise one is chosen
+    zone = {"name": "left", "polygon": [[60.0, 2.0], [80.0, 2.0], [80.0, 30.0], [60.0, 30.0]], "floor": None,
+            "ceiling": None}
+    sc = scenario(vehicle={"min_turn_radius": 12.0}, no_fly=[zone])
+    lo = find_loiter(sc, PATH)
+    assert lo["proven"] and lo["clockwise"] and lo["center"][1] < 0
+    assert lo["lower_bounds"]["no_fly"] >= 0.0
+    assert not prove_circle(sc, [70.0, 12.0], 12.0, 20.0)["proven"]
