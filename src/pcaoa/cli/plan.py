@@ -62,6 +62,9 @@ def add_parser(sub: Any) -> None:
     from .export import add_mission_options
 
     add_mission_options(p, prefix="export-")  # --altitude, --export-spacing, --origin, --end, --cruise-speed, --force
+    p.add_argument("--objective", choices=("length", "time", "energy"), default="length",
+                   help="what the plan minimises: length (default), or flight time / energy in the scenario's "
+                   "wind (the planner's proven curve polished, kept only when proven and better)")
     p.add_argument("--no-fly", default=None, metavar="FILE.geojson",
                    help="no-fly zones: GeoJSON Polygon/MultiPolygon features (properties name, floor_m, ceiling_m "
                    "AMSL); geographic (DEM) scenarios only")
@@ -137,7 +140,8 @@ def _plan(args: argparse.Namespace, scenario: Any, params: dict[str, Any]) -> tu
     algorithm = args.algorithm or DEFAULT_ALGORITHM
     with ticker(f"planning {algorithm} on {scenario.name!r}", quiet=args.quiet):
         result = plan(scenario, algorithm, seed=args.seed, max_iter=args.iterations, max_evals=args.evals,
-                      n_control=args.control_points, time_limit=args.time_limit, kind=args.spline, **params)
+                      n_control=args.control_points, time_limit=args.time_limit, kind=args.spline, end=args.end,
+                      objective=args.objective, **params)
     doc = result.to_dict()
     if args.reference:
         from ..uav.reference import attach_reference, compute_reference

@@ -27,8 +27,10 @@ from ..errors import ParameterError, UnknownAlgorithmError
 from ..registries import kind_of
 from ..result import History, _jsonable
 from .constraints import Certification
-from .flight import Flight, flight_of
+from .energy import END_MODES, plan_flight
+from .flight import Flight
 from .lift import lift_to_proof
+from .objective import check_objective
 from .plandoc import PLAN_SCHEMA_VERSION, PlanDocument
 from .planners.registry import (
     PLANNER_MODULES,
@@ -265,6 +267,8 @@ def plan(
     weights: Mapping[str, float] | None = None,
     spacing: float | None = None,
     lift_attempts: int = 5,
+    end: str = "rtl",
+    objective: str = "length",
     **params: Any,
 ) -> Plan:
     """Plan a path with a registered optimizer or planner and certify it.
@@ -300,6 +304,14 @@ def plan(
         touches the terrain too closely to prove), the interior control points are lifted by the
         unproven amount and the curve proven again, at most this many times
         (:func:`pcaoa.uav.lift.lift_to_proof`); ``0`` only proves.
+    end
+        What the vehicle does after the goal (``"rtl"``, ``"return"``, ``"land"``, ``"loiter"``, ``"none"``):
+        decides the return energy of the reserve check and, for ``"loiter"``, adds a proven loiter
+        circle (``extra["loiter"]``; :mod:`pcaoa.uav.energy`, :mod:`pcaoa.uav.loiter`).
+    objective
+        ``"length"`` (default), ``"time"`` or ``"energy"``: with another than ``"length"``, the
+        planned curve is polished for flight time or energy in the wind and kept when it is
+        proven and better (:mod:`pcaoa.uav.objective`).
     **params
         Algorithm parameters (validated by the algorithm).
 
@@ -317,6 +329,9 @@ def plan(
 
     check_seed(seed)
     sc = load_scenario(scenario)
+    check_objective(objective)
+    if end not in END_MODES:
+        raise ParameterError(f"end must be one of {', '.join(END_MODES)}, got {end!r}")
     req = make_request(sc, seed=seed, max_iter=max_iter, max_evals=max_evals, time_limit=time_limit,
                        spacing=spacing, ds=ds, n_control=n_control)
     ds, spacing = req.proof.ds, req.proof.spacing
@@ -337,6 +352,11 @@ def plan(
         problem = UAVProblem(sc, n_used, ds, kind=kind, penalty=penalty, margin=margin, weights=weights)
     report("proof")
     lifted = lift_to_proof(sc, ctrl, kind=kind, ds=ds, spacing=spacing, attempts=lift_attempts)
+    if objective != "length":
+        from .objective import polish_objective
+
+        lifted = polish_objective(problem, lifted, objective, spacing=spacing, lift_attempts=lift_attempts,
+                                  extra=extra, seed=0 if seed is None else seed)
     if lifted.attempts:
         extra["lift"] = lifted.info()
     ctrl, cert, poly = lifted.control_points, lifted.curve, lifted.polyline
@@ -346,8 +366,11 @@ def plan(
     elapsed = time.perf_counter() - t0
     if not poly.feasible and cert.feasible:
         extra["polyline_certification"] = poly.to_dict()
+    flight, loiter, why_not = plan_flight(sc, curve, end)  # SPEC 9.12: wind, energy reserve, loiter
+    if loiter is not None:
+        extra["loiter"] = loiter
     verdict = decide(cert.feasible, cert.reason, {}, parts=(poly,), refused=extra.get("reason"),
-                     lift_reason=lifted.reason)  # e.g. refused: lb1 = inf, no feasible path exists
+                     lift_reason=lifted.reason, cannot_fly=why_not)  # e.g. refused: lb1 = inf, no path exists
     feasible = verdict.feasible
     if not feasible:
         cert.reason = verdict.reason
@@ -359,5 +382,5 @@ def plan(
         problem={"n_control": n_used, "ds": ds, "kind": kind, "penalty": penalty,
                  "margin": float(problem.cost.margin or 0.0), "weights": dict(problem.cost.w),
                  "certification_spacing": spacing},
-        extra=extra, flight=flight_of(curve, getattr(sc, "vehicle", None)),
+        extra=extra, flight=flight,
     )

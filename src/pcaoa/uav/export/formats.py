@@ -24,7 +24,7 @@ __all__ = ["ExportFormat", "FORMATS", "register_format", "render", "parse_format
 QGC_ALT_MODE = {"amsl": 2, "relative": 1, "terrain": 4}
 KML_ALT_MODE = {"amsl": "absolute", "relative": "absolute", "terrain": "relativeToGround"}
 #: MAV_CMD values [2]
-MAV_CMD = {"waypoint": 16, "loiter": 17, "rtl": 20, "land": 21, "takeoff": 22, "speed": 178}
+MAV_CMD = {"waypoint": 16, "loiter": 17, "rtl": 20, "land": 21, "takeoff": 22, "loiter_to_alt": 31, "speed": 178}
 MAV_FRAME_MISSION = 2
 #: MAV_AUTOPILOT values and MAV_TYPE values accepted by name
 FIRMWARE = {"generic": 0, "ardupilot": 3, "px4": 12}
@@ -151,11 +151,37 @@ def end_items(m: Mission) -> list[dict[str, Any]]:
     elif m.end == "return":
         lat, lon = np.array([m.home[0]]), np.array([m.home[1]])
         items.append(nav(MAV_CMD["land"], 0, float(m.to_mode(m.home[2], m.home[2]))))
-    elif m.end in ("land", "loiter"):
-        a = float(m.to_mode(m.ground[-1], m.ground[-1])) if m.end == "land" else float(m.alt[-1])
+    elif m.end == "loiter":
+        items.extend(loiter_items(m, frame, float(m.alt[-1])))
+    elif m.end == "land":
+        a = float(m.to_mode(m.ground[-1], m.ground[-1]))
         items.append({"command": MAV_CMD[m.end], "frame": frame, "nav": True,
                       "params": [0, 0, 0, None, _r(m.lat[-1], 8), _r(m.lon[-1], 8), _up(a)]})
     return items
+
+
+def loiter_items(m: Mission, frame: int, alt: float) -> list[dict[str, Any]]:
+    """``NAV_LOITER_UNLIM`` (17) around the mission's proven loiter circle, after ``LOITER_TO_ALT`` (31) if it moves.
+
+    The radius is signed as MAVLink defines it (param3 of 17, param2 of 31: positive clockwise,
+    negative counter-clockwise). A loiter whose height differs from the goal's (``m.loiter["climb"]``)
+    first spirals there with ``LOITER_TO_ALT``. Without a loiter circle (``m.loiter`` ``None``) the
+    item loiters at the goal with the autopilot's default radius (param3 0).
+    """
+    lo = m.loiter
+    if lo is None or not lo.get("radius"):
+        return [{"command": MAV_CMD["loiter"], "frame": frame, "nav": True,
+                 "params": [0, 0, 0, None, _r(m.lat[-1], 8), _r(m.lon[-1], 8), _up(alt)]}]
+    lat, lon = _r(lo["lat"], 8), _r(lo["lon"], 8)
+    radius = _r(float(lo["radius"]) if lo.get("clockwise") else -float(lo["radius"]), 2)
+    top = _up(alt + float(lo.get("climb", 0.0)))
+    out = []
+    if abs(float(lo.get("climb", 0.0))) > 1e-9:
+        out.append({"command": MAV_CMD["loiter_to_alt"], "frame": frame, "nav": True,
+                    "params": [0, radius, 0, 0, lat, lon, top]})
+    out.append({"command": MAV_CMD["loiter"], "frame": frame, "nav": True,
+                "params": [0, 0, radius, None, lat, lon, top]})
+    return out
 
 
 def _notes(m: Mission) -> dict[str, Any]:

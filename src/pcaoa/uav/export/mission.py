@@ -19,6 +19,7 @@ from ..safety.zones import zone_fences
 from ..validity import validity_of
 from ._common import _TOL, EXTRA_ITEMS, MAX_MISSION_ITEMS, ExportError
 from .home import HomeReturn
+from .loiter import loiter_of
 from .waypoints import _home_return, _select_waypoints, refuse_legs
 
 if TYPE_CHECKING:
@@ -84,6 +85,8 @@ class Mission:
     return_local, return_ground
         ``(k, 3)`` local points of the way home after the goal (:meth:`return_track`) and the
         local terrain height under them.
+    loiter
+        With ``end="loiter"``: the proven loiter circle (:func:`~pcaoa.uav.export.loiter.loiter_of`).
     """
 
     local: NDArray[np.float64]
@@ -104,6 +107,7 @@ class Mission:
     home_return: HomeReturn | None = None
     return_local: NDArray[np.float64] = field(default_factory=lambda: np.zeros((0, 3)))
     return_ground: NDArray[np.float64] = field(default_factory=lambda: np.zeros(0))
+    loiter: dict[str, Any] | None = None  # end "loiter": the proven circle, georeferenced
 
     def to_mode(self, amsl: Any, ground: Any) -> NDArray[np.float64]:
         """AMSL altitudes (over ground AMSL ``ground``) in the mission's altitude mode."""
@@ -538,8 +542,12 @@ def build_mission(
         report["return"] = home_return.to_dict(geo.alt0, home[2])
         if not home_return.safe:
             report["warnings"].append(f"unsafe return (--force): {home_return.reason}")
+    loiter = loiter_of(plan, scenario, path, geo, force) if end == "loiter" else None
+    if loiter is not None:
+        report["loiter"] = loiter
     return Mission(local=wp, lon=np.asarray(lon, float), lat=np.asarray(lat, float), amsl=geo.amsl(wp[:, 2]),
                    ground=geo.amsl(ground_local), home=home, altitude=altitude, name=parts.name,
                    takeoff_z=float(poly[0, 2]), end=end, cruise_speed=speed, fence=fence, synthetic=synthetic,
                    geo=geo, report=report, home_return=home_return, return_local=ret_local,
-                   return_ground=np.asarray(scenario.terrain.height(ret_local[:, 0], ret_local[:, 1]), dtype=float))
+                   return_ground=np.asarray(scenario.terrain.height(ret_local[:, 0], ret_local[:, 1]), dtype=float),
+                   loiter=loiter)

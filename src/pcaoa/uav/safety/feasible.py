@@ -31,7 +31,8 @@ class Verdict:
 
 
 def decide(proven: bool, proof_reason: str | None, terms: Mapping[str, float], limits: Mapping[str, Any] | None = None,
-           *, parts: Sequence[Any] = (), refused: str | None = None, lift_reason: str | None = None) -> Verdict:
+           *, parts: Sequence[Any] = (), refused: str | None = None, lift_reason: str | None = None,
+           cannot_fly: str | None = None) -> Verdict:
     """Feasible or not, and why.
 
     Parameters
@@ -50,6 +51,9 @@ def decide(proven: bool, proof_reason: str | None, terms: Mapping[str, float], l
         A planner's reason that no feasible path exists (makes the verdict infeasible).
     lift_reason
         Why a lift failed; reported first when the verdict is infeasible.
+    cannot_fly
+        Why the vehicle cannot fly a proven path (SPEC §9.12: a leg against the wind, the energy
+        reserve, an unproven loiter); makes an otherwise feasible verdict infeasible.
     """
     limits_ok = all(terms.get(k, 0.0) <= FEAS_TOL for k in LIMIT_TERMS)
     feasible, reason = bool(proven and limits_ok), proof_reason
@@ -63,6 +67,8 @@ def decide(proven: bool, proof_reason: str | None, terms: Mapping[str, float], l
         else:
             reason = f"{reason}; {why}" if reason else why
         feasible = False
+    if cannot_fly is not None and feasible and all(bool(p.feasible) for p in parts) and refused is None:
+        return Verdict(False, cannot_fly)
     if not parts and refused is None:
         return Verdict(feasible, reason)
     whole = feasible and all(bool(p.feasible) for p in parts) and refused is None
