@@ -50,10 +50,14 @@ def test_the_plan_is_proven_inside_the_band_along_the_whole_curve(scen, result):
     assert tf.certification.proven and tf.certification.lower_bounds["agl"] >= -1e-9
 
 
-def test_exported_legs_stay_in_the_band_with_takeoff_rtl_and_geofence(scen, result, tmp_path):
+def test_exported_legs_stay_in_the_band_with_takeoff_return_and_geofence(scen, result, tmp_path):
     mavwp = pytest.importorskip("pymavlink.mavwp")
-    m = build_mission(result)
-    assert m.report["legs_clear"] and not m.synthetic
+    from pcaoa.uav.export import ExportError
+
+    with pytest.raises(ExportError, match="--end return"):  # RTL's straight line home is 200 m into the ridges
+        build_mission(result)
+    m = build_mission(result, end="return")  # a return planned through the band, flown as waypoints
+    assert m.report["legs_clear"] and not m.synthetic and m.report["return"]["safe"]
     poly = m.local.copy()
     poly[0, 2] = m.takeoff_z
     for a, b in zip(poly[:-1], poly[1:], strict=True):  # every leg the autopilot flies, sampled every metre
@@ -66,10 +70,13 @@ def test_exported_legs_stay_in_the_band_with_takeoff_rtl_and_geofence(scen, resu
     loader = mavwp.MAVWPLoader()
     n = loader.load(str(wpl))
     cmds = [loader.wp(i).command for i in range(1, n)]
-    assert cmds[0] == 22 and cmds[1] == 178 and cmds[-1] == 20  # take-off, speed, ..., RTL
+    assert cmds[0] == 22 and cmds[1] == 178 and cmds[-1] == 21  # take-off, speed, ..., the return, LAND at home
     assert loader.wp(1).z == pytest.approx(m.takeoff_amsl, abs=1e-3) and m.takeoff_amsl > m.home[2] + 30
+    back = m.return_local  # the return's waypoints stay in the band too
+    agl = back[:, 2] - scen.terrain.height(back[:, 0], back[:, 1])
+    assert agl.min() >= 30.0 - 1e-9 and agl.max() <= 120.0 + 1e-9
     doc = json.loads(render(m, "qgc-plan"))
-    assert doc["fileType"] == "Plan" and doc["mission"]["items"][-1]["command"] == 20
+    assert doc["fileType"] == "Plan" and doc["mission"]["items"][-1]["command"] == 21
     fence = doc["geoFence"]["polygons"][0]
     assert fence["inclusion"] and len(fence["polygon"]) == 4
     lat, lon = np.array(fence["polygon"]).T
@@ -80,13 +87,13 @@ def test_exported_legs_stay_in_the_band_with_takeoff_rtl_and_geofence(scen, resu
 def test_cli_plans_and_exports_the_real_preset(tmp_path, capsys):
     out = tmp_path / "o"
     assert main(["plan", "-s", "jacksboro", "-a", "terrain-follow", "--no-plots", "-o", str(out), "--export",
-                 "qgc-plan,wpl", "--quiet"]) == 0
+                 "qgc-plan,wpl", "--end", "return", "--quiet"]) == 0
     assert "synthetic" not in capsys.readouterr().err
     assert json.loads((out / "plan.json").read_text())["flight"]["energy_wh"] > 0
     assert (out / "plan.plan").exists() and (out / "plan.waypoints").exists()
     # plan.json carries the scenario (band included): pcaoa export rebuilds it and rechecks every leg
-    assert main(["export", str(out / "plan.json"), "-f", "kml", "-o", str(out / "again.kml")]) == 0
-    assert "end rtl" in capsys.readouterr().out and (out / "again.kml").stat().st_size > 0
+    assert main(["export", str(out / "plan.json"), "-f", "kml", "-o", str(out / "again.kml"), "--end", "land"]) == 0
+    assert "end land" in capsys.readouterr().out and (out / "again.kml").stat().st_size > 0
 
 
 def test_without_matplotlib_the_error_names_the_extra(monkeypatch):

@@ -84,7 +84,7 @@ def test_the_export_keeps_every_leg_in_the_band():
     p[0], p[-1] = sc.start, sc.goal
     p[1:-1, 2] = np.maximum(p[1:-1, 2], 2.0)
     plan = {"scenario": "paper", "feasible": True, "path": p.tolist()}
-    m = build_mission(plan, scenario=sc, origin="46.5,7.5,500", spacing=200.0)
+    m = build_mission(plan, scenario=sc, origin="46.5,7.5,500", spacing=200.0, end="land")  # RTL leaves the band
     assert m.report["legs_clear"] and m.report["inserted"] > 0
     poly = m.local.copy()
     poly[0, 2] = m.takeoff_z
