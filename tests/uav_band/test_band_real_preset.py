@@ -12,7 +12,7 @@ pytest.importorskip("matplotlib")
 
 from pcaoa.cli import main  # noqa: E402
 from pcaoa.errors import MissingDependencyError  # noqa: E402
-from pcaoa.uav.export import build_mission, render  # noqa: E402
+from pcaoa.uav.export import ExportError, build_mission, render  # noqa: E402
 from pcaoa.uav.planner import plan  # noqa: E402
 from pcaoa.uav.scenario import load_scenario  # noqa: E402
 
@@ -50,15 +50,15 @@ def test_the_plan_is_proven_inside_the_band_along_the_whole_curve(scen, result):
     assert tf.certification.proven and tf.certification.lower_bounds["agl"] >= -1e-9
 
 
-def test_exported_legs_stay_in_the_band_with_takeoff_return_and_geofence(scen, result, tmp_path):
+def test_exported_legs_stay_in_the_band_with_takeoff_rtl_and_geofence(scen, result, tmp_path):
     mavwp = pytest.importorskip("pymavlink.mavwp")
-    from pcaoa.uav.export import ExportError
-
-    with pytest.raises(ExportError, match="--end return"):  # RTL's straight line home is 200 m into the ridges
+    # the autopilot's straight return at one altitude would leave the band over this relief: refused,
+    # naming the planned return, which flies home through the band
+    with pytest.raises(ExportError, match="--end return"):
         build_mission(result)
-    m = build_mission(result, end="return")  # a return planned through the band, flown as waypoints
-    assert m.report["legs_clear"] and not m.synthetic and m.report["return"]["safe"]
-    poly = m.local.copy()
+    m = build_mission(result, end="return")
+    assert m.report["legs_clear"] and not m.synthetic and m.home_return is not None
+    poly = np.vstack([m.local, m.home_return.waypoints])
     poly[0, 2] = m.takeoff_z
     for a, b in zip(poly[:-1], poly[1:], strict=True):  # every leg the autopilot flies, sampled every metre
         k = max(2, int(np.linalg.norm(b - a)))
@@ -70,11 +70,8 @@ def test_exported_legs_stay_in_the_band_with_takeoff_return_and_geofence(scen, r
     loader = mavwp.MAVWPLoader()
     n = loader.load(str(wpl))
     cmds = [loader.wp(i).command for i in range(1, n)]
-    assert cmds[0] == 22 and cmds[1] == 178 and cmds[-1] == 21  # take-off, speed, ..., the return, LAND at home
+    assert cmds[0] == 22 and cmds[1] == 178 and cmds[-1] == 21  # take-off, speed, ..., the way home, LAND
     assert loader.wp(1).z == pytest.approx(m.takeoff_amsl, abs=1e-3) and m.takeoff_amsl > m.home[2] + 30
-    back = m.return_local  # the return's waypoints stay in the band too
-    agl = back[:, 2] - scen.terrain.height(back[:, 0], back[:, 1])
-    assert agl.min() >= 30.0 - 1e-9 and agl.max() <= 120.0 + 1e-9
     doc = json.loads(render(m, "qgc-plan"))
     assert doc["fileType"] == "Plan" and doc["mission"]["items"][-1]["command"] == 21
     fence = doc["geoFence"]["polygons"][0]
@@ -92,8 +89,8 @@ def test_cli_plans_and_exports_the_real_preset(tmp_path, capsys):
     assert json.loads((out / "plan.json").read_text())["flight"]["energy_wh"] > 0
     assert (out / "plan.plan").exists() and (out / "plan.waypoints").exists()
     # plan.json carries the scenario (band included): pcaoa export rebuilds it and rechecks every leg
-    assert main(["export", str(out / "plan.json"), "-f", "kml", "-o", str(out / "again.kml"), "--end", "land"]) == 0
-    assert "end land" in capsys.readouterr().out and (out / "again.kml").stat().st_size > 0
+    assert main(["export", str(out / "plan.json"), "-f", "kml", "--end", "return", "-o", str(out / "again.kml")]) == 0
+    assert "end return" in capsys.readouterr().out and (out / "again.kml").stat().st_size > 0
 
 
 def test_without_matplotlib_the_error_names_the_extra(monkeypatch):

@@ -221,7 +221,7 @@ def test_plan_cli_records_legs_and_return_and_refuses_only_the_mission_files(tmp
     ret = json.loads((out3 / "plan.json").read_text())["mission"]["return"]
     assert ret["safe"] and ret["end"] == "return" and (out3 / "plan.waypoints").exists()
     pytest.importorskip("plotly")
-    from pcaoa.viz.plan_html import write_plan_html
+    from pcaoa.viz.plan_page import write_plan_html
 
     doc3 = json.loads((out3 / "plan.json").read_text())
     page = write_plan_html(doc3, tmp_path / "plan.html").read_text()
