@@ -231,9 +231,22 @@ class Validity:
         self.agl_max = None if agl is None else float(agl) - self.vertical_error
         self._envelope = getattr(self.terrain, "envelope", None)
         self.alt_max = None if alt is None else float(alt)
-        found = [c for k in kinds() for c in k.constraints(self)]  # the constraint protocol (uav/safety)
-        rank = {n: i for i, n in enumerate(_PROOF_ORDER)}
-        self.constraints = sorted(found, key=lambda c: rank.get(c.name, len(rank)))
+        self._constraints: tuple[Any, list[Any]] | None = None
+
+    @property
+    def constraints(self) -> list[Any]:
+        """The point constraints of :mod:`pcaoa.uav.safety` for this model, in report order.
+
+        Built from the model's current attributes (box, band, clearance, threat cap) and rebuilt when
+        one of them, or the model itself (a copy), changes: a variant made by editing a copy (the way
+        home without the band, say) proves what it says.
+        """
+        key = (id(self), self.agl_max, self.alt_max, id(self.lo), id(self.hi), self.clearance, self.threat_cap)
+        if self._constraints is None or self._constraints[0] != key:
+            found = [c for k in kinds() for c in k.constraints(self)]  # the constraint protocol (uav/safety)
+            rank = {n: i for i, n in enumerate(_PROOF_ORDER)}
+            self._constraints = (key, sorted(found, key=lambda c: rank.get(c.name, len(rank))))
+        return self._constraints[1]
 
     # ------------------------------------------------------------------------------- points
     def height(self, x: ArrayLike, y: ArrayLike) -> FloatArray:
