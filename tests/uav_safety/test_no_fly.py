@@ -217,12 +217,12 @@ def test_an_edited_copy_of_the_validity_model_proves_what_it_says():
     import copy
 
     doc = preset_doc("paper")
-    doc["agl_max"] = 40.0
+    doc["agl_max"] = 90.0
     v = validity_of(scenario_from_dict(doc))
     assert "agl" in [c.name for c in v.constraints]
     w = copy.copy(v)  # as the export's way home does: the band dropped, the box ceiling lifted
     w.agl_max = None
     w.hi = np.array([v.hi[0], v.hi[1], np.inf])
     assert [c.name for c in w.constraints] == ["terrain", "box"] and "agl" in [c.name for c in v.constraints]
-    high = np.array([[50.0, 50.0, 150.0]])
+    high = np.array([[62.0, 60.0, 99.0]])  # 98.7 above the ground there: above the band, inside the box
     assert w.margins(high, box=True)[0] > 0 > v.margins(high, box=True)[0]
