@@ -1,9 +1,10 @@
 """Plans of every preset and of the 30 generated benchmark scenarios keep their lengths and proofs.
 
-The values in ``regression_plans.json`` were recorded with the code of main at 6d967d5, before the
-constraint protocol (uav/safety) replaced the hand-written terms, with
-``plan(scenario, "corridor", seed=1)`` and ``plan(scenario, "pcaoa", seed=1, max_iter=30)``. Lengths and proven bounds are compared with a
-relative tolerance (a planner that improves a length on purpose updates the file).
+The values in ``regression_plans.json`` were recorded with the code of main at 6d967d5, before
+the constraint protocol (uav/safety) replaced the hand-written terms, with
+``plan(scenario, "corridor", seed=1)`` and ``plan(scenario, "pcaoa", seed=1, max_iter=30)``.
+Lengths and proven bounds are compared with a relative tolerance (a planner that improves a length
+on purpose updates the file).
 """
 
 from __future__ import annotations

@@ -328,8 +328,9 @@ class _NoFlyKind:
         index = zone_index_of(validity.scenario)
         if not len(index):
             return []
-        top = float(validity.hi[2])
-        return [_NoFly(index, float(validity.threat_cap), top + max(1.0, top - float(validity.lo[2])))]
+        b = np.asarray(validity.scenario.bounds, dtype=float)  # the scenario's box (a model may lift its ceiling)
+        top = float(b[2, 1])
+        return [_NoFly(index, float(validity.threat_cap), top + max(1.0, top - float(b[2, 0])))]
 
 
 NO_FLY = register_kind(_NoFlyKind())
