@@ -139,6 +139,7 @@ def _plan(args: argparse.Namespace, scenario: Any, params: dict[str, Any]) -> tu
         result = plan(scenario, algorithm, seed=args.seed, max_iter=args.iterations, max_evals=args.evals,
                       n_control=args.control_points, time_limit=args.time_limit, kind=args.spline, **params)
     doc = result.to_dict()
+    _voids(args, scenario, result, doc)
     if args.reference:
         from ..uav.reference import attach_reference, compute_reference
 
@@ -146,6 +147,23 @@ def _plan(args: argparse.Namespace, scenario: Any, params: dict[str, Any]) -> tu
                     quiet=args.quiet):
             attach_reference(doc, compute_reference(scenario))
     return result, doc
+
+
+def _voids(args: argparse.Namespace, scenario: Any, result: Any, doc: dict[str, Any]) -> None:
+    """Filled DEM voids: ``certification.voids`` / ``over_voids`` in plan.json, a warning unless exporting.
+
+    An export states it among its own warnings (printed with them).
+    """
+    from ..uav.voids import void_statement, void_warning
+
+    stmt = void_statement(scenario.terrain, result.path)
+    if stmt is None:
+        return
+    cert = doc.setdefault("certification", {})
+    cert["voids"] = {k: stmt[k] for k in ("count", "filled", "fill")}
+    cert["over_voids"] = stmt["over_voids"]
+    if args.export is None:
+        print(f"pcaoa: warning: {void_warning(stmt)}", file=sys.stderr)
 
 
 def _mission(result: Any, scenario: Any, args: argparse.Namespace, doc: dict[str, Any]

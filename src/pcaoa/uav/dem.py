@@ -41,7 +41,8 @@ error: every proof adds it to the clearance and subtracts it from ``agl_max``
 (:class:`pcaoa.uav.validity.Validity`).
 
 Voids and nodata cells are filled (nearest valid cell, or inverse-distance weighting of
-the valid cells around each void); ``DEMTerrain.report`` says how many.
+the valid cells around each void); ``DEMTerrain.report`` says how many, ``void_cells`` marks
+them and a plan states them (:mod:`pcaoa.uav.voids`: proven against the filled surface).
 
 Getting a real DEM: SRTM tiles (public domain, NASA/USGS) and the Copernicus GLO-30
 DEM are distributed by the national space agencies' and the USGS's public data
@@ -69,6 +70,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from .geo import Georef, lonlat_georef, lonlat_scale_error, metres_per_degree, require_pyproj
 from .raster import DEMError, Raster, read_hgt, read_mosaic, resolve_paths, tile_info
+from .voids import void_cells
 
 __all__ = [
     "DEMError",
@@ -245,6 +247,9 @@ class DEMTerrain:
     vertical_error
         The DEM's own vertical error (metres, >= 0): added to the clearance and taken from
         ``agl_max`` by every proof.
+    void_cells
+        Source-grid cells (row 0 south) with a filled void corner sample, or None
+        (:mod:`pcaoa.uav.voids`: what a plan says about them).
     source, step
         The source grid this one was coarsened from (``heights == source[::sy, ::sx]``,
         ``step = (sy, sx)``), or None: then the proof envelopes of :meth:`envelope` are
@@ -275,6 +280,7 @@ class DEMTerrain:
     vertical_error: float = 0.0
     source: NDArray[np.float64] | None = None
     step: tuple[int, int] = (1, 1)
+    void_cells: NDArray[np.bool_] | None = None
 
     def __post_init__(self) -> None:
         h = np.ascontiguousarray(self.heights, dtype=np.float64)
@@ -479,6 +485,7 @@ def load_dem(path: str | Path | list[str | Path], *, fill: str = "nearest", crs:
         pad = 1 + max(1, round(resolution / min(info.dx * k[0], info.dy * k[1])))
     raster = read_mosaic(paths, crs=crs, window=window, max_cells=MAX_CELLS, pad=pad)
     raster.voids = int(np.sum(~np.isfinite(raster.heights)))
+    void = ~np.isfinite(raster.heights[::-1, :]) if raster.voids else None
     if fill not in FILL_METHODS or raster.voids:
         heights, filled = fill_voids(raster.heights, fill)
     else:  # nothing to fill: no copy (a large mosaic is read once, flipped once)
@@ -512,7 +519,8 @@ def load_dem(path: str | Path | list[str | Path], *, fill: str = "nearest", crs:
     if vertical_error:
         spec["vertical_error"] = vertical_error
     work = np.array(src[::step[0], ::step[1]])
+    cells = None if void is None else void_cells(void[:src.shape[0], :src.shape[1]])
     source = np.ascontiguousarray(src) if step != (1, 1) else None
     del heights, src
     return DEMTerrain(work, float(dx * step[1]), float(dy * step[0]), georef=geo, spec=spec, report=report,
-                      vertical_error=vertical_error, source=source, step=step)
+                      vertical_error=vertical_error, source=source, step=step, void_cells=cells)

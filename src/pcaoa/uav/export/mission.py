@@ -528,6 +528,12 @@ def build_mission(
         "terrain": "synthetic" if synthetic else "dem", "georef": geo.to_dict(),
         "warnings": [SYNTHETIC_NOTE] if synthetic else [],
     }
+    from ..voids import void_statement, void_warning
+
+    voids = void_statement(scenario.terrain, poly)
+    if voids is not None:  # proven against the filled surface only
+        report["voids"] = voids
+        report["warnings"].append(void_warning(voids))
     report["legs"] = flown.rows()
     report["leg_extremes"] = flown.summary()
     fence = _fence(scenario, geo, poly if home_return is None else np.vstack([poly, home_return.path]))

@@ -41,6 +41,8 @@ THREAT_KEYS = ("lat", "lon", "x", "y", "radius", "top")
 _TERRAIN_KEYS = ("kind", "path", "fill", "crs", "resolution", "vertical_error", "window")
 _SAMPLE_KEYS = ("kind", "sample", "resolution", "vertical_error")
 _POINT_KEYS = ("lat", "lon", "alt_agl", "alt_amsl")
+#: a start/goal this close to the DEM's edge (metres; typed degrees' rounding) is put onto it, not refused
+EDGE_TOL = 1e-3
 _GEO_KEYS = ("kind", "crs", "x0", "y0", "lat0", "lon0", "alt0", "axes", "kx", "ky")
 
 
@@ -100,17 +102,29 @@ def _lonlat(obj: Obj) -> tuple[float, float]:
 
 
 def _extent(terrain: DEMTerrain, geo: Georef) -> str:
+    """The DEM's extent: all its tiles when only a window was read (then the window read too)."""
     lo0, la0 = geo.to_lonlat(0.0, 0.0)
     lo1, la1 = geo.to_lonlat(terrain.x_max, terrain.y_max)
-    return (f"lat [{float(la0):.4f}, {float(la1):.4f}], lon [{float(lo0):.4f}, {float(lo1):.4f}] "
-            f"(local x [0, {terrain.x_max:.1f}], y [0, {terrain.y_max:.1f}] metres)")
+    local = f"local x [0, {terrain.x_max:.1f}], y [0, {terrain.y_max:.1f}] metres"
+    ext = terrain.report.get("dem_extent")
+    if ext is None:
+        return f"lat [{float(la0):.4f}, {float(la1):.4f}], lon [{float(lo0):.4f}, {float(lo1):.4f}] ({local})"
+    return (f"lat [{ext[1]:.4f}, {ext[3]:.4f}], lon [{ext[0]:.4f}, {ext[2]:.4f}] (of which the area read around "
+            f"the bbox / terrain.window is lat [{float(la0):.4f}, {float(la1):.4f}], lon [{float(lo0):.4f}, "
+            f"{float(lo1):.4f}], {local})")
+
+
+def _snap(terrain: DEMTerrain, x: float, y: float) -> tuple[float, float]:
+    """A point on the grid's edge up to rounding (``EDGE_TOL``) put exactly onto it."""
+    return min(max(x, 0.0), terrain.x_max), min(max(y, 0.0), terrain.y_max)
 
 
 def _point(f: Field, terrain: DEMTerrain, geo: Georef) -> NDArray[np.float64]:
     if not f.is_object():
         p = f.vector(3, "[x, y, z] (local metres) or an object {lat, lon, alt_agl|alt_amsl}")
-        if not terrain.contains(p[0], p[1]):
+        if not terrain.contains(p[0], p[1], tol=EDGE_TOL):
             raise f.fail(f"({p[0]:.1f}, {p[1]:.1f}) is outside the DEM, which covers {_extent(terrain, geo)}")
+        p[0], p[1] = _snap(terrain, float(p[0]), float(p[1]))
         return p
     obj = f.obj(_POINT_KEYS, ("lat", "lon"))
     if obj.has("alt_agl") == obj.has("alt_amsl"):
@@ -118,13 +132,14 @@ def _point(f: Field, terrain: DEMTerrain, geo: Georef) -> NDArray[np.float64]:
     lon, lat = _lonlat(obj)
     alt = obj.number("alt_agl" if obj.has("alt_agl") else "alt_amsl", unit="metres")
     x, y = (float(v) for v in geo.from_lonlat(lon, lat))
-    if not (math.isfinite(x) and math.isfinite(y)) or not terrain.contains(x, y):
+    if not (math.isfinite(x) and math.isfinite(y)) or not terrain.contains(x, y, tol=EDGE_TOL):
         ext = terrain.report.get("dem_extent")
         if "window" in terrain.report and ext is not None and ext[0] <= lon <= ext[2] and ext[1] <= lat <= ext[3]:
             raise f.fail(f"(lat {lat}, lon {lon}) is outside the box: only the area around the bbox / "
                          f"terrain.window {terrain.report['window']} is read from the DEM; widen it or move the point")
         raise f.fail(f"(lat {lat}, lon {lon}) is outside the DEM, which covers about {_extent(terrain, geo)}; "
                      "move the point or use a DEM that covers it")
+    x, y = _snap(terrain, x, y)
     z = float(terrain.height(x, y)) + alt if obj.has("alt_agl") else alt - geo.alt0
     return np.array([x, y, z])
 
