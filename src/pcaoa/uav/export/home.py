@@ -155,8 +155,7 @@ def return_validity(scenario: Any) -> Validity:
     v.alt_max = None
     v.hi = np.array(base.hi, dtype=float)
     v.hi[2] = math.inf  # the box's sides stay (prove_segments checks them at the ends), not its top
-    if hasattr(base, "constraints"):  # the constraint protocol: drop the band's terms and the box's own term
-        v.constraints = [c for c in base.constraints if getattr(c, "name", None) not in ("agl", "alt", "box")]
+    # the copy's constraint list is rebuilt from these edited attributes (Validity.constraints)
     if not hasattr(base, "vertical_error"):
         v.clearance = base.clearance + vertical_error_of(scenario)
     return v
