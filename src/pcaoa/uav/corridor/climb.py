@@ -172,7 +172,7 @@ def shape_profile(scenario: Any, ctrl: FloatArray, *, tol: float, ds: float, slo
     if slope_ok and clear_ok:
         return ctrl, {**info, "status": "kept", "moved": 0.0}
     # variables: z (n), t (n) with t >= |z - z_fit|; minimise sum t
-    from scipy.sparse import bmat, csr_matrix, identity
+    from scipy.sparse import bmat
 
     fixed = np.array([net[0, 2], net[-1, 2]])
     ends_s = A_s[:, [0, n + 1]] @ fixed  # the fixed end points' share of each row
@@ -189,23 +189,56 @@ def shape_profile(scenario: Any, ctrl: FloatArray, *, tol: float, ds: float, slo
         blocks_b.append(cap[inner] - base)
     A = bmat([[blk] for blk in blocks_a], format="csr")
     b = np.concatenate(blocks_b)
-    eye = identity(n, format="csr")
-    A_ub = bmat([[A, csr_matrix((A.shape[0], n))], [eye, -eye], [-eye, -eye]], format="csr")
     zf = ctrl[:, 2]
-    b_ub = np.concatenate([b, zf, -zf])
     zlo, zhi = (float(v) for v in np.asarray(scenario.bounds, dtype=float)[2])
-    bounds = np.vstack([np.tile([zlo, zhi], (n, 1)), np.tile([0.0, np.inf], (n, 1))])
-    from scipy.optimize import linprog  # only when a lift is needed (0.4 s to import)
-
-    cost = np.r_[np.zeros(n), np.ones(n)]
-    # an infeasible shaping LP (too few control points for the slope limits) took HiGHS' dual simplex 9-18 s
-    # on a 30 km mission before it gave up on numerical difficulties; the interior-point method proves it
-    # infeasible in 0.1 s, so it screens first (a feasible LP is then solved as before)
-    if linprog(cost, A_ub=A_ub, b_ub=b_ub, bounds=bounds, method="highs-ipm").status == 2:
+    x, rounds = _solve_active(A, b, zf, (zlo, zhi))
+    info["lp_rounds"] = rounds
+    if x is None:
         return None, {**info, "status": "infeasible", "moved": math.nan}
-    res = linprog(cost, A_ub=A_ub, b_ub=b_ub, bounds=bounds, method="highs")
-    if res.status != 0:
-        return None, {**info, "status": "infeasible", "moved": math.nan}
+    res_x = x
     out = ctrl.copy()
-    out[:, 2] = np.clip(np.asarray(res.x[:n]), zlo, zhi)
+    out[:, 2] = np.clip(np.asarray(res_x[:n]), zlo, zhi)
     return out, {**info, "status": "shaped", "moved": float(np.max(np.abs(out[:, 2] - zf)))}
+
+
+def _solve_active(A: Any, b: FloatArray, zf: FloatArray, zbox: tuple[float, float], *, rounds: int = 12
+                  ) -> tuple[FloatArray | None, int]:
+    """``min sum |z - zf|`` subject to ``A z <= b`` and ``z`` in ``zbox``, by an active set of ``A``'s rows.
+
+    The full LP of a 200 km mission (80,000 rows, 13,000 variables) took HiGHS 48 s; most rows are far
+    from binding. The LP is solved on the rows that ``zf`` violates or nearly so (slack, in the row's
+    norm, below twice the largest violation), then every row is checked at the solution and the
+    violated ones are added, until none is (the optimum of the full LP: the cut rows were all
+    satisfied). A sub-LP that is infeasible proves the full one infeasible. Each LP is screened by
+    HiGHS' interior point first: on an infeasible one the dual simplex took 9-18 s to give up.
+    Returns ``(z, t)`` stacked, or ``None``, and the number of LPs solved.
+    """
+    from scipy.optimize import linprog
+    from scipy.sparse import bmat, csr_matrix, hstack, identity, vstack
+
+    n = zf.size
+    eye = identity(n, format="csr")
+    tail = bmat([[eye, -eye], [-eye, -eye]], format="csr")
+    tail_b = np.concatenate([zf, -zf])
+    cost = np.r_[np.zeros(n), np.ones(n)]
+    bounds = np.vstack([np.tile([zbox[0], zbox[1]], (n, 1)), np.tile([0.0, np.inf], (n, 1))])
+    norm = np.sqrt(np.asarray(A.multiply(A).sum(axis=1)).ravel())
+    slack = (b - A @ zf) / np.maximum(norm, 1e-300)
+    worst = max(0.0, -float(slack.min())) if slack.size else 0.0
+    active = slack < max(2.0 * worst, 1e-9)
+    tol = 1e-7 * (1.0 + np.abs(b))
+    for k in range(1, rounds + 1):
+        rows = np.flatnonzero(active)
+        A_ub = vstack([hstack([A[rows], csr_matrix((rows.size, n))]), tail], format="csr")
+        b_ub = np.concatenate([b[rows], tail_b])
+        if linprog(cost, A_ub=A_ub, b_ub=b_ub, bounds=bounds, method="highs-ipm").status == 2:
+            return None, k
+        res = linprog(cost, A_ub=A_ub, b_ub=b_ub, bounds=bounds, method="highs")
+        if res.status != 0:
+            return None, k
+        x = np.asarray(res.x)
+        new = (A @ x[:n] - b > tol) & ~active
+        if not np.any(new):
+            return x, k
+        active |= new
+    return None, rounds
