@@ -195,9 +195,9 @@ def corridor_planner(scenario: Any, *, n_control: int | str | None = None, rng: 
     scale = scale_of(scenario)
     spacing, ds = 0.05 * scale, 0.5 * scale
     stages: dict[str, Any] = {}
-    banded = has_band(scenario)
+    banded = has_band(scenario)  # SPEC 9.8: search the floor only, then re-profile the tracks inside the band
     room = _band_room(scenario)  # the margins are lengths of the box's scale, kept small beside a narrow band
-    margin = min(float(p["margin"]) * scale, MARGIN_OF_BAND * room)  # SPEC 9.8: search the floor only, then re-profile the tracks inside the band
+    margin = min(float(p["margin"]) * scale, MARGIN_OF_BAND * room)
     sloped = has_climb_limits(scenario)  # SPEC 9.8: the profiles, then the fitted curves, keep the climb limits
     report("corridor: global search")
     corridors, ginfo = find_corridors(without_band(scenario) if banded else scenario, scale=scale,
@@ -303,33 +303,8 @@ def corridor_planner(scenario: Any, *, n_control: int | str | None = None, rng: 
     report("corridor: proof")
     t3 = time.perf_counter()
     checked: list[dict[str, Any]] = []
-    best_out: tuple[float, FloatArray, str, int] | None = None
-    order = sorted(cands, key=lambda c: polyline_length(smooth(c[1], scenario.start, scenario.goal, ds=spacing)))
-    for label, ctrl, k in order:  # shortest first: stop once the rest cannot beat a proven one
-        if best_out is not None and polyline_length(
-                smooth(ctrl, scenario.start, scenario.goal, ds=spacing)) >= best_out[0]:
-            break
-        if best_out is not None and time.perf_counter() > deadline:
-            cut.append("proof")
-            break
-        c = ctrl
-        for attempt in range(4):
-            ok, length, cinfo = prove(scenario, c, spacing=spacing, ds=ds)
-            checked.append({"candidate": label, "attempt": attempt, "proven": ok, "length": length, **cinfo})
-            if ok:
-                if best_out is None or length < best_out[0]:
-                    best_out = (length, c, label, k)
-                break
-            lifted = repair(ctrl, margin * 2.0 ** (attempt + 1))
-            if lifted is None:
-                break
-            c = lifted
-    taut = min(c.length for c in corridors)
-    if fixed_n is None and (best_out is None or best_out[0] > (1.0 + POLYLINE_GAP) * taut):
-        # narrow passages: no smooth fit proven close to the corridor; the corridor polylines, as exact curves
-        poly = _prove_polylines(scenario, corridors, checked, spacing=spacing, ds=ds,
-                                shorter_than=math.inf if best_out is None else best_out[0])
-        best_out = poly or best_out
+    best_out = _prove_candidates(scenario, cands, corridors, checked, repair, spacing=spacing, ds=ds, margin=margin,
+                                 deadline=deadline, cut=cut, polylines=fixed_n is None)
     stages["proof"] = {"time_s": time.perf_counter() - t3, "checked": checked}
     if best_out is None:
         ctrl = cands[0][1] if cands else fit_adaptive(scenario, corridors[0].path, tol=1.0, n_control=fixed_n)[0]
@@ -395,6 +370,42 @@ def band_corridors(scenario: Any, corridors: list[Corridor], *,
                                                    if c else {})}))
     out.sort(key=lambda c: c.length)
     return out, dropped
+
+
+def _prove_candidates(scenario: Any, cands: list[tuple[str, FloatArray, int]], corridors: list[Corridor],
+                      checked: list[dict[str, Any]], repair: Any, *, spacing: float, ds: float, margin: float,
+                      deadline: float, cut: list[str], polylines: bool) -> tuple[float, FloatArray, str, int] | None:
+    """The proof stage: the shortest candidate that passes (a failing one lifted by twice the margin, up to
+    three times); then, where no smooth fit proved close to the corridors, their polylines as exact curves.
+    Every proof is appended to ``checked``; ``"proof"`` to ``cut`` when the deadline stopped it."""
+    best_out: tuple[float, FloatArray, str, int] | None = None
+    order = sorted(cands, key=lambda c: polyline_length(smooth(c[1], scenario.start, scenario.goal, ds=spacing)))
+    for label, ctrl, k in order:  # shortest first: stop once the rest cannot beat a proven one
+        if best_out is not None and polyline_length(
+                smooth(ctrl, scenario.start, scenario.goal, ds=spacing)) >= best_out[0]:
+            break
+        if best_out is not None and time.perf_counter() > deadline:
+            cut.append("proof")
+            break
+        c = ctrl
+        for attempt in range(4):
+            ok, length, cinfo = prove(scenario, c, spacing=spacing, ds=ds)
+            checked.append({"candidate": label, "attempt": attempt, "proven": ok, "length": length, **cinfo})
+            if ok:
+                if best_out is None or length < best_out[0]:
+                    best_out = (length, c, label, k)
+                break
+            lifted = repair(ctrl, margin * 2.0 ** (attempt + 1))
+            if lifted is None:
+                break
+            c = lifted
+    taut = min(c.length for c in corridors)
+    if polylines and (best_out is None or best_out[0] > (1.0 + POLYLINE_GAP) * taut):
+        # narrow passages: no smooth fit proven close to the corridor; the corridor polylines, as exact curves
+        poly = _prove_polylines(scenario, corridors, checked, spacing=spacing, ds=ds,
+                                shorter_than=math.inf if best_out is None else best_out[0])
+        best_out = poly or best_out
+    return best_out
 
 
 def _prove_polylines(scenario: Any, corridors: list[Corridor], checked: list[dict[str, Any]], *, spacing: float,
