@@ -61,8 +61,11 @@ def add_parser(sub: Any) -> None:
                    "analytic scenarios need --origin")
     from .export import add_mission_options
 
-    add_mission_options(p, prefix="export-")  # --altitude, --export-spacing, --origin, --end, --cruise-speed
-    p.add_argument("--deconfliction", choices=("negotiate", "prioritized", "none"), default="negotiate",
+    add_mission_options(p, prefix="export-")  # --altitude, --export-spacing, --origin, --end, --cruise-speed, --force
+    p.add_argument("--no-fly", default=None, metavar="FILE.geojson",
+                   help="no-fly zones: GeoJSON Polygon/MultiPolygon features (properties name, floor_m, ceiling_m "
+                   "AMSL); geographic (DEM) scenarios only")
+    p.add_argument("--deconfliction", choices=("negotiate", "prioritized", "none"), default=None,
                    help="fleet scenarios only: how conflicts between vehicles are resolved (default: negotiate)")
     add_json(p, "print the plan JSON to stdout")
     add_quiet(p)
@@ -80,19 +83,44 @@ def control_points(text: str) -> int | str:
 
 
 def run(args: argparse.Namespace) -> int:
-    from ..errors import MissingDependencyError
     from ..uav.fleet.scenario import fleet_doc_of
-    from ..uav.planner import plan
+    from ..uav.safety.zones import add_zone_file
     from ..uav.scenario import load_scenario
-    from .export import mission_kwargs, print_warnings
+    from ._outdir import RunFolder
 
     fleet = fleet_doc_of(args.scenario)
     if fleet is not None:
         from . import fleet as fleet_cli
 
-        return fleet_cli.run(args, *fleet)
-    scenario = load_scenario(args.scenario)
+        with RunFolder(args.out) as folder:  # a fleet's files go through the same staging folder
+            args.stage, args.run_id = folder.stage, folder.run_id
+            code = fleet_cli.run(args, *fleet)
+            folder.commit()
+        return code
+    if args.deconfliction is not None:
+        from . import CliError
+
+        raise CliError(f"--deconfliction applies to fleet scenarios; {args.scenario!r} has one vehicle: drop "
+                       "--deconfliction")
+    scenario = add_zone_file(load_scenario(args.scenario), args.no_fly)
     params = parse_params(args.param)
+    _preflight(args, scenario)
+    result, doc = _plan(args, scenario, params)
+    mission, error = _mission(result, scenario, args, doc)
+    with RunFolder(args.out) as folder:  # files of one run only, moved into --out at the end
+        doc["run_id"] = folder.run_id
+        _write(args, result, doc, scenario, folder.stage, None if error is not None else mission)
+        files = folder.commit()
+    if error is not None:
+        raise type(error)(f"{error} (plan.json and the figures of this run were written to {args.out}, no "
+                          "mission files)") from None
+    _report(args, result, doc, scenario, files, mission)
+    return 0
+
+
+def _preflight(args: argparse.Namespace, scenario: Any) -> None:
+    from .export import mission_kwargs
+
     if args.export is not None:  # refuse bad export options before planning
         from ..uav.export import preflight
 
@@ -101,7 +129,10 @@ def run(args: argparse.Namespace) -> int:
         from . import CliError
 
         raise CliError("--origin only applies with --export; add --export FORMATS or drop --origin")
-    from ..uav.planner import DEFAULT_ALGORITHM
+
+
+def _plan(args: argparse.Namespace, scenario: Any, params: dict[str, Any]) -> tuple[Any, dict[str, Any]]:
+    from ..uav.planner import DEFAULT_ALGORITHM, plan
 
     algorithm = args.algorithm or DEFAULT_ALGORITHM
     with ticker(f"planning {algorithm} on {scenario.name!r}", quiet=args.quiet):
@@ -114,53 +145,100 @@ def run(args: argparse.Namespace) -> int:
         with ticker("computing the reference bounds (10 s to a few minutes the first time, cached after)",
                     quiet=args.quiet):
             attach_reference(doc, compute_reference(scenario))
-    out = Path(args.out)
-    out.mkdir(parents=True, exist_ok=True)
-    files = [out / "plan.json"]
-    files[0].write_text(json.dumps(doc, indent=1) + "\n", encoding="utf-8")
+    return result, doc
+
+
+def _mission(result: Any, scenario: Any, args: argparse.Namespace, doc: dict[str, Any]
+             ) -> tuple[Any, Exception | None]:
+    """The mission as flown and its way home, into ``doc["mission"]`` (with or without ``--export``).
+
+    Without ``--export`` the mission is only a report (built as if forced; an analytic scenario
+    at a stand-in origin). With it, a refused mission is returned, to be raised once plan.json is written.
+    """
+    from ..uav.export import ExportError, build_mission, mission_section
+    from .export import mission_kwargs
+
+    kw = mission_kwargs(args)
+    exporting = args.export is not None
+    stand_in = not exporting and getattr(scenario, "geo", None) is None
+    if not exporting:
+        kw.update(force=True, origin=(0.0, 0.0, 0.0) if stand_in else None)
+    try:
+        mission = build_mission(result, return_kw={"seed": args.seed}, **kw)
+    except ExportError as exc:
+        doc["mission"] = {"error": str(exc)}
+        return None, exc if exporting else None
+    doc["mission"] = mission_section(mission, georeferenced=not stand_in)
+    return mission, None
+
+
+def _write(args: argparse.Namespace, result: Any, doc: dict[str, Any], scenario: Any, out: Path, mission: Any
+           ) -> None:
+    """Write plan.json, the figures and (with ``--export`` and a ``mission``) the mission files into ``out``."""
+    from ..errors import MissingDependencyError
+    from .export import print_warnings
+
+    (out / "plan.json").write_text(json.dumps(doc, indent=1) + "\n", encoding="utf-8")
     if not args.no_plots:
         try:  # the plot extra (matplotlib, plotly); without it plan.json is the result
             from ..viz.uav import write_plan_figures
 
-            files += write_plan_figures(result, out)
-            from ..viz.plan_html import write_plan_html  # one offline page of everything above (issue 16)
+            write_plan_figures(result, out)
+            from ..viz.plan_page import write_plan_html  # one offline page of everything above (issue 16)
 
-            files.append(write_plan_html(doc, out / "plan.html", scenario=scenario))
+            write_plan_html(doc, out / "plan.html", scenario=scenario)
         except MissingDependencyError:
             print(f"pcaoa plan: {PLOT_HINT}", file=sys.stderr)
-    if args.export is not None:
-        from ..uav.export import export_files
+    if args.export is not None and mission is not None:
+        from ..uav.export import write_mission_files
 
-        report: dict[str, Any] = {}
-        files += export_files(result, out, args.export, stem="plan", report=report, **mission_kwargs(args))
-        print_warnings(report)
+        write_mission_files(mission, out, args.export, stem="plan")
+        print_warnings(mission.report)
+
+
+def _report(args: argparse.Namespace, result: Any, doc: dict[str, Any], scenario: Any, files: list[Path],
+            mission: Any = None) -> None:
     if args.json:
         json.dump(doc, sys.stdout)
         sys.stdout.write("\n")
-    elif not args.quiet:
-        print(f"{result.algorithm} on scenario {scenario.name!r} (seed {args.seed})")
-        print(f"  length         {result.length:.3f}   (straight line {float(_dist(scenario)):.3f})")
-        cert = result.certification
-        how = (f"proven: z - terrain >= {cert.clearance_lower_bound:.3f} along the whole curve"
-               if cert.proven and cert.clearance_lower_bound is not None else f"proof: {cert.status}")
-        print(f"  feasible       {result.feasible}   ({how})")
-        if cert.limits is not None:  # the vehicle limits' own proof (feasible needs it too)
-            lim = cert.limits
-            print(f"  limits proven  {cert.limits_proven}   (climb <= {lim['max_climb_deg']:.2f} deg, descent <= "
-                  f"{lim['max_descent_deg']:.2f} deg, turn radius >= {lim['min_turn_radius']:.4g})")
-        reason = result.extra.get("reason") or (None if result.feasible else cert.reason)
-        if reason:
-            print(f"  reason         {reason}")
-        print(f"  min clearance  {result.min_clearance:.3f}   (required {scenario.clearance:g})")
+        return
+    if args.quiet:
+        return
+    print(f"{result.algorithm} on scenario {scenario.name!r} (seed {args.seed})")
+    print(f"  length         {result.length:.3f}   (straight line {float(_dist(scenario)):.3f})")
+    cert = result.certification
+    how = (f"proven: z - terrain >= {cert.clearance_lower_bound:.3f} along the whole curve"
+           if cert.proven and cert.clearance_lower_bound is not None else f"proof: {cert.status}")
+    print(f"  feasible       {result.feasible}   ({how})")
+    if cert.limits is not None:  # the vehicle limits' own proof (feasible needs it too)
+        lim = cert.limits
+        print(f"  limits proven  {cert.limits_proven}   (climb <= {lim['max_climb_deg']:.2f} deg, descent <= "
+              f"{lim['max_descent_deg']:.2f} deg, turn radius >= {lim['min_turn_radius']:.4g})")
+    reason = result.extra.get("reason") or (None if result.feasible else cert.reason)
+    if reason:
+        print(f"  reason         {reason}")
+    ve = float(getattr(scenario.terrain, "vertical_error", 0.0))  # SPEC 9.10: the proof requires both
+    also = f" + DEM vertical error {ve:g}" if ve else ""
+    print(f"  min clearance  {result.min_clearance:.3f}   (required {scenario.clearance:g}{also})")
+    stages = result.params.get("stages") if result.nfev == 0 else None
+    if isinstance(stages, dict) and stages:  # a planner: stage times instead of cost evaluations
+        times = ", ".join(f"{k} {v['time_s']:.2f} s" for k, v in stages.items()
+                          if isinstance(v, dict) and isinstance(v.get("time_s"), int | float))
+        print(f"  stages         {times}   (a planner: no cost evaluations, so no convergence figure)")
+    else:
         print(f"  FEs            {result.nfev}")
-        print(f"  time           {result.time_s:.2f} s")
-        if result.flight is not None:
-            print(f"  flight         {result.flight.summary()}   (cruise speed {_cruise(scenario):g} m/s)")
-        if "gap_to_ub" in doc and doc["gap_to_ub"] is not None:
-            gap, bound = 100 * doc["gap_to_ub"], 100 * doc["gap_bound"]
-            print(f"  gap to ub      {gap:.3f} %   (certified gap <= {bound:.3f} %)")
-        print("  files          " + ", ".join(str(f) for f in files))
-    return 0
+    print(f"  time           {result.time_s:.2f} s")
+    if result.flight is not None:
+        print(f"  flight         {result.flight.summary()}   (cruise speed {_cruise(scenario):g} m/s)")
+    if "gap_to_ub" in doc and doc["gap_to_ub"] is not None:
+        gap, bound = 100 * doc["gap_to_ub"], 100 * doc["gap_bound"]
+        print(f"  gap to ub      {gap:.3f} %   (certified gap <= {bound:.3f} %)")
+    if mission is not None:  # the legs as flown and the way home (plan.json's mission section)
+        from .export import leg_lines
+
+        for line in leg_lines(mission.report, every=False):
+            print(f"  {line}")
+    print("  files          " + ", ".join(str(f) for f in files))
 
 
 def _cruise(scenario: Any) -> float:

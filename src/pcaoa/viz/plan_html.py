@@ -1,4 +1,4 @@
-"""``plan.html``: one self-contained interactive page of a plan (``pcaoa plan``, ``pcaoa view``).
+"""The figures of ``plan.html`` (the page itself: :mod:`pcaoa.viz.plan_page`, ``pcaoa plan``, ``pcaoa view``).
 
 The page is made from the ``plan.json`` document alone: the scenario is rebuilt from
 its ``scenario_doc`` (or passed in), so ``pcaoa view plan.json`` works on any plan
@@ -11,7 +11,6 @@ with terrain, clearance and band; the convergence curve; and a summary. Fleet pl
 from __future__ import annotations
 
 import html
-import json
 import math
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
@@ -20,14 +19,15 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ..errors import PcaoaError
-from .html import Section, display_range, page, plotly_modules, rounded, summary_table
+from .html import display_range, plotly_modules, rounded
 from .terrain2d import colorize, contour_lines, nice_levels, png_data_uri
+from .zones import zone_traces_3d, zone_traces_top
 
 if TYPE_CHECKING:
     from ..uav.scenario import Scenario
 
-__all__ = ["PlanViewError", "load_plan_doc", "scenario_of", "plan_page", "write_plan_html", "terrain_grid",
-           "GRID_MAX", "COLORS"]
+__all__ = ["PlanViewError", "load_plan_doc", "scenario_of", "terrain_grid", "figure_3d", "figure_top",
+           "figure_profile", "figure_convergence", "summary_rows", "GRID_MAX", "COLORS"]
 
 #: the terrain surface is sampled on at most this many points per axis (a 120 × 120 grid ≈ 0.2 MB of JSON)
 GRID_MAX = 120
@@ -42,22 +42,17 @@ class PlanViewError(PcaoaError, ValueError):
 
 
 def load_plan_doc(path: str | Path) -> dict[str, Any]:
-    """Read a ``plan.json`` file.
+    """Read a ``plan.json`` file with the validating reader of ``pcaoa export``
+    (:func:`pcaoa.uav.plan_io.read_plan_file`: bounded size and depth, every field used here checked).
 
     Raises
     ------
     PlanViewError
-        If the file is not JSON or not a plan document.
+        If the file is not a plan document (the message names the field and the fix).
     """
-    p = Path(path)
-    try:
-        doc = json.loads(p.read_text(encoding="utf-8"))
-    except json.JSONDecodeError as exc:
-        raise PlanViewError(f"{p} is not JSON ({exc}); give the plan.json that `pcaoa plan` wrote") from None
-    if not isinstance(doc, dict) or ("path" not in doc and "fleet" not in doc):
-        raise PlanViewError(f"{p} is not a plan document (no 'path' or 'fleet'); give the plan.json that "
-                            "`pcaoa plan` wrote")
-    return doc
+    from ..uav.plandoc import PlanDocument  # the validating reader of uav/plan_io.py, as the plan document type
+
+    return PlanDocument.read(path, error=PlanViewError)
 
 
 def scenario_of(doc: dict[str, Any], scenario: Scenario | str | None = None) -> Scenario:
@@ -86,6 +81,12 @@ def scenario_of(doc: dict[str, Any], scenario: Scenario | str | None = None) -> 
         return load_scenario(str(doc.get("scenario", "")))
     except (PcaoaError, OSError) as exc:
         raise PlanViewError(f"cannot rebuild the plan's scenario ({exc}); pass it with --scenario NAME|FILE") from None
+
+
+def _titles(scenario: Any) -> dict[str, str]:
+    from .uav import axis_titles  # matplotlib is imported lazily there
+
+    return axis_titles(scenario)
 
 
 def terrain_grid(scenario: Scenario, n_max: int = GRID_MAX) -> tuple[NDArray[np.float64], NDArray[np.float64],
@@ -145,6 +146,7 @@ def figure_3d(scenario: Scenario, paths: dict[str, NDArray[np.float64]], *, grid
                                legendgroup="threats", showlegend=k == 0, showscale=False, opacity=0.35,
                                colorscale=[[0, "#e03030"], [1, "#e03030"]],
                                hovertemplate=f"threat r {t.radius:g}, top {t.top:g}<extra></extra>"))
+    data += zone_traces_3d(go, scenario)  # SPEC 9.11
     for i, (name, p) in enumerate(paths.items()):
         bad = name in infeasible
         data.append(go.Scatter3d(x=rounded(p[:, 0], 6), y=rounded(p[:, 1], 6), z=rounded(p[:, 2], 6), mode="lines",
@@ -164,9 +166,9 @@ def figure_3d(scenario: Scenario, paths: dict[str, NDArray[np.float64]], *, grid
     zr = [min(float(b[2, 0]), float(np.nanmin(Z))), max(float(b[2, 1]), float(np.nanmax(Z)))]
     fig.update_layout(title=title or None, margin={"l": 0, "r": 0, "t": 40 if title else 10, "b": 0},
                       legend={"x": 0.01, "y": 0.99, "bgcolor": "rgba(255,255,255,0.7)"},
-                      scene={"xaxis": {"title": "x", "range": b[0].tolist()},
-                             "yaxis": {"title": "y", "range": b[1].tolist()},
-                             "zaxis": {"title": "z", "range": zr}, "aspectmode": "manual",
+                      scene={"xaxis": {"title": _titles(scenario)["x"], "range": b[0].tolist()},
+                             "yaxis": {"title": _titles(scenario)["y"], "range": b[1].tolist()},
+                             "zaxis": {"title": _titles(scenario)["z"], "range": zr}, "aspectmode": "manual",
                              "aspectratio": _aspect(b), "camera": {"eye": {"x": -1.5, "y": -1.6, "z": 1.1}}},
                       uirevision="keep")
     return fig
@@ -195,6 +197,7 @@ def figure_top(scenario: Scenario, paths: dict[str, NDArray[np.float64]], *, gri
         data.append(go.Scatter(x=rounded(t.x + t.radius * np.cos(a), 3), y=rounded(t.y + t.radius * np.sin(a), 3),
                                mode="lines", name="threat", legendgroup="threats", showlegend=k == 0,
                                line={"color": "#e03030", "dash": "dash", "width": 2}, hoverinfo="name"))
+    data += zone_traces_top(go, scenario)
     for i, (name, p) in enumerate(paths.items()):
         bad = name in infeasible
         data.append(go.Scatter(x=rounded(p[:, 0], 4), y=rounded(p[:, 1], 4), mode="lines",
@@ -211,9 +214,10 @@ def figure_top(scenario: Scenario, paths: dict[str, NDArray[np.float64]], *, gri
                                    "line": {"color": "black", "width": 1}}))
     fig = go.Figure(data)
     fig.update_layout(title=title or None, margin={"l": 50, "r": 10, "t": 40 if title else 10, "b": 40},
-                      xaxis={"title": "x", "range": b[0].tolist(), "constrain": "domain", "showgrid": False,
-                             "zeroline": False},
-                      yaxis={"title": "y", "range": b[1].tolist(), "scaleanchor": "x", "scaleratio": 1,
+                      xaxis={"title": _titles(scenario)["x"], "range": b[0].tolist(), "constrain": "domain",
+                             "showgrid": False, "zeroline": False},
+                      yaxis={"title": _titles(scenario)["y"], "range": b[1].tolist(), "scaleanchor": "x",
+                             "scaleratio": 1,
                              "constrain": "domain", "showgrid": False, "zeroline": False},
                       legend={"orientation": "h", "y": -0.12},
                       images=[terrain_image(x, y, Z, scale, lo, hi)])
@@ -270,9 +274,9 @@ def figure_profile(scenario: Scenario, p: NDArray[np.float64], *, bound: float |
     k = int(np.argmin(h))
     fig.add_trace(go.Scatter(x=[S[k]], y=[float(h[k])], mode="markers", name=f"min sampled {h[k]:.3f}",
                              marker={"color": "#d62728", "size": 9, "symbol": "x"}), 2, 1)
-    fig.update_yaxes(title_text="altitude", row=1, col=1)
+    fig.update_yaxes(title_text=_titles(scenario)["alt"], row=1, col=1)
     fig.update_yaxes(title_text="z − T", row=2, col=1)
-    fig.update_xaxes(title_text="distance along the path", row=2, col=1)
+    fig.update_xaxes(title_text=_titles(scenario)["along"], row=2, col=1)
     fig.update_layout(margin={"l": 60, "r": 10, "t": 10, "b": 40}, legend={"x": 1.01, "y": 1}, hovermode="x unified")
     return fig
 
@@ -354,6 +358,14 @@ def summary_rows(doc: dict[str, Any], scenario: Scenario) -> list[tuple[str, str
             ("seed", "seed", html.escape(str(doc.get("seed")))),
             ("nfev", "function evaluations", html.escape(str(doc.get("nfev", "—")))),
             ("time", "planning time", f"{_num(doc.get('time_s'), 2)} s")]
+    stages = params.get("stages") if isinstance(params, dict) else None
+    if isinstance(stages, dict) and stages:  # a planner (corridor): stage times, no convergence curve
+        times = [f"{html.escape(str(k))} {_num(v.get('time_s'), 2)} s" for k, v in stages.items()
+                 if isinstance(v, dict)]
+        if times:
+            rows.append(("stages", "planner stages (no cost evaluations)", ", ".join(times)))
+    if doc.get("run_id"):
+        rows.append(("run_id", "run id (plan.json, run.json)", html.escape(str(doc["run_id"]))))
     if "length" in doc:
         d0 = float(np.linalg.norm(np.asarray(scenario.goal, float) - np.asarray(scenario.start, float)))
         rows.append(("length", "length", f"{_num(doc['length'])} (straight line {d0:.3f})"))
@@ -391,77 +403,6 @@ def summary_rows(doc: dict[str, Any], scenario: Scenario) -> list[tuple[str, str
         rows.append(("band", "altitude band", f"agl_max {_num(agl, 2)}, alt_max {_num(alt, 2)}"))
     if scenario.threats:
         rows.append(("threats", "threats", f"{len(scenario.threats)} no-fly cylinders"))
+    if getattr(scenario, "no_fly", ()):
+        rows.append(("zones", "no-fly zones", ", ".join(z.name for z in scenario.no_fly)))
     return rows
-
-
-# ---------------------------------------------------------------------- page
-def plan_page(doc: dict[str, Any], scenario: Scenario | str | None = None, *, grid_max: int = GRID_MAX,
-              full_bundle: bool = False) -> str:
-    """The whole ``plan.html`` document of a plan (or fleet plan) document.
-
-    ``full_bundle`` inlines the full plotly.js instead of the partial one that draws
-    every figure of a plan (for comparison; see :func:`pcaoa.viz.html.plotly_bundle`).
-    """
-    sc = scenario_of(doc, scenario)
-    grid = terrain_grid(sc, grid_max)
-    alg = str(doc.get("algorithm", "plan"))
-    title = f"{alg} on {doc.get('scenario', sc.name)}"
-    if doc.get("fleet"):
-        from .fleet_html import fleet_sections
-
-        sections = fleet_sections(doc, sc, grid)
-    else:
-        path = np.asarray(doc["path"], dtype=float)
-        bad = frozenset() if doc.get("feasible", True) else frozenset({alg})
-        cert = doc.get("certification") or {}
-        hist = doc.get("history") or {}
-        below = "the top view, the altitude profile" + (" and the convergence curve" if hist.get("nit") else "")
-        sections = [
-            Section("Summary and 3-D view", summary_table(summary_rows(doc, sc))
-                    + "<p class=\"note\">Drag the 3-D view to turn it, scroll to zoom; click a legend entry to hide "
-                    f"it. Below: {below}.</p>",
-                    [("fig3d", figure_3d(sc, {alg: path}, grid=grid, infeasible=bad), "tall")],
-                    anchor="summary-section", side=True),
-            Section("Top view", "", [("figtop", figure_top(sc, {alg: path}, grid=grid, infeasible=bad), "tall")],
-                    anchor="top"),
-            Section("Altitude profile", "", [("figprofile", figure_profile(
-                sc, path, bound=cert.get("clearance_lower_bound")), "")], anchor="profile"),
-        ]
-        if hist.get("nit"):
-            sections.append(Section("Convergence", "", [("figconv", figure_convergence({alg: hist}, infeasible=bad),
-                                                         "small")], anchor="convergence"))
-    sub = html.escape(str(sc.description)) if sc.description else ""
-    return page(title, sections, subtitle=sub, full_bundle=full_bundle)
-
-
-def write_plan_html(doc: dict[str, Any] | str | Path, out: str | Path | None = None, *,
-                    scenario: Scenario | str | None = None, grid_max: int = GRID_MAX) -> Path:
-    """Write ``plan.html`` of a plan document (or of a ``plan.json`` path).
-
-    Parameters
-    ----------
-    doc
-        The plan document (``Plan.to_dict()``) or the path of its ``plan.json``.
-    out
-        Output file (default: ``plan.html`` beside the ``plan.json`` given, else ``./plan.html``).
-    scenario
-        The scenario, if ``doc`` cannot rebuild it (see :func:`scenario_of`).
-    grid_max
-        Terrain samples per axis (see :data:`GRID_MAX`).
-
-    Returns
-    -------
-    Path
-        The file written.
-    """
-    if isinstance(doc, (str, Path)):
-        src = Path(doc)
-        doc = load_plan_doc(src)
-        target = Path(out) if out is not None else src.with_name("plan.html" if src.name == "plan.json"
-                                                                 else src.stem + ".html")
-    else:
-        target = Path(out) if out is not None else Path("plan.html")
-    text = plan_page(doc, scenario, grid_max=grid_max)
-    target.parent.mkdir(parents=True, exist_ok=True)
-    target.write_text(text, encoding="utf-8")
-    return target

@@ -16,14 +16,14 @@ __all__ = ["corridor_planner", "auto_control_points", "prove", "CORRIDOR_PARAMS"
 
 
 def _register() -> None:
-    from ..planner import register_planner
+    from ..planners.registry import register_planner
 
     register_planner(
         "corridor", corridor_planner,
         "default planner: distinct lattice corridors pulled taut, a B-spline with as many control points as the "
         "corridor needs, lifted to clear the terrain, optionally polished by any optimizer in a trust region "
         "(-p refine=NAME), then proven",
-        "this project, issue 12 (lattice search of SPEC 9.5, spline model of SPEC 9.3)",
+        "pcaoa's own method (SPEC 9.3 spline model, SPEC 9.5 lattice search); see docs/guide/choosing-a-planner.md",
     )
 
 

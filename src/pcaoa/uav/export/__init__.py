@@ -16,21 +16,27 @@ A plan (a :class:`~pcaoa.uav.planner.Plan`, or its ``plan.json`` document read w
    waypoint is made; :func:`preflight` refuses it before planning from the straight
    start-goal distance.
 3. **Take-off** straight up from the start to the first waypoint's height
-   (``max(z_start, z_1)``), then the waypoints, then an **end item**: return to launch
-   (``"rtl"``, default), ``"land"`` or ``"loiter"`` at the goal, or ``"none"``. A
-   ``DO_CHANGE_SPEED`` item after the take-off sets the cruise speed (the scenario
-   vehicle's, else 10 m/s). The return flight of RTL is the autopilot's own (at its
-   RTL altitude) and is not checked here.
-4. **Leg check.** The autopilot flies straight legs (the first from the take-off
-   point), so every leg is *proven* by the validity model
-   (:meth:`pcaoa.uav.validity.Validity.leg_margins`, SPEC §9.7: every point of the leg,
-   not only samples at ``check_spacing``, default the plan's certification spacing, else
-   0.05) against terrain + clearance, threat cylinders and the altitude band
-   (``agl_max``, ``alt_max``), and its climb angle and the heading change at its end are
-   checked against the scenario's limits. A leg that fails gets the dense-path vertex
-   nearest its middle as an extra waypoint, until every leg passes.
+   (``max(z_start, z_1)``), then the waypoints, then the **way home** or an end item
+   (``end``): ``"rtl"`` (default) climbs over the goal to a return altitude proven clear on
+   the straight line home, then returns to launch; ``"return"`` flies a return path planned
+   through the band as waypoints and lands at home; ``"land"`` or ``"loiter"`` at the goal;
+   ``"none"``. A ``DO_CHANGE_SPEED`` item after the take-off sets the cruise speed (the
+   scenario vehicle's, else 10 m/s). The way home is proven by :mod:`pcaoa.uav.export.home`
+   (SPEC §9.10); one that is not proven, or whose climb leaves the band or the ceiling, is
+   refused unless ``force`` (``report["return"]`` says why and names ``--end return``).
+4. **Leg check.** The autopilot flies each leg as a straight line *in the altitude frame*
+   (:mod:`pcaoa.uav.export.legs`: a 3-D line in AMSL / relative, a line of linearly varying
+   height above ground in the terrain frame), the first from the take-off point. Every leg
+   is *proven* (every point of the leg, not only samples at ``check_spacing``, default the
+   plan's certification spacing, else 0.05) against terrain + clearance, threat cylinders and
+   the altitude band (``agl_max``, ``alt_max``), and its steepest climb and the heading change
+   at its end are checked against the scenario's limits. A leg that fails gets the
+   dense-path vertex nearest its middle as an extra waypoint, until every leg passes.
    ``Mission.report["inserted"]`` says how many were added, ``report["legs_proven"]``
-   whether every leg's proven bound is non-negative.
+   whether every leg's proven bound is non-negative, ``report["legs"]`` gives per leg the
+   lowest and highest height above ground and the steepest climb and descent (sampled, and
+   proven bounds). A terrain-frame leg steeper than the climb limit (the terrain's slope)
+   is refused unless ``force``.
 5. **Geofence** (``.plan``): the scenario box as an inclusion polygon (clockwise, as
    QGroundControl documents it) and each threat cylinder as an exclusion circle, except
    cylinders the mission flies over above their top (a geofence is 2-D; those are listed
@@ -72,6 +78,7 @@ from .mission import (
     ALTITUDE_MODES,
     END_ITEMS,
     MAX_MISSION_ITEMS,
+    SYNTHETIC_NOTE,
     ExportError,
     Mission,
     build_mission,
@@ -85,7 +92,8 @@ if TYPE_CHECKING:
 __all__ = [
     "ExportError", "Mission", "ExportFormat", "FORMATS", "ALTITUDE_MODES", "END_ITEMS", "MAX_MISSION_ITEMS",
     "FIRMWARE", "VEHICLE_TYPES", "build_mission", "render", "export_plan", "export_files", "parse_formats",
-    "register_format", "preflight", "read_plan", "split_options",
+    "register_format", "preflight", "read_plan", "split_options", "write_mission_files", "mission_section",
+    "SECTION_KEYS",
 ]
 
 
@@ -147,11 +155,36 @@ def export_files(plan: Plan | Mapping[str, Any], out_dir: str | Path, formats: s
     list of Path
         The files written, in the order of ``formats``.
     """
-    names = parse_formats(formats)
     build, opts = split_options(kw)
     mission = build_mission(plan, **build)
     if report is not None:
         report.update(mission.report)
+    return write_mission_files(mission, out_dir, formats, stem=stem, **opts)
+
+
+def write_mission_files(mission: Mission, out_dir: str | Path, formats: str | list[str] | tuple[str, ...], *,
+                        stem: str = "mission", **opts: Any) -> list[Path]:
+    """Write a built :class:`Mission` in several formats into ``out_dir`` (all rendered before any is written).
+
+    Parameters
+    ----------
+    mission
+        From :func:`build_mission`.
+    out_dir
+        Folder to write to (created if needed).
+    formats
+        Format names, a comma-separated string, or ``"all"``.
+    stem
+        File name stem.
+    **opts
+        The writers' options; each format gets only its own.
+
+    Returns
+    -------
+    list of Path
+        The files written, in the order of ``formats``.
+    """
+    names = parse_formats(formats)
     texts = [(f, render(mission, f, **_for(f, opts))) for f in names]  # render all before writing any
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
@@ -161,3 +194,35 @@ def export_files(plan: Plan | Mapping[str, Any], out_dir: str | Path, formats: s
         p.write_text(text, encoding="utf-8")
         paths.append(p)
     return paths
+
+
+#: the keys of ``Mission.report`` copied into ``plan.json``'s ``mission`` section
+SECTION_KEYS = ("altitude", "frame", "end", "waypoints", "inserted", "spacing", "check_spacing", "legs_proven",
+                "legs_clear", "min_leg_clearance", "min_leg_margin", "max_leg_agl", "max_climb_deg",
+                "max_descent_deg", "leg_extremes", "legs", "return", "warnings")
+
+
+def mission_section(mission: Mission, *, georeferenced: bool = True) -> dict[str, Any]:
+    """The ``plan.json`` ``mission`` section: the legs as flown and the way home.
+
+    Parameters
+    ----------
+    mission
+        From :func:`build_mission`.
+    georeferenced
+        ``False`` when the mission was built at a stand-in origin (an analytic scenario planned
+        without ``--origin``): its AMSL altitudes are then local ``z`` (the section says so).
+
+    Returns
+    -------
+    dict
+        ``legs`` (one row per flown leg: ``agl_min``/``agl_max`` sampled, ``agl_min_bound``/
+        ``agl_max_bound`` proven, ``climb_deg``/``descent_deg`` and their bounds, margins),
+        ``leg_extremes``, ``return`` (:meth:`~pcaoa.uav.export.home.HomeReturn.to_dict`), and the
+        waypoint counts and options.
+    """
+    out = {k: mission.report[k] for k in SECTION_KEYS if k in mission.report}
+    if not georeferenced:
+        out["warnings"] = [w for w in out.get("warnings", []) if w != SYNTHETIC_NOTE]
+    out["altitudes"] = "amsl" if georeferenced else "local z (no --origin: AMSL = z + the origin's altitude)"
+    return out
