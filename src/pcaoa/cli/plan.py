@@ -38,8 +38,8 @@ def add_parser(sub: Any) -> None:
         "preset, the corridor planner, seed 1.",
     )
     add_scenario(p)
-    add_algorithm(p, None, help="optimizer or planner name (pcaoa list shows them; default: corridor, for a fleet: "
-                  "reference)")
+    add_algorithm(p, None, help="optimizer or planner name (pcaoa list shows them; default: corridor, also "
+                  "for every vehicle of a fleet)")
     add_seed(p, 1)
     add_iterations(p, "iterations (default: the algorithm's own, 500 for the AOA family)")
     add_evals(p, "budget in cost evaluations (default: none, the iterations decide)")
@@ -66,6 +66,9 @@ def add_parser(sub: Any) -> None:
                    help="fleet scenarios only: how conflicts between vehicles are resolved (default: negotiate)")
     add_json(p, "print the plan JSON to stdout")
     add_quiet(p)
+    from .fleet import add_options  # --workers, --dask-scheduler, --force (fleet scenarios)
+
+    add_options(p)
     p.set_defaults(run=run)
 
 

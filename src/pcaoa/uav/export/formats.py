@@ -22,7 +22,7 @@ __all__ = ["ExportFormat", "FORMATS", "register_format", "render", "parse_format
 QGC_ALT_MODE = {"amsl": 2, "relative": 1, "terrain": 4}
 KML_ALT_MODE = {"amsl": "absolute", "relative": "absolute", "terrain": "relativeToGround"}
 #: MAV_CMD values [2]
-MAV_CMD = {"waypoint": 16, "loiter": 17, "rtl": 20, "land": 21, "takeoff": 22, "speed": 178}
+MAV_CMD = {"waypoint": 16, "loiter": 17, "rtl": 20, "land": 21, "takeoff": 22, "delay": 93, "speed": 178}
 MAV_FRAME_MISSION = 2
 #: MAV_AUTOPILOT values and MAV_TYPE values accepted by name
 FIRMWARE = {"generic": 0, "ardupilot": 3, "px4": 12}
@@ -124,16 +124,30 @@ def mission_items(m: Mission) -> list[dict[str, Any]]:
 
     Each item: ``command``, ``frame``, ``params`` (param1..4, lat, lon, alt; ``None`` where
     the autopilot should keep its default) and ``nav`` (whether it has a position).
+
+    A timed mission (a fleet vehicle's, :mod:`pcaoa.uav.export.fleet`: ``m.report["timing"]``
+    with ``start_delay_s`` and one speed per leg in ``leg_speeds``) waits on the ground for
+    ``start_delay_s`` before the take-off (``NAV_DELAY``, 93) and has a ``DO_CHANGE_SPEED`` before every leg whose
+    speed differs from the one before.
     """
     frame = MAV_FRAME[m.altitude]
     alt = m.alt
-    items = [
-        {"command": MAV_CMD["takeoff"], "frame": frame, "nav": True,
-         "params": [0, 0, 0, None, _r(m.lat[0], 8), _r(m.lon[0], 8), _up(m.takeoff_alt)]},
-        {"command": MAV_CMD["speed"], "frame": MAV_FRAME_MISSION, "nav": False,  # 1 = ground speed, no throttle
-         "params": [1, _r(m.cruise_speed, 3), -1, 0, 0, 0, 0]},
-    ]
+    timing = m.report.get("timing") or {}
+    speeds = [float(v) for v in timing.get("leg_speeds", [])] or [float(m.cruise_speed)] * (m.local.shape[0] - 1)
+
+    def speed(v: float) -> dict[str, Any]:  # param1 1 = ground speed, param3 -1 = throttle unchanged
+        return {"command": MAV_CMD["speed"], "frame": MAV_FRAME_MISSION, "nav": False,
+                "params": [1, _r(v, 3), -1, 0, 0, 0, 0]}
+
+    items = []
+    if "start_delay_s" in timing:  # on the ground before take-off; param1: seconds, param2..4 = -1: no time of day
+        items.append({"command": MAV_CMD["delay"], "frame": MAV_FRAME_MISSION, "nav": False,
+                      "params": [_r(timing["start_delay_s"], 3), -1, -1, -1, 0, 0, 0]})
+    items += [{"command": MAV_CMD["takeoff"], "frame": frame, "nav": True,
+               "params": [0, 0, 0, None, _r(m.lat[0], 8), _r(m.lon[0], 8), _up(m.takeoff_alt)]}, speed(speeds[0])]
     for i in range(1, m.local.shape[0]):
+        if i >= 2 and _r(speeds[i - 1], 3) != _r(speeds[i - 2], 3):
+            items.append(speed(speeds[i - 1]))
         items.append({"command": MAV_CMD["waypoint"], "frame": frame, "nav": True,
                       "params": [0, 0, 0, None, _r(m.lat[i], 8), _r(m.lon[i], 8), _up(alt[i])]})
     if m.end == "rtl":
@@ -151,6 +165,8 @@ def _notes(m: Mission) -> dict[str, Any]:
                            "min_leg_clearance": m.report.get("min_leg_clearance"), "end": m.end}
     if m.synthetic:
         out["warning"] = SYNTHETIC_NOTE
+    if m.report.get("timing"):
+        out["timing"] = {k: v for k, v in m.report["timing"].items() if k != "leg_speeds"}
     return out
 
 

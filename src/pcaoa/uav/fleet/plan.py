@@ -15,15 +15,16 @@ from __future__ import annotations
 
 import json
 import time
-from collections.abc import Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
 
+from ...errors import ParameterError
 from ...result import _jsonable
 from ..constraints import Certification, certify
-from ..planner import Plan, plan, scale_of
+from ..planner import Plan, scale_of
 from .deconflict import DeconflictionLimits, DeconflictionResult, deconflict
 from .scenario import FleetScenario, load_fleet
 from .separation import SeparationProof, prove_separation
@@ -32,7 +33,7 @@ from .trajectory import Trajectory
 __all__ = ["FleetPlan", "VehiclePlan", "plan_fleet", "DEFAULT_ALGORITHM", "DEFAULT_PARAMS"]
 
 #: single-vehicle planner used for each vehicle, and its default parameters
-DEFAULT_ALGORITHM = "reference"
+DEFAULT_ALGORITHM = "corridor"
 DEFAULT_PARAMS: dict[str, dict[str, Any]] = {"reference": {"max_iter": 1, "polish_fev": 500}}
 
 
@@ -79,11 +80,12 @@ class FleetPlan:
     method : str
         Deconfliction method: ``"negotiate"``, ``"prioritized"`` or ``"none"``.
     seed : int or None
-        Seed of the run (vehicle ``k``'s single plan used ``seed + k``; also the
+        Seed of the run (vehicle ``k``'s single plan used the ``k``-th child of
+        ``SeedSequence(seed).spawn(n)``, :func:`~pcaoa.uav.fleet.jobs.vehicle_seeds`; also the
         deconfliction's seed).
     vehicles : list of VehiclePlan
         Per vehicle, in the fleet's order: its flown trajectory after deconfliction, the
-        length of its single plan, its lower bound ``lb1``, the proof of its own
+        length of its single plan, its lower bound ``lb1`` (of the kind ``bounds``), the proof of its own
         feasibility and the deconfliction moves applied to it.
     proof : SeparationProof
         The separation proof of every pair of the deconflicted trajectories.
@@ -99,7 +101,7 @@ class FleetPlan:
         departures, before deconfliction (latest arrival minus earliest departure).
     timings : dict of str to float
         Wall-clock seconds of the stages: ``single_plans_s``, ``deconfliction_s``,
-        ``proofs_s``, ``reference_s`` and ``total_s``.
+        ``proofs_s``, ``reference_s`` (the lower bounds, when computed apart from the plans) and ``total_s``.
     singles : list of Plan
         The single-vehicle plans, one per vehicle (reusable as ``plan_fleet(singles=...)``).
     """
@@ -116,6 +118,7 @@ class FleetPlan:
     scheduled_makespan_s: float
     timings: dict[str, float] = field(default_factory=dict)
     singles: list[Plan] = field(default_factory=list)
+    bounds: str = "cut"
 
     @property
     def feasible(self) -> bool:
@@ -161,7 +164,7 @@ class FleetPlan:
             "feasible": self.feasible, "reason": self.reason(),
             "separation": self.fleet.separation, "min_separation": float(ms) if np.isfinite(ms) else None,
             "separation_proven": self.proof.proven,
-            "total_length": self.total_length, "lower_bound_total": lbt,
+            "total_length": self.total_length, "lower_bound_total": lbt, "lower_bound_kind": self.bounds,
             "gap_to_lower_bound": None if not lbt else self.total_length / lbt - 1,
             "makespan_s": self.makespan_s, "longest_single_flight_s": self.longest_single_flight_s,
             "scheduled_makespan_s": self.scheduled_makespan_s,
@@ -193,9 +196,12 @@ def plan_fleet(
     method: str = "negotiate",
     seed: int | None = 1,
     limits: DeconflictionLimits | None = None,
-    reference: bool = True,
+    bounds: str = "cut",
     singles: Sequence[Plan] | None = None,
     options: Mapping[str, Any] | None = None,
+    workers: int | None = None,
+    dask_scheduler: Any = None,
+    progress: Callable[[str], None] | None = None,
     **params: Any,
 ) -> FleetPlan:
     """Plan, deconflict and prove a fleet.
@@ -205,34 +211,58 @@ def plan_fleet(
     fleet
         A :class:`FleetScenario`, a fleet preset name or a fleet JSON file.
     algorithm
-        Single-vehicle planner for each vehicle (any name of :func:`pcaoa.uav.planner.list_planners`).
+        Single-vehicle planner for each vehicle (any name of :func:`pcaoa.uav.planner.list_planners`;
+        default ``corridor``).
     method
         Deconfliction: ``"negotiate"`` (default), ``"prioritized"`` or ``"none"``.
     seed
-        Seed of the single plans (vehicle ``k`` gets ``seed + k``) and of the deconfliction.
+        Seed of the single plans (vehicle ``k`` gets the ``k``-th child of ``SeedSequence(seed).spawn(n)``,
+        whatever the executor) and of the deconfliction.
     limits
         Deconfliction limits (default: the document's ``deconfliction`` object).
-    reference
-        Compute each vehicle's ``lb1`` (:func:`pcaoa.uav.reference.compute_reference`, cached on disk)
-        for ``lower_bound_total``.
+    bounds
+        Each vehicle's lower bound for ``lower_bound_total``: ``"cut"`` (default, the one-plane cut
+        bound, well under a second), ``"reference"`` (``lb1`` of
+        :func:`pcaoa.uav.reference.compute_reference`, cached on disk, minutes the first time),
+        ``"lb0"`` or ``"none"`` (see :mod:`~pcaoa.uav.fleet.jobs`).
     singles
         The vehicles' single plans if already made (e.g. ``FleetPlan.singles`` of another method's run);
         their time is then not counted.
     options
         More keyword arguments of :func:`~pcaoa.uav.fleet.deconflict.deconflict` (``depth``, ``beam``,
         ``max_rounds``, ...).
+    workers, dask_scheduler
+        Where the per-vehicle plans and bounds run (:func:`~pcaoa.uav.fleet.jobs.run_jobs`): inline
+        (default), ``workers`` local processes, or a Dask scheduler address / client. Same results.
+    progress
+        Called with one line of text at every stage and every tenth of the vehicles planned.
     **params
         Passed to :func:`pcaoa.uav.planner.plan` (default for ``reference``: one polish restart of 500
         evaluations).
     """
+    from .jobs import BOUNDS, VehicleJob, run_jobs, vehicle_seeds
+
+    if bounds not in BOUNDS:
+        raise ParameterError(f"unknown bounds {bounds!r}; use one of {', '.join(BOUNDS)}")
     fl = load_fleet(fleet)
     lim = limits if limits is not None else fl.limits
     kw = {**DEFAULT_PARAMS.get(algorithm, {}), **params}
+    say = progress or (lambda _: None)
+    n = len(fl.vehicles)
     t0 = time.perf_counter()
-    if singles is None:
-        singles = [plan(v.scenario, algorithm, seed=None if seed is None else seed + k, **kw)
-                   for k, v in enumerate(fl.vehicles)]
-    singles = list(singles)
+    seeds = vehicle_seeds(seed, n)
+    jobs = [VehicleJob(k, v.scenario, algorithm, seeds[k], kw, bounds, singles is None)
+            for k, v in enumerate(fl.vehicles)]
+    step = max(1, n // 10)
+
+    def tick(done: int, total: int) -> None:
+        if done % step == 0 or done == total:
+            say(f"planned {done}/{total} vehicles ({algorithm}, {bounds} bounds) in {time.perf_counter() - t0:.1f} s")
+
+    say(f"planning {n} vehicles ({algorithm}) and their {bounds} lower bounds")
+    results = run_jobs(jobs, workers=workers, dask_scheduler=dask_scheduler, progress=tick)
+    singles = list(singles) if singles is not None else [r.plan for r in results]
+    lbs = [r.lower_bound for r in results]
     t_plan = time.perf_counter() - t0
     base = [Trajectory.at_cruise(v.id, p.path, v.cruise_speed, v.departure_s) for v, p in zip(fl.vehicles, singles,
                                                                                             strict=True)]
@@ -246,21 +276,17 @@ def plan_fleet(
             cache[key] = certify(fl.vehicles[i].scenario, tr.path, spacing * scales[i])
         return cache[key]
 
+    say(f"deconfliction ({method}) of {n} vehicles")
     t1 = time.perf_counter()
     dec = deconflict(base, fl.separation, method=method, limits=lim, rng=seed,
                      feasible=lambda i, tr: cert(i, tr, 0.5).feasible, **dict(options or {}))
     t_dec = time.perf_counter() - t1
+    say(f"proving separation and every vehicle's flown path ({t_dec:.1f} s of deconfliction, "
+        f"{len(dec.conflicts_left)} conflict(s) left)")
     t2 = time.perf_counter()
     proof = prove_separation(dec.trajectories, fl.separation)
     certs = [cert(i, tr) for i, tr in enumerate(dec.trajectories)]  # the final proof at the plan's spacing
     t_proof = time.perf_counter() - t2
-    t3 = time.perf_counter()
-    lbs: list[float | None] = [None] * len(fl.vehicles)
-    if reference:
-        from ..reference import compute_reference
-
-        lbs = [float(compute_reference(v.scenario).lb1) for v in fl.vehicles]
-    t_ref = time.perf_counter() - t3
     vehicles = []
     for i, (v, tr) in enumerate(zip(fl.vehicles, dec.trajectories, strict=True)):
         vehicles.append(VehiclePlan(v.id, tr, base[i].length, lbs[i], certs[i],
@@ -269,4 +295,5 @@ def plan_fleet(
                      deconfliction=dec, limits=lim, longest_single_flight_s=max(t.flight_time for t in base),
                      scheduled_makespan_s=max(t.t_arr for t in base) - min(t.t_dep for t in base),
                      timings={"single_plans_s": t_plan, "deconfliction_s": t_dec, "proofs_s": t_proof,
-                              "reference_s": t_ref, "total_s": time.perf_counter() - t0}, singles=singles)
+                              "reference_s": 0.0, "total_s": time.perf_counter() - t0}, singles=singles,
+                     bounds=bounds)
