@@ -31,15 +31,16 @@ def add_parser(sub: Any) -> None:
     rnd.add_argument("--wall", action="store_true",
                      help="add a ridge above the box top between start and goal (no feasible path)")
     rnd.add_argument("--fleet", type=positive_int, default=None, metavar="N",
-                     help="a fleet scenario of N vehicles (2-20) with random starts and goals in that world "
-                     "(SPEC 9.9); plan it with 'pcaoa plan --scenario FILE'")
+                     help="a fleet scenario of N vehicles (2-10,000) with random starts and goals in that world, "
+                     "stretched sqrt(N/20) times for more than 20 (SPEC 9.9); plan it with 'pcaoa plan --scenario "
+                     "FILE'")
     rnd.add_argument("--separation", type=float, default=3.0, help="with --fleet: required separation (default: 3)")
     rnd.set_defaults(run=run_random)
     p.set_defaults(run=run_list)
 
 
 def run_list(args: argparse.Namespace) -> int:
-    from ..uav.fleet.presets import FLEET_PRESETS
+    from ..uav.fleet.presets import DEPOT_SIZES, FLEET_PRESETS
     from ..uav.presets import PRESETS, REAL_PRESETS
 
     for name, doc in PRESETS.items():
@@ -48,6 +49,8 @@ def run_list(args: argparse.Namespace) -> int:
         print(f"{name:11s} real DEM  {doc.get('description', '')}")
     for name, doc in FLEET_PRESETS.items():
         print(f"{name:11s} fleet of {len(doc['fleet'])}  {doc.get('description', '')}")
+    for n in DEPOT_SIZES:  # made on first use
+        print(f"{'depot-' + str(n):11s} fleet of {n}  {n} vehicles leaving 3 depots together for scattered goals")
     return 0
 
 

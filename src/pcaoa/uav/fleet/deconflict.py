@@ -53,7 +53,8 @@ from typing import Any
 import numpy as np
 
 from ...errors import ParameterError
-from .separation import Conflict, find_conflicts, grid_step
+from .index import SlabIndex
+from .separation import INDEX_FROM, Conflict, find_conflicts, grid_step
 from .trajectory import Trajectory
 
 __all__ = ["DeconflictionLimits", "DeconflictionResult", "deconflict", "METHODS"]
@@ -61,6 +62,10 @@ __all__ = ["DeconflictionLimits", "DeconflictionResult", "deconflict", "METHODS"
 METHODS = ("prioritized", "negotiate", "none")
 #: ramp length of the vertical and lateral shifts, in separations
 RAMP = 8.0
+#: grid steps per slab of the space-time index (a reach of about twice the separation)
+SLAB_STEPS = 20
+#: trajectories whose grid positions are kept (a few move searches' worth)
+CACHE_SIZE = 512
 
 
 @dataclass(frozen=True)
@@ -124,6 +129,7 @@ class _Ctx:
     beam: int = 3
     grid: np.ndarray | None = None
     cache: dict[int, tuple[Trajectory, np.ndarray, np.ndarray]] = field(default_factory=dict)
+    index: SlabIndex | None = None  # the space-time index of large fleets (one vehicle against the others)
 
     def sampled(self, tr: Trajectory, t: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Positions and airborne mask of ``tr`` on the grid ``t`` (cached while ``tr`` is alive in the cache)."""
@@ -131,7 +137,7 @@ class _Ctx:
         if hit is not None and hit[0] is tr:
             return hit[1], hit[2]
         P, up = tr.position(t), (t >= tr.t_dep) & (t <= tr.t_arr)
-        if len(self.cache) > 4096:
+        if len(self.cache) > CACHE_SIZE:
             self.cache.clear()
         self.cache[id(tr)] = (tr, P, up)
         return P, up
@@ -143,7 +149,8 @@ def _measure(trs: Sequence[Trajectory], i: int, ctx: _Ctx) -> tuple[float, list[
     if g is None or any(t.t_dep < g[0] or t.t_arr > g[-1] for t in trs):  # outside the cached grid
         cs = find_conflicts(trs, ctx.separation, margin=ctx.margin, only=i, dt=ctx.dt)
     else:
-        cs = find_conflicts(trs, ctx.separation, margin=ctx.margin, only=i, grid=g, sampled=ctx.sampled)
+        cs = find_conflicts(trs, ctx.separation, margin=ctx.margin, only=i, grid=g, sampled=ctx.sampled,
+                            index=ctx.index if ctx.index is not None else False)
     return sum(c.t1 - c.t0 + ctx.dt for c in cs), cs
 
 
@@ -383,6 +390,8 @@ def deconflict(
     lo = min(t.t_dep for t in base)
     hi = max(t.t_arr for t in base) + 2.0 * longest  # room for the later arrivals of the moves
     ctx.grid = np.linspace(lo, hi, int(np.ceil((hi - lo) / ctx.dt)) + 2)
+    if len(base) > INDEX_FROM:
+        ctx.index = SlabIndex(ctx.grid, SLAB_STEPS, (1 + margin) * separation, max(t.cruise_speed for t in base))
     if method == "none":
         return DeconflictionResult(base, "none", find_conflicts(base, separation, margin=margin, dt=ctx.dt))
     if method == "prioritized":

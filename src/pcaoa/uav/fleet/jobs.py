@@ -12,7 +12,8 @@ returns them in the fleet's order, whatever the executor:
 Lower bounds (``bounds``):
 
 * ``"cut"`` (default): the one-plane cut bound of :func:`pcaoa.uav.reference.bound.cut_lower_bound`
-  (``two_planes=False``, about half a second a vehicle, certified, never below ``lb0``);
+  (``two_planes=False`` on a coarser plane grid, :data:`CUT_PLANES`: about a quarter of a second
+  a vehicle, certified, never below ``lb0``);
 * ``"reference"``: ``lb1`` of :func:`pcaoa.uav.reference.compute_reference` (tighter, cached on
   disk, minutes per vehicle on first use);
 * ``"lb0"``: the straight start-goal distance; ``"none"``: no bound.
@@ -32,6 +33,9 @@ from ...errors import ParameterError
 __all__ = ["VehicleJob", "JobResult", "vehicle_job", "vehicle_seeds", "run_jobs", "BOUNDS"]
 
 BOUNDS = ("cut", "reference", "lb0", "none")
+#: positions and angles of the coarse plane grid of the ``cut`` bound (the reference uses 120 x 13; on
+#: eight vehicles of ``random_fleet_scenario(1, 50)`` 40 x 7 gave the same bounds in half the time)
+CUT_PLANES = (40, 7)
 
 
 @dataclass(frozen=True)
@@ -78,7 +82,8 @@ def lower_bound(scenario: Any, bounds: str) -> float | None:
     from ..planner import scale_of
     from ..reference.bound import cut_lower_bound
 
-    lb, _ = cut_lower_bound(scenario, two_planes=False, scale=scale_of(scenario))
+    lb, _ = cut_lower_bound(scenario, two_planes=False, n_t=CUT_PLANES[0], n_theta=CUT_PLANES[1],
+                            scale=scale_of(scenario))
     return float(lb)
 
 

@@ -12,7 +12,7 @@ Each vehicle's ``start`` / ``goal`` is read exactly as a single scenario's (a li
 or in a geographic scenario the same ``lat``/``lon`` objects): the shared part of the document is
 validated by :func:`pcaoa.uav.scenario.scenario_from_dict` once per vehicle, with that vehicle's
 endpoints, so a start inside the terrain or a threat fails with the single reader's message,
-re-labelled with the vehicle's field (``fleet[3].start[2]: ...``). On top of that: 2 to 20
+re-labelled with the vehicle's field (``fleet[3].start[2]: ...``). On top of that: 2 to 10,000
 vehicles, ids unique non-empty strings, ``separation > 0``, two starts (and two goals) at least
 ``separation`` apart, ``departure_s >= 0``, ``cruise_speed > 0``. An optional ``deconfliction``
 object sets the limits of :class:`~pcaoa.uav.fleet.deconflict.DeconflictionLimits`
@@ -39,7 +39,7 @@ __all__ = ["Vehicle", "FleetScenario", "fleet_from_dict", "load_fleet", "is_flee
 
 #: cruise speed (scenario units per second) of a vehicle that gives none and whose scenario has none
 DEFAULT_CRUISE_SPEED = 10.0
-MIN_VEHICLES, MAX_VEHICLES = 2, 20
+MIN_VEHICLES, MAX_VEHICLES = 2, 10_000
 _FLEET_KEYS = ("fleet", "separation", "deconfliction")
 _LIMIT_KEYS = ("min_speed_ratio", "max_offset", "max_delay_s", "lateral")
 _VEHICLE_KEYS = ("id", "start", "goal", "departure_s", "cruise_speed")
@@ -218,16 +218,28 @@ def fleet_from_dict(doc: Any, base_dir: Path | str | None = None) -> FleetScenar
                                        "vehicle's own start and goal); give the shared 'bbox' explicitly")
     for key in ("start", "goal"):
         pts = np.array([getattr(v, key) for v in vehicles])
-        d = np.linalg.norm(pts[:, None, :] - pts[None, :, :], axis=2)
-        d[np.tril_indices(len(vehicles))] = np.inf
-        i, j = np.unravel_index(int(np.argmin(d)), d.shape)
-        if d[i, j] < separation:
-            raise _fail(f"fleet[{j}].{key}", f"is {d[i, j]:.4g} from fleet[{i}].{key} (vehicles "
+        close = _closest(pts, separation)
+        if close is not None:
+            i, j, dij = close
+            raise _fail(f"fleet[{j}].{key}", f"is {dij:.4g} from fleet[{i}].{key} (vehicles "
                                            f"{vehicles[i].id!r} and {vehicles[j].id!r}), closer than the separation "
                                            f"{separation:g}; move one of them")
     name = doc.get("name", "fleet")
     return FleetScenario(name=str(name), vehicles=tuple(vehicles), separation=separation, doc=copy.deepcopy(doc),
                          limits=_limits(doc.get("deconfliction", {})))
+
+
+def _closest(pts: NDArray[np.float64], separation: float) -> tuple[int, int, float] | None:
+    """The closest pair ``(i, j, d)``, ``i < j``, of points closer than ``separation``, or ``None``."""
+    from scipy.spatial import cKDTree
+
+    pairs = cKDTree(pts).query_pairs(separation * (1 - 1e-12), output_type="ndarray")
+    if not len(pairs):
+        return None
+    d = np.linalg.norm(pts[pairs[:, 0]] - pts[pairs[:, 1]], axis=1)
+    k = int(np.lexsort((pairs[:, 0], pairs[:, 1], d))[0])
+    i, j = sorted(int(v) for v in pairs[k])
+    return i, j, float(d[k])
 
 
 def _limits(obj: Any) -> DeconflictionLimits:

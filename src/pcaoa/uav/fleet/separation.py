@@ -25,12 +25,15 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from .index import SlabIndex, candidate_pairs
 from .trajectory import Trajectory
 
 __all__ = ["PairProof", "SeparationProof", "prove_pair", "prove_separation", "closest_pair_series",
-           "Conflict", "find_conflicts", "grid_step"]
+           "Conflict", "find_conflicts", "grid_step", "INDEX_FROM"]
 
 FloatArray = NDArray[np.float64]
+#: fleets of more vehicles are proven and searched with the space-time index (:mod:`.index`) by default
+INDEX_FROM = 20
 
 
 @dataclass(frozen=True)
@@ -75,19 +78,31 @@ class PairProof:
 
 @dataclass(frozen=True)
 class SeparationProof:
-    """The proof for every pair of a fleet."""
+    """The proof for every pair of a fleet.
+
+    ``pairs`` lists the pairs proven one by one; with the space-time index
+    (:func:`~pcaoa.uav.fleet.index.candidate_pairs`) the other ``n_pairs - len(pairs)`` pairs
+    are proven by the index itself, never closer than ``cleared`` while both are airborne.
+    """
 
     separation: float
     pairs: tuple[PairProof, ...]
+    n_pairs: int | None = None
+    cleared: float = float("inf")
 
     @property
     def proven(self) -> bool:
-        return all(p.proven for p in self.pairs)
+        return all(p.proven for p in self.pairs) and (self.n_unlisted == 0 or self.cleared >= self.separation)
+
+    @property
+    def n_unlisted(self) -> int:
+        return 0 if self.n_pairs is None else self.n_pairs - len(self.pairs)
 
     @property
     def min_separation(self) -> float:
         """Smallest proven pairwise bound (``inf`` if no two vehicles are ever airborne together)."""
-        return min((p.lower_bound for p in self.pairs), default=float("inf"))
+        rest = self.cleared if self.n_unlisted else float("inf")
+        return min(min((p.lower_bound for p in self.pairs), default=float("inf")), rest)
 
     @property
     def closest(self) -> PairProof | None:
@@ -99,8 +114,14 @@ class SeparationProof:
     def to_dict(self) -> dict[str, Any]:
         ms = self.min_separation
         return {"separation": self.separation, "proven": self.proven,
-                "min_separation": float(ms) if np.isfinite(ms) else None,
+                "min_separation": float(ms) if np.isfinite(ms) else None, **self.index_dict(),
                 "pairs": [p.to_dict() for p in self.pairs]}
+
+    def index_dict(self) -> dict[str, Any]:
+        """``pairs_total``, ``pairs_listed`` and ``pairs_cleared_by_index`` with their bound ``cleared``."""
+        n = len(self.pairs) if self.n_pairs is None else self.n_pairs
+        return {"pairs_total": n, "pairs_listed": len(self.pairs), "pairs_cleared_by_index": self.n_unlisted,
+                "cleared": float(self.cleared) if self.n_unlisted and np.isfinite(self.cleared) else None}
 
 
 def _dist(a: Trajectory, b: Trajectory, t: FloatArray) -> FloatArray:
@@ -170,8 +191,9 @@ def prove_pair(a: Trajectory, b: Trajectory, separation: float, *, tol: float | 
     return PairProof(a.id, b.id, bool(bound >= separation), float(bound), best, t_best, False, n_eval)
 
 
-def prove_separation(trajectories: Sequence[Trajectory], separation: float, **kw: Any) -> SeparationProof:
-    """:func:`prove_pair` for every pair.
+def prove_separation(trajectories: Sequence[Trajectory], separation: float, *, index: bool | None = None,
+                     **kw: Any) -> SeparationProof:
+    """:func:`prove_pair` for every pair (or for the pairs the space-time index cannot clear).
 
     Parameters
     ----------
@@ -179,18 +201,27 @@ def prove_separation(trajectories: Sequence[Trajectory], separation: float, **kw
         The fleet's timed trajectories; every unordered pair ``(i, j)``, ``i < j``, is proven.
     separation : float
         Required distance between two airborne vehicles (scenario length units).
+    index : bool, optional
+        Use the space-time index (:func:`~pcaoa.uav.fleet.index.candidate_pairs` at twice the
+        separation): only the pairs it cannot clear are proven one by one, the others are proven
+        at least ``2 x separation`` apart. Default: for more than :data:`INDEX_FROM` vehicles.
     **kw
         Passed to :func:`prove_pair`: ``tol``, ``max_eval``, ``min_width``.
 
     Returns
     -------
     SeparationProof
-        ``separation`` and the :class:`PairProof` of each pair, in the order
-        ``(0, 1), (0, 2), ..., (1, 2), ...``.
+        ``separation`` and the :class:`PairProof` of each pair (each pair the index did not clear),
+        in the order ``(0, 1), (0, 2), ..., (1, 2), ...``.
     """
     trs = list(trajectories)
-    pairs = [prove_pair(trs[i], trs[j], separation, **kw) for i in range(len(trs)) for j in range(i + 1, len(trs))]
-    return SeparationProof(float(separation), tuple(pairs))
+    n = len(trs)
+    if not (n > INDEX_FROM if index is None else index):
+        pairs = [prove_pair(trs[i], trs[j], separation, **kw) for i in range(n) for j in range(i + 1, n)]
+        return SeparationProof(float(separation), tuple(pairs))
+    cand, cleared = candidate_pairs(trs, 2.0 * separation)
+    pairs = [prove_pair(trs[i], trs[j], separation, **kw) for i, j in cand.tolist()]
+    return SeparationProof(float(separation), tuple(pairs), n * (n - 1) // 2, cleared)
 
 
 def closest_pair_series(trajectories: Sequence[Trajectory], n: int = 2000
@@ -237,15 +268,18 @@ def grid_step(trajectories: Sequence[Trajectory], separation: float, margin: flo
 
 def find_conflicts(trajectories: Sequence[Trajectory], separation: float, *, margin: float = 0.05,
                    only: int | None = None, dt: float | None = None, grid: FloatArray | None = None,
-                   sampled: Callable[[Trajectory, FloatArray], tuple[FloatArray, NDArray[np.bool_]]] | None = None
-                   ) -> list[Conflict]:
+                   sampled: Callable[[Trajectory, FloatArray], tuple[FloatArray, NDArray[np.bool_]]] | None = None,
+                   index: SlabIndex | bool | None = None) -> list[Conflict]:
     """Runs of instants (on a grid of step :func:`grid_step`) where two airborne vehicles are closer than
     ``(1 + margin) x separation``. With ``only=i``, just the pairs involving vehicle ``i``.
 
     No conflict found means the separation is proven (the grid is fine enough for the Lipschitz bound).
     ``grid`` (a uniform time grid covering every trajectory's flight) and ``sampled(trajectory, grid)``
     (positions and airborne mask on it, e.g. cached) let a caller reuse the positions of trajectories
-    that do not change.
+    that do not change. ``index``: the space-time index picks the pairs that can come that close
+    (:class:`~pcaoa.uav.fleet.index.SlabIndex` on this grid with ``only``,
+    :func:`~pcaoa.uav.fleet.index.candidate_pairs` without; ``None``: for more than
+    :data:`INDEX_FROM` vehicles); the others cannot, so the conflicts are the same.
     """
     trs = list(trajectories)
     if grid is None:
@@ -254,7 +288,6 @@ def find_conflicts(trajectories: Sequence[Trajectory], separation: float, *, mar
         grid = np.linspace(lo, hi, int(np.ceil((hi - lo) / dt)) + 2)
     t = grid
     thr = (1 + margin) * separation
-    idx = range(len(trs)) if only is None else [only]
     P: dict[int, tuple[FloatArray, NDArray[np.bool_]]] = {}
 
     def get(i: int) -> tuple[FloatArray, NDArray[np.bool_]]:
@@ -263,33 +296,42 @@ def find_conflicts(trajectories: Sequence[Trajectory], separation: float, *, mar
         return P[i]
 
     out: list[Conflict] = []
-    for i in idx:
-        pi, ui = get(i)
-        for j in range(len(trs)):
-            if j == i or (only is None and j < i):
-                continue
-            tj = trs[j]
-            if tj.t_arr < trs[i].t_dep or tj.t_dep > trs[i].t_arr:
-                continue
-            pj, uj = get(j)
-            k0 = int(np.searchsorted(t, max(trs[i].t_dep, tj.t_dep)))
-            k1 = int(np.searchsorted(t, min(trs[i].t_arr, tj.t_arr), side="right"))
-            if k1 <= k0:
-                continue
-            diff = pi[k0:k1] - pj[k0:k1]
-            d = np.sqrt(np.einsum("ij,ij->i", diff, diff))
-            bad = ui[k0:k1] & uj[k0:k1] & (d < thr)
-            if not bad.any():
-                continue
-            k = np.flatnonzero(bad)
-            d = np.concatenate([np.full(k0, np.inf), d])
-            k = k + k0
-            splits = np.flatnonzero(np.diff(k) > 1)
-            for run in np.split(k, splits + 1):
-                m = run[int(d[run].argmin())]
-                a, b = (i, j) if i < j else (j, i)
-                out.append(Conflict(a, b, float(t[run[0]]), float(t[run[-1]]), float(t[m]), float(d[m])))
+    for i, j in _pairs_to_check(trs, thr, only, index):
+        ti, tj = trs[i], trs[j]
+        if tj.t_arr < ti.t_dep or tj.t_dep > ti.t_arr:
+            continue
+        k0 = int(np.searchsorted(t, max(ti.t_dep, tj.t_dep)))
+        k1 = int(np.searchsorted(t, min(ti.t_arr, tj.t_arr), side="right"))
+        if k1 <= k0:
+            continue
+        (pi, ui), (pj, uj) = get(i), get(j)
+        diff = pi[k0:k1] - pj[k0:k1]
+        d = np.sqrt(np.einsum("ij,ij->i", diff, diff))
+        bad = ui[k0:k1] & uj[k0:k1] & (d < thr)
+        if not bad.any():
+            continue
+        k = np.flatnonzero(bad)
+        for run in np.split(k, np.flatnonzero(np.diff(k) > 1) + 1):
+            m = run[int(d[run].argmin())]
+            a, b = (i, j) if i < j else (j, i)
+            out.append(Conflict(a, b, float(t[run[0] + k0]), float(t[run[-1] + k0]), float(t[m + k0]), float(d[m])))
     return sorted(out, key=lambda c: c.t0)
+
+
+def _pairs_to_check(trs: list[Trajectory], thr: float, only: int | None, index: SlabIndex | bool | None
+                    ) -> list[tuple[int, int]]:
+    """The pairs ``(i, j)`` :func:`find_conflicts` measures: all, or those the index cannot clear."""
+    n = len(trs)
+    use = n > INDEX_FROM if index is None else index is not False
+    if only is not None:
+        if use and isinstance(index, SlabIndex):
+            index.sync(trs, skip=only)
+            return [(only, int(j)) for j in index.near(only, trs[only], n)]
+        return [(only, j) for j in range(n) if j != only]
+    if use:
+        cand, _ = candidate_pairs(trs, thr)
+        return [(int(i), int(j)) for i, j in cand]
+    return [(i, j) for i in range(n) for j in range(i + 1, n)]
 
 
 def _sample(tr: Trajectory, t: FloatArray) -> tuple[FloatArray, NDArray[np.bool_]]:
