@@ -57,9 +57,10 @@ def plot_fleet_topview(fp: FleetPlan, path: str | Path, *, dpi: int = DPI) -> Pa
 
 def plot_closest_pair(fp: FleetPlan, path: str | Path, *, dpi: int = DPI) -> Path:
     """Distance of the closest airborne pair over time, against the separation line."""
-    from ..uav.fleet.separation import closest_pair_series
+    from ..uav.fleet.separation import INDEX_FROM, closest_pair_series
 
-    t, d, _ = closest_pair_series([v.trajectory for v in fp.vehicles])
+    big = len(fp.vehicles) > INDEX_FROM  # large fleets: only the pairs the index finds within 4 separations
+    t, d, _ = closest_pair_series([v.trajectory for v in fp.vehicles], cap=4 * fp.fleet.separation if big else None)
     fig = _figure((8.0, 4.0))
     ax = fig.add_subplot()
     finite = np.isfinite(d)

@@ -224,9 +224,13 @@ def prove_separation(trajectories: Sequence[Trajectory], separation: float, *, i
     return SeparationProof(float(separation), tuple(pairs), n * (n - 1) // 2, cleared)
 
 
-def closest_pair_series(trajectories: Sequence[Trajectory], n: int = 2000
+def closest_pair_series(trajectories: Sequence[Trajectory], n: int = 2000, *, cap: float | None = None
                         ) -> tuple[FloatArray, FloatArray, list[tuple[str, str] | None]]:
-    """Times, the distance of the closest airborne pair at each, and that pair (``inf`` / ``None`` if < 2 fly)."""
+    """Times, the distance of the closest airborne pair at each, and that pair (``inf`` / ``None`` if < 2 fly).
+
+    With ``cap``, only the pairs the space-time index finds within ``cap`` are measured (``inf``
+    where none is: the closest pair is then farther than ``cap``); the default measures every pair.
+    """
     trs = list(trajectories)
     t = np.linspace(min(tr.t_dep for tr in trs), max(tr.t_arr for tr in trs), n)
     P = np.stack([tr.position(t) for tr in trs])  # (N, n, 3)
@@ -235,14 +239,15 @@ def closest_pair_series(trajectories: Sequence[Trajectory], n: int = 2000
     who: list[tuple[str, str] | None] = [None] * n
     arg = np.full(n, -1)
     pair_ids = []
-    for i in range(len(trs)):
-        for j in range(i + 1, len(trs)):
-            d = np.linalg.norm(P[i] - P[j], axis=1)
-            d[~(up[i] & up[j])] = np.inf
-            better = d < best
-            best[better] = d[better]
-            arg[better] = len(pair_ids)
-            pair_ids.append((trs[i].id, trs[j].id))
+    todo = ([(i, j) for i in range(len(trs)) for j in range(i + 1, len(trs))] if cap is None
+            else [(int(i), int(j)) for i, j in candidate_pairs(trs, cap)[0]])
+    for i, j in todo:
+        d = np.linalg.norm(P[i] - P[j], axis=1)
+        d[~(up[i] & up[j])] = np.inf
+        better = d < best
+        best[better] = d[better]
+        arg[better] = len(pair_ids)
+        pair_ids.append((trs[i].id, trs[j].id))
     for k in np.flatnonzero(arg >= 0):
         who[k] = pair_ids[arg[k]]
     return t, best, who
