@@ -146,8 +146,13 @@ class _Ctx:
 def _measure(trs: Sequence[Trajectory], i: int, ctx: _Ctx) -> tuple[float, list[Conflict]]:
     """Conflicting time of vehicle ``i`` and its conflicts, on the context's grid with cached positions."""
     g = ctx.grid
-    if g is None or any(t.t_dep < g[0] or t.t_arr > g[-1] for t in trs):  # outside the cached grid
-        cs = find_conflicts(trs, ctx.separation, margin=ctx.margin, only=i, dt=ctx.dt)
+    if ctx.index is not None:  # large fleets: the index knows which rows fly outside the grid
+        ctx.index.sync(trs, skip=i)
+        out = ctx.index.outside(len(trs), skip=i) or trs[i].t_dep < g[0] or trs[i].t_arr > g[-1]
+    else:
+        out = g is None or any(t.t_dep < g[0] or t.t_arr > g[-1] for t in trs)
+    if out:  # outside the cached grid
+        cs = find_conflicts(trs, ctx.separation, margin=ctx.margin, only=i, dt=ctx.dt, index=False)
     else:
         cs = find_conflicts(trs, ctx.separation, margin=ctx.margin, only=i, grid=g, sampled=ctx.sampled,
                             index=ctx.index if ctx.index is not None else False)

@@ -108,6 +108,7 @@ class SlabIndex:
         self.centres = 0.5 * (self.lo + self.hi)
         self.reach = float(threshold) + 2.0 * float(vmax) * 0.5 * (steps - 1) * dt
         self.rows: list[Trajectory | None] = []
+        self.off = np.zeros(0, dtype=bool)  # row flies before the grid's start or after its end
         self.C = np.zeros((0, self.centres.size, 3))
         self.U = np.zeros((0, self.centres.size), dtype=bool)
 
@@ -120,12 +121,19 @@ class SlabIndex:
         if n > len(self.rows):
             grow = n - len(self.rows)
             self.rows += [None] * grow
+            self.off = np.concatenate([self.off, np.zeros(grow, dtype=bool)])
             self.C = np.concatenate([self.C, np.zeros((grow, self.centres.size, 3))])
             self.U = np.concatenate([self.U, np.zeros((grow, self.centres.size), dtype=bool)])
         for j, t in enumerate(trs):
             if j != skip and self.rows[j] is not t:
                 self.C[j], self.U[j] = self._row(t)
                 self.rows[j] = t
+                self.off[j] = t.t_dep < self.grid[0] or t.t_arr > self.grid[-1]
+
+    def outside(self, n: int, skip: int | None = None) -> bool:
+        """Whether one of the first ``n`` rows (but ``skip``) flies outside the grid."""
+        off = self.off[:n]
+        return bool(off.any() if skip is None or skip >= n else off[:skip].any() or off[skip + 1:].any())
 
     def near(self, i: int, tr: Trajectory, n: int) -> IntArray:
         """Rows ``j != i`` among the first ``n`` that come within the reach of ``tr`` at some slab centre."""
