@@ -77,7 +77,8 @@ def child(kind: str, n: int, seed: int, scheduler: str | None) -> dict[str, Any]
         w0, _ = _worker_usage(client)
     c0, t0 = time.process_time(), time.perf_counter()
     fl = fleet_from_dict(_doc(kind, n, seed))
-    fp = plan_fleet(fl, seed=seed, dask_scheduler=client)
+    fp = plan_fleet(fl, seed=seed, dask_scheduler=client,
+                    progress=lambda line: print(f"[{kind}-{n} seed {seed}] {line}", file=sys.stderr, flush=True))
     c_plan, t_plan = time.process_time() - c0, time.perf_counter() - t0
     with tempfile.TemporaryDirectory() as d:
         c1 = time.process_time()
@@ -107,7 +108,7 @@ def _run_case(kind: str, n: int, seed: int, scheduler: str | None) -> dict[str, 
         env = dict(os.environ, PCAOA_CACHE_DIR=cache, OPENBLAS_NUM_THREADS="1", OMP_NUM_THREADS="1")
         cmd = [sys.executable, __file__, "--child", f"{kind}:{n}:{seed}"] + (["--scheduler", scheduler]
                                                                            if scheduler else [])
-        out = subprocess.run(cmd, env=env, capture_output=True, text=True, check=True)
+        out = subprocess.run(cmd, env=env, stdout=subprocess.PIPE, text=True, check=True)  # progress: stderr
     return json.loads(out.stdout.strip().splitlines()[-1])
 
 

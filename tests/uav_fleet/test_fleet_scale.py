@@ -110,3 +110,25 @@ def test_a_dask_run_on_worker_processes_equals_a_local_run_bit_for_bit() -> None
 def test_local_worker_processes_give_the_same_fleet() -> None:
     fl = fleet_from_dict(flat_fleet(CROSS4, separation=3.0))
     assert _fleet_section(plan_fleet(fl, seed=2, workers=2)) == _fleet_section(plan_fleet(fl, seed=2))
+
+
+def test_the_capped_closest_pair_series_matches_the_full_one_below_the_cap() -> None:
+    from pcaoa.uav.fleet.separation import closest_pair_series
+
+    trs = _straight_fleet(11, 25)
+    t, full, _ = closest_pair_series(trs, 400)
+    t2, capped, _ = closest_pair_series(trs, 400, cap=8.0)
+    assert np.array_equal(t, t2)
+    below = full < 8.0
+    assert below.any() and np.allclose(capped[below], full[below])
+    assert np.all(capped[~below] >= full[~below])  # farther than the cap: not measured (inf) or the same pair
+
+
+def test_progress_lines_go_to_stderr_when_it_is_not_a_terminal(tmp_path, capsys) -> None:
+    from pcaoa.cli import main
+
+    f = tmp_path / "cross.json"
+    f.write_text(json.dumps(flat_fleet(CROSS4[:2], separation=3.0)))
+    assert main(["plan", "--scenario", str(f), "--out", str(tmp_path / "o"), "--no-plots"]) == 0
+    err = capsys.readouterr().err
+    assert "planned 2/2 vehicles" in err and "deconfliction" in err and "proving separation" in err
