@@ -13,7 +13,8 @@ Lower bounds (``bounds``):
 
 * ``"cut"`` (default): the one-plane cut bound of :func:`pcaoa.uav.reference.bound.cut_lower_bound`
   (``two_planes=False`` on a coarser plane grid, :data:`CUT_PLANES`: about a quarter of a second
-  a vehicle, certified, never below ``lb0``);
+  a vehicle, certified, never below ``lb0``), with the two-plane search on top for a vehicle whose
+  single plan is more than :data:`TIGHTEN_ABOVE` above it (2-3 s more);
 * ``"reference"``: ``lb1`` of :func:`pcaoa.uav.reference.compute_reference` (tighter, cached on
   disk, minutes per vehicle on first use);
 * ``"lb0"``: the straight start-goal distance; ``"none"``: no bound.
@@ -36,6 +37,9 @@ BOUNDS = ("cut", "reference", "lb0", "none")
 #: positions and angles of the coarse plane grid of the ``cut`` bound (the reference uses 120 x 13; on
 #: eight vehicles of ``random_fleet_scenario(1, 50)`` 40 x 7 gave the same bounds in half the time)
 CUT_PLANES = (40, 7)
+#: a single plan this much above its one-plane bound gets the two-plane bound (2-3 s more; on ``crossing``
+#: it lifts the bounds by 0.5-1.5 %, on random fleets the one-plane bound is within 1 % already)
+TIGHTEN_ABOVE = 0.015
 
 
 @dataclass(frozen=True)
@@ -69,8 +73,12 @@ def vehicle_seeds(seed: int | None, n: int) -> list[int | None]:
     return [int(c.generate_state(1)[0]) for c in np.random.SeedSequence(seed).spawn(n)]
 
 
-def lower_bound(scenario: Any, bounds: str) -> float | None:
-    """A certified lower bound of the length of any feasible path of ``scenario`` (see the module docstring)."""
+def lower_bound(scenario: Any, bounds: str, length: float | None = None) -> float | None:
+    """A certified lower bound of the length of any feasible path of ``scenario`` (see the module docstring).
+
+    ``length``: the vehicle's single plan; a ``cut`` bound more than :data:`TIGHTEN_ABOVE` below it is
+    tightened by the two-plane search.
+    """
     if bounds == "none":
         return None
     if bounds == "lb0":
@@ -82,8 +90,10 @@ def lower_bound(scenario: Any, bounds: str) -> float | None:
     from ..planner import scale_of
     from ..reference.bound import cut_lower_bound
 
-    lb, _ = cut_lower_bound(scenario, two_planes=False, n_t=CUT_PLANES[0], n_theta=CUT_PLANES[1],
-                            scale=scale_of(scenario))
+    kw = {"n_t": CUT_PLANES[0], "n_theta": CUT_PLANES[1], "scale": scale_of(scenario)}
+    lb, _ = cut_lower_bound(scenario, two_planes=False, **kw)
+    if length is not None and length > lb * (1 + TIGHTEN_ABOVE):
+        lb = max(lb, cut_lower_bound(scenario, two_planes=True, **kw)[0])
     return float(lb)
 
 
@@ -93,7 +103,7 @@ def vehicle_job(job: VehicleJob) -> JobResult:
 
     t0 = time.process_time()
     p = plan(job.scenario, job.algorithm, seed=job.seed, **dict(job.params)) if job.plan_it else None
-    lb = lower_bound(job.scenario, job.bounds)
+    lb = lower_bound(job.scenario, job.bounds, None if p is None else float(p.length))
     return JobResult(job.index, p, lb, job.bounds, time.process_time() - t0)
 
 
