@@ -15,8 +15,8 @@ again on the missions replayed from their items. A row records
 
 Cases: ``crossing`` (the 8-vehicle preset), ``random`` (``random_fleet_scenario(seed, N)``) and
 ``depot`` (``depot_fleet_doc(N, seed=seed)``). ``--dask N`` runs the cases of N or more vehicles on a
-local cluster this script starts (a scheduler and two single-threaded worker processes on
-127.0.0.1) and closes at the end.
+local cluster this script starts (a scheduler and ``--workers`` single-threaded worker processes,
+default 2, on 127.0.0.1) and closes at the end; the missions of the export are built on it too.
 
 Run (about an hour on a loaded 2-core machine)::
 
@@ -82,7 +82,7 @@ def child(kind: str, n: int, seed: int, scheduler: str | None) -> dict[str, Any]
     c_plan, t_plan = time.process_time() - c0, time.perf_counter() - t0
     with tempfile.TemporaryDirectory() as d:
         c1 = time.process_time()
-        ex = export_fleet(fp, d, "qgc-plan", origin=ORIGIN, force=True)  # force: report, do not stop
+        ex = export_fleet(fp, d, "qgc-plan", origin=ORIGIN, force=True, client=client)  # force: report, not stop
         c_export = time.process_time() - c1
     row = {"kind": kind, "n": n, "seed": seed, "feasible": fp.feasible, "separation_proven": fp.proof.proven,
            "export_proven": ex.report["separation_proven"], "export_timing_s": ex.report["max_timing_error_s"],
@@ -125,6 +125,7 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--cases", default="crossing:8,random:50,random:100,depot:50,depot:100")
     ap.add_argument("--seeds", default="1")
     ap.add_argument("--dask", type=int, default=None, metavar="N", help="cases of N or more vehicles on Dask")
+    ap.add_argument("--workers", type=int, default=2, help="worker processes of the local Dask cluster")
     ap.add_argument("--out", default=None)
     ap.add_argument("--child", default=None, help=argparse.SUPPRESS)
     ap.add_argument("--scheduler", default=None, help=argparse.SUPPRESS)
@@ -140,17 +141,17 @@ def main(argv: list[str] | None = None) -> int:
     if a.dask is not None and any(n >= a.dask for _, n in cases):
         import distributed
 
-        cluster = distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, host="127.0.0.1",
-                                           dashboard_address=None, silence_logs=40)
+        cluster = distributed.LocalCluster(n_workers=a.workers, threads_per_worker=1, processes=True,
+                                           host="127.0.0.1", dashboard_address=None, silence_logs=40)
     try:
         for kind, n in cases:
             for seed in seeds if kind != "crossing" else seeds[:3]:
                 on = cluster.scheduler_address if cluster is not None and n >= (a.dask or 0) else None
                 if on is not None:  # fresh workers for every case: their memory is the case's
                     cluster.scale(0)
-                    cluster.scale(2)
+                    cluster.scale(a.workers)
                     with distributed.Client(cluster) as c:
-                        c.wait_for_workers(2)
+                        c.wait_for_workers(a.workers)
                 r = _run_case(kind, n, seed, on)
                 r["load_avg"] = os.getloadavg()[0]
                 rows.append(r)

@@ -132,3 +132,17 @@ def test_progress_lines_go_to_stderr_when_it_is_not_a_terminal(tmp_path, capsys)
     assert main(["plan", "--scenario", str(f), "--out", str(tmp_path / "o"), "--no-plots"]) == 0
     err = capsys.readouterr().err
     assert "planned 2/2 vehicles" in err and "deconfliction" in err and "proving separation" in err
+
+
+def test_missions_built_on_dask_equal_the_local_ones(tmp_path) -> None:
+    distributed = pytest.importorskip("distributed")
+    from pcaoa.uav.export.fleet import export_fleet
+
+    fp = plan_fleet(fleet_from_dict(flat_fleet(CROSS4[:2], separation=3.0)), bounds="lb0")
+    local = export_fleet(fp, tmp_path / "a", "wpl", origin="46.5,7.25,1200")
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=False, protocol="tcp://",
+                                  host="127.0.0.1", dashboard_address=None, silence_logs=40) as cluster, \
+            distributed.Client(cluster, timeout=60) as client:
+        remote = export_fleet(fp, tmp_path / "b", "wpl", origin="46.5,7.25,1200", client=client)
+    for f in local.files:
+        assert (tmp_path / "b" / f.name).read_text() == f.read_text()

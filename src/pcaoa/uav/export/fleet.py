@@ -189,19 +189,30 @@ def _check_replay(tr: Trajectory, m: Mission, rp: Trajectory) -> dict[str, float
     return {"max_timing_error_s": err_t, "max_position_error": err_p}
 
 
+def _mission_job(tr: Trajectory, scenario: Scenario, force: bool, kw: Mapping[str, Any]) -> Mission:
+    """One vehicle's timed mission (module level: picklable, for a Dask worker)."""
+    return timed_mission(tr, scenario, force=force, **kw)
+
+
 def _build_all(fp: FleetPlan, idx: Sequence[int], spacing: list[float], force: bool, kw: Mapping[str, Any],
-               missions: dict[str, Mission], replayed: list[Any]) -> None:
-    for i in idx:
+               missions: dict[str, Mission], replayed: list[Any], client: Any = None) -> None:
+    args = [(fp.vehicles[i].trajectory, fp.fleet.vehicle(fp.vehicles[i].id).scenario, force,
+             {**kw, "spacing": spacing[i]}) for i in idx]
+    if client is not None:  # every mission on the cluster, in the fleet's order
+        futures = [client.submit(_mission_job, *a, pure=False) for a in args]
+        built = client.gather(futures)
+    else:
+        built = [_mission_job(*a) for a in args]
+    for i, m in zip(idx, built, strict=True):
         v = fp.vehicles[i]
-        sc = fp.fleet.vehicle(v.id).scenario
-        m = timed_mission(v.trajectory, sc, force=force, spacing=spacing[i], **kw)
         missions[v.id] = m
         replayed[i] = replay_items(mission_items(m), m, v.id, v.trajectory.cruise_speed,
                                    v.trajectory.departure_s)
 
 
 def export_fleet(fp: FleetPlan, out_dir: str | Path, formats: str | Sequence[str], *, force: bool = False,
-                 refine: int = 4, writer_options: Mapping[str, Any] | None = None, **build_kw: Any) -> FleetExport:
+                 refine: int = 4, writer_options: Mapping[str, Any] | None = None, client: Any = None,
+                 **build_kw: Any) -> FleetExport:
     """Export every vehicle of a fleet plan as flown, with the separation proven on the replayed missions.
 
     Parameters
@@ -219,6 +230,8 @@ def export_fleet(fp: FleetPlan, out_dir: str | Path, formats: str | Sequence[str
         Times the waypoint spacing of the vehicles of a failing pair is halved.
     writer_options
         The formats' own options (``firmware``, ``vehicle``, ...).
+    client
+        A ``distributed.Client``: the missions are built on its workers (same missions).
     **build_kw
         :func:`~pcaoa.uav.export.mission.build_mission`'s keywords (``origin``, ``spacing``, ...).
 
@@ -245,7 +258,7 @@ def export_fleet(fp: FleetPlan, out_dir: str | Path, formats: str | Sequence[str
     n = len(fp.vehicles)
     missions: dict[str, Mission] = {}
     replayed: list[Any] = [None] * n
-    _build_all(fp, range(n), spacing, force, kw, missions, replayed)
+    _build_all(fp, list(range(n)), spacing, force, kw, missions, replayed, client)
     sep = fp.fleet.separation
     rounds = 0
     proof = prove_separation(replayed, sep)
@@ -254,7 +267,7 @@ def export_fleet(fp: FleetPlan, out_dir: str | Path, formats: str | Sequence[str
         redo = sorted({ids[p.a] for p in proof.failures()} | {ids[p.b] for p in proof.failures()})
         for i in redo:
             spacing[i] *= 0.5
-        _build_all(fp, redo, spacing, force, kw, missions, replayed)
+        _build_all(fp, redo, spacing, force, kw, missions, replayed, client)
         proof = prove_separation(replayed, sep)
         rounds += 1
     per = {}
