@@ -77,10 +77,11 @@ def run(sizes: list[int], seeds: int) -> None:
             if not todo:
                 continue
             fleet = fleet_from_dict(instance(n, seed))
-            first = plan_fleet(fleet, method="none", seed=seed)  # plans (and caches lb1) once
+            # the planner and bounds of the "Fleets" section (the fleet defaults are now corridor and cut bounds)
+            first = plan_fleet(fleet, "reference", method="none", seed=seed, bounds="reference")  # caches lb1
             plan_s = first.timings["single_plans_s"]
             for m in todo:
-                fp = plan_fleet(fleet, method=m, seed=seed, singles=first.singles)
+                fp = plan_fleet(fleet, "reference", method=m, seed=seed, singles=first.singles, bounds="reference")
                 row = _row(fp, n, seed, plan_s)
                 with log.open("a") as fh:
                     fh.write(json.dumps(row) + "\n")
