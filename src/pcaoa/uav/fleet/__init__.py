@@ -1,9 +1,12 @@
 """Fleets: several UAVs in one world, deconflicted in space and time, with proven separation (SPEC §9.9).
 
 * :mod:`.scenario`: fleet documents (``fleet``, ``separation``, ``deconfliction``), validated strictly;
-* :mod:`.presets`: the ``crossing`` presets and :func:`random_fleet_scenario`;
+* :mod:`.presets`: the ``crossing`` and ``depot-N`` presets and :func:`random_fleet_scenario`;
 * :mod:`.trajectory`: a polyline flown at piecewise-constant speed after a departure time;
 * :mod:`.separation`: the pairwise proof of separation and the conflict detection;
+* :mod:`.index`: the space-time index (time slabs, k-d tree ball queries) that picks the pairs
+  to prove and to search in large fleets;
+* :mod:`.jobs`: the per-vehicle single plans and lower bounds, inline, on local processes or on Dask;
 * :mod:`.deconflict`: local changes (speed, vertical / lateral shifts, undo, delays) by the
   ``prioritized`` and ``negotiate`` methods;
 * :mod:`.plan`: :func:`plan_fleet`, the single plans, deconfliction and proofs, ``plan.json``.
