@@ -106,7 +106,8 @@ def test_the_head_on_impossible_fleet_exits_2_and_writes_no_mission(tmp_path: Pa
     err = capsys.readouterr().err
     assert rc == 2
     assert "not proven" in err and "--force" in err and len(err.strip().splitlines()) == 1
-    assert sorted(p.name for p in out.iterdir()) == ["plan.json"]  # what was computed is kept, no mission
+    names = {p.name for p in out.iterdir()}
+    assert "plan.json" in names and not [n for n in names if n.startswith("plan-")]  # kept; no mission
     d = json.loads((out / "plan.json").read_text())
     assert d["separation_proven"] is False and d["min_separation"] < 30
     rc = main(["plan", "--scenario", str(f), "--out", str(out), "--no-plots", "-q", "--export", "qgc-plan",

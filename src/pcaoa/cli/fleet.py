@@ -22,6 +22,7 @@ import sys
 from pathlib import Path
 from typing import Any
 
+from ..errors import PcaoaError
 from . import CliError
 
 
@@ -59,7 +60,12 @@ def _check(args: argparse.Namespace, fleet: Any, algorithm: str) -> None:
         raise CliError("--force only applies with --export; add --export FORMATS or drop --force")
 
 
-def run(args: argparse.Namespace, doc: dict[str, Any], base_dir: Path) -> int:
+def run(args: argparse.Namespace, doc: dict[str, Any], base_dir: Path) -> PcaoaError | None:
+    """Plan the fleet into ``args.stage`` (or ``--out``); returns the refusal of ``--export``, if any.
+
+    The caller moves the staged files into ``--out`` and then raises that error (exit code 2), so
+    plan.json and the figures are kept while no mission file is written.
+    """
     from ..uav.fleet.plan import DEFAULT_ALGORITHM, plan_fleet
     from ..uav.fleet.scenario import fleet_from_dict
     from ._args import parse_params
@@ -80,13 +86,14 @@ def run(args: argparse.Namespace, doc: dict[str, Any], base_dir: Path) -> int:
         if not quiet:
             print(f"pcaoa plan: {line}", file=sys.stderr, flush=True)
 
-    fp = plan_fleet(fleet, algorithm, method=args.deconfliction, seed=args.seed, n_control=args.control_points,
-                    kind=args.spline, bounds="reference" if args.reference else "cut",
+    fp = plan_fleet(fleet, algorithm, method=args.deconfliction or "negotiate", seed=args.seed,
+                    n_control=args.control_points, kind=args.spline, bounds="reference" if args.reference else "cut",
                     workers=getattr(args, "workers", None), dask_scheduler=getattr(args, "dask_scheduler", None),
                     progress=say, **params)
-    out = Path(args.out)
+    out = Path(getattr(args, "stage", None) or args.out)  # pcaoa plan's staging folder (cli/_outdir.py)
     out.mkdir(parents=True, exist_ok=True)
     d = fp.to_dict()
+    d["run_id"] = getattr(args, "run_id", None)
     files = [out / "plan.json"]
     files[0].write_text(json.dumps(d, indent=1) + "\n", encoding="utf-8")  # kept whatever the export does
     if not args.no_plots:
@@ -97,14 +104,17 @@ def run(args: argparse.Namespace, doc: dict[str, Any], base_dir: Path) -> int:
 
         files.append(write_plan_html(d, out / "plan.html", scenario=fleet.world))
     if args.export:
-        files += _export(args, fp, d, out, say)
+        try:
+            files += _export(args, fp, d, out, say)
+        except PcaoaError as exc:
+            return exc
         files[0].write_text(json.dumps(d, indent=1) + "\n", encoding="utf-8")  # with the export's report
     if args.json:
         json.dump(d, sys.stdout)
         sys.stdout.write("\n")
     elif not args.quiet:
-        _print(fleet, fp, d, algorithm, args.seed, files)
-    return 0
+        _print(fleet, fp, d, algorithm, args.seed, [Path(args.out) / f.name for f in files])
+    return None
 
 
 def _export(args: argparse.Namespace, fp: Any, d: dict[str, Any], out: Path, say: Any) -> list[Path]:
@@ -114,8 +124,8 @@ def _export(args: argparse.Namespace, fp: Any, d: dict[str, Any], out: Path, say
 
     force = bool(getattr(args, "force", False))
     if not fp.feasible and not force:
-        raise CliError(f"the fleet plan is not proven ({fp.reason()}); plan.json was written to {out}, no mission "
-                       "file: re-plan, or export anyway with --force")
+        raise CliError(f"the fleet plan is not proven ({fp.reason()}); plan.json was written to {args.out}, no "
+                       "mission file: re-plan, or export anyway with --force")
     say(f"exporting {len(fp.vehicles)} missions as flown and proving their separation again")
     ex = export_fleet(fp, out, args.export, force=force, **mission_kwargs(args))
     d["export"] = ex.report
