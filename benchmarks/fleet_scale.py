@@ -64,7 +64,7 @@ def _worker_usage(client: Any) -> tuple[float, float]:
     return float(sum(c for c, _ in got)), float(max((m for _, m in got), default=0.0))
 
 
-def child(kind: str, n: int, seed: int, scheduler: str | None) -> dict[str, Any]:
+def child(kind: str, n: int, seed: int, scheduler: str | None, bounds: str = "cut") -> dict[str, Any]:
     """One cold case (this process is new and its cache empty); returns the row."""
     from pcaoa.uav.export.fleet import export_fleet
     from pcaoa.uav.fleet import fleet_from_dict, plan_fleet
@@ -77,14 +77,14 @@ def child(kind: str, n: int, seed: int, scheduler: str | None) -> dict[str, Any]
         w0, _ = _worker_usage(client)
     c0, t0 = time.process_time(), time.perf_counter()
     fl = fleet_from_dict(_doc(kind, n, seed))
-    fp = plan_fleet(fl, seed=seed, dask_scheduler=client,
+    fp = plan_fleet(fl, seed=seed, dask_scheduler=client, bounds=bounds,
                     progress=lambda line: print(f"[{kind}-{n} seed {seed}] {line}", file=sys.stderr, flush=True))
     c_plan, t_plan = time.process_time() - c0, time.perf_counter() - t0
     with tempfile.TemporaryDirectory() as d:
         c1 = time.process_time()
         ex = export_fleet(fp, d, "qgc-plan", origin=ORIGIN, force=True, client=client)  # force: report, not stop
         c_export = time.process_time() - c1
-    row = {"kind": kind, "n": n, "seed": seed, "feasible": fp.feasible, "separation_proven": fp.proof.proven,
+    row = {"kind": kind, "n": n, "seed": seed, "bounds": bounds, "feasible": fp.feasible, "separation_proven": fp.proof.proven,
            "export_proven": ex.report["separation_proven"], "export_timing_s": ex.report["max_timing_error_s"],
            "export_refinements": ex.report["refinements"],
            "gap": fp.total_length / fp.lower_bound_total - 1 if fp.lower_bound_total else None,
@@ -103,11 +103,11 @@ def child(kind: str, n: int, seed: int, scheduler: str | None) -> dict[str, Any]
     return row
 
 
-def _run_case(kind: str, n: int, seed: int, scheduler: str | None) -> dict[str, Any]:
+def _run_case(kind: str, n: int, seed: int, scheduler: str | None, bounds: str) -> dict[str, Any]:
     with tempfile.TemporaryDirectory() as cache:
         env = dict(os.environ, PCAOA_CACHE_DIR=cache, OPENBLAS_NUM_THREADS="1", OMP_NUM_THREADS="1")
-        cmd = [sys.executable, __file__, "--child", f"{kind}:{n}:{seed}"] + (["--scheduler", scheduler]
-                                                                           if scheduler else [])
+        cmd = [sys.executable, __file__, "--child", f"{kind}:{n}:{seed}", "--bounds", bounds] + (
+            ["--scheduler", scheduler] if scheduler else [])
         out = subprocess.run(cmd, env=env, stdout=subprocess.PIPE, text=True, check=True)  # progress: stderr
     return json.loads(out.stdout.strip().splitlines()[-1])
 
@@ -126,13 +126,14 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--seeds", default="1")
     ap.add_argument("--dask", type=int, default=None, metavar="N", help="cases of N or more vehicles on Dask")
     ap.add_argument("--workers", type=int, default=2, help="worker processes of the local Dask cluster")
+    ap.add_argument("--bounds", default="cut", help="per-vehicle lower bounds (plan_fleet's bounds)")
     ap.add_argument("--out", default=None)
     ap.add_argument("--child", default=None, help=argparse.SUPPRESS)
     ap.add_argument("--scheduler", default=None, help=argparse.SUPPRESS)
     a = ap.parse_args(argv)
     if a.child:
         kind, n, seed = a.child.split(":")
-        print(json.dumps(child(kind, int(n), int(seed), a.scheduler)))
+        print(json.dumps(child(kind, int(n), int(seed), a.scheduler, a.bounds)))
         return 0
     cases = [(c.split(":")[0], int(c.split(":")[1])) for c in a.cases.split(",")]
     seeds = [int(s) for s in a.seeds.split(",")]
@@ -152,7 +153,7 @@ def main(argv: list[str] | None = None) -> int:
                     cluster.scale(a.workers)
                     with distributed.Client(cluster) as c:
                         c.wait_for_workers(a.workers)
-                r = _run_case(kind, n, seed, on)
+                r = _run_case(kind, n, seed, on, a.bounds)
                 r["load_avg"] = os.getloadavg()[0]
                 rows.append(r)
                 print(json.dumps({k: r[k] for k in ("kind", "n", "seed", "feasible", "export_proven", "gap",
