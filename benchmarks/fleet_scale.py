@@ -84,7 +84,8 @@ def child(kind: str, n: int, seed: int, scheduler: str | None, bounds: str = "cu
         c1 = time.process_time()
         ex = export_fleet(fp, d, "qgc-plan", origin=ORIGIN, force=True, client=client)  # force: report, not stop
         c_export = time.process_time() - c1
-    row = {"kind": kind, "n": n, "seed": seed, "bounds": bounds, "feasible": fp.feasible, "separation_proven": fp.proof.proven,
+    row = {"kind": kind, "n": n, "seed": seed, "bounds": bounds, "feasible": fp.feasible,
+           "separation_proven": fp.proof.proven,
            "export_proven": ex.report["separation_proven"], "export_timing_s": ex.report["max_timing_error_s"],
            "export_refinements": ex.report["refinements"],
            "gap": fp.total_length / fp.lower_bound_total - 1 if fp.lower_bound_total else None,
