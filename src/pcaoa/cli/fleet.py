@@ -127,7 +127,8 @@ def _export(args: argparse.Namespace, fp: Any, d: dict[str, Any], out: Path, say
         raise CliError(f"the fleet plan is not proven ({fp.reason()}); plan.json was written to {args.out}, no "
                        "mission file: re-plan, or export anyway with --force")
     say(f"exporting {len(fp.vehicles)} missions as flown and proving their separation again")
-    ex = export_fleet(fp, out, args.export, force=force, **mission_kwargs(args))
+    kw = {k: v for k, v in mission_kwargs(args).items() if k != "force"}
+    ex = export_fleet(fp, out, args.export, force=force, **kw)
     d["export"] = ex.report
     for v in d["fleet"]:
         v["start_time_s"] = ex.report["vehicles"][v["id"]]["start_time_s"]

@@ -123,7 +123,9 @@ def replay_items(items: Sequence[Mapping[str, Any]], mission: Mission, vid: str,
 
     Positions come back from the items' latitude / longitude / altitude (in ``mission.altitude``'s
     reference) through ``mission.geo``; the speed of a leg is the last ``DO_CHANGE_SPEED`` before
-    its waypoint; the departure is the ``NAV_DELAY`` before the take-off (0 without one).
+    its waypoint; the departure is the ``NAV_DELAY`` before the take-off (0 without one). The replay
+    ends at the goal (the mission's last own waypoint): the end items after it (the way home) are
+    the autopilot's and not part of the fleet's timed trajectories.
     """
     from ..fleet.trajectory import Trajectory
 
@@ -132,6 +134,8 @@ def replay_items(items: Sequence[Mapping[str, Any]], mission: Mission, vid: str,
         raise ExportError("the mission has no georeference to replay its items with")
     t_dep, speed, pts, speeds = 0.0, float(cruise_speed), [], []
     for it in items:
+        if len(speeds) == mission.local.shape[0] - 1:  # the goal: the way home after it is not timed
+            break
         cmd, p = int(it["command"]), it["params"]
         if cmd == MAV_CMD["delay"] and not pts:
             t_dep = float(p[0])
