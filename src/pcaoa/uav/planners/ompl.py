@@ -65,7 +65,8 @@ from numpy.typing import NDArray
 
 from ...errors import BudgetError, MissingDependencyError, ParameterError
 from ...optimizers.params import Bool, Float, Int, Param
-from ..validity import scale_of, validity_of
+from ..safety.settings import ProofSettings, proof_settings
+from ..validity import validity_of
 from .registry import PlannerOutput, register_planner
 
 if TYPE_CHECKING:
@@ -161,7 +162,8 @@ class _Validity:
     """OMPL's state and motion checks: :class:`pcaoa.uav.validity.Validity` with the planning margin.
 
     A state needs ``margin`` (tapering to 0 within ``10 * margin`` of the start and the goal) above
-    the clearance and outside every threat; a motion (straight segment) is *proven* to keep half
+    the clearance and outside every threat and no-fly zone, and to satisfy the other constraints
+    of :mod:`pcaoa.uav.safety` (box, band); a motion (straight segment) is *proven* to keep half
     the smallest tapered margin of the segment everywhere (the validity model's continuous
     segment proof, not samples).
     """
@@ -184,8 +186,8 @@ class _Validity:
         """All rows of ``P`` (k, 3) are valid with the tapered margin."""
         d = np.sqrt(np.minimum(((P - self.ends[0]) ** 2).sum(axis=1), ((P - self.ends[1]) ** 2).sum(axis=1)))
         g = self.validity.term_margins(P)
-        m = self._tapered(d)
-        return bool(np.all(g["box"] >= 0) and np.all(g["terrain"] >= m) and np.all(g["threat"] >= m))
+        m = self._tapered(d)  # on the terms that take a planner's offset (terrain, threats, zones); 0 on the others
+        return all(bool(np.all(g[c.name] >= (m if c.offset else 0.0))) for c in self.validity.constraints)
 
     def state(self, s: Any) -> bool:
         self.state_checks += 1
@@ -394,17 +396,18 @@ def solve_ompl(scenario: Scenario, planner: str = "InformedRRTstar", *, seed: in
                         params={**p, "extra_clearance": margin, "check_spacing": val.h})
 
 
-def _plan_feasible(scenario: Scenario, ctrl: NDArray[np.float64]) -> bool:
+def _plan_feasible(scenario: Scenario, ctrl: NDArray[np.float64], proof: ProofSettings | None = None) -> bool:
     """The check :func:`pcaoa.uav.planner.plan` applies: the curve and its ``ds`` polyline, proven."""
     from ..lift import prove_curve
 
-    scale = scale_of(scenario)
-    cert, poly, _ = prove_curve(scenario, ctrl, kind="bspline", ds=0.5 * scale, spacing=0.05 * scale)
+    proof = proof_settings(scenario) if proof is None else proof
+    cert, poly, _ = prove_curve(scenario, ctrl, kind="bspline", ds=proof.ds, spacing=proof.spacing)
     return bool(cert.feasible and poly.feasible)
 
 
 def fit_and_lift(scenario: Scenario, path: NDArray[np.float64], n_control: int, *, tol: float = 0.01,
-                 ds: float = 0.02, attempts: int = 4) -> tuple[NDArray[np.float64], bool]:
+                 ds: float = 0.02, attempts: int = 4, proof: ProofSettings | None = None
+                 ) -> tuple[NDArray[np.float64], bool]:
     """Control points of the B-spline model following ``path``, lifted until the curve clears the ground.
 
     The least-squares fit (:func:`pcaoa.uav.spline.fit_control_points`) of a polyline that
@@ -433,6 +436,8 @@ def fit_and_lift(scenario: Scenario, path: NDArray[np.float64], n_control: int, 
         Arc spacing of the constrained samples.
     attempts
         Lifts tried before giving up.
+    proof
+        The plan's proof settings (default: :func:`~pcaoa.uav.safety.settings.proof_settings`).
 
     Returns
     -------
@@ -449,13 +454,13 @@ def fit_and_lift(scenario: Scenario, path: NDArray[np.float64], n_control: int, 
     ctrl0 = fit_control_points(path, n_control, S, G, bounds=b)
     ctrl = ctrl0.copy()
     for attempt in range(attempts):
-        if _plan_feasible(scenario, ctrl):
+        if _plan_feasible(scenario, ctrl, proof):
             return ctrl, True
         lifted = lift_control_points(scenario, ctrl0, tol=tol * 2**attempt, ds=ds)
         if lifted is None:  # no lift within the box clears the ground (e.g. a dip right at an end point)
             return ctrl0, False
         ctrl = lifted
-    return ctrl, _plan_feasible(scenario, ctrl)
+    return ctrl, _plan_feasible(scenario, ctrl, proof)
 
 
 def ompl_planner(name: str) -> Any:
@@ -463,7 +468,7 @@ def ompl_planner(name: str) -> Any:
     cls_name = OMPL_PLANNERS[name][0]
 
     def fn(scenario: Scenario, *, n_control: int = 5, rng: Any = None, max_iter: int | None = None,
-           time_limit: float | None = None, **params: Any) -> Any:
+           time_limit: float | None = None, request: Any = None, **params: Any) -> Any:
         sol = solve_ompl(scenario, cls_name, seed=_seed_from(rng), time_limit=time_limit, max_iter=max_iter,
                          **params)
         info = {"ompl_planner": cls_name, "ompl_seed": sol.seed, "exact": sol.exact, "iterations": sol.iterations,
@@ -473,7 +478,8 @@ def ompl_planner(name: str) -> Any:
         ctrl = None
         if sol.exact and sol.params["lift"]:
             t0 = time.perf_counter()
-            ctrl, info["lift_certified"] = fit_and_lift(scenario, sol.path, n_control)
+            ctrl, info["lift_certified"] = fit_and_lift(scenario, sol.path, n_control,
+                                                        proof=None if request is None else request.proof)
             info["lift_time"] = time.perf_counter() - t0
         return PlannerOutput(control_points=ctrl, path=sol.path, nfev=sol.state_checks + sol.motion_checks,
                              params=info)
