@@ -38,8 +38,8 @@ def add_parser(sub: Any) -> None:
         "preset, the corridor planner, seed 1.",
     )
     add_scenario(p)
-    add_algorithm(p, None, help="optimizer or planner name (pcaoa list shows them; default: corridor, for a fleet: "
-                  "reference)")
+    add_algorithm(p, None, help="optimizer or planner name (pcaoa list shows them; default: corridor, also "
+                  "for every vehicle of a fleet)")
     add_seed(p, 1)
     add_iterations(p, "iterations (default: the algorithm's own, 500 for the AOA family)")
     add_evals(p, "budget in cost evaluations (default: none, the iterations decide)")
@@ -72,6 +72,9 @@ def add_parser(sub: Any) -> None:
                    help="fleet scenarios only: how conflicts between vehicles are resolved (default: negotiate)")
     add_json(p, "print the plan JSON to stdout")
     add_quiet(p)
+    from .fleet import add_options  # --workers, --dask-scheduler, --force (fleet scenarios)
+
+    add_options(p)
     p.set_defaults(run=run)
 
 
@@ -97,9 +100,11 @@ def run(args: argparse.Namespace) -> int:
 
         with RunFolder(args.out) as folder:  # a fleet's files go through the same staging folder
             args.stage, args.run_id = folder.stage, folder.run_id
-            code = fleet_cli.run(args, *fleet)
+            error = fleet_cli.run(args, *fleet)  # a refused export: raised once plan.json is in --out
             folder.commit()
-        return code
+        if error is not None:
+            raise error
+        return 0
     if args.deconfliction is not None:
         from . import CliError
 
