@@ -218,9 +218,6 @@ def test_two_vehicles_head_on_without_deconfliction_finish_and_say_infeasible(tm
     assert doc["feasible"] is False and doc["separation_proven"] is False
 
 
-@pytest.mark.slow
-@pytest.mark.xfail(reason="the refusal to export an unproven fleet is the fleet work's (issue 25 lists its test "
-                          "here)", strict=False)
 def test_a_fleet_whose_separation_is_not_proven_is_not_exported(tmp_path, capsys):
     out = tmp_path / "o"
     code, err = run_cli(["plan", "-s", str(_head_on(tmp_path)), "--deconfliction", "none", "--no-plots", "-q",
