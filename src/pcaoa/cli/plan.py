@@ -62,6 +62,9 @@ def add_parser(sub: Any) -> None:
     from .export import add_mission_options
 
     add_mission_options(p, prefix="export-")  # --altitude, --export-spacing, --origin, --end, --cruise-speed, --force
+    p.add_argument("--objective", choices=("length", "time", "energy"), default="length",
+                   help="what the plan minimises: length (default), or flight time / energy in the scenario's "
+                   "wind (the planner's proven curve polished, kept only when proven and better)")
     p.add_argument("--no-fly", default=None, metavar="FILE.geojson",
                    help="no-fly zones: GeoJSON Polygon/MultiPolygon features (properties name, floor_m, ceiling_m "
                    "AMSL); geographic (DEM) scenarios only")
@@ -137,8 +140,10 @@ def _plan(args: argparse.Namespace, scenario: Any, params: dict[str, Any]) -> tu
     algorithm = args.algorithm or DEFAULT_ALGORITHM
     with ticker(f"planning {algorithm} on {scenario.name!r}", quiet=args.quiet):
         result = plan(scenario, algorithm, seed=args.seed, max_iter=args.iterations, max_evals=args.evals,
-                      n_control=args.control_points, time_limit=args.time_limit, kind=args.spline, **params)
+                      n_control=args.control_points, time_limit=args.time_limit, kind=args.spline, end=args.end,
+                      objective=args.objective, **params)
     doc = result.to_dict()
+    _voids(args, scenario, result, doc)
     if args.reference:
         from ..uav.reference import attach_reference, compute_reference
 
@@ -146,6 +151,23 @@ def _plan(args: argparse.Namespace, scenario: Any, params: dict[str, Any]) -> tu
                     quiet=args.quiet):
             attach_reference(doc, compute_reference(scenario))
     return result, doc
+
+
+def _voids(args: argparse.Namespace, scenario: Any, result: Any, doc: dict[str, Any]) -> None:
+    """Filled DEM voids: ``certification.voids`` / ``over_voids`` in plan.json, a warning unless exporting.
+
+    An export states it among its own warnings (printed with them).
+    """
+    from ..uav.voids import void_statement, void_warning
+
+    stmt = void_statement(scenario.terrain, result.path)
+    if stmt is None:
+        return
+    cert = doc.setdefault("certification", {})
+    cert["voids"] = {k: stmt[k] for k in ("count", "filled", "fill")}
+    cert["over_voids"] = stmt["over_voids"]
+    if args.export is None:
+        print(f"pcaoa: warning: {void_warning(stmt)}", file=sys.stderr)
 
 
 def _mission(result: Any, scenario: Any, args: argparse.Namespace, doc: dict[str, Any]

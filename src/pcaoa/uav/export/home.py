@@ -154,7 +154,8 @@ def return_validity(scenario: Any) -> Validity:
     v.agl_max = None
     v.alt_max = None
     v.hi = np.array(base.hi, dtype=float)
-    v.hi[2] = math.inf
+    v.hi[2] = math.inf  # the box's sides stay (prove_segments checks them at the ends), not its top
+    # the copy's constraint list is rebuilt from these edited attributes (Validity.constraints)
     if not hasattr(base, "vertical_error"):
         v.clearance = base.clearance + vertical_error_of(scenario)
     return v
