@@ -34,7 +34,7 @@ def test_library_refuses_huge_n_control() -> None:
     from pcaoa.uav import UAVProblem
 
     with pytest.raises(ParameterError, match="at most"):
-        UAVProblem("paper", n_control=10_000)
+        UAVProblem("paper", n_control=100_000)  # above the path model's cap (MAX_N_CONTROL_MODEL)
 
 
 def test_summary_says_proven_not_dense_check(tmp_path: Path) -> None:

@@ -24,11 +24,13 @@ __all__ = ["UAVProblem", "scale_of", "MAX_N_CONTROL", "MAX_N_CONTROL_MODEL", "ch
 #: population-based optimizers hold ``population x d`` numbers; QA found ``-c 1000`` exhausting memory)
 MAX_N_CONTROL = 200
 
-#: largest number of interior control points of a path model (a planner's output, e.g. ``corridor`` on a
-#: long mission). The curve, its cost and its proof are evaluated through the B-spline's local basis
-#: (:mod:`pcaoa.uav.spline_local`), so their work and memory grow with the number of samples (the path's
-#: length), not with samples x points; this bound only refuses absurd requests before any work.
-MAX_N_CONTROL_MODEL = 1_000_000
+#: largest number of interior control points of a path model (a planner's output, e.g. ``corridor -c N``).
+#: The curve, its cost and its proof are evaluated through the B-spline's local basis
+#: (:mod:`pcaoa.uav.spline_local`), so their work grows with the number of samples and of points, not
+#: with their product; 20,000 is one point per 10 m over a 200 km mission, three times what ``corridor``'s
+#: own count reaches there (one per 30 m cell). Larger requests are refused before any work: QA found
+#: ``-c 1000000`` still proving after minutes.
+MAX_N_CONTROL_MODEL = 20_000
 
 
 def check_n_control_cap(n_control: int, *, optimizer: bool = True) -> None:
