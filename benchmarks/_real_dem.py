@@ -22,10 +22,24 @@ from pcaoa.uav.vehicle import DEFAULT_VEHICLE
 AGL = (30.0, 120.0)  # the band above ground (clearance is the floor)
 
 
+def resampled_heights(resolution: float = 30.0) -> np.ndarray:
+    """jacksboro's SRTM surface (its samples' bilinear interpolant) sampled on a ``resolution`` metre grid.
+
+    The sample DEM's own spacing is about 74 x 93 m; ``sample_terrain`` keeps those samples (its
+    ``resolution`` only coarsens), so a 30 m grid is made here, as a user resampling the DEM to
+    30 m cells would: the heights of the source surface at the new nodes.
+    """
+    src = sample_terrain({"kind": "dem", "sample": "jacksboro"})
+    xs = np.arange(0.0, float(src.x_max) + 1e-9, float(resolution))
+    ys = np.arange(0.0, float(src.y_max) + 1e-9, float(resolution))
+    X, Y = np.meshgrid(xs, ys)
+    return np.asarray(src.height(X, Y), dtype=float)
+
+
 def mirrored_tiles(nx: int, ny: int, resolution: float = 30.0) -> DEMTerrain:
     """The jacksboro DEM at ``resolution`` metres, tiled ``nx`` x ``ny`` with alternate copies mirrored."""
-    base = sample_terrain({"kind": "dem", "sample": "jacksboro", "resolution": float(resolution)})
-    h = np.asarray(base.heights)
+    h = resampled_heights(resolution)
+    base = sample_terrain({"kind": "dem", "sample": "jacksboro"})
     rows = []
     for j in range(ny):
         tile_row = [(h if i % 2 == 0 else h[:, ::-1]) for i in range(nx)]
