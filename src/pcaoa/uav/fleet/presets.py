@@ -27,6 +27,8 @@ from ..scenario.reader import scenario_from_dict
 __all__ = ["crossing_doc", "fleet_preset_doc", "fleet_preset_names", "FLEET_PRESETS", "random_fleet_scenario",
            "depot_fleet_doc", "scaled_world", "DEPOT_SIZES"]
 
+#: most vehicles of a fleet (:data:`pcaoa.uav.fleet.scenario.MAX_VEHICLES` is this one)
+MAX_VEHICLES = 10_000
 _GAP = np.array([28.5, 71.5])  # where the single shortest paths cross the wall
 _RADIUS = 42.0
 _SW = (235.0, 292.0)  # degrees, arc of the south-west endpoints around _GAP
@@ -165,8 +167,6 @@ def random_fleet_scenario(seed: int | np.random.Generator | None, n: int, *, wor
     dict
         A fleet document (:func:`~pcaoa.uav.fleet.scenario.fleet_from_dict` validates it).
     """
-    from .scenario import MAX_VEHICLES
-
     if not isinstance(n, int) or isinstance(n, bool) or not 2 <= n <= MAX_VEHICLES:
         raise ParameterError(f"a fleet has 2 to {MAX_VEHICLES} vehicles, got {n!r}")
     rng = np.random.default_rng(seed)
@@ -220,8 +220,6 @@ def depot_fleet_doc(n: int, *, seed: int = 1, depots: int = 3, world: str = "pap
     their goals are random points (``seed``) at least ``min_trip`` of the box diagonal away. Every
     vehicle leaves at ``t = 0``, so the flows of the depots cross in the middle of the box.
     """
-    from .scenario import MAX_VEHICLES
-
     if not isinstance(n, int) or isinstance(n, bool) or not 2 <= n <= MAX_VEHICLES:
         raise ParameterError(f"a fleet has 2 to {MAX_VEHICLES} vehicles, got {n!r}")
     if depots not in (2, 3):

@@ -34,13 +34,14 @@ from numpy.typing import NDArray
 from ...errors import ParameterError
 from ..scenario import Scenario, ScenarioError, read_scenario_file, scenario_from_dict
 from .deconflict import DeconflictionLimits
+from .presets import MAX_VEHICLES
 
 __all__ = ["Vehicle", "FleetScenario", "fleet_from_dict", "load_fleet", "is_fleet_doc", "fleet_doc_of",
            "DEFAULT_CRUISE_SPEED", "MIN_VEHICLES", "MAX_VEHICLES"]
 
 #: cruise speed (scenario units per second) of a vehicle that gives none and whose scenario has none
 DEFAULT_CRUISE_SPEED = 10.0
-MIN_VEHICLES, MAX_VEHICLES = 2, 10_000
+MIN_VEHICLES = 2
 #: bounds of the timing fields: departures in [0, MAX_DEPARTURE_S] s, speeds in (0, MAX_CRUISE_SPEED]
 MAX_DEPARTURE_S = 1e6
 MAX_CRUISE_SPEED = 1000.0
