@@ -144,5 +144,6 @@ def test_missions_built_on_dask_equal_the_local_ones(tmp_path) -> None:
                                   host="127.0.0.1", dashboard_address=None, silence_logs=40) as cluster, \
             distributed.Client(cluster, timeout=60) as client:
         remote = export_fleet(fp, tmp_path / "b", "wpl", origin="46.5,7.25,1200", client=client)
+    assert [f.name for f in remote.files] == [f.name for f in local.files]
     for f in local.files:
         assert (tmp_path / "b" / f.name).read_text() == f.read_text()
