@@ -104,6 +104,9 @@ class FleetPlan:
         ``proofs_s``, ``reference_s`` (the lower bounds, when computed apart from the plans) and ``total_s``.
     singles : list of Plan
         The single-vehicle plans, one per vehicle (reusable as ``plan_fleet(singles=...)``).
+    bounds : str
+        The kind of per-vehicle lower bound (``"cut"``, ``"reference"``, ``"lb0"`` or ``"none"``;
+        see :func:`plan_fleet`).
     """
 
     fleet: FleetScenario

@@ -55,9 +55,9 @@ def get_preset(name: str) -> Scenario:
     try:
         doc = preset_doc(name)
     except KeyError:
-        from ..fleet.presets import FLEET_PRESETS
+        from ..fleet.presets import fleet_preset_names
 
-        if name in FLEET_PRESETS:
+        if name in fleet_preset_names():
             raise ScenarioError(f"{name!r} is a fleet preset (several vehicles): plan it with pcaoa plan -s {name} "
                                 "or pcaoa.uav.fleet.plan_fleet") from None
         raise ScenarioError(f"unknown scenario preset {name!r}; {_all_presets()} (or pass a path to a scenario JSON "
@@ -67,12 +67,12 @@ def get_preset(name: str) -> Scenario:
 
 def _all_presets() -> str:
     """Every preset name ``pcaoa scenario list`` shows: analytic, real DEM and fleets."""
-    from ..fleet.presets import FLEET_PRESETS
+    from ..fleet.presets import fleet_preset_names
     from ..presets import REAL_PRESETS
 
     analytic = [n for n in list_presets() if n not in REAL_PRESETS]
     return (f"presets are {', '.join(analytic)}; real DEM: {', '.join(REAL_PRESETS)}; fleets: "
-            f"{', '.join(FLEET_PRESETS)}")
+            f"{', '.join(fleet_preset_names())}")
 
 
 def read_scenario_file(path: str | Path) -> Any:
