@@ -131,3 +131,16 @@ def test_terrain_frame_mission_over_terrain_steeper_than_the_climb_limit_is_refu
     assert leg["climb_deg"] == pytest.approx(45.0, abs=0.1) and leg["descent_deg"] == pytest.approx(45.0, abs=0.1)
     assert leg["climb_deg_bound"] >= leg["climb_deg"] - 1e-9 and leg["descent_deg_bound"] >= leg["descent_deg"]
     assert leg["climb_deg_bound"] <= math.degrees(math.atan(2.0 - 1.0)) + 1e-6  # slope bound 2, AGL rate -1
+
+
+def test_an_unproven_plan_is_refused_naming_the_proofs_reason():
+    """QA: a band-top failure printed only 'min_clearance 40.42, terms {... 0.0}', which reads as fine."""
+    from pcaoa.uav.export import ExportError, build_mission
+    from pcaoa.uav.planner import plan
+
+    doc = plan("paper").to_dict()
+    doc["feasible"] = False
+    doc["certification"]["proven"] = False
+    doc["certification"]["reason"] = "sampled agl margin -37.07 at [1.0, 2.0, 3.0]"
+    with pytest.raises(ExportError, match=r"sampled agl margin -37\.07 .*; min_clearance .*--force"):
+        build_mission(doc, origin="46.5,7.5,500")

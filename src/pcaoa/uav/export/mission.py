@@ -191,6 +191,13 @@ class _PlanParts:
     why: str
 
 
+def _why_not(min_clearance: Any, terms: Any, reason: Any) -> str:
+    """Why a plan is not feasible, for the refusal: the proof's own reason first (the sampled numbers
+    alone can all read as fine when only the proof, e.g. of the band's top, fails)."""
+    sampled = f"min_clearance {min_clearance}, terms {terms}"
+    return f"{reason}; {sampled}" if isinstance(reason, str) and reason else sampled
+
+
 def _plan_parts(plan: Plan | Mapping[str, Any], scenario: Scenario | None, base_dir: Path | str | None
                 ) -> _PlanParts:
     if isinstance(plan, Mapping):
@@ -211,12 +218,15 @@ def _plan_parts(plan: Plan | Mapping[str, Any], scenario: Scenario | None, base_
         _check_ends(path, scenario)
         spacing = (plan.get("problem") or {}).get("certification_spacing")
         name = str(plan.get("scenario") or getattr(scenario, "name", "pcaoa mission"))
-        why = f"min_clearance {plan.get('min_clearance')}, terms {plan.get('terms')}"
+        cert = plan.get("certification")
+        why = _why_not(plan.get("min_clearance"), plan.get("terms"), cert.get("reason") if isinstance(cert, Mapping)
+                       else None)
     elif hasattr(plan, "path") and hasattr(plan, "scenario"):
         scenario = plan.scenario if scenario is None else scenario
         path = np.asarray(plan.path, dtype=float)
         feasible, spacing = bool(plan.feasible), plan.problem.get("certification_spacing")
-        name, why = str(scenario.name), f"min_clearance {plan.min_clearance}, terms {plan.terms}"
+        cert = getattr(plan, "certification", None)
+        name, why = str(scenario.name), _why_not(plan.min_clearance, plan.terms, getattr(cert, "reason", None))
     else:
         raise ExportError(f"a mission is made from a Plan or a plan.json document (a dict), got "
                           f"{type(plan).__name__}; pass pcaoa.uav.plan(...) or read_plan('plan.json')")
