@@ -224,3 +224,17 @@ def test_a_fleet_whose_separation_is_not_proven_is_not_exported(tmp_path, capsys
                          "--out", str(out), "--export", "wpl", "--origin", "46.5,7.5,1000"], capsys)
     assert code == 2 and "separation" in err
     assert not list(out.glob("plan-*.waypoints"))
+
+
+def test_a_run_refused_before_any_work_leaves_no_new_output_folder(tmp_path, capsys):
+    """QA: a fleet export refused up front (an unsafe straight return home) left an empty --out folder."""
+    argv = ["plan", "-s", "crossing", "--no-plots", "--export", "wpl", "--origin", "46.5,7.6,500", "--out"]
+    out = tmp_path / "new"
+    code, err = run_cli([*argv, str(out)], capsys)
+    assert code == 2 and "--end return" in err
+    assert not out.exists()
+    kept = tmp_path / "kept"
+    kept.mkdir()
+    (kept / "mine.txt").write_text("x")
+    code, _ = run_cli([*argv, str(kept)], capsys)
+    assert code == 2 and sorted(p.name for p in kept.iterdir()) == ["mine.txt"]  # a folder that was there stays

@@ -80,10 +80,12 @@ class RunFolder:
         self.stage = self.out / f"{_STAGE_PREFIX}{self.run_id}"
         self._lock = self.out / LOCK_NAME
         self._locked = False
+        self._made = False
 
     def __enter__(self) -> RunFolder:
         if self.out.exists() and not self.out.is_dir():
             raise CliError(f"--out {self.out} is a file; give a folder")
+        self._made = not self.out.exists()  # removed again if the run leaves it empty (refused up front)
         self.out.mkdir(parents=True, exist_ok=True)
         self._acquire()
         for old in self.out.glob(f"{_STAGE_PREFIX}*"):  # left by a run that was killed
@@ -98,6 +100,9 @@ class RunFolder:
             with contextlib.suppress(OSError):
                 self._lock.unlink()
             self._locked = False
+        if self._made:
+            with contextlib.suppress(OSError):  # only an empty folder: rmdir refuses anything else
+                self.out.rmdir()
 
     def _acquire(self) -> None:
         text = f"{os.getpid()} {self.run_id}\n"
