@@ -144,3 +144,12 @@ def test_an_unproven_plan_is_refused_naming_the_proofs_reason():
     doc["certification"]["reason"] = "sampled agl margin -37.07 at [1.0, 2.0, 3.0]"
     with pytest.raises(ExportError, match=r"sampled agl margin -37\.07 .*; min_clearance .*--force"):
         build_mission(doc, origin="46.5,7.5,500")
+
+
+def test_the_return_summary_states_its_flown_legs_clearance():
+    """QA: the summary gave the planned return curve's 49.4 m while its flown legs went down to 35.4 m."""
+    from pcaoa.cli.export import _return_clearance
+
+    ret = {"clearance_lower_bound": 49.4, "legs": [{"agl_min_bound": 61.0}, {"agl_min_bound": 35.14}]}
+    assert _return_clearance(ret) == "legs above ground >= 35.1 m (planned curve 49.4 m)"
+    assert _return_clearance({"clearance_lower_bound": 80.0, "legs": []}) == "clearance >= 80.0 m"

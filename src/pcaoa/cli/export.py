@@ -146,7 +146,7 @@ def leg_lines(report: dict[str, Any], *, every: bool = True) -> list[str]:
                "set the autopilot's RTL altitude to this), then RTL" if ret["end"] == "rtl"
                else "planned return through the band, then land at home")
         state = "proven safe" if ret["safe"] else "NOT SAFE"
-        lines.append(f"return ({ret['end']}): {how}; {state}, clearance >= {_n(ret['clearance_lower_bound'])} m, "
+        lines.append(f"return ({ret['end']}): {how}; {state}, {_return_clearance(ret)}, "
                      f"{ret['length_m']:.0f} m, {ret['time_s']:.0f} s")
         if ret.get("reason"):
             lines.append(f"  {ret['reason']}")
@@ -233,3 +233,13 @@ def run(args: argparse.Namespace) -> int:
         print(summary(rep))
         print("\n".join(leg_lines(rep)))
     return 0
+
+
+def _return_clearance(ret: dict[str, Any]) -> str:
+    """The way home's proven height above ground: of its flown legs when it has waypoints (the legs, not
+    the planned curve they approximate, are what the autopilot flies), else of the straight line home."""
+    legs = [r.get("agl_min_bound") for r in ret.get("legs") or [] if isinstance(r, dict)]
+    legs = [x for x in legs if isinstance(x, int | float)]
+    if legs:
+        return f"legs above ground >= {_n(min(legs))} m (planned curve {_n(ret['clearance_lower_bound'])} m)"
+    return f"clearance >= {_n(ret['clearance_lower_bound'])} m"
