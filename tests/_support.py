@@ -22,3 +22,25 @@ def shifted_sphere_problem(dim: int = 10, seed: int = 12345, half_width: float =
     return pcaoa.Problem(f, [(-half_width, half_width)] * dim, name="shifted-sphere", f_star=0.0, x_star=opt)
 
 
+
+
+def run_cli(argv: list[str], capsys) -> tuple[int, str]:
+    """Run ``pcaoa ARGV`` in this process: its exit code (argparse's included) and its standard error."""
+    from pcaoa.cli import main
+
+    try:
+        code = main(argv)
+    except SystemExit as exc:  # argparse errors
+        code = exc.code
+    return int(code or 0), capsys.readouterr().err
+
+
+def assert_one_line(code: int, err: str, fragment: str, *, warnings_allowed: bool = True) -> None:
+    """Exit code 2 and one line of error naming ``fragment`` (``pcaoa: warning:`` lines aside, if allowed)."""
+    assert code == 2, err
+    assert "Traceback" not in err
+    lines = err.strip().splitlines()
+    if warnings_allowed:
+        lines = [ln for ln in lines if not ln.startswith("pcaoa: warning:")]
+    assert len(lines) == 1, err
+    assert fragment in lines[0], lines[0]

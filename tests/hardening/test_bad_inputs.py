@@ -15,8 +15,9 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from _support import assert_one_line as _assert_one_line
+from _support import run_cli
 
-from pcaoa.cli import main
 from pcaoa.uav.presets import preset_doc
 
 pytest.importorskip("pyproj")
@@ -47,22 +48,6 @@ def analytic(**kw) -> dict:
     doc = preset_doc("paper")
     doc.update(kw)
     return doc
-
-
-def run_cli(argv: list[str], capsys) -> tuple[int, str]:
-    try:
-        code = main(argv)
-    except SystemExit as exc:  # argparse errors
-        code = exc.code
-    return int(code or 0), capsys.readouterr().err
-
-
-def assert_one_line(code: int, err: str, fragment: str) -> None:
-    assert code == 2, err
-    assert "Traceback" not in err
-    lines = err.strip().splitlines()
-    assert len(lines) == 1, err
-    assert fragment in lines[0], lines[0]
 
 
 # ------------------------------------------------------------ scenario documents
@@ -404,3 +389,7 @@ def test_library_dask_address_is_refused_with_a_typed_error(tmp_path):
         with pytest.raises(PcaoaError, match="tcp://HOST:PORT"):
             run_experiment(grid, store, dask_scheduler="notanaddress", quiet=True)
         assert len(store) == 0
+
+
+def assert_one_line(code: int, err: str, fragment: str) -> None:
+    _assert_one_line(code, err, fragment, warnings_allowed=False)  # here: no warning line either

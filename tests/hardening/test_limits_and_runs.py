@@ -9,6 +9,7 @@ import threading
 
 import numpy as np
 import pytest
+from _support import assert_one_line, run_cli
 
 import pcaoa
 from pcaoa.cli import main
@@ -18,22 +19,6 @@ from pcaoa.uav.fleet.presets import FLEET_PRESETS
 from pcaoa.uav.fleet.scenario import fleet_from_dict
 from pcaoa.uav.presets import preset_doc
 from pcaoa.uav.scenario import scenario_from_dict
-
-
-def run_cli(argv: list[str], capsys) -> tuple[int, str]:
-    try:
-        code = main(argv)
-    except SystemExit as exc:
-        code = exc.code
-    return int(code or 0), capsys.readouterr().err
-
-
-def assert_one_line(code: int, err: str, fragment: str) -> None:
-    assert code == 2, err
-    assert "Traceback" not in err
-    lines = [ln for ln in err.strip().splitlines() if not ln.startswith("pcaoa: warning:")]
-    assert len(lines) == 1, err
-    assert fragment in lines[0], lines[0]
 
 
 # ------------------------------------------------------------------ reader bounds

@@ -13,6 +13,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from _support import assert_one_line, run_cli
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
@@ -20,22 +21,6 @@ from pcaoa.cli import main
 from pcaoa.uav import plan_io
 
 ORIGIN = ["--origin", "46.5,7.5,1000"]
-
-
-def run_cli(argv: list[str], capsys) -> tuple[int, str]:
-    try:
-        code = main(argv)
-    except SystemExit as exc:  # argparse errors
-        code = exc.code
-    return int(code or 0), capsys.readouterr().err
-
-
-def assert_one_line(code: int, err: str, fragment: str) -> None:
-    assert code == 2, err
-    assert "Traceback" not in err
-    lines = [ln for ln in err.strip().splitlines() if not ln.startswith("pcaoa: warning:")]
-    assert len(lines) == 1, err
-    assert fragment in lines[0], lines[0]
 
 
 @pytest.fixture(scope="module")
