@@ -23,10 +23,12 @@ __all__ = ["Registry", "BUILTIN", "KINDS", "load_builtins", "kind_of", "all_name
 KINDS = ("optimizer", "planner", "format")
 
 #: the modules that register the built-ins of each kind, imported on first use (in this order);
-#: ``"module:function"`` imports the module and calls the function (the optimizers' loader, which also
-#: imports the user plugins of ``--import`` and the ``pcaoa.optimizers`` entry points)
+#: ``"module:function"`` imports the module and calls the function (the optimizers' last item loads the
+#: user plugins of ``--import`` and the ``pcaoa.optimizers`` entry points)
 BUILTIN: dict[str, tuple[str, ...]] = {
-    "optimizer": ("pcaoa.registry:load_all",),
+    "optimizer": tuple(f"pcaoa.optimizers.{m}" for m in (
+        "aoa", "apaoa", "caoa", "cmaes", "de", "mvo", "pcaoa", "pcsca", "pso", "sca", "ssa")) + (
+        "pcaoa.registry:load_plugins",),
     "planner": ("pcaoa.uav.planners.aca", "pcaoa.uav.planners.reference", "pcaoa.uav.planners.ompl",
                 "pcaoa.uav.planners.terrain_follow", "pcaoa.uav.corridor"),
     "format": ("pcaoa.uav.export.formats",),

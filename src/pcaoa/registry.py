@@ -23,7 +23,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Any, TypeVar
 
 from .errors import RegistryError, UnknownAlgorithmError
-from .registries import Registry
+from .registries import Registry, load_builtins
 
 if TYPE_CHECKING:
     from .optimizers.base import Optimizer
@@ -70,10 +70,13 @@ def register_lazy(name: str, loader: Callable[[], type[Optimizer]], description:
 
 
 def _ensure_loaded() -> None:
-    from .optimizers import load_builtins
+    """The built-in optimizers (imported once, :data:`pcaoa.registries.BUILTIN`) and the user plugins."""
+    load_builtins("optimizer")
+    load_plugins()
 
-    load_builtins()  # registers the built-in optimizers (once: modules are imported once)
 
+def load_plugins() -> None:
+    """Import the ``pcaoa.optimizers`` entry points and the modules of :data:`IMPORT_ENV`, once."""
     global _PLUGINS_DONE
     if not _PLUGINS_DONE:
         _PLUGINS_DONE = True
@@ -81,11 +84,6 @@ def _ensure_loaded() -> None:
         env = os.environ.get(IMPORT_ENV, "")
         for item in filter(None, env.split(os.pathsep)):
             _import_one(item)
-
-
-def load_all() -> None:
-    """Register the built-in optimizers and the user plugins (what the shared registry's first read does)."""
-    _ensure_loaded()
 
 
 def _load_entry_points() -> None:
