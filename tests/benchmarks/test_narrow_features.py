@@ -48,12 +48,18 @@ def test_a_narrow_saddle_is_flown_through(seed):
     path = np.asarray(p.path)
     k = int(np.argmin(np.abs(path[:, 0] - 50.0)))
     assert abs(path[k, 1] - at["y"]) < 1.5 + 1e-6
+    # every path crosses the plane x = 50 at some point (50, y, z) with z above the floor there and below the
+    # box top: |S - p| + |p - G| minimised over y is a lower bound (the cut bound lb1 of one plane), sampled
+    # every 5e-4 in y; its slope in y is below 2 sqrt(1 + 34.3^2) (the peaks' steepest flank), hence the
+    # 0.02 of slack
     S, G = np.asarray(doc["start"]), np.asarray(doc["goal"])
-    via = np.array([50.0, at["y"], float(sc.terrain.height(50.0, at["y"]))])  # the saddle's lowest crossing
-    lower = np.linalg.norm(via - S) + np.linalg.norm(G - via)  # every path climbs to it through the gap
-    # measured 1.057 x (seed 0) and 1.103 x (seed 1): still 5-10 % above the reference's ub (issue 22 goal
-    # 0.5 % not met on this generator); this guards against it getting worse
-    assert lower <= p.length <= 1.12 * lower
+    y = np.linspace(0.0, 100.0, 200001)
+    z = np.asarray(sc.terrain.height(np.full_like(y, 50.0), y), dtype=float) + sc.clearance
+    P = np.column_stack([np.full_like(y, 50.0), y, z])[z <= sc.bounds[2, 1]]
+    lower = float(np.min(np.linalg.norm(P - S, axis=1) + np.linalg.norm(G - P, axis=1))) - 0.02
+    # measured 0.33 % (seed 0) and 0.48 % (seed 1) above this bound, the reference's ub 0.47 % and 0.44 %
+    # above it (issue 22: within 0.5 % of ub); they were 5.9 % and 10.8 % above it before the re-profiled tracks
+    assert lower <= p.length <= 1.01 * lower
 
 
 def test_every_generator_makes_a_valid_scenario():

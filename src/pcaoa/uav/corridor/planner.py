@@ -5,9 +5,12 @@ Stages (each one's time and length are recorded in the plan's ``params["stages"]
 1. **global**: distinct corridors from the coarse-to-fine lattice, shortcut and pulled taut
    (:func:`~.search.find_corridors`); with turn limits their corners are rounded
    (:func:`~.rounding.round_corridors`), and with a band or vehicle limits their ground tracks
-   (and the straight one) are re-profiled (:func:`band_corridors`): the taut string inside the
-   band, with climb / descent limits the shortest profile within them
-   (:func:`~pcaoa.uav.band_path.slope_envelope`);
+   (and the straight one) are re-profiled (:func:`~.reprofile.band_corridors`): the taut string
+   inside the band, with climb / descent limits the shortest profile within them
+   (:func:`~pcaoa.uav.band_path.slope_envelope`). Without a band or limits, a corridor whose
+   ground track has a profile above the floor clearly shorter than the corridor (a narrow saddle,
+   where the elastic band climbs the walls) gets that profile as one more track
+   (:func:`~.reprofile.profiled_tracks`);
 2. **fit**: each corridor fitted by the B-spline with as many control points as it needs to
    stay within ``fit_tol`` (:func:`~.fit.fit_adaptive`), then lifted to clear the terrain
    (:func:`~.fit.lift_control_points`); with climb / descent limits instead reshaped so that
@@ -16,21 +19,27 @@ Stages (each one's time and length are recorded in the plan's ``params["stages"]
 3. **polish** (off by default, ``-p refine=NAME``): the best fitted corridor's control points
    polished by the optimizer ``refine`` in a trust region (:func:`~.polish.polish`), and
    lifted again;
-4. **proof**: the candidates are proven shortest first (:func:`prove`, the plan's own proof of
-   SPEC §9.7) and the first that passes is returned; one that fails is lifted by twice the
-   margin and proven again.
+4. **proof**: the candidates are proven shortest first (:func:`~.proof.prove`, the plan's own
+   proof of SPEC §9.7) and the first that passes is returned; one that fails is lifted by twice
+   the margin and proven again; where no smooth fit proved close to the tightest track, the
+   tracks' polylines are proven as exact curves (:func:`~.proof.prove_candidates`).
+
+The stages plan against the proof's clearance: the scenario's plus the terrain's
+``vertical_error``, and ``agl_max`` less it (SPEC §9.10; :func:`effective_scenario`).
 
 When the lattice finds no route, the cut lower bound ``lb1`` of SPEC §9.5 decides: ``lb1 =
-inf`` proves that no feasible path exists, and the plan says so (``params["reason"]``). When
-no ground track it tried has a profile within the climb / descent limits, ``reason`` says so
-and where the slope-limited tube closes (not a proof that no path exists: the corridors are
-searched without those limits).
+inf`` proves that no feasible path exists, and the plan says so (``params["reason"]``); else the
+reason names the lattices searched, the finest last. When no ground track it tried has a profile
+within the climb / descent limits, ``reason`` says so and where the slope-limited tube closes
+(not a proof that no path exists: the corridors are searched without those limits), naming the
+slope-limited lattice that was searched too.
 """
 
 from __future__ import annotations
 
 import math
 import time
+from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
@@ -38,22 +47,22 @@ from numpy.typing import NDArray
 
 from ..._progress import report
 from ...errors import ParameterError
-from ..band_path import SlopeError, band_control_points, band_profile, has_band, without_band
-from ..lift import prove_curve
+from ..band_path import band_control_points, has_band, without_band
 from ..problem import scale_of
 from ..safety.settings import proof_settings
 from ..spline import smooth
 from ..vehicle import climb_limits, turn_limits
 from .band import polyline_length
 from .climb import has_climb_limits, shape_profile
-from .fit import control_ladder, fit_adaptive, lift_control_points, polyline_control_points
+from .fit import fit_adaptive, lift_control_points
 from .polish import check_refine, polish
+from .proof import POLYLINE_GAP, prove, prove_candidates
+from .reprofile import band_corridors, lattice_corridors, profiled_tracks, refit_shaped, rounded_corridors
 from .rounding import FILLET_FACTOR, round_corridors
 from .search import LATTICES, Corridor, find_corridors
-from .steep import pull_track, slope_route
 
-__all__ = ["corridor_planner", "prove", "auto_control_points", "round_corridors", "FILLET_FACTOR", "DEFAULT_REFINE",
-           "CORRIDOR_PARAMS"]
+__all__ = ["corridor_planner", "prove", "auto_control_points", "round_corridors", "band_corridors", "FILLET_FACTOR",
+           "DEFAULT_REFINE", "CORRIDOR_PARAMS", "POLYLINE_GAP", "effective_scenario"]
 
 FloatArray = NDArray[np.float64]
 
@@ -83,9 +92,6 @@ CORRIDOR_PARAMS: dict[str, Any] = {
 #: mission while the band stays 90 m wide, and a floor margin of 36 m closed a 20-degree slope tube that
 #: a 5 m one leaves open (a 30 km mission on the jacksboro DEM)
 MARGIN_OF_BAND = 0.05
-#: when the shortest proven smooth fit is longer than the tightest corridor by more than this fraction, the
-#: corridors' polylines are proven as exact curves too (a narrow saddle: fits 5-10 % above the reference)
-POLYLINE_GAP = 0.005
 FLOOR_MARGIN_OF_BAND = 0.2
 
 
@@ -93,29 +99,6 @@ def _band_room(scenario: Any) -> float:
     """The width of the altitude band above the floor (``agl_max - clearance``; infinite without one)."""
     agl_max = getattr(scenario, "agl_max", None)
     return math.inf if agl_max is None else max(float(agl_max) - float(scenario.clearance), 0.0)
-
-
-def prove(scenario: Any, ctrl: FloatArray, *, spacing: float, ds: float) -> tuple[bool, float, dict[str, Any]]:
-    """Prove a control net as the plan will: the curve itself and its ``ds`` polyline (SPEC §9.7).
-
-    Uses :func:`pcaoa.uav.lift.prove_curve` (the proof of :func:`pcaoa.uav.constraints.certify`).
-
-    Returns
-    -------
-    ok : bool
-        Both proven (and within the flight limits).
-    length : float
-        Length of the curve sampled at ``spacing`` (Eq. 3).
-    info : dict
-        ``min_clearance`` (sampled), ``clearance_lower_bound`` (proven, of ``z - T``) and ``reason``.
-    """
-    cert, poly, _ = prove_curve(scenario, ctrl, kind="bspline", ds=ds, spacing=spacing)
-    length = polyline_length(smooth(ctrl, scenario.start, scenario.goal, ds=spacing))
-    ok = bool(cert.feasible and poly.feasible)
-    lbs = [c.clearance_lower_bound for c in (cert, poly) if c.clearance_lower_bound is not None]
-    return ok, length, {"min_clearance": float(min(cert.min_clearance, poly.min_clearance)),
-                        "clearance_lower_bound": float(min(lbs)) if lbs else None,
-                        "reason": cert.reason or poly.reason}
 
 
 def _options(params: dict[str, Any]) -> dict[str, Any]:
@@ -162,6 +145,62 @@ def _spacings(scenario: Any, request: Any) -> tuple[float, float]:
     return proof.spacing, proof.ds
 
 
+def effective_scenario(scenario: Any) -> Any:
+    """The scenario whose clearance (and ``agl_max``) are the proof's: the terrain's ``vertical_error`` moved into them.
+
+    SPEC §9.10: every proof adds ``terrain.vertical_error`` to the clearance and takes it from
+    ``agl_max``. The corridor stages (lattice, tightening, fit, lift, band and slope profiles) read
+    ``scenario.clearance``; planned against this copy (its terrain a shallow copy with no vertical
+    error, so that nothing counts it twice) their curves keep the margins the proof asks for, and
+    the proof of the copy is the proof of the scenario. The scenario itself without a vertical error.
+    """
+    import copy
+    import dataclasses
+
+    ve = float(getattr(scenario.terrain, "vertical_error", 0.0) or 0.0)
+    if not ve > 0 or not dataclasses.is_dataclass(scenario):
+        return scenario
+    terrain = copy.copy(scenario.terrain)
+    object.__setattr__(terrain, "vertical_error", 0.0)
+    agl = getattr(scenario, "agl_max", None)
+    return dataclasses.replace(scenario, terrain=terrain, clearance=float(scenario.clearance) + ve,
+                               agl_max=None if agl is None else float(agl) - ve)
+
+
+@dataclass
+class _Run:
+    """One corridor plan's settings and record (shared by its stages)."""
+
+    scenario: Any          # the user's scenario: the candidates are proven against it
+    work: Any              # the scenario the stages plan against (the proof's clearance, effective_scenario)
+    p: dict[str, Any]
+    fixed_n: int | None
+    scale: float
+    spacing: float
+    ds: float
+    margin: float
+    floor_margin: float
+    banded: bool
+    sloped: bool
+    rounded: bool
+    deadline: float
+    t0: float
+    time_limit: float | None
+    cut: list[str] = field(default_factory=list)
+    stages: dict[str, Any] = field(default_factory=dict)
+
+    def repair(self, ctrl: FloatArray, tol: float) -> FloatArray | None:
+        """Clear the samples by ``tol``: the smallest lift, or with climb limits the smallest reshaping."""
+        if self.sloped:
+            return shape_profile(self.work, ctrl, tol=tol, ds=self.spacing)[0]
+        return lift_control_points(self.work, ctrl, tol=tol, ds=self.spacing)
+
+    def params(self) -> dict[str, Any]:
+        """The plan's ``params``: the options, the control-point mode, the time limit and what it cut."""
+        return {**self.p, "n_control": "auto" if self.fixed_n is None else self.fixed_n,
+                "time_limit": self.time_limit, "time_limit_cut": self.cut}
+
+
 def corridor_planner(scenario: Any, *, n_control: int | str | None = None, rng: Any = None,
                      max_iter: int | None = None, time_limit: float | None = None, request: Any = None,
                      **params: Any) -> Any:
@@ -194,140 +233,185 @@ def corridor_planner(scenario: Any, *, n_control: int | str | None = None, rng: 
     -------
     pcaoa.uav.planner.PlannerOutput
     """
-    from ..planners.registry import PlannerOutput
+    run = _start(scenario, n_control, time_limit, request, params)
+    report("corridor: global search")
+    corridors, early = _global_stage(run)
+    if early is not None:
+        return early
+    report("corridor: fit")
+    cands, polys, taut = _fit_stage(run, corridors)
+    nfev = _polish_stage(run, cands, rng=rng, max_iter=max_iter)
+    report("corridor: proof")
+    return _proof_stage(run, corridors, cands, polys, taut, nfev)
 
+
+def _start(scenario: Any, n_control: int | str | None, time_limit: float | None, request: Any,
+           params: dict[str, Any]) -> _Run:
+    """The checked options and the settings every stage uses."""
     p = _options(params)
     if time_limit is not None and not (isinstance(time_limit, (int, float)) and time_limit > 0):
         raise ParameterError(f"time_limit must be a number of seconds > 0, got {time_limit!r}")
     fixed_n = None if n_control in (None, "auto") else int(n_control)  # type: ignore[arg-type]
     t0 = time.perf_counter()
-    deadline = math.inf if time_limit is None else t0 + float(time_limit)
-    cut: list[str] = []
+    work = effective_scenario(scenario)  # SPEC 9.10: fit to the proof's clearance, not the scenario's
     scale = scale_of(scenario)
     spacing, ds = _spacings(scenario, request)  # prove as plan() will
-    stages: dict[str, Any] = {}
-    banded = has_band(scenario)  # SPEC 9.8: search the floor only, then re-profile the tracks inside the band
-    room = _band_room(scenario)  # the margins are lengths of the box's scale, kept small beside a narrow band
-    margin = min(float(p["margin"]) * scale, MARGIN_OF_BAND * room)
-    sloped = has_climb_limits(scenario)  # SPEC 9.8: the profiles, then the fitted curves, keep the climb limits
-    report("corridor: global search")
-    corridors, ginfo = find_corridors(without_band(scenario) if banded else scenario, scale=scale,
+    room = _band_room(work)  # the margins are lengths of the box's scale, kept small beside a narrow band
+    turn = turn_limits(scenario)
+    return _Run(scenario=scenario, work=work, p=p, fixed_n=fixed_n, scale=scale, spacing=spacing, ds=ds,
+                margin=min(float(p["margin"]) * scale, MARGIN_OF_BAND * room),
+                floor_margin=min((float(p["margin"]) + float(p["normal_margin"]) * float(p["fit_tol"])) * scale,
+                                 FLOOR_MARGIN_OF_BAND * room),
+                banded=has_band(scenario),  # SPEC 9.8: search the floor only, then re-profile inside the band
+                sloped=has_climb_limits(scenario),  # SPEC 9.8: the profiles and the fits keep the climb limits
+                rounded=turn[0] is not None or turn[1] is not None,
+                deadline=math.inf if time_limit is None else t0 + float(time_limit), t0=t0, time_limit=time_limit)
+
+
+def _global_stage(run: _Run) -> tuple[list[Corridor], Any]:
+    """The corridors (rounded, re-profiled where the scenario asks), or the plan when there are none."""
+    p, sc, scale, margin = run.p, run.work, run.scale, run.margin
+    corridors, ginfo = find_corridors(without_band(sc) if run.banded else sc, scale=scale,
                                       n_routes=int(p["routes"]), max_corridors=int(p["corridors"]), margin=margin,
                                       threat_margin=margin + 1.5 * float(p["fit_tol"]) * scale,
                                       normal_margin=float(p["normal_margin"]) * float(p["fit_tol"]) * scale)
-    turn = turn_limits(scenario)
-    rounded = turn[0] is not None or turn[1] is not None
-    if rounded:  # SPEC 9.8: corners rounded for the turn limits
-        corridors = _rounded(scenario, corridors, p, scale=scale, margin=margin)
+    if run.rounded:  # SPEC 9.8: corners rounded for the turn limits
+        corridors = rounded_corridors(sc, corridors, p, scale=scale, margin=margin)
     dropped: list[str] = []
-    floor_margin = min((float(p["margin"]) + float(p["normal_margin"]) * float(p["fit_tol"])) * scale,
-                       FLOOR_MARGIN_OF_BAND * room)
-    slopes = climb_limits(scenario) if sloped else None
-    if banded or sloped or rounded:  # the rounded tracks moved sideways: their profiles are made again too
+    if run.banded or run.sloped or run.rounded:  # the rounded tracks moved sideways: their profiles are made again
         found = len(corridors)
-        corridors, dropped = band_corridors(scenario, corridors, slopes=slopes, floor_margin=floor_margin,
-                                            limited=sloped or rounded)
-        if found and not corridors and sloped:  # no track keeps the climb limits: a lattice whose edges do
-            corridors = _lattice_corridors(scenario, p, scale=scale, margin=margin, floor_margin=floor_margin,
-                                           rounded=rounded, dropped=dropped, info=ginfo)
-        if found and not corridors and sloped:
-            stages["global"] = {"time_s": time.perf_counter() - t0, **ginfo, "dropped": dropped}
-            return _no_profile(scenario, dropped, stages, p, fixed_n, time_limit, cut, t0)
-    stages["global"] = {"time_s": time.perf_counter() - t0, **ginfo,
-                        "lengths": [c.length for c in corridors], **({"dropped": dropped} if dropped else {}),
-                        "lattice_spacings": [*LATTICES, *ginfo["lattice"][1:]]}
-    out_params: dict[str, Any] = {k: v for k, v in p.items()}
-    out_params["n_control"] = "auto" if fixed_n is None else fixed_n
-    out_params["time_limit"] = time_limit
-    out_params["time_limit_cut"] = cut
+        slopes = climb_limits(sc) if run.sloped else None
+        corridors, dropped = band_corridors(sc, corridors, slopes=slopes, floor_margin=run.floor_margin,
+                                            limited=run.sloped or run.rounded)
+        if found and not corridors and run.sloped:  # no track keeps the climb limits: a lattice whose edges do
+            corridors = lattice_corridors(sc, p, scale=scale, margin=margin, floor_margin=run.floor_margin,
+                                          rounded=run.rounded, dropped=dropped, info=ginfo)
+        if found and not corridors and run.sloped:
+            run.stages["global"] = {"time_s": time.perf_counter() - run.t0, **ginfo, "dropped": dropped}
+            return [], _no_profile(run, dropped)
+    run.stages["global"] = {"time_s": time.perf_counter() - run.t0, **ginfo,
+                            "lengths": [c.length for c in corridors], **({"dropped": dropped} if dropped else {}),
+                            "lattice_spacings": [*LATTICES, *ginfo["lattice"][1:]]}
     if not corridors:
-        reason, lb1 = _infeasible(scenario, scale, stages, t0)
-        S, G = np.asarray(scenario.start, dtype=float), np.asarray(scenario.goal, dtype=float)
-        n = fixed_n or 5
-        ctrl = S + np.linspace(0.0, 1.0, n + 2)[1:-1, None] * (G - S)
-        out_params.update(stages=stages, reason=reason, lb1=lb1, time_s=time.perf_counter() - t0)
-        return PlannerOutput(control_points=ctrl, path=None, nfev=0, params=out_params)
-    # ---- fit: adaptive control points, lifted (with climb limits: shaped to keep them, refitted finer if need be)
-    report("corridor: fit")
+        return [], _no_corridor(run)
+    return corridors, None
+
+
+def _no_corridor(run: _Run) -> Any:
+    """The plan when the lattices found no route: ``lb1`` decides (:func:`_infeasible`)."""
+    from ..planners.registry import PlannerOutput
+
+    reason, lb1 = _infeasible(run.scenario, run.scale, run.stages, run.t0)
+    S, G = np.asarray(run.scenario.start, dtype=float), np.asarray(run.scenario.goal, dtype=float)
+    n = run.fixed_n or 5
+    ctrl = S + np.linspace(0.0, 1.0, n + 2)[1:-1, None] * (G - S)
+    out = {**run.params(), "stages": run.stages, "reason": reason, "lb1": lb1,
+           "time_s": time.perf_counter() - run.t0}
+    return PlannerOutput(control_points=ctrl, path=None, nfev=0, params=out)
+
+
+def _fit_stage(run: _Run, corridors: list[Corridor]
+               ) -> tuple[list[tuple[str, FloatArray, int]], list[tuple[str, FloatArray, int]], float]:
+    """Every track fitted (adaptive control points) and lifted or shaped: the candidates, shortest first.
+
+    Returns the candidates ``(label, control points, corridor)``, the polylines the proof may prove as
+    exact curves and the length of the tightest track (corridor or re-profiled one).
+    """
+    p, sc = run.p, run.work
     t1 = time.perf_counter()
-
-    def repair(ctrl: FloatArray, tol: float) -> FloatArray | None:
-        """Clear the samples by ``tol``: the smallest lift, or with climb limits the smallest reshaping."""
-        if sloped:
-            return shape_profile(scenario, ctrl, tol=tol, ds=spacing)[0]
-        return lift_control_points(scenario, ctrl, tol=tol, ds=spacing)
-
-    fitted: list[tuple[float, FloatArray, int, dict[str, Any]]] = []
     # each corridor, and where the tightening inserted vertices to make its pieces valid, also the polyline
     # before (shorter; its fit is lifted and proven like the others, and only the proof decides)
     tracks = [(k, f"fit{k}", c.path) for k, c in enumerate(corridors)]
     tracks += [(k, f"fit{k}u", c.info["unrepaired"]) for k, c in enumerate(corridors) if "unrepaired" in c.info]
+    polys = [(f"poly{k}", c.path, k) for k, c in enumerate(corridors)]
+    polys += [(f"poly{k}s", c.info["shortcut"], k) for k, c in enumerate(corridors) if "shortcut" in c.info]
+    taut = min(c.length for c in corridors)
+    if not (run.banded or run.sloped or run.rounded):  # the free floor: the tracks' own shortest profiles too
+        profiled = profiled_tracks(sc, corridors, scale=run.scale, lift=run.margin,
+                                   threat_margin=run.margin + 1.5 * float(p["fit_tol"]) * run.scale)
+        tracks += [(k, f"fit{k}p", P) for k, P, _ in profiled]
+        polys += [(f"poly{k}p", P, k) for k, P, _ in profiled]
+        taut = min([taut, *(L for _, _, L in profiled)])
+    fitted: list[tuple[float, FloatArray, int, dict[str, Any]]] = []
     for k, label, track in tracks:
-        if fitted and time.perf_counter() > deadline:
-            cut.append("fit")
+        if fitted and time.perf_counter() > run.deadline:
+            run.cut.append("fit")
             break
-        ctrl, finfo = fit_adaptive(scenario, track, tol=float(p["fit_tol"]) * scale,
-                                   max_control=p["max_control"], n_control=fixed_n)
+        ctrl, finfo = fit_adaptive(sc, track, tol=float(p["fit_tol"]) * run.scale,
+                                   max_control=p["max_control"], n_control=run.fixed_n)
         finfo["candidate"] = label
-        lifted = repair(ctrl, margin)
-        if lifted is None and sloped and fixed_n is None:  # more control points follow the profile closer
-            lifted, finfo["refit"] = _refit_shaped(scenario, track, finfo["n_control"], p["max_control"],
-                                                   tol=margin, ds=spacing)
+        lifted = run.repair(ctrl, run.margin)
+        if lifted is None and run.sloped and run.fixed_n is None:  # more control points follow the profile closer
+            lifted, finfo["refit"] = refit_shaped(sc, track, finfo["n_control"], p["max_control"],
+                                                  tol=run.margin, ds=run.spacing)
         if lifted is None:
             finfo["lift"] = "failed"
             continue
-        length = polyline_length(smooth(lifted, scenario.start, scenario.goal, ds=spacing))
-        finfo["length"] = length
-        fitted.append((length, lifted, k, finfo))
+        finfo["length"] = polyline_length(smooth(lifted, sc.start, sc.goal, ds=run.spacing))
+        fitted.append((finfo["length"], lifted, k, finfo))
     fitted.sort(key=lambda r: r[0])
-    stages["fit"] = {"time_s": time.perf_counter() - t1, "corridors": [f[3] for f in fitted]}
-    # ---- polish the best ones
-    t2 = time.perf_counter()
+    run.stages["fit"] = {"time_s": time.perf_counter() - t1, "corridors": [f[3] for f in fitted]}
     cands: list[tuple[str, FloatArray, int]] = [(f[3]["candidate"], f[1], f[2]) for f in fitted]
-    if banded and fixed_n is None:  # the band's taut strings, a control point per terrain cell, beside the fits
+    if run.banded and run.fixed_n is None:  # the band's taut strings, a control point per terrain cell, beside
         for k, c in enumerate(corridors):
-            bc = band_control_points(scenario, c.path)
-            bc = repair(bc, margin) if sloped else bc
+            bc = band_control_points(sc, c.path)
+            bc = run.repair(bc, run.margin) if run.sloped else bc
             if bc is not None:
                 cands.append((f"band{k}", bc, k))
+    return cands, polys, taut
+
+
+def _polish_stage(run: _Run, cands: list[tuple[str, FloatArray, int]], *, rng: Any, max_iter: int | None) -> int:
+    """The best fitted candidates polished by ``refine`` (off by default); the polished ones go first."""
+    p, sc = run.p, run.work
+    t2 = time.perf_counter()
     nfev = 0
     pol: list[dict[str, Any]] = []
+    fitted = [c for c in cands if not c[0].startswith("band")]
     if p["refine"] != "none":
-        for _length, ctrl, k, _ in fitted[:int(p["refine_corridors"])]:
-            left = deadline - time.perf_counter()
+        for _label, ctrl, k in fitted[:int(p["refine_corridors"])]:
+            left = run.deadline - time.perf_counter()
             if left <= 0:
-                cut.append("polish")
+                run.cut.append("polish")
                 break
-            best, pinfo = polish(scenario, ctrl, refine=p["refine"], radius=float(p["refine_radius"]) * scale,
-                                 ds=0.25 * scale, margin=margin, max_evals=int(p["refine_evals"]),
+            best, pinfo = polish(sc, ctrl, refine=p["refine"], radius=float(p["refine_radius"]) * run.scale,
+                                 ds=0.25 * run.scale, margin=run.margin, max_evals=int(p["refine_evals"]),
                                  time_limit=None if math.isinf(left) else left, rng=rng,
                                  params=p["refine_params"], max_iter=max_iter)
             nfev += pinfo["nfev"]
             if pinfo["improved"]:
-                lifted = repair(best, margin)
+                lifted = run.repair(best, run.margin)
                 if lifted is not None:
-                    pinfo["length"] = polyline_length(smooth(lifted, scenario.start, scenario.goal, ds=spacing))
+                    pinfo["length"] = polyline_length(smooth(lifted, sc.start, sc.goal, ds=run.spacing))
                     cands.insert(0, (f"polish{k}", lifted, k))
             pol.append(pinfo)
-    stages["polish"] = {"time_s": time.perf_counter() - t2, "runs": pol}
-    # ---- proof: the shortest candidate that passes
-    report("corridor: proof")
+    run.stages["polish"] = {"time_s": time.perf_counter() - t2, "runs": pol}
+    return nfev
+
+
+def _proof_stage(run: _Run, corridors: list[Corridor], cands: list[tuple[str, FloatArray, int]],
+                 polys: list[tuple[str, FloatArray, int]], taut: float, nfev: int) -> Any:
+    """The shortest candidate that passes the proof, as the planner's output."""
+    from ..planners.registry import PlannerOutput
+
     t3 = time.perf_counter()
     checked: list[dict[str, Any]] = []
-    best_out = _prove_candidates(scenario, cands, corridors, checked, repair, spacing=spacing, ds=ds, margin=margin,
-                                 deadline=deadline, cut=cut, polylines=fixed_n is None)
-    stages["proof"] = {"time_s": time.perf_counter() - t3, "checked": checked}
+    best_out = prove_candidates(run.scenario, cands, polys, checked, run.repair, taut=taut, spacing=run.spacing,
+                                ds=run.ds, margin=run.margin, deadline=run.deadline, cut=run.cut,
+                                polylines=run.fixed_n is None)
+    run.stages["proof"] = {"time_s": time.perf_counter() - t3, "checked": checked}
+    out = {**run.params(), "stages": run.stages}
     if best_out is None:
-        ctrl = cands[0][1] if cands else fit_adaptive(scenario, corridors[0].path, tol=1.0, n_control=fixed_n)[0]
-        out_params.update(stages=stages, warning="no candidate passed the proof (plan() lifts and proves it again)",
-                          time_s=time.perf_counter() - t0)
-        return PlannerOutput(control_points=ctrl, path=corridors[0].path, nfev=nfev, params=out_params)
+        ctrl = (cands[0][1] if cands else
+                fit_adaptive(run.work, corridors[0].path, tol=1.0, n_control=run.fixed_n)[0])
+        out.update(warning="no candidate passed the proof (plan() lifts and proves it again)",
+                   time_s=time.perf_counter() - run.t0)
+        return PlannerOutput(control_points=ctrl, path=corridors[0].path, nfev=nfev, params=out)
     length, ctrl, label, k = best_out
-    out_params.update(stages=stages, chosen=label, length=length, n_control_used=int(ctrl.shape[0]),
-                      time_s=time.perf_counter() - t0)
-    if getattr(scenario, "geo", None) is not None and length > 0:  # a metric frame: control points per km
-        out_params["waypoints_per_km"] = float(ctrl.shape[0]) / (length / 1000.0)
-    return PlannerOutput(control_points=ctrl, path=corridors[k].path, nfev=nfev, params=out_params)
+    out.update(chosen=label, length=length, n_control_used=int(ctrl.shape[0]), time_s=time.perf_counter() - run.t0)
+    if getattr(run.scenario, "geo", None) is not None and length > 0:  # a metric frame: control points per km
+        out["waypoints_per_km"] = float(ctrl.shape[0]) / (length / 1000.0)
+    return PlannerOutput(control_points=ctrl, path=corridors[k].path, nfev=nfev, params=out)
 
 
 def auto_control_points(scenario: Any, *, max_control: int = 40) -> int:
@@ -343,182 +427,19 @@ def auto_control_points(scenario: Any, *, max_control: int = 40) -> int:
     return int(info["n_control"])
 
 
-def band_corridors(scenario: Any, corridors: list[Corridor], *,
-                   slopes: tuple[float | None, float | None] | None = None,
-                   floor_margin: float | None = None, limited: bool = False, straight: bool = True
-                   ) -> tuple[list[Corridor], list[str]]:
-    """Corridors (found without the band) re-profiled inside the band, plus the straight track's (SPEC 9.8).
+def _no_profile(run: _Run, dropped: list[str]) -> Any:
+    """The plan when no corridor's ground track has an altitude profile within the climb limits.
 
-    With ``slopes`` (climb, descent limits in degrees) the profile is the shortest one within
-    them (:func:`~pcaoa.uav.band_path.band_profile`), inside the band shrunk by ``floor_margin``
-    only, and without a band it is re-profiled above the floor (``floor_margin`` above
-    ``terrain + clearance``, under the box top). Returns the corridors and why the others were
-    dropped. ``limited`` (vehicle limits set): the floor also rises over the threat cylinders
-    a track crosses, and the band is shrunk by ``floor_margin`` only (see below). ``straight``:
-    add the straight ground track from start to goal.
+    The reason names the first track's failure and the slope-limited lattice that was searched as well.
     """
-    out, dropped = [], []
-    tracks = [(c.path, c) for c in corridors]
-    ends = np.asarray([scenario.start, scenario.goal], dtype=float)
-    if straight:
-        tracks.append((ends, None))
-    # band_profile's default margin (a fifth of the band's width, at most 20) is room for the fit; with vehicle
-    # limits the shaping (or the lift and the proof's retries) keep the floor and the ceiling at the curve's
-    # samples, so the tube is only shrunk by floor_margin (a wider one would lengthen the string, and with climb
-    # limits shorten the slope-limited tube)
-    margin = floor_margin if limited or not has_band(scenario) else None
-    for k, (track, c) in enumerate(tracks):
-        try:
-            poly = _profile_shrinking(scenario, track, margin=margin, slopes=slopes, threats=limited)
-        except ParameterError as e:  # the band (or the slope-limited tube) is empty somewhere on this track
-            dropped.append(f"{'corridor ' + str(k) if c is not None else 'straight track'}: {e}")
-            continue
-        length = polyline_length(poly)
-        out.append(Corridor(path=poly, lattice_length=c.lattice_length if c else length,
-                            shortcut_length=c.shortcut_length if c else length, length=length,
-                            route=c.route if c else k,
-                            info={"band": True, **({k2: v for k2, v in c.info.items() if k2 != "unrepaired"}
-                                                   if c else {})}))
-    out.sort(key=lambda c: c.length)
-    return out, dropped
-
-
-def _prove_candidates(scenario: Any, cands: list[tuple[str, FloatArray, int]], corridors: list[Corridor],
-                      checked: list[dict[str, Any]], repair: Any, *, spacing: float, ds: float, margin: float,
-                      deadline: float, cut: list[str], polylines: bool) -> tuple[float, FloatArray, str, int] | None:
-    """The proof stage: the shortest candidate that passes (a failing one lifted by twice the margin, up to
-    three times); then, where no smooth fit proved close to the corridors, their polylines as exact curves.
-    Every proof is appended to ``checked``; ``"proof"`` to ``cut`` when the deadline stopped it."""
-    best_out: tuple[float, FloatArray, str, int] | None = None
-    order = sorted(cands, key=lambda c: polyline_length(smooth(c[1], scenario.start, scenario.goal, ds=spacing)))
-    for label, ctrl, k in order:  # shortest first: stop once the rest cannot beat a proven one
-        if best_out is not None and polyline_length(
-                smooth(ctrl, scenario.start, scenario.goal, ds=spacing)) >= best_out[0]:
-            break
-        if best_out is not None and time.perf_counter() > deadline:
-            cut.append("proof")
-            break
-        c = ctrl
-        for attempt in range(4):
-            ok, length, cinfo = prove(scenario, c, spacing=spacing, ds=ds)
-            checked.append({"candidate": label, "attempt": attempt, "proven": ok, "length": length, **cinfo})
-            if ok:
-                if best_out is None or length < best_out[0]:
-                    best_out = (length, c, label, k)
-                break
-            lifted = repair(ctrl, margin * 2.0 ** (attempt + 1))
-            if lifted is None:
-                break
-            c = lifted
-    taut = min(c.length for c in corridors)
-    if polylines and (best_out is None or best_out[0] > (1.0 + POLYLINE_GAP) * taut):
-        # narrow passages: no smooth fit proven close to the corridor; the corridor polylines, as exact curves
-        poly = _prove_polylines(scenario, corridors, checked, spacing=spacing, ds=ds,
-                                shorter_than=math.inf if best_out is None else best_out[0])
-        best_out = poly or best_out
-    return best_out
-
-
-def _prove_polylines(scenario: Any, corridors: list[Corridor], checked: list[dict[str, Any]], *, spacing: float,
-                     ds: float, shorter_than: float = math.inf) -> tuple[float, FloatArray, str, int] | None:
-    """The shortest proven of the corridors' polylines (tightened, then the lattice shortcut) as exact curves.
-
-    Tried when no fitted curve passed the proof: in a passage narrower than the fit's deviation (a gap
-    in a wall of threat cylinders) the polyline of the continuous segment check is valid where no
-    smooth fit is (:func:`~.fit.polyline_control_points`).
-    """
-    polys = [(f"poly{k}", c.path, k) for k, c in enumerate(corridors)]
-    polys += [(f"poly{k}s", c.info["shortcut"], k) for k, c in enumerate(corridors) if "shortcut" in c.info]
-    polys.sort(key=lambda r: polyline_length(r[1]))
-    for label, path, k in polys:
-        if polyline_length(path) >= shorter_than:
-            break
-        ctrl = polyline_control_points(path)
-        ok, length, cinfo = prove(scenario, ctrl, spacing=spacing, ds=ds)
-        checked.append({"candidate": label, "attempt": 0, "proven": ok, "length": length, **cinfo})
-        if ok:
-            return length, ctrl, label, k
-    return None
-
-
-def _profile_shrinking(scenario: Any, track: FloatArray, *, margin: float | None,
-                       slopes: tuple[float | None, float | None] | None, threats: bool) -> FloatArray:
-    """:func:`~pcaoa.uav.band_path.band_profile`; when its slope-limited tube closes, again with the margin
-    halved (three times at most): a floor margin that is room for the fit must not close a tube that is
-    open (the fit is then shaped and proven with the smaller room). The first error is raised."""
-    try:
-        return band_profile(scenario, track, margin=margin, slopes=slopes, threats=threats)
-    except SlopeError as first:
-        if margin is None or not margin > 0:
-            raise
-        for shrink in (0.5, 0.25, 0.125):
-            try:
-                return band_profile(scenario, track, margin=margin * shrink, slopes=slopes, threats=threats)
-            except SlopeError:
-                continue
-        raise first from None
-
-
-def _rounded(scenario: Any, corridors: list[Corridor], p: dict[str, Any], *, scale: float, margin: float
-             ) -> list[Corridor]:
-    """:func:`~.rounding.round_corridors` with the tightening margins of the corridor search."""
-    fit_tol = float(p["fit_tol"]) * scale
-    return round_corridors(scenario, corridors, scale=scale, margin=margin, threat_margin=margin + 1.5 * fit_tol,
-                           normal_margin=float(p["normal_margin"]) * fit_tol)
-
-
-def _lattice_corridors(scenario: Any, p: dict[str, Any], *, scale: float, margin: float, floor_margin: float,
-                       rounded: bool, dropped: list[str], info: dict[str, Any]) -> list[Corridor]:
-    """The slope-limited lattice route (:mod:`~.steep`) as a corridor, rounded and re-profiled (or none).
-
-    Why it fails is appended to ``dropped``; its time goes into ``info["slope_lattice_s"]``.
-    """
-    t = time.perf_counter()
-    agl_max = getattr(scenario, "agl_max", None)  # a few levels inside the band, however wide the box
-    hz = min(2.0 * scale, 0.25 * (float(agl_max) - float(scenario.clearance))) if agl_max else 2.0 * scale
-    route = slope_route(scenario, spacing=4.0 * scale, z_spacing=hz, margin=min(0.5 * scale, 0.5 * hz))
-    if route is not None:
-        route = pull_track(scenario, route, margin=floor_margin)
-    info["slope_lattice_s"] = time.perf_counter() - t
-    if route is None:
-        dropped.append(f"slope-limited lattice (spacing {4.0 * scale:.3g}, vertical {hz:.3g}): no route from start "
-                       "to goal")
-        return []
-    length = polyline_length(route)
-    steep = [Corridor(path=route, lattice_length=length, shortcut_length=length, length=length, route=len(dropped),
-                      info={"slope_lattice": True})]
-    if rounded:
-        steep = _rounded(scenario, steep, p, scale=scale, margin=margin)
-    out, more = band_corridors(scenario, steep, slopes=climb_limits(scenario), floor_margin=floor_margin,
-                               limited=True, straight=False)
-    dropped += [f"slope-limited lattice route: {m.split(': ', 1)[1]}" for m in more]
-    return out
-
-
-def _refit_shaped(scenario: Any, track: FloatArray, n_fit: int, max_control: int | None, *, tol: float, ds: float
-                  ) -> tuple[FloatArray | None, list[int]]:
-    """Fit ``track`` with the next numbers of control points of the ladder until :func:`shape_profile` succeeds."""
-    tried: list[int] = []
-    for n in [m for m in control_ladder(max_control, track.shape[0]) if n_fit < m][:3]:
-        ctrl, _ = fit_adaptive(scenario, track, tol=0.0, n_control=n)
-        tried.append(n)
-        shaped, _ = shape_profile(scenario, ctrl, tol=tol, ds=ds)
-        if shaped is not None:
-            return shaped, tried
-    return None, tried
-
-
-def _no_profile(scenario: Any, dropped: list[str], stages: dict[str, Any], p: dict[str, Any], fixed_n: int | None,
-                time_limit: float | None, cut: list[str], t0: float) -> Any:
-    """The plan when no corridor's ground track has an altitude profile within the climb limits."""
     from ..planners.registry import PlannerOutput
 
-    S, G = np.asarray(scenario.start, dtype=float), np.asarray(scenario.goal, dtype=float)
-    n = fixed_n or 5
+    S, G = np.asarray(run.scenario.start, dtype=float), np.asarray(run.scenario.goal, dtype=float)
+    n = run.fixed_n or 5
     ctrl = S + np.linspace(0.0, 1.0, n + 2)[1:-1, None] * (G - S)
+    steep = [d for d in dropped[1:] if d.startswith("slope-limited lattice")]
     reason = (f"no altitude profile within the climb / descent limits fits on any of the {len(dropped)} ground "
               "tracks tried (the corridors, the straight track and a slope-limited lattice route), so corridor "
-              f"found no path; {dropped[0]}")
-    params = {**p, "n_control": "auto" if fixed_n is None else fixed_n, "time_limit": time_limit,
-              "time_limit_cut": cut, "stages": stages, "reason": reason, "time_s": time.perf_counter() - t0}
+              f"found no path; {'; '.join([dropped[0], *steep[:1]])}")
+    params = {**run.params(), "stages": run.stages, "reason": reason, "time_s": time.perf_counter() - run.t0}
     return PlannerOutput(control_points=ctrl, path=None, nfev=0, params=params)
