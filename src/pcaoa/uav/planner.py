@@ -374,6 +374,8 @@ def plan(
     feasible = verdict.feasible
     if not feasible:
         cert.reason = verdict.reason
+        if run_params.get("searched") and cert.reason:  # a planner's own search, e.g. corridor's finest lattice
+            cert.reason = f"{cert.reason} ({run_params['searched']})"
     length = float(np.linalg.norm(np.diff(curve, axis=0), axis=1).sum())  # Eq. (3) on the dense curve
     return Plan(
         scenario=sc, algorithm=algorithm, params=run_params, seed=rec_seed, nfev=nfev, time_s=elapsed,

@@ -24,9 +24,6 @@ Stages (each one's time and length are recorded in the plan's ``params["stages"]
    the margin and proven again; where no smooth fit proved close to the tightest track, the
    tracks' polylines are proven as exact curves (:func:`~.proof.prove_candidates`).
 
-The stages plan against the proof's clearance: the scenario's plus the terrain's
-``vertical_error``, and ``agl_max`` less it (SPEC §9.10; :func:`effective_scenario`).
-
 When the lattice finds no route, the cut lower bound ``lb1`` of SPEC §9.5 decides: ``lb1 =
 inf`` proves that no feasible path exists, and the plan says so (``params["reason"]``); else the
 reason names the lattices searched, the finest last. When no ground track it tried has a profile
@@ -62,7 +59,7 @@ from .rounding import FILLET_FACTOR, round_corridors
 from .search import LATTICES, Corridor, find_corridors
 
 __all__ = ["corridor_planner", "prove", "auto_control_points", "round_corridors", "band_corridors", "FILLET_FACTOR",
-           "DEFAULT_REFINE", "CORRIDOR_PARAMS", "POLYLINE_GAP", "effective_scenario"]
+           "DEFAULT_REFINE", "CORRIDOR_PARAMS", "POLYLINE_GAP"]
 
 FloatArray = NDArray[np.float64]
 
@@ -145,34 +142,11 @@ def _spacings(scenario: Any, request: Any) -> tuple[float, float]:
     return proof.spacing, proof.ds
 
 
-def effective_scenario(scenario: Any) -> Any:
-    """The scenario whose clearance (and ``agl_max``) are the proof's: the terrain's ``vertical_error`` moved into them.
-
-    SPEC §9.10: every proof adds ``terrain.vertical_error`` to the clearance and takes it from
-    ``agl_max``. The corridor stages (lattice, tightening, fit, lift, band and slope profiles) read
-    ``scenario.clearance``; planned against this copy (its terrain a shallow copy with no vertical
-    error, so that nothing counts it twice) their curves keep the margins the proof asks for, and
-    the proof of the copy is the proof of the scenario. The scenario itself without a vertical error.
-    """
-    import copy
-    import dataclasses
-
-    ve = float(getattr(scenario.terrain, "vertical_error", 0.0) or 0.0)
-    if not ve > 0 or not dataclasses.is_dataclass(scenario):
-        return scenario
-    terrain = copy.copy(scenario.terrain)
-    object.__setattr__(terrain, "vertical_error", 0.0)
-    agl = getattr(scenario, "agl_max", None)
-    return dataclasses.replace(scenario, terrain=terrain, clearance=float(scenario.clearance) + ve,
-                               agl_max=None if agl is None else float(agl) - ve)
-
-
 @dataclass
 class _Run:
     """One corridor plan's settings and record (shared by its stages)."""
 
-    scenario: Any          # the user's scenario: the candidates are proven against it
-    work: Any              # the scenario the stages plan against (the proof's clearance, effective_scenario)
+    scenario: Any
     p: dict[str, Any]
     fixed_n: int | None
     scale: float
@@ -192,8 +166,8 @@ class _Run:
     def repair(self, ctrl: FloatArray, tol: float) -> FloatArray | None:
         """Clear the samples by ``tol``: the smallest lift, or with climb limits the smallest reshaping."""
         if self.sloped:
-            return shape_profile(self.work, ctrl, tol=tol, ds=self.spacing)[0]
-        return lift_control_points(self.work, ctrl, tol=tol, ds=self.spacing)
+            return shape_profile(self.scenario, ctrl, tol=tol, ds=self.spacing)[0]
+        return lift_control_points(self.scenario, ctrl, tol=tol, ds=self.spacing)
 
     def params(self) -> dict[str, Any]:
         """The plan's ``params``: the options, the control-point mode, the time limit and what it cut."""
@@ -253,12 +227,11 @@ def _start(scenario: Any, n_control: int | str | None, time_limit: float | None,
         raise ParameterError(f"time_limit must be a number of seconds > 0, got {time_limit!r}")
     fixed_n = None if n_control in (None, "auto") else int(n_control)  # type: ignore[arg-type]
     t0 = time.perf_counter()
-    work = effective_scenario(scenario)  # SPEC 9.10: fit to the proof's clearance, not the scenario's
     scale = scale_of(scenario)
     spacing, ds = _spacings(scenario, request)  # prove as plan() will
-    room = _band_room(work)  # the margins are lengths of the box's scale, kept small beside a narrow band
+    room = _band_room(scenario)  # the margins are lengths of the box's scale, kept small beside a narrow band
     turn = turn_limits(scenario)
-    return _Run(scenario=scenario, work=work, p=p, fixed_n=fixed_n, scale=scale, spacing=spacing, ds=ds,
+    return _Run(scenario=scenario, p=p, fixed_n=fixed_n, scale=scale, spacing=spacing, ds=ds,
                 margin=min(float(p["margin"]) * scale, MARGIN_OF_BAND * room),
                 floor_margin=min((float(p["margin"]) + float(p["normal_margin"]) * float(p["fit_tol"])) * scale,
                                  FLOOR_MARGIN_OF_BAND * room),
@@ -270,7 +243,7 @@ def _start(scenario: Any, n_control: int | str | None, time_limit: float | None,
 
 def _global_stage(run: _Run) -> tuple[list[Corridor], Any]:
     """The corridors (rounded, re-profiled where the scenario asks), or the plan when there are none."""
-    p, sc, scale, margin = run.p, run.work, run.scale, run.margin
+    p, sc, scale, margin = run.p, run.scenario, run.scale, run.margin
     corridors, ginfo = find_corridors(without_band(sc) if run.banded else sc, scale=scale,
                                       n_routes=int(p["routes"]), max_corridors=int(p["corridors"]), margin=margin,
                                       threat_margin=margin + 1.5 * float(p["fit_tol"]) * scale,
@@ -317,7 +290,7 @@ def _fit_stage(run: _Run, corridors: list[Corridor]
     Returns the candidates ``(label, control points, corridor)``, the polylines the proof may prove as
     exact curves and the length of the tightest track (corridor or re-profiled one).
     """
-    p, sc = run.p, run.work
+    p, sc = run.p, run.scenario
     t1 = time.perf_counter()
     # each corridor, and where the tightening inserted vertices to make its pieces valid, also the polyline
     # before (shorter; its fit is lifted and proven like the others, and only the proof decides)
@@ -363,7 +336,7 @@ def _fit_stage(run: _Run, corridors: list[Corridor]
 
 def _polish_stage(run: _Run, cands: list[tuple[str, FloatArray, int]], *, rng: Any, max_iter: int | None) -> int:
     """The best fitted candidates polished by ``refine`` (off by default); the polished ones go first."""
-    p, sc = run.p, run.work
+    p, sc = run.p, run.scenario
     t2 = time.perf_counter()
     nfev = 0
     pol: list[dict[str, Any]] = []
@@ -403,9 +376,9 @@ def _proof_stage(run: _Run, corridors: list[Corridor], cands: list[tuple[str, Fl
     out = {**run.params(), "stages": run.stages}
     if best_out is None:
         ctrl = (cands[0][1] if cands else
-                fit_adaptive(run.work, corridors[0].path, tol=1.0, n_control=run.fixed_n)[0])
+                fit_adaptive(run.scenario, corridors[0].path, tol=1.0, n_control=run.fixed_n)[0])
         out.update(warning="no candidate passed the proof (plan() lifts and proves it again)",
-                   time_s=time.perf_counter() - run.t0)
+                   searched=_searched(run), time_s=time.perf_counter() - run.t0)
         return PlannerOutput(control_points=ctrl, path=corridors[0].path, nfev=nfev, params=out)
     length, ctrl, label, k = best_out
     out.update(chosen=label, length=length, n_control_used=int(ctrl.shape[0]), time_s=time.perf_counter() - run.t0)
@@ -425,6 +398,16 @@ def auto_control_points(scenario: Any, *, max_control: int = 40) -> int:
     _, info = fit_adaptive(scenario, corridors[0].path, tol=float(CORRIDOR_PARAMS["fit_tol"]) * scale,
                            max_control=max_control)
     return int(info["n_control"])
+
+
+def _searched(run: _Run) -> str:
+    """What the global stage searched, for the reason of a plan that no candidate made feasible."""
+    g = run.stages.get("global", {})
+    tried = ", ".join(f"{sp * run.scale:.3g}" for sp, _ in g.get("lattice_spacings", []))
+    steep = g.get("slope_lattice")
+    more = (f" and a slope-limited lattice (spacing {steep[0]:.3g}, vertical {steep[1]:.3g})" if steep else "")
+    return (f"corridor searched the lattices of horizontal spacing {tried} (the finest last){more}; none of its "
+            "candidates passed the proof")
 
 
 def _no_profile(run: _Run, dropped: list[str]) -> Any:

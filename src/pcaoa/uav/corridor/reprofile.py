@@ -202,7 +202,8 @@ def lattice_corridors(scenario: Any, p: dict[str, Any], *, scale: float, margin:
                       rounded: bool, dropped: list[str], info: dict[str, Any]) -> list[Corridor]:
     """The slope-limited lattice route (:mod:`~.steep`) as a corridor, rounded and re-profiled (or none).
 
-    Why it fails is appended to ``dropped``; its time goes into ``info["slope_lattice_s"]``.
+    Why it fails is appended to ``dropped``; its time goes into ``info["slope_lattice_s"]``, its spacings
+    into ``info["slope_lattice"]``.
     """
     t = time.perf_counter()
     agl_max = getattr(scenario, "agl_max", None)  # a few levels inside the band, however wide the box
@@ -211,6 +212,7 @@ def lattice_corridors(scenario: Any, p: dict[str, Any], *, scale: float, margin:
     if route is not None:
         route = pull_track(scenario, route, margin=floor_margin)
     info["slope_lattice_s"] = time.perf_counter() - t
+    info["slope_lattice"] = [4.0 * scale, hz]  # horizontal and vertical spacing searched
     if route is None:
         dropped.append(f"slope-limited lattice (spacing {4.0 * scale:.3g}, vertical {hz:.3g}): no route from start "
                        "to goal")
