@@ -34,7 +34,7 @@ from .steep import pull_track, slope_route
 
 __all__ = ["band_corridors", "lattice_corridors", "rounded_corridors", "refit_shaped", "profiled_tracks",
            "simplify_track", "PROFILE_GAP", "PROFILE_STEP", "REFINE_STEP", "REFINE_EVALS", "REFINE_VERTICES",
-           "SIMPLIFY_TOL"]
+           "SIMPLIFY_TOL", "SCREEN_STEP", "SCREEN_SLACK"]
 
 FloatArray = NDArray[np.float64]
 
@@ -44,6 +44,11 @@ FloatArray = NDArray[np.float64]
 PROFILE_GAP = 0.005
 #: floor sampling of the profile along the track (times the scale): the reference's final step
 PROFILE_STEP = 0.02
+#: the first look at a corridor's profiles samples the floor every SCREEN_STEP (times the scale): fewer samples,
+#: a profile no longer than the fine one (but for where the samples fall: SCREEN_SLACK of room); a corridor
+#: whose rough profiles are not shorter enough is left as it is (0.003-0.005 s a preset instead of 0.02-0.04)
+SCREEN_STEP = 0.1
+SCREEN_SLACK = 0.002
 #: the ground-track search of a re-profiled shortcut: floor sampling while searching (times the scale, the
 #: reference's) and evaluations (the reference spends 3000 a round; 300 brought a 3-wide saddle from 0.53 %
 #: above the reference's ub to 0.02 %, in 0.4 s)
@@ -76,7 +81,11 @@ def profiled_tracks(scenario: Any, corridors: list[Corridor], *, scale: float, l
     out = []
     S, G = np.asarray(scenario.start, dtype=float), np.asarray(scenario.goal, dtype=float)
     for k, c in enumerate(corridors):
-        best = _shortest_profile(scenario, (c.path, c.info.get("unrepaired"), c.info.get("shortcut")), scale, lift)
+        own = (c.path, c.info.get("unrepaired"), c.info.get("shortcut"))
+        rough = _shortest_profile(scenario, own, scale, lift, step=SCREEN_STEP)  # fewer floor samples: shorter
+        if rough is None or not rough[0] < (1.0 - PROFILE_GAP) * (1.0 + SCREEN_SLACK) * c.length:
+            continue
+        best = _shortest_profile(scenario, own, scale, lift)
         if best is None or not best[0] < (1.0 - PROFILE_GAP) * c.length:
             continue
         sharp, _ = tighten(scenario, c.path, margin=lift, levels=(2.0, 1.0), iterations=100, scale=scale,
@@ -94,14 +103,19 @@ def profiled_tracks(scenario: Any, corridors: list[Corridor], *, scale: float, l
     return out
 
 
-def _shortest_profile(scenario: Any, tracks: tuple[FloatArray | None, ...], scale: float, lift: float
-                      ) -> tuple[float, FloatArray] | None:
-    """The shortest finite re-profiled track of ``tracks`` (:func:`profiled_tracks`), with its length."""
+def _shortest_profile(scenario: Any, tracks: tuple[FloatArray | None, ...], scale: float, lift: float,
+                      step: float = PROFILE_STEP) -> tuple[float, FloatArray] | None:
+    """The shortest finite re-profiled track of ``tracks`` (:func:`profiled_tracks`), with its length.
+
+    The floor is sampled every ``step x scale``, the threat discs widened by ``PROFILE_STEP x scale``
+    whatever the step (so a coarser step only drops floor samples, and its profiles are no longer).
+    """
     best: tuple[float, FloatArray] | None = None
     for track in tracks:
         if track is None or np.asarray(track).shape[0] < 2:
             continue
-        hull, path = track_profile_path(scenario, np.asarray(track)[:, :2], step=PROFILE_STEP * scale, lift=lift)
+        hull, path = track_profile_path(scenario, np.asarray(track)[:, :2], step=step * scale, lift=lift,
+                                        threat_pad=PROFILE_STEP * scale)
         length = polyline_length(path)
         if math.isfinite(hull) and (best is None or length < best[0]):
             best = (length, path)
