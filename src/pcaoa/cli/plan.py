@@ -120,8 +120,8 @@ def run(args: argparse.Namespace) -> int:
         _write(args, result, doc, scenario, folder.stage, None if error is not None else mission)
         files = folder.commit()
     if error is not None:
-        raise type(error)(f"{error} (plan.json and the figures of this run were written to {args.out}, no "
-                          "mission files)") from None
+        kept = "plan.json was" if args.no_plots else "plan.json and the figures of this run were"
+        raise type(error)(f"{error} ({kept} written to {args.out}, no mission files)") from None
     _report(args, result, doc, scenario, files, mission)
     return 0
 

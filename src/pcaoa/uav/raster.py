@@ -222,14 +222,19 @@ def _read_block(info: TileInfo, r0: int, r1: int, c0: int, c1: int) -> NDArray[n
     rasterio = _require_rasterio()
     from rasterio.windows import Window
 
-    with rasterio.open(info.path) as ds:
-        if info.flip_x or info.flip_y:  # rare: read it all, then orient north-up east-running
-            band = np.ma.filled(ds.read(1, masked=True).astype(np.float64), np.nan)
-            band = band[::-1 if info.flip_y else 1, ::-1 if info.flip_x else 1]
-            out = band[r0:r1, c0:c1]
-        else:
-            band = ds.read(1, window=Window(c0, r0, c1 - c0, r1 - r0), masked=True)
-            out = np.ma.filled(band.astype(np.float64), np.nan)
+    try:
+        with rasterio.open(info.path) as ds:
+            if info.flip_x or info.flip_y:  # rare: read it all, then orient north-up east-running
+                band = np.ma.filled(ds.read(1, masked=True).astype(np.float64), np.nan)
+                band = band[::-1 if info.flip_y else 1, ::-1 if info.flip_x else 1]
+                out = band[r0:r1, c0:c1]
+            else:
+                band = ds.read(1, window=Window(c0, r0, c1 - c0, r1 - r0), masked=True)
+                out = np.ma.filled(band.astype(np.float64), np.nan)
+    except rasterio.errors.RasterioError as exc:  # a truncated or corrupt file: its header read, its data not
+        cause = exc.__cause__ or exc.__context__ or exc
+        raise DEMError(f"{info.path} could not be read (rows {r0}-{r1}, columns {c0}-{c1}: {cause}); the file is "
+                       "truncated or corrupt: copy or download it again") from None
     out[~np.isfinite(out)] = np.nan
     return out
 
@@ -268,6 +273,25 @@ def _window_in(crs: Any, window: tuple[float, float, float, float]) -> tuple[flo
     return float(x.min()), float(y.min()), float(x.max()), float(y.max())
 
 
+def _extent_text(crs: Any, extent: tuple[float, float, float, float]) -> str:
+    """The mosaic's extent for a message: in degrees, and in its own CRS when that is projected."""
+    w, s, e, n = extent
+    own = f"[{w:.6g}, {s:.6g}, {e:.6g}, {n:.6g}] in {crs.to_string()}"
+    if crs.is_geographic:
+        return f"lon {w:.6g}..{e:.6g}, lat {s:.6g}..{n:.6g} ({crs.to_string()})"
+    try:
+        t = np.linspace(0.0, 1.0, 17)
+        x = np.concatenate([w + t * (e - w), np.full_like(t, e), e - t * (e - w), np.full_like(t, w)])
+        y = np.concatenate([np.full_like(t, s), s + t * (n - s), np.full_like(t, n), n - t * (n - s)])
+        lon, lat = require_pyproj().Transformer.from_crs(crs, "EPSG:4326", always_xy=True).transform(x, y)
+        lon, lat = np.asarray(lon, dtype=float), np.asarray(lat, dtype=float)
+    except Exception:  # an extent that does not map to degrees is still worth naming in its own CRS
+        return own
+    if not (np.all(np.isfinite(lon)) and np.all(np.isfinite(lat))):
+        return own
+    return f"lon {lon.min():.6g}..{lon.max():.6g}, lat {lat.min():.6g}..{lat.max():.6g} ({own})"
+
+
 def read_mosaic(paths: list[Path], *, crs: str | None = None,
                 window: tuple[float, float, float, float] | None = None, max_cells: int | None = None,
                 pad: int = 1) -> Raster:
@@ -293,7 +317,9 @@ def read_mosaic(paths: list[Path], *, crs: str | None = None,
         r0 = max(0, int(math.floor((y0 - n) / dy + 1e-9)) - pad)
         r1 = min(nrow, int(math.ceil((y0 - s) / dy - 1e-9)) + 1 + pad)
         if c1 - c0 < 2 or r1 - r0 < 2:
-            raise DEMError(f"the window {list(window)} does not overlap the DEM tiles; move the bbox onto them")
+            raise DEMError(f"the window {list(window)} does not overlap the DEM tiles, which cover "
+                           f"{_extent_text(f.crs, (x0, y0 - (nrow - 1) * dy, x0 + (ncol - 1) * dx, y0))}; move the "
+                           "bbox onto them, or set terrain.crs if the file's CRS is wrong")
     if max_cells is not None and (c1 - c0) * (r1 - r0) > max_cells:
         raise DEMError(f"the DEM area to read has {r1 - r0}x{c1 - c0} samples (more than {max_cells}); give a bbox "
                        "around the mission so that only its corridor is read, or coarser tiles")

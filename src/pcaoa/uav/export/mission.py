@@ -191,10 +191,24 @@ class _PlanParts:
     why: str
 
 
-def _why_not(min_clearance: Any, terms: Any, reason: Any) -> str:
+def _why_not(min_clearance: Any, terms: Any, reason: Any, scenario: Any = None) -> str:
     """Why a plan is not feasible, for the refusal: the proof's own reason first (the sampled numbers
-    alone can all read as fine when only the proof, e.g. of the band's top, fails)."""
-    sampled = f"min_clearance {min_clearance}, terms {terms}"
+    alone can all read as fine when only the proof, e.g. of the band's top, fails), then the sampled
+    clearance beside what the proof needs, and only the terms that are violated (not every zero)."""
+    try:
+        sampled = f"min_clearance {float(min_clearance):.4g}"
+    except (TypeError, ValueError):
+        sampled = f"min_clearance {min_clearance}"
+    need = getattr(scenario, "clearance", None)
+    if isinstance(need, (int, float)):
+        from .home import vertical_error_of
+
+        ve = vertical_error_of(scenario)
+        sampled += (f" (needs >= {need + ve:.4g}: clearance {need:g} + vertical_error {ve:g})" if ve
+                    else f" (needs >= {need:g})")
+    if isinstance(terms, Mapping):
+        bad = [f"{k} {float(v):.4g}" for k, v in terms.items() if isinstance(v, (int, float)) and v > 0]
+        sampled += f", violated terms: {', '.join(bad)}" if bad else ", no sampled term violated"
     return f"{reason}; {sampled}" if isinstance(reason, str) and reason else sampled
 
 
@@ -220,13 +234,14 @@ def _plan_parts(plan: Plan | Mapping[str, Any], scenario: Scenario | None, base_
         name = str(plan.get("scenario") or getattr(scenario, "name", "pcaoa mission"))
         cert = plan.get("certification")
         why = _why_not(plan.get("min_clearance"), plan.get("terms"), cert.get("reason") if isinstance(cert, Mapping)
-                       else None)
+                       else None, scenario)
     elif hasattr(plan, "path") and hasattr(plan, "scenario"):
         scenario = plan.scenario if scenario is None else scenario
         path = np.asarray(plan.path, dtype=float)
         feasible, spacing = bool(plan.feasible), plan.problem.get("certification_spacing")
         cert = getattr(plan, "certification", None)
-        name, why = str(scenario.name), _why_not(plan.min_clearance, plan.terms, getattr(cert, "reason", None))
+        name, why = str(scenario.name), _why_not(plan.min_clearance, plan.terms, getattr(cert, "reason", None),
+                                               scenario)
     else:
         raise ExportError(f"a mission is made from a Plan or a plan.json document (a dict), got "
                           f"{type(plan).__name__}; pass pcaoa.uav.plan(...) or read_plan('plan.json')")

@@ -298,6 +298,10 @@ def _check_distinct(top: Obj, start: NDArray[np.float64], goal: NDArray[np.float
     span = float(np.linalg.norm(bounds[:, 1] - bounds[:, 0]))
     if float(np.linalg.norm(goal - start)) <= 1e-9 * span:
         raise top["goal"].fail("is the start point: a path needs two distinct ends; move the goal")
+    if float(np.linalg.norm(goal[:2] - start[:2])) <= 1e-9 * span:
+        raise top["goal"].fail(
+            "is straight above or below the start: a path needs two distinct horizontal positions (a climb on "
+            "the spot is not a mission); move the goal")
 
 
 def _dem_name(path: object) -> str:

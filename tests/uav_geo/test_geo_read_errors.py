@@ -1,0 +1,49 @@
+"""A user's broken inputs give one clear error naming the fix (truncated files, a mislabelled CRS, a vertical-only mission)."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from _geo_synth import write_geotiff
+
+from pcaoa.errors import ScenarioError
+from pcaoa.uav.raster import DEMError, read_mosaic
+from pcaoa.uav.scenario import scenario_from_dict
+
+
+def test_truncated_geotiff_names_the_file_and_the_fix(tmp_path):
+    pytest.importorskip("rasterio")
+    rng = np.random.default_rng(0)
+    good = write_geotiff(tmp_path / "good.tif", 500.0 + 50.0 * rng.random((300, 300)), (7.0, 46.3, 0.001, 0.001),
+                         "EPSG:4326")
+    data = good.read_bytes()
+    bad = tmp_path / "cut.tif"
+    bad.write_bytes(data[: len(data) // 3])
+    with pytest.raises(DEMError, match=r"cut\.tif could not be read .*truncated or corrupt: copy or download it again"):
+        read_mosaic([bad])
+
+
+def test_window_off_a_mislabelled_dem_gives_the_extent_and_the_crs_hint(tmp_path):
+    pytest.importorskip("pyproj")
+    # degrees written as if they were UTM metres: the lon/lat window then lies far off the "metres"
+    p = write_geotiff(tmp_path / "mislabelled.tif", np.full((20, 20), 300.0), (-85.0, 37.0, 0.01, 0.01), "EPSG:32617")
+    with pytest.raises(DEMError) as info:
+        read_mosaic([p], window=(-84.97, 36.73, -84.88, 36.78))
+    msg = str(info.value)
+    assert "which cover lon" in msg and "EPSG:32617" in msg and "set terrain.crs if the file's CRS is wrong" in msg
+
+
+def test_window_off_a_geographic_dem_gives_its_extent_in_degrees(tmp_path):
+    pytest.importorskip("rasterio")
+    p = write_geotiff(tmp_path / "ll.tif", np.full((11, 11), 300.0), (7.0, 46.1, 0.01, 0.01), "EPSG:4326")
+    with pytest.raises(DEMError, match=r"which cover lon 7\.005\.\.7\.105, lat 45\.995\.\.46\.095"):
+        read_mosaic([p], window=(8.0, 45.0, 8.1, 45.1))
+
+
+def test_goal_straight_above_the_start_is_refused():
+    from pcaoa.uav.presets import preset_doc
+
+    doc = preset_doc("paper")
+    doc["goal"] = [doc["start"][0], doc["start"][1], doc["start"][2] + 15.0]
+    with pytest.raises(ScenarioError, match="straight above or below the start"):
+        scenario_from_dict(doc)
