@@ -105,11 +105,7 @@ def run(args: argparse.Namespace) -> int:
         if error is not None:
             raise error
         return 0
-    if args.deconfliction is not None:
-        from . import CliError
-
-        raise CliError(f"--deconfliction applies to fleet scenarios; {args.scenario!r} has one vehicle: drop "
-                       "--deconfliction")
+    _refuse_fleet_only_options(args)
     scenario = add_zone_file(load_scenario(args.scenario), args.no_fly)
     params = parse_params(args.param)
     _preflight(args, scenario)
@@ -124,6 +120,19 @@ def run(args: argparse.Namespace) -> int:
         raise type(error)(f"{error} ({kept} written to {args.out}, no mission files)") from None
     _report(args, result, doc, scenario, files, mission)
     return 0
+
+
+def _refuse_fleet_only_options(args: argparse.Namespace) -> None:
+    """Options a one-vehicle plan would ignore are refused, naming what to drop (never silently ignored)."""
+    from . import CliError
+
+    for flag, given in (("--deconfliction", args.deconfliction is not None),
+                        ("--workers", getattr(args, "workers", None) is not None),
+                        ("--dask-scheduler", getattr(args, "dask_scheduler", None) is not None)):
+        if given:
+            raise CliError(f"{flag} applies to fleet scenarios; {args.scenario!r} has one vehicle: drop {flag}")
+    if getattr(args, "force", False) and args.export is None:  # without --export the report is always written
+        raise CliError("--force only applies with --export; add --export FORMATS or drop --force")
 
 
 def _preflight(args: argparse.Namespace, scenario: Any) -> None:
