@@ -197,8 +197,8 @@ def write_mission_files(mission: Mission, out_dir: str | Path, formats: str | li
 
 
 #: the keys of ``Mission.report`` copied into ``plan.json``'s ``mission`` section
-SECTION_KEYS = ("altitude", "frame", "end", "waypoints", "inserted", "spacing", "check_spacing", "legs_proven",
-                "legs_clear", "min_leg_clearance", "min_leg_margin", "max_leg_agl", "max_climb_deg",
+SECTION_KEYS = ("altitude", "frame", "end", "waypoints", "waypoints_per_km", "inserted", "spacing", "check_spacing",
+                "legs_proven", "legs_clear", "min_leg_clearance", "min_leg_margin", "max_leg_agl", "max_climb_deg",
                 "max_descent_deg", "leg_extremes", "legs", "return", "warnings", "voids")
 
 

@@ -547,6 +547,7 @@ def build_mission(
     synthetic = getattr(scenario, "geo", None) is None
     report: dict[str, Any] = {
         "waypoints": int(wp.shape[0]), "inserted": int(inserted), "spacing": float(spacing),
+        "waypoints_per_km": float(wp.shape[0]) / (length / 1000.0) if length > 0 else None,  # as exported
         "length": length, "check_spacing": float(h), "min_waypoint_margin": float(point_g.min()),
         "min_leg_margin": float(np.min(leg_g)), **worst, "takeoff_z": float(poly[0, 2]),
         "legs_proven": bool(worst["min_leg_proven"] >= -_TOL),

@@ -27,3 +27,13 @@ def test_refusal_of_a_plan_with_nothing_sampled_violated_says_so():
 
     assert _why_not(41.96, {"agl": 0.0, "terrain": 0.0}, "not liftable") == (
         "not liftable; min_clearance 41.96, no sampled term violated")
+
+
+def test_mission_section_gives_exported_waypoints_per_km():
+    """QA: plan.json's only per-km figure counted the curve's control points, not the waypoints flown."""
+    from pcaoa.uav.export import build_mission, mission_section
+    from pcaoa.uav.planner import plan
+
+    m = mission_section(build_mission(plan("paper"), origin="46.5,7.5,500", spacing=10.0))
+    flown_km = sum(leg["length_m"] for leg in m["legs"]) / 1000.0  # the legs, about the curve's length
+    assert m["waypoints_per_km"] == pytest.approx(m["waypoints"] / flown_km, rel=0.05)
