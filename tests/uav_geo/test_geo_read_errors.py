@@ -47,3 +47,24 @@ def test_goal_straight_above_the_start_is_refused():
     doc["goal"] = [doc["start"][0], doc["start"][1], doc["start"][2] + 15.0]
     with pytest.raises(ScenarioError, match="straight above or below the start"):
         scenario_from_dict(doc)
+
+
+def test_overlapping_tiles_that_disagree_are_refused(tmp_path):
+    """QA: two versions of one area (the second 100 m higher) were merged silently, the first tile winning."""
+    pytest.importorskip("rasterio")
+    z = 400.0 + 30.0 * np.random.default_rng(1).random((40, 40))
+    a = write_geotiff(tmp_path / "a.tif", z, (7.0, 46.4, 0.001, 0.001), "EPSG:4326")
+    b = write_geotiff(tmp_path / "b.tif", z[:, 20:] + 100.0, (7.02, 46.4, 0.001, 0.001), "EPSG:4326")
+    with pytest.raises(DEMError, match=r"b\.tif overlaps a\.tif on 800 samples whose heights differ by up to 100 m"):
+        read_mosaic([a, b])
+
+
+def test_tiles_sharing_equal_samples_join_and_a_void_is_filled_from_the_other_tile(tmp_path):
+    pytest.importorskip("rasterio")
+    z = 400.0 + 30.0 * np.random.default_rng(2).random((40, 40))
+    za = z.copy()
+    za[5, 30] = np.nan  # a void in the first tile, over the shared part
+    a = write_geotiff(tmp_path / "a.tif", za, (7.0, 46.4, 0.001, 0.001), "EPSG:4326")
+    b = write_geotiff(tmp_path / "b.tif", z[:, 20:], (7.02, 46.4, 0.001, 0.001), "EPSG:4326")
+    r = read_mosaic([a, b])
+    np.testing.assert_allclose(r.heights, z.astype(np.float32), atol=1e-3)

@@ -273,6 +273,24 @@ def _window_in(crs: Any, window: tuple[float, float, float, float]) -> tuple[flo
     return float(x.min()), float(y.min()), float(x.max()), float(y.max())
 
 
+#: largest height difference (m) tolerated where two tiles hold the same sample (rounding of shared edge rows)
+OVERLAP_TOL_M = 0.5
+
+
+def _check_overlap(t: TileInfo, infos: list[TileInfo], sub: NDArray[np.float64], cov: NDArray[np.bool_],
+                   block: NDArray[np.float64]) -> None:
+    """Refuse tiles that hold the same samples with different heights: the proof would silently use one."""
+    both = cov & np.isfinite(sub) & np.isfinite(block)
+    if not both.any():
+        return
+    diff = np.abs(sub[both] - block[both])
+    if float(diff.max()) > OVERLAP_TOL_M:
+        others = ", ".join(i.path.name for i in infos[: infos.index(t)])
+        raise DEMError(f"tile {t.path.name} overlaps {others} on {int(both.sum())} samples whose heights differ by "
+                       f"up to {float(diff.max()):.4g} m (more than {OVERLAP_TOL_M:g} m): two versions of one area? "
+                       "give one tile per area (or tiles that only share their edge rows)")
+
+
 def _extent_text(crs: Any, extent: tuple[float, float, float, float]) -> str:
     """The mosaic's extent for a message: in degrees, and in its own CRS when that is projected."""
     w, s, e, n = extent
@@ -333,7 +351,8 @@ def read_mosaic(paths: list[Path], *, crs: str | None = None,
             continue
         block = _read_block(t, b0 - tr, b1 - tr, a0 - tc, a1 - tc)
         sub, cov = out[b0 - r0:b1 - r0, a0 - c0:a1 - c0], covered[b0 - r0:b1 - r0, a0 - c0:a1 - c0]
-        take = ~cov
+        _check_overlap(t, infos, sub, cov, block)
+        take = ~cov | ~np.isfinite(sub)  # a void of an earlier tile is filled from a later one
         sub[take] = block[take]
         cov |= True
     if not covered.all():
