@@ -21,3 +21,26 @@ def test_fleet_or_export_only_options_are_refused_on_a_single_plan(extra, flag, 
     code, err = run_cli(["plan", "-s", "paper", "-o", str(tmp_path / "out"), "--no-plots", *extra], capsys)
     assert_one_line(code, err, flag)
     assert not (tmp_path / "out").exists()
+
+
+def test_a_southern_origin_is_taken_as_a_value(tmp_path, capsys):
+    """QA: argparse read ``--origin -33.9,151.2,50`` as an option and refused it."""
+    out = tmp_path / "south"
+    code, err = run_cli(["plan", "-s", "paper", "-o", str(out), "--no-plots", "-q", "--export", "qgc-plan",
+                         "--origin", "-33.9,151.2,50"], capsys)
+    assert code == 0, err
+    import json
+
+    items = json.loads((out / "plan.plan").read_text())["mission"]["items"]
+    lats = [it["params"][4] for it in items if it.get("command") == 16]
+    assert lats and all(-34.0 < lat < -33.8 for lat in lats)
+
+
+def test_an_origin_altitude_out_of_range_is_refused_before_planning(tmp_path, capsys, monkeypatch):
+    import pcaoa.uav.planner as planner
+
+    monkeypatch.setattr(planner, "plan", lambda *a, **k: (_ for _ in ()).throw(AssertionError("planned")))
+    code, err = run_cli(["plan", "-s", "paper", "-o", str(tmp_path / "o"), "--no-plots", "--export", "qgc-plan",
+                         "--origin", "46.5,7.5,-600"], capsys)
+    assert_one_line(code, err, "--origin altitude -600 m is outside")
+    assert not (tmp_path / "o").exists()

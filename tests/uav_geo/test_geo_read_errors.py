@@ -68,3 +68,17 @@ def test_tiles_sharing_equal_samples_join_and_a_void_is_filled_from_the_other_ti
     b = write_geotiff(tmp_path / "b.tif", z[:, 20:], (7.02, 46.4, 0.001, 0.001), "EPSG:4326")
     r = read_mosaic([a, b])
     np.testing.assert_allclose(r.heights, z.astype(np.float32), atol=1e-3)
+
+
+def test_a_scaled_integer_geotiff_is_read_in_metres(tmp_path):
+    """QA: decimetres stored as int32 with band scale 0.1 were taken as metres (terrain 10x too high)."""
+    rasterio = pytest.importorskip("rasterio")
+    from affine import Affine
+
+    metres = 400.0 + 50.0 * np.random.default_rng(3).random((20, 20))
+    p = tmp_path / "dm.tif"
+    with rasterio.open(p, "w", driver="GTiff", height=20, width=20, count=1, dtype="int32", crs="EPSG:4326",
+                       transform=Affine(0.001, 0.0, 7.0, 0.0, -0.001, 46.4)) as ds:
+        ds.write(np.round((metres - 100.0) * 10.0).astype("int32"), 1)
+        ds.scales, ds.offsets = (0.1,), (100.0,)
+    np.testing.assert_allclose(read_mosaic([p]).heights, metres, atol=0.051)

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import argparse
 import importlib
+import re
 import sys
 from collections.abc import Sequence
 
@@ -65,7 +66,7 @@ def build_parser(only: Sequence[str] | None = None) -> argparse.ArgumentParser:
 
 def main(argv: Sequence[str] | None = None) -> int:
     """Entry point of the ``pcaoa`` console script."""
-    words = list(argv) if argv is not None else sys.argv[1:]
+    words = _glue_negative_values(list(argv) if argv is not None else sys.argv[1:])
     command = _command_of(words)
     parser = build_parser(None if command is None else [command])
     args = parser.parse_args(words)
@@ -91,6 +92,26 @@ def main(argv: Sequence[str] | None = None) -> int:
     except KeyboardInterrupt:
         print("pcaoa: interrupted", file=sys.stderr)
         return 130
+
+
+#: options whose value is a comma-separated list of numbers that may start with a minus sign
+_NUMBER_LIST_OPTIONS = ("--origin",)
+_NUMBER_LIST = re.compile(r"^-\d[\d.eE+-]*(,\s*-?[\d.eE+-]+)+$")
+
+
+def _glue_negative_values(words: list[str]) -> list[str]:
+    """``--origin -33.9,151.2,50`` as ``--origin=-33.9,151.2,50``: argparse takes a leading minus for an option."""
+    out: list[str] = []
+    i = 0
+    while i < len(words):
+        w = words[i]
+        if w in _NUMBER_LIST_OPTIONS and i + 1 < len(words) and _NUMBER_LIST.match(words[i + 1]):
+            out.append(f"{w}={words[i + 1]}")
+            i += 2
+            continue
+        out.append(w)
+        i += 1
+    return out
 
 
 def _one_line(text: str) -> str:

@@ -211,6 +211,20 @@ def tile_info(path: Path, crs_override: str | None = None) -> TileInfo:
                     rows, cols, flip_x=a < 0, flip_y=e > 0)
 
 
+def _scaled(raw: NDArray[np.float64], ds: Any) -> NDArray[np.float64]:
+    """Heights from stored values: the band's scale and offset (GDAL metadata) applied, ``h = raw * scale + offset``.
+
+    Many national DEMs store integer decimetres or centimetres with a scale of 0.1 or 0.01; read
+    as metres they would put the terrain ten or a hundred times too high.
+    """
+    scale = float((ds.scales or (1.0,))[0] or 1.0)
+    offset = float((ds.offsets or (0.0,))[0] or 0.0)
+    if not (math.isfinite(scale) and math.isfinite(offset)) or scale <= 0.0:
+        raise DEMError(f"{Path(ds.name).name} has band scale {scale:g} and offset {offset:g}: heights cannot be "
+                       "read from it; fix its metadata (gdal_edit.py -scale / -offset)")
+    return raw if (scale == 1.0 and offset == 0.0) else raw * scale + offset
+
+
 def _read_block(info: TileInfo, r0: int, r1: int, c0: int, c1: int) -> NDArray[np.float64]:
     """Rows ``r0:r1`` and columns ``c0:c1`` of a tile (row 0 north, column 0 west), voids NaN."""
     if info.fmt == "hgt":
@@ -231,6 +245,7 @@ def _read_block(info: TileInfo, r0: int, r1: int, c0: int, c1: int) -> NDArray[n
             else:
                 band = ds.read(1, window=Window(c0, r0, c1 - c0, r1 - r0), masked=True)
                 out = np.ma.filled(band.astype(np.float64), np.nan)
+            out = _scaled(out, ds)
     except rasterio.errors.RasterioError as exc:  # a truncated or corrupt file: its header read, its data not
         cause = exc.__cause__ or exc.__context__ or exc
         raise DEMError(f"{info.path} could not be read (rows {r0}-{r1}, columns {c0}-{c1}: {cause}); the file is "

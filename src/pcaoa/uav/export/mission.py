@@ -391,6 +391,7 @@ def preflight(scenario: Scenario, formats: Any = None, *, origin: Any = None, sp
     if cruise_speed is not None:
         _positive(cruise_speed, "cruise speed")
     geo = _georef(scenario, origin)
+    _mission_speed(scenario, cruise_speed, origin)  # the origin's altitude and the speed, before any planning
     if spacing is not None:
         s = _positive(spacing, "waypoint spacing")
         _spacing_ok(float(np.linalg.norm(np.asarray(scenario.goal) - np.asarray(scenario.start))), s)
