@@ -116,12 +116,24 @@ class Registry(Mapping[str, Any]):
         return f"Registry({self.kind!r}, {sorted(self._items)})"
 
 
+#: the order in which :func:`kind_of` loads the kinds' built-ins until it finds a name: the planners and
+#: formats are cheap to import; the optimizers (and with them scipy.special and the user plugins) come last
+_LOOKUP_ORDER = ("planner", "format", "optimizer")
+
+
 def kind_of(name: str) -> str | None:
-    """The kind registered under ``name`` (``None``: none), every built-in loaded first."""
-    load_builtins()
-    for kind in KINDS:
-        if name in Registry.of(kind)._items:
-            return kind
+    """The kind registered under ``name`` (``None``: none).
+
+    The kinds' built-ins are loaded one kind at a time (:data:`_LOOKUP_ORDER`) until the name is
+    found, so ``pcaoa plan -a corridor`` never imports the optimizers. The answer is the same as with
+    every built-in loaded: a name is registered once across all kinds (:meth:`Registry.add` refuses a
+    second), and after each load every kind is searched (a plugin may register any kind).
+    """
+    for step in _LOOKUP_ORDER:
+        load_builtins(step)
+        for kind in KINDS:
+            if name in Registry.of(kind)._items:
+                return kind
     return None
 
 

@@ -5,7 +5,8 @@ it touches the terrain so closely that the bound cannot reach zero within the pr
 Raising the interior control points' altitudes by ``δ >= 0`` leaves the ground track unchanged
 and raises the curve at parameter ``u`` by ``B(u) @ δ`` (the basis is non-negative). For every
 piece the proof left with a negative bound (deficit ``d`` at parameter ``u``) we ask
-``B(u) @ δ >= f d + η`` and take the smallest total lift (a linear programme, scipy's HiGHS),
+``B(u) @ δ >= f d + η`` and take the smallest total lift (a linear programme,
+:func:`pcaoa.uav.lift_lp.smallest_lift`: scipy's HiGHS, or the certified one-point optimum),
 then prove the lifted curve again; ``f`` doubles on each of a bounded number of attempts.
 """
 
@@ -18,6 +19,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from .constraints import Certification, certify
+from .lift_lp import smallest_lift
 from .safety import kinds, liftable_terms
 from .spline import SplineKind, basis_rows, control_net, smooth, smooth_params
 from .validity import FEAS_TOL, validity_of
@@ -129,17 +131,14 @@ def lift_to_proof(scenario: Scenario, ctrl: FloatArray, *, kind: SplineKind, ds:
         u, d = u[order[first]], d[order[first]]
         B = basis_rows(u, n, kind)[:, 1:-1]  # sparse for the B-spline: the LP grows with the curve's length
         room = np.maximum(zmax - cur[:, 2], 0.0)
-        from scipy.optimize import linprog  # only when a lift is needed (0.4 s to import)
-
-        res = linprog(np.ones(n), A_ub=-B, b_ub=-(factor * d + eta), bounds=np.column_stack([np.zeros(n), room]),
-                      method="highs")
-        if res.status != 0:
+        x = smallest_lift(B, factor * d + eta, room)  # HiGHS unless one point's lift is the certified optimum
+        if x is None:
             reason = (f"no lift of the interior control points within the box proves the curve "
                       f"(largest deficit {float(d.max()):.3g}, near parameter {float(u[np.argmax(d)]):.3f})")
             break
         cur = cur.copy()
-        cur[:, 2] += res.x
-        total += res.x
+        cur[:, 2] += x
+        total += x
         factor *= 2.0
         cert, poly, path = prove_curve(scenario, cur, kind=kind, ds=ds, spacing=spacing)
     else:

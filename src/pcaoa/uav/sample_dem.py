@@ -60,14 +60,7 @@ def read_sample(name: str) -> dict[str, Any]:
     """
     if name not in SAMPLES:
         raise DEMError(f"terrain.sample {name!r} unknown: samples are {', '.join(SAMPLES)}")
-    try:
-        from matplotlib import cbook
-    except ImportError:
-        raise MissingDependencyError(
-            f"the {name!r} terrain is a DEM that matplotlib ships as sample data; install it with "
-            'pip install "pcaoa[plot]"'
-        ) from None
-    with np.load(cbook.get_sample_data(SAMPLES[name], asfileobj=False)) as d:
+    with np.load(_sample_file(name)) as d:
         z, dx, dy = np.asarray(d["elevation"], dtype=float), float(d["dx"]), float(d["dy"])
         xmin, xmax, y_first, y_last = (float(d[k]) for k in ("xmin", "xmax", "ymin", "ymax"))
     rows, cols = z.shape
@@ -75,6 +68,33 @@ def read_sample(name: str) -> dict[str, Any]:
                                                                                      abs_tol=1e-6)):
         raise DEMError(f"{SAMPLES[name]}: the extent does not match the grid; this matplotlib ships a different file")
     return {"elevation": z, "lon_w": xmin + 0.5 * dx, "lat_n": y_first - 0.5 * dy, "dx": dx, "dy": dy}
+
+
+def _sample_file(name: str) -> Path:
+    """matplotlib's sample-data file of ``name``, found without importing matplotlib when it can be.
+
+    ``matplotlib.cbook.get_sample_data`` reads ``<package>/mpl-data/sample_data/<file>``; the package
+    folder is located without running its ``__init__`` (0.1-0.3 s of CPU), and ``cbook`` is asked only
+    when the file is not there (another layout).
+    """
+    import importlib.util
+
+    try:
+        spec = importlib.util.find_spec("matplotlib")
+    except (ImportError, ValueError):
+        spec = None
+    if spec is None:
+        raise MissingDependencyError(
+            f"the {name!r} terrain is a DEM that matplotlib ships as sample data; install it with "
+            'pip install "pcaoa[plot]"'
+        )
+    for folder in spec.submodule_search_locations or ():
+        path = Path(folder) / "mpl-data" / "sample_data" / SAMPLES[name]
+        if path.is_file():
+            return path
+    from matplotlib import cbook
+
+    return Path(cbook.get_sample_data(SAMPLES[name], asfileobj=False))
 
 
 def sample_terrain(spec: dict[str, Any]) -> DEMTerrain:

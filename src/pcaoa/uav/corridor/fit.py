@@ -146,14 +146,13 @@ def lift_control_points(scenario: Any, ctrl: FloatArray, *, tol: float, ds: floa
     A = B[np.flatnonzero(rows)][:, 1:-1]
     if np.any(deficit[rows] > A @ room + 1e-12):
         return None  # even the largest lift leaves some sample low
-    from scipy.optimize import linprog  # only when a lift is needed (0.4 s to import)
+    from ..lift_lp import smallest_lift  # scipy's HiGHS unless the optimum is certified to raise one point
 
-    res = linprog(np.ones(n), A_ub=-A, b_ub=-deficit[rows], bounds=np.column_stack([np.zeros(n), room]),
-                  method="highs")
-    if res.status != 0:
+    x = smallest_lift(A, deficit[rows], room)
+    if x is None:
         return None
     out = ctrl.copy()
-    out[:, 2] = np.minimum(out[:, 2] + np.asarray(res.x), zmax)
+    out[:, 2] = np.minimum(out[:, 2] + x, zmax)
     return out
 
 
