@@ -45,7 +45,8 @@ def _figure(figsize: tuple[float, float] = FIGSIZE) -> Any:
 def _save(fig: Any, path: str | Path, dpi: int) -> Path:
     out = Path(path)
     out.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(out, dpi=dpi, format="png")
+    # zlib level 1 instead of Pillow's 6: 10 % less CPU for the three plan figures, files about 10 % larger
+    fig.savefig(out, dpi=dpi, format="png", pil_kwargs={"compress_level": 1})
     return out
 
 
