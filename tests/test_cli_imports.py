@@ -55,7 +55,14 @@ def test_plan_without_plots_imports_neither_plotting_nor_scipy_optimize(tmp_path
     # scipy.optimize (0.13-0.25 s to import) only when a lift LP is not certified by its one-column optimum
     # (pcaoa.uav.lift_lp); the presets' lifts are. scipy.special comes with the optimizers, not needed by corridor.
     assert _loaded(mods, "scipy.optimize", "scipy.special", "scipy.interpolate", "scipy.spatial") == []
-    assert _loaded(mods, "pcaoa.optimizers.compact", "pcaoa.viz") == []  # no optimizer, no figure code
+    assert _loaded(mods, "pcaoa.optimizers.compact", "pcaoa.viz", "pcaoa.uav.fleet") == []  # one vehicle, no figures
+
+
+def test_single_vehicle_presets_are_not_fleet_presets():
+    from pcaoa.uav.fleet.presets import fleet_preset_names
+    from pcaoa.uav.presets import preset_names, real_preset_names
+
+    assert not (set(preset_names()) | set(real_preset_names())) & set(fleet_preset_names())
 
 
 @pytest.mark.parametrize("name", ["corridor", "pcaoa"])

@@ -89,12 +89,11 @@ def control_points(text: str) -> int | str:
 
 
 def run(args: argparse.Namespace) -> int:
-    from ..uav.fleet.scenario import fleet_doc_of
     from ..uav.safety.zones import add_zone_file
     from ..uav.scenario import load_scenario
     from ._outdir import RunFolder
 
-    fleet = fleet_doc_of(args.scenario)
+    fleet = _fleet_of(args.scenario)
     if fleet is not None:
         from . import fleet as fleet_cli
 
@@ -124,6 +123,18 @@ def run(args: argparse.Namespace) -> int:
                           "mission files)") from None
     _report(args, result, doc, scenario, files, mission)
     return 0
+
+
+def _fleet_of(scenario: str) -> Any:
+    """The fleet document of ``--scenario`` (``None``: one vehicle); a single-vehicle preset name skips the
+    fleet package's import (its names and the fleet presets' are distinct: tests/test_cli_imports.py)."""
+    from ..uav.presets import preset_names, real_preset_names
+
+    if scenario in preset_names() or scenario in real_preset_names():
+        return None
+    from ..uav.fleet.scenario import fleet_doc_of
+
+    return fleet_doc_of(scenario)
 
 
 def _preflight(args: argparse.Namespace, scenario: Any) -> None:
