@@ -89,12 +89,11 @@ def control_points(text: str) -> int | str:
 
 
 def run(args: argparse.Namespace) -> int:
-    from ..uav.fleet.scenario import fleet_doc_of
     from ..uav.safety.zones import add_zone_file
     from ..uav.scenario import load_scenario
     from ._outdir import RunFolder
 
-    fleet = fleet_doc_of(args.scenario)
+    fleet = _fleet_of(args.scenario)
     if fleet is not None:
         from . import fleet as fleet_cli
 
@@ -133,6 +132,18 @@ def _refuse_fleet_only_options(args: argparse.Namespace) -> None:
             raise CliError(f"{flag} applies to fleet scenarios; {args.scenario!r} has one vehicle: drop {flag}")
     if getattr(args, "force", False) and args.export is None:  # without --export the report is always written
         raise CliError("--force only applies with --export; add --export FORMATS or drop --force")
+
+
+def _fleet_of(scenario: str) -> Any:
+    """The fleet document of ``--scenario`` (``None``: one vehicle); a single-vehicle preset name skips the
+    fleet package's import (its names and the fleet presets' are distinct: tests/test_cli_imports.py)."""
+    from ..uav.presets import preset_names, real_preset_names
+
+    if scenario in preset_names() or scenario in real_preset_names():
+        return None
+    from ..uav.fleet.scenario import fleet_doc_of
+
+    return fleet_doc_of(scenario)
 
 
 def _preflight(args: argparse.Namespace, scenario: Any) -> None:
