@@ -1,4 +1,4 @@
-"""Shared pieces of the viewer tests: a quick plan document and a synthetic fleet plan."""
+"""Shared pieces of the viewer tests: a quick plan document (also in the wind), a synthetic fleet plan."""
 
 from __future__ import annotations
 
@@ -9,6 +9,8 @@ from typing import Any
 import numpy as np
 
 from pcaoa.uav.planner import plan
+from pcaoa.uav.presets import preset_doc
+from pcaoa.uav.scenario import load_scenario
 
 
 def quick_plan_doc(seed: int = 1, iterations: int = 40) -> dict[str, Any]:
@@ -40,6 +42,18 @@ def fleet_doc(base: dict[str, Any]) -> dict[str, Any]:
                 "reason": "test", "fleet": fleet, "separation": sd["separation"], "min_separation": 3.0,
                 "separation_proven": True})
     return doc
+
+
+WIND = {"speed": 5.0, "from_deg": 270.0}  # from the west: the air moves east (+x)
+
+
+def wind_doc(battery: float | None = None) -> dict[str, Any]:
+    """The quick paper plan (:func:`quick_plan_doc`) in a west wind, with a battery (``battery_wh``) if given."""
+    d = preset_doc("paper")
+    d["wind"] = dict(WIND)
+    if battery is not None:
+        d["vehicle"] = {"battery_wh": battery}
+    return json.loads(json.dumps(plan(load_scenario(d), "pcaoa", seed=1, max_iter=40).to_dict()))
 
 
 def write_json(doc: dict[str, Any], path: Path) -> Path:

@@ -11,7 +11,7 @@ import os
 
 import numpy as np
 import pytest
-from _viz_support import fleet_doc, quick_plan_doc, write_json
+from _viz_support import fleet_doc, quick_plan_doc, wind_doc, write_json
 
 from pcaoa.viz.browser import Browser, find_chromium
 from pcaoa.viz.fleet_html import FRAMES, positions_at
@@ -130,3 +130,25 @@ def test_report_html_of_a_reduced_table3(browser, tmp_path, monkeypatch):
     assert "The paper's numbers beside ours" in v.page.inner_text("#md-table3")
     share, colours = _not_blank(v.page.locator("#conv-none").screenshot())
     assert share > 0.1 and colours > 20, (share, colours)
+
+
+def test_wind_and_energy_render_without_errors(browser, tmp_path):
+    """A plan in the wind with a battery: the wind arrows and the energy axis draw, with no errors (SPEC 9.12)."""
+    doc = wind_doc(100.0)
+    f = doc["flight"]
+    doc = wind_doc((0.5 * f["energy_out_wh"] + f["energy_back_wh"]) / 0.8)  # a point of no return half way
+    v = browser.open(write_plan_html(write_json(doc, tmp_path / "plan.json")))
+    assert v.errors == [], v.errors
+    assert len(v.requests) == 1 and v.blocked == []  # the page itself, nothing fetched
+    got = v.page.evaluate("""() => { const top = document.getElementById('figtop');
+        const prof = document.getElementById('figprofile');
+        const wind = top._fullData.find(t => t.meta && t.meta.wind);
+        const metas = prof._fullData.filter(t => t.yaxis === 'y3').map(t => t.meta);
+        const y3 = prof._fullLayout.yaxis3;
+        return {wind: !!wind, visible: wind && wind.visible, metas: metas, side: y3 && y3.side,
+                range: y3 && y3.range, lines: document.querySelectorAll('#figprofile .scatterlayer .trace').length,
+                arrows: document.querySelectorAll('#figtop .scatterlayer .trace path.js-line').length}; }""")
+    assert got["wind"] and got["visible"] is True
+    assert got["metas"] == ["energy", "budget", "back", "pnr"]
+    assert got["side"] == "right" and got["range"][0] == 0.0 and got["range"][1] >= doc["flight"]["budget_wh"]
+    assert got["lines"] >= 8 and got["arrows"] >= 1

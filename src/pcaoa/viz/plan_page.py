@@ -28,6 +28,7 @@ from .plan_html import (
     summary_rows,
     terrain_grid,
 )
+from .wind_html import add_energy_profile, add_wind_arrows
 
 if TYPE_CHECKING:
     from ..uav.scenario import Scenario
@@ -61,10 +62,11 @@ def plan_page(doc: dict[str, Any], scenario: Scenario | str | None = None, *, gr
                     f"it. Below: {below}.</p>",
                     [("fig3d", figure_3d(sc, {alg: path}, grid=grid, infeasible=bad), "tall")],
                     anchor="summary-section", side=True),
-            Section("Top view", "", [("figtop", figure_top(sc, {alg: path}, grid=grid, infeasible=bad), "tall")],
-                    anchor="top"),
-            Section("Altitude profile", "", [("figprofile", figure_profile(
-                sc, path, bound=cert.get("clearance_lower_bound")), "")], anchor="profile"),
+            Section("Top view", "", [("figtop", add_wind_arrows(
+                figure_top(sc, {alg: path}, grid=grid, infeasible=bad), sc), "tall")], anchor="top"),
+            Section("Altitude profile", "", [("figprofile", add_energy_profile(figure_profile(
+                sc, path, bound=cert.get("clearance_lower_bound")), sc, path, doc.get("flight")), "")],
+                    anchor="profile"),
         ]
         if doc.get("mission"):  # the legs as flown and the way home (pcaoa.uav.export.mission_section)
             from .legs_html import legs_section_body
