@@ -6,7 +6,8 @@ import numpy as np
 import pytest
 from _wind_scen import scenario
 
-from pcaoa.uav.energy import energy_report, plan_flight, return_heights
+from pcaoa.uav.energy import energy_report, plan_flight
+from pcaoa.uav.export.home import rtl_return
 from pcaoa.uav.flight import power_w
 
 PATH = np.column_stack([np.linspace(10, 90, 81), np.zeros(81), np.full(81, 20.0)])  # along y = 0, T = 0
@@ -20,12 +21,41 @@ def _by_hand(v):
     return out / 3600.0, back / 3600.0
 
 
-def test_return_height_is_the_path_height_over_low_ground():
-    sc = scenario()
-    assert return_heights(sc, PATH[[0, 40, 80]]) == pytest.approx([20.0, 20.0, 20.0])
-    low = PATH[[80]].copy()
-    low[0, 2] = 2.0  # below the start: the return climbs at least to the start's height
-    assert return_heights(sc, low)[0] == pytest.approx(20.0)
+THREAT = {"x": 50.0, "y": 0.0, "radius": 5.0, "top": 40.0}  # on the straight line home from the goal
+
+
+def _wh(v, speed, rate, seconds):
+    return float(power_w(v, speed, rate)) * seconds / 3600.0
+
+
+def test_rtl_return_energy_is_the_proven_climb_then_the_line_home_at_the_return_altitude():
+    """The return climbs over a threat on the line home: climb + 80 m at R + descent from R, by hand."""
+    sc = scenario(threats=[THREAT], vehicle={"battery_wh": 100.0})
+    v = sc.vehicle
+    R = 40.0 + 1e-4  # the threat's top plus the return's pad (1e-4 of the scenario's scale, 1 here)
+    climb = _wh(v, 5.0, 5.0, (R - 20.0) / 5.0)  # vertical at climb_rate 5 m/s
+    line = _wh(v, 10.0, 0.0, 80.0 / 10.0)
+    down = _wh(v, 3.0, -3.0, R / 3.0)  # from R over the start to the ground (T = 0) at 3 m/s
+    rep = energy_report(sc, PATH, "rtl")
+    assert rep["energy_back_wh"] == pytest.approx(climb + line + down, rel=1e-6)
+    assert rep["return_path"][1][2] == pytest.approx(R, abs=1e-6)
+    # the export's proven return to launch from the same goal, at the same check spacing: the same legs
+    ret = rtl_return(sc, PATH[-1], sc.start, spacing=0.05)
+    assert ret.proven and ret.return_z == pytest.approx(rep["return_path"][1][2], abs=1e-12)
+    assert np.allclose(np.asarray(rep["return_path"])[:4], ret.path)
+    # without the threat the line home is clear at the goal's height: no climb
+    flat = energy_report(scenario(vehicle={"battery_wh": 100.0}), PATH, "rtl")
+    assert flat["energy_back_wh"] == pytest.approx(line + _wh(v, 3.0, -3.0, 20.0 / 3.0), rel=1e-9)
+
+
+def test_loiter_end_adds_a_lap_then_the_rtl_from_the_circle():
+    sc = scenario(vehicle={"battery_wh": 100.0})
+    v = sc.vehicle
+    lo = {"center": [90.0, 10.0], "radius": 10.0, "z": 20.0}
+    rep = energy_report(sc, PATH, "loiter", lo)
+    lap = 2 * np.pi * 10.0 * np.sin(np.pi / 72) / (np.pi / 72)  # the 72 chords of the drawn lap
+    back = _wh(v, 10.0, 0.0, (lap + 80.0) / 10.0) + _wh(v, 3.0, -3.0, 20.0 / 3.0)
+    assert rep["energy_back_wh"] == pytest.approx(back, rel=1e-9)
 
 
 @pytest.mark.parametrize(("factor", "fits"), [(1.0 + 1e-6, True), (1.0 - 1e-3, False)])

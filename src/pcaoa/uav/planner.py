@@ -366,7 +366,7 @@ def plan(
     elapsed = time.perf_counter() - t0
     if not poly.feasible and cert.feasible:
         extra["polyline_certification"] = poly.to_dict()
-    flight, loiter, why_not = plan_flight(sc, curve, end)  # SPEC 9.12: wind, energy reserve, loiter
+    flight, loiter, why_not = plan_flight(sc, curve, end, spacing=spacing, seed=seed, replan=plan)  # SPEC 9.12
     if loiter is not None:
         extra["loiter"] = loiter
     verdict = decide(cert.feasible, cert.reason, {}, parts=(poly,), refused=extra.get("reason"),

@@ -33,7 +33,6 @@ at the vehicle's speeds, so that an energy model can be applied to it later.
 
 from __future__ import annotations
 
-import copy
 import math
 from dataclasses import dataclass, field, replace
 from typing import Any
@@ -42,12 +41,12 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ..validity import FEAS_TOL, Validity, validity_of
+from .return_line import RAISES as _RAISES
+from .return_line import lowest_returns, return_validity, vertical_error_of
 
-__all__ = ["HomeReturn", "rtl_return", "planned_return", "vertical_error_of", "return_validity"]
+__all__ = ["HomeReturn", "rtl_return", "planned_return", "vertical_error_of", "return_validity", "lowest_returns"]
 
 FloatArray = NDArray[np.float64]
-#: how many times the return altitude is raised by the proof's deficit before giving up
-_RAISES = 8
 
 
 @dataclass
@@ -130,35 +129,6 @@ class HomeReturn:
         if self.legs:
             out["legs"] = self.legs
         return out
-
-
-def vertical_error_of(scenario: Any) -> float:
-    """The DEM's vertical error (m) of a scenario: ``terrain.vertical_error`` (0 when not given)."""
-    for owner in (getattr(scenario, "terrain", None), scenario):
-        v = getattr(owner, "vertical_error", None)
-        if isinstance(v, int | float) and not isinstance(v, bool) and math.isfinite(v) and v > 0:
-            return float(v)
-    return 0.0
-
-
-def return_validity(scenario: Any) -> Validity:
-    """The scenario's validity model without the band and the box ceiling, vertical error in the clearance.
-
-    A way home is first of all clear of the ground and of the threats; the band and the
-    ceiling are checked apart (:attr:`HomeReturn.within_band`) so that the report can say by
-    how much they are broken. When the validity model already applies the vertical error
-    (an attribute ``vertical_error`` on it), it is not added twice.
-    """
-    base = validity_of(scenario)
-    v = copy.copy(base)
-    v.agl_max = None
-    v.alt_max = None
-    v.hi = np.array(base.hi, dtype=float)
-    v.hi[2] = math.inf  # the box's sides stay (prove_segments checks them at the ends), not its top
-    # the copy's constraint list is rebuilt from these edited attributes (Validity.constraints)
-    if not hasattr(base, "vertical_error"):
-        v.clearance = base.clearance + vertical_error_of(scenario)
-    return v
 
 
 def _ceiling(scenario: Any) -> float:

@@ -1,0 +1,90 @@
+"""The straight line home of a return to launch, proven (SPEC §9.10), for the export and the energy reserve.
+
+:func:`return_validity` is the scenario's validity model a way home is proven against (terrain +
+clearance + the DEM's vertical error, the threats; not the band or the ceiling, which
+:mod:`pcaoa.uav.export.home` checks apart), and :func:`lowest_returns` the lowest altitude at
+which the straight line home from a point is proven. The export's return to launch
+(:func:`pcaoa.uav.export.home.rtl_return`) and the energy reserve's returns
+(:mod:`pcaoa.uav.energy`) use them; this module imports no planner, so both can.
+"""
+
+from __future__ import annotations
+
+import copy
+import math
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from ..validity import FEAS_TOL, Validity, validity_of
+
+__all__ = ["vertical_error_of", "return_validity", "lowest_returns", "RAISES"]
+
+FloatArray = NDArray[np.float64]
+#: how many times the return altitude is raised by the proof's deficit before giving up
+RAISES = 8
+
+
+def vertical_error_of(scenario: Any) -> float:
+    """The DEM's vertical error (m) of a scenario: ``terrain.vertical_error`` (0 when not given)."""
+    for owner in (getattr(scenario, "terrain", None), scenario):
+        v = getattr(owner, "vertical_error", None)
+        if isinstance(v, int | float) and not isinstance(v, bool) and math.isfinite(v) and v > 0:
+            return float(v)
+    return 0.0
+
+
+def return_validity(scenario: Any) -> Validity:
+    """The scenario's validity model without the band and the box ceiling, vertical error in the clearance.
+
+    A way home is first of all clear of the ground and of the threats; the band and the
+    ceiling are checked apart (:attr:`pcaoa.uav.export.home.HomeReturn.within_band`) so that the report can say by
+    how much they are broken. When the validity model already applies the vertical error
+    (an attribute ``vertical_error`` on it), it is not added twice.
+    """
+    base = validity_of(scenario)
+    v = copy.copy(base)
+    v.agl_max = None
+    v.alt_max = None
+    v.hi = np.array(base.hi, dtype=float)
+    v.hi[2] = math.inf  # the box's sides stay (prove_segments checks them at the ends), not its top
+    # the copy's constraint list is rebuilt from these edited attributes (Validity.constraints)
+    if not hasattr(base, "vertical_error"):
+        v.clearance = base.clearance + vertical_error_of(scenario)
+    return v
+
+
+def lowest_returns(scenario: Any, points: Any, start: Any, *, spacing: float) -> tuple[FloatArray, NDArray[np.bool_]]:
+    """The lowest proven return altitude of the straight line home from each of ``points`` ``(k, 3)``.
+
+    For every point ``p`` this is :func:`~pcaoa.uav.export.home.rtl_return`'s ``required_z`` with ``p`` as the goal
+    (the sampled floor of the line ``p -> start`` raised by the proof's deficit, at most
+    :data:`RAISES` times), computed for all points at once: the way home an RTL flies from ``p``
+    (the point of no return, :mod:`pcaoa.uav.energy`). Returns ``(z, proven)``, each ``(k,)``.
+    """
+    P = np.atleast_2d(np.asarray(points, dtype=float))
+    s = np.asarray(start, dtype=float)
+    v = return_validity(scenario)
+    h = float(spacing)
+    pad = max(1e-6, 1e-4 * v.scale)
+    k = np.maximum(np.ceil(np.hypot(*(s[:2] - P[:, :2]).T) / h).astype(np.int64), 1)
+    row = np.repeat(np.arange(P.shape[0]), k + 1)
+    t = (np.arange(row.size) - np.repeat(np.cumsum(k + 1) - (k + 1), k + 1)) / np.repeat(k, k + 1)
+    xy = P[row, :2] + t[:, None] * (s[:2] - P[row, :2])
+    z = np.full(P.shape[0], -np.inf)
+    np.maximum.at(z, row, v.floor(xy[:, 0], xy[:, 1]))
+    z += pad  # Eq. SPEC 9.10, as the export's return to launch
+    proven = np.zeros(P.shape[0], dtype=bool)
+    for _ in range(RAISES):
+        todo = np.flatnonzero(~proven)
+        if todo.size == 0:
+            break
+        a = np.column_stack([P[todo, :2], z[todo]])
+        b = np.column_stack([np.broadcast_to(s[:2], (todo.size, 2)), z[todo]])
+        low = v.prove_segments(a, b, spacing=h).seg_lower
+        assert low is not None
+        ok = low >= -FEAS_TOL
+        proven[todo[ok]] = True
+        z[todo[~ok]] += -low[~ok] + pad
+    return z, proven
