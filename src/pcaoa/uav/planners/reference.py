@@ -22,6 +22,7 @@ from ..reference.compute import compute_reference
 from ..safety.settings import ProofSettings, proof_settings
 from ..spline import fit_control_points, smooth
 from ..validity import scale_of
+from ..vehicle import climb_limits
 from .registry import PlannerOutput, register_planner
 
 if TYPE_CHECKING:
@@ -53,6 +54,60 @@ def _lift_until_feasible(scenario: Scenario, ctrl: FloatArray, ds: float, spacin
     return None
 
 
+#: the polish's cost sees the vehicle's limits this much stricter (climb and descent angles, turn radius)
+LIMIT_SLACK = 0.02
+
+
+def _polish_scenario(scenario: Scenario, slack: float = LIMIT_SLACK) -> Scenario:
+    """The scenario with its climb/descent and turn limits ``slack`` stricter, for the polish's cost.
+
+    The polish converges onto the limits (its penalty is zero there), where the proof's bound of the
+    climb angle or the curvature lies just beyond them and no lift closes it (raising every control
+    point steepens the climb from the fixed start); a little slack leaves the proof room.
+    """
+    from dataclasses import replace
+
+    veh = scenario.vehicle
+    lim = scenario.limits
+    if not slack or (climb_limits(scenario) == (None, None) and getattr(veh, "min_turn_radius", None) is None):
+        return scenario  # nothing to tighten: the same scenario (the polish is not run twice)
+
+    def tight(a: float | None) -> float | None:
+        return None if a is None else a * (1.0 - slack)
+
+    out = scenario
+    if lim is not None and lim.max_climb_deg is not None:
+        out = replace(out, limits=replace(lim, max_climb_deg=tight(lim.max_climb_deg)))
+    if veh is not None:
+        r = veh.min_turn_radius
+        out = replace(out, vehicle=replace(veh, max_climb_deg=tight(veh.max_climb_deg),
+                                           max_descent_deg=tight(veh.max_descent_deg),
+                                           min_turn_radius=None if r is None else r * (1.0 + slack)))
+    return out
+
+
+def _polish(problem: UAVProblem, fit: FloatArray, restarts: int, maxfev: int, deadline: float | None
+            ) -> tuple[FloatArray, int]:
+    """Nelder-Mead restarts on ``problem``'s cost from ``fit``: the control net found and the evaluations used."""
+    from scipy.optimize import minimize as sp_minimize
+
+    n = fit.shape[0]
+    b = np.tile(np.asarray(problem.scenario.bounds, dtype=float), (n, 1))
+
+    def cost(x: FloatArray) -> float:
+        return float(problem(np.clip(x, b[:, 0], b[:, 1])[None])[0])
+
+    x, nfev = fit.ravel(), 0
+    for _ in range(max(0, int(restarts))):
+        if deadline is not None and time.perf_counter() >= deadline:
+            break
+        res = sp_minimize(cost, x, method="Nelder-Mead",
+                          options={"maxfev": int(maxfev), "adaptive": True, "xatol": 1e-7, "fatol": 1e-10})
+        nfev += int(res.nfev)
+        x = np.clip(res.x, b[:, 0], b[:, 1])
+    return x.reshape(n, 3), nfev
+
+
 def fit_reference_spline(scenario: Scenario, path: FloatArray, n_control: int, *, restarts: int = 6,
                          maxfev: int = 2000, time_limit: float | None = None, proof: ProofSettings | None = None
                          ) -> tuple[FloatArray, dict[str, Any]]:
@@ -67,6 +122,9 @@ def fit_reference_spline(scenario: Scenario, path: FloatArray, n_control: int, *
     3. Polish: Nelder-Mead (with ``restarts`` restarts of ``maxfev`` evaluations) on the plan's own
        cost (:class:`pcaoa.uav.problem.UAVProblem`) from the least-squares fit; the result, raised by
        the smallest lift in ``0, 0.01, 0.03, ...`` that certifies it, replaces the fallback if shorter.
+       When no lift certifies it and the scenario has climb or turn limits, the polish is run again
+       with those limits :data:`LIMIT_SLACK` stricter (:func:`_polish_scenario`): a polish onto the
+       limits themselves leaves the proof's bound just beyond them, which no lift closes.
 
     The result is thus the best spline of the model found near the reference path, certified exactly as
     every other plan is.
@@ -75,10 +133,8 @@ def fit_reference_spline(scenario: Scenario, path: FloatArray, n_control: int, *
     -------
     ctrl : ndarray (n_control, 3)
     info : dict
-        ``fit_length`` (feasible fallback), ``lift``, ``polished_length``, ``nfev``.
+        ``fit_length`` (feasible fallback), ``lift``, ``polished_length``, ``polish_slack``, ``nfev``.
     """
-    from scipy.optimize import minimize as sp_minimize
-
     t0 = time.perf_counter()
     scale = scale_of(scenario)
     proof = proof_settings(scenario) if proof is None else proof
@@ -91,27 +147,19 @@ def fit_reference_spline(scenario: Scenario, path: FloatArray, n_control: int, *
     if base is not None:
         best = (base[0], base[1])
         info.update({"fit_length": base[1], "fit_lift": base[2]})
-    problem = UAVProblem(scenario, n_control, ds)
-    b = np.tile(np.asarray(scenario.bounds, dtype=float), (n_control, 1))
-
-    def cost(x: FloatArray) -> float:
-        return float(problem(np.clip(x, b[:, 0], b[:, 1])[None])[0])
-
-    x = fit.ravel()
-    for _ in range(max(0, int(restarts))):
-        if time_limit is not None and time.perf_counter() - t0 >= time_limit:
+    for slack in (0.0, LIMIT_SLACK):  # with slack only when the polish on the limits themselves is not certified
+        if slack and (info.get("polished_length") is not None or _polish_scenario(scenario, slack) is scenario):
             break
-        res = sp_minimize(cost, x, method="Nelder-Mead",
-                          options={"maxfev": int(maxfev), "adaptive": True, "xatol": 1e-7, "fatol": 1e-10})
-        info["nfev"] += int(res.nfev)
-        x = np.clip(res.x, b[:, 0], b[:, 1])
-    if info["nfev"]:
-        polished = _lift_until_feasible(scenario, x.reshape(n_control, 3), ds, spacing,
-                                        (0.0, *(0.01 * scale * 3.0 ** k for k in range(8))))
-        if polished is not None:
-            info.update({"polished_length": polished[1], "polish_lift": polished[2]})
-            if best is None or polished[1] < best[1]:
-                best = (polished[0], polished[1])
+        x, nfev = _polish(UAVProblem(_polish_scenario(scenario, slack), n_control, ds), fit, restarts, maxfev,
+                          None if time_limit is None else t0 + time_limit)
+        info["nfev"] += nfev
+        if nfev:
+            small = (0.0, *(0.01 * scale * 3.0 ** k for k in range(8)))
+            polished = _lift_until_feasible(scenario, x, ds, spacing, small)
+            if polished is not None:
+                info.update({"polished_length": polished[1], "polish_lift": polished[2], "polish_slack": slack})
+                if best is None or polished[1] < best[1]:
+                    best = (polished[0], polished[1])
     if best is None:  # nothing certified: return the highest lift (the plan will say infeasible)
         c = fit.copy()
         c[:, 2] = np.minimum(c[:, 2] + lifts[-1], float(np.asarray(scenario.bounds)[2, 1]))
