@@ -101,3 +101,14 @@ def test_energy_without_a_battery_has_no_budget():
     assert len(_by_meta(prof, "energy")) == 1
     assert not any(t.get("meta") in ("budget", "back", "pnr") for t in prof["data"])
     assert math.isfinite(doc["flight"]["energy_out_wh"])
+
+
+def test_a_wind_the_vehicle_cannot_fly_in_draws_arrows_but_no_energy():
+    """A head wind above the airspeed: the plan is infeasible by the wind, its energy unknown (null)."""
+    d = preset_doc("paper")
+    d["wind"] = {"speed": 12.0, "from_deg": 45.0}  # from the goal's side, above the 10 m/s airspeed
+    doc = json.loads(json.dumps(plan(load_scenario(d), "pcaoa", seed=1, max_iter=20).to_dict()))
+    assert not doc["feasible"] and doc["flight"]["energy_out_wh"] is None
+    figs = figures(plan_page(doc))
+    assert any(isinstance(t.get("meta"), dict) and "wind" in t["meta"] for t in figs["figtop"]["data"])
+    assert not any(t.get("meta") == "energy" for t in figs["figprofile"]["data"])

@@ -94,9 +94,10 @@ def energy_along(scenario: Scenario, path: ArrayLike, report: dict[str, Any] | N
     """The energy along ``path`` flown by the scenario's vehicle and the marks of its energy ``report``.
 
     ``report`` is the plan's energy report (``Flight.energy``, or plan.json's ``flight`` object,
-    which carries the same keys); ``None`` when it has none (no ``energy_out_wh``).
+    which carries the same keys); ``None`` when it has none (no finite ``energy_out_wh``).
     """
-    if not report or report.get("energy_out_wh") is None:
+    out = None if not report else report.get("energy_out_wh")
+    if out is None or not np.isfinite(out):  # no report, or a leg the vehicle cannot fly (no energy to draw)
         return None
     from ..uav.flight import segment_energy
 
