@@ -1,4 +1,4 @@
-"""Source layout rules of docs/STYLE.md: no file over 600 lines, no import cycle between modules.
+"""Source layout rules of docs/STYLE.md: no file over 600 lines, no function over 80 lines, no import cycle.
 
 Imports inside functions count too (a lazy import that closes a cycle is still a cycle: the two
 modules cannot be understood or changed apart); only ``if TYPE_CHECKING:`` blocks are left out.
@@ -12,6 +12,9 @@ from pathlib import Path
 SRC = Path(__file__).resolve().parents[1] / "src"
 PKG = SRC / "pcaoa"
 MAX_LINES = 600
+MAX_FUNCTION_LINES = 80
+#: functions still over the limit, by ``module:qualified name`` (each entry is a split still to do)
+LONG_FUNCTIONS_ALLOWED = {"pcaoa.uav.corridor.planner:corridor_planner"}
 
 
 def _module_name(path: Path) -> str:
@@ -65,6 +68,47 @@ def test_no_source_file_exceeds_600_lines():
     long = {str(p.relative_to(SRC)): n for p in PKG.rglob("*.py")
             if (n := len(p.read_text().splitlines())) > MAX_LINES}
     assert not long, f"files over {MAX_LINES} lines: {long}"
+
+
+def _function_lengths(tree: ast.AST, prefix: str = "") -> dict[str, int]:
+    """Lines of every function and method (nested ones too), from ``def`` to its last line, docstring excluded."""
+    out: dict[str, int] = {}
+    for node in ast.iter_child_nodes(tree):
+        if isinstance(node, (ast.FunctionDef, ast.AsyncFunctionDef)):
+            n = node.end_lineno - node.lineno + 1  # type: ignore[operator]
+            first = node.body[0]
+            if isinstance(first, ast.Expr) and isinstance(first.value, ast.Constant) \
+                    and isinstance(first.value.value, str):
+                n -= first.end_lineno - first.lineno + 1  # type: ignore[operator]
+            out[prefix + node.name] = n
+            out |= _function_lengths(node, f"{prefix}{node.name}.")
+        elif isinstance(node, ast.ClassDef):
+            out |= _function_lengths(node, f"{prefix}{node.name}.")
+        else:
+            out |= _function_lengths(node, prefix)
+    return out
+
+
+def test_function_lengths_are_counted_without_the_docstring():
+    tree = ast.parse('def f():\n    """Doc.\n\n    More.\n    """\n    a = 1\n    return a\n\n\n'
+                     'class C:\n    def m(self):\n        def inner():\n            pass\n        return 1\n')
+    assert _function_lengths(tree) == {"f": 3, "C.m": 4, "C.m.inner": 2}
+
+
+def test_no_function_exceeds_80_lines():
+    long = {}
+    for name, path in _modules().items():
+        for fn, n in _function_lengths(ast.parse(path.read_text())).items():
+            if n > MAX_FUNCTION_LINES and f"{name}:{fn}" not in LONG_FUNCTIONS_ALLOWED:
+                long[f"{name}:{fn}"] = n
+    assert not long, f"functions over {MAX_FUNCTION_LINES} lines (docstring excluded): {long}"
+
+
+def test_long_function_allow_list_names_only_long_functions():
+    lengths = {f"{name}:{fn}": n for name, path in _modules().items()
+               for fn, n in _function_lengths(ast.parse(path.read_text())).items()}
+    stale = {k for k in LONG_FUNCTIONS_ALLOWED if lengths.get(k, 0) <= MAX_FUNCTION_LINES}
+    assert not stale, f"allowed long functions that are gone or short now (remove them from the list): {stale}"
 
 
 def _cycles(module_level: bool) -> list[list[str]]:

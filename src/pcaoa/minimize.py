@@ -54,6 +54,16 @@ def _check_budget(name: str, value: Any) -> int | None:
     return int(value)
 
 
+def _check_time_limit(time_limit: Any) -> float | None:
+    """A wall-clock limit as a positive finite float (``None``: no limit)."""
+    if time_limit is None:
+        return None
+    if isinstance(time_limit, bool) or not isinstance(time_limit, (int, float, np.integer, np.floating)) \
+            or not time_limit > 0 or not np.isfinite(time_limit):
+        raise BudgetError(f"time_limit must be a positive number of seconds, got {time_limit!r}")
+    return float(time_limit)
+
+
 def split_rng(
     rng: int | np.random.Generator | np.random.SeedSequence | None,
 ) -> tuple[np.random.Generator, np.random.Generator, int | None]:
@@ -144,22 +154,15 @@ def minimize(
     problem = make_problem(fun_or_problem, bounds, vectorized=vectorized)
     if isinstance(x0, str):  # an optimizer's own "x0" parameter (cmaes: "random" / "center")
         params["x0"], x0 = x0, None
-    if time_limit is not None:
-        if isinstance(time_limit, bool) or not isinstance(time_limit, (int, float, np.integer, np.floating)) \
-                or not time_limit > 0 or not np.isfinite(time_limit):
-            raise BudgetError(f"time_limit must be a positive number of seconds, got {time_limit!r}")
-        time_limit = float(time_limit)
+    time_limit = _check_time_limit(time_limit)
     cls: type[Optimizer] = get_optimizer(algorithm)
     p = cls.validate_params(params)
     max_iter = _check_budget("max_iter", max_iter)
     max_evals = _check_budget("max_evals", max_evals)
     if nan_policy not in ("raise", "inf"):
         raise ParameterError(f"nan_policy must be 'raise' or 'inf', got {nan_policy!r}")
-    if max_iter is None:
-        T = (cls.iterations_for_budget(max_evals, problem.dim, p) if max_evals is not None
-             else cls.default_max_iter)
-    else:
-        T = max_iter
+    T = max_iter if max_iter is not None else (
+        cls.iterations_for_budget(max_evals, problem.dim, p) if max_evals is not None else cls.default_max_iter)
     opt_rng, noise_rng, seed = split_rng(rng)
     kw = dict(p)
     if x0 is not None:  # a point (cmaes's own string "x0" parameter then keeps its default)

@@ -308,6 +308,25 @@ def fid_text(fids: Sequence[int]) -> str:
     return ", ".join(f"f{i}" for i in fids)
 
 
+def _write_tables(rows: Sequence[Row], curves: dict[int, dict[str, Any]], out: Path) -> list[Path]:
+    """Write ``ert.csv`` (the ERT table over the standard targets) and ``ecdf.csv`` (the ECDF curves)."""
+    import csv
+
+    records = ert_table(rows, ERT_TARGETS)
+    ert_csv, ecdf_csv = out / "ert.csv", out / "ecdf.csv"
+    with ert_csv.open("w", newline="", encoding="utf-8") as fh:
+        w = csv.DictWriter(fh, fieldnames=list(records[0]) if records else ["label"])
+        w.writeheader()
+        w.writerows(records)
+    with ecdf_csv.open("w", newline="", encoding="utf-8") as fh:
+        w = csv.writer(fh)
+        w.writerow(["dim", "label", "evals_per_dim", "fraction"])
+        for d, per in curves.items():
+            for lb, c in per.items():
+                w.writerows([d, lb, f"{x:.6g}", f"{y:.6g}"] for x, y in zip(c["budget"], c["fraction"], strict=True))
+    return [ert_csv, ecdf_csv]
+
+
 def write_bbob_report(
     rows: Sequence[Row],
     labels: Sequence[str],
@@ -328,8 +347,6 @@ def write_bbob_report(
     notes : list of str
         Why something was not written (e.g. no matplotlib).
     """
-    import csv
-
     from ..errors import MissingDependencyError
 
     out = Path(out)
@@ -337,22 +354,8 @@ def write_bbob_report(
     files: list[Path] = []
     notes: list[str] = []
     dims = sorted({int(r["dim"]) for r in rows})
-    records = ert_table(rows, ERT_TARGETS)
-    p = out / "ert.csv"
-    with p.open("w", newline="", encoding="utf-8") as fh:
-        w = csv.DictWriter(fh, fieldnames=list(records[0]) if records else ["label"])
-        w.writeheader()
-        w.writerows(records)
-    files.append(p)
     curves = ecdf_curves(rows, labels, dims)
-    p = out / "ecdf.csv"
-    with p.open("w", newline="", encoding="utf-8") as fh:
-        w = csv.writer(fh)
-        w.writerow(["dim", "label", "evals_per_dim", "fraction"])
-        for d, per in curves.items():
-            for lb, c in per.items():
-                w.writerows([d, lb, f"{x:.6g}", f"{y:.6g}"] for x, y in zip(c["budget"], c["fraction"], strict=True))
-    files.append(p)
+    files += _write_tables(rows, curves, out)
     parts = list(header)
     parts += ["## Aggregated runtime ECDF", "",
               "Fraction of (run, target) pairs reached, over the 51 targets 10^2 … 10^-8 of f − f* and all "

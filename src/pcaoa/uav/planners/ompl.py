@@ -297,17 +297,7 @@ def solve_ompl(scenario: Scenario, planner: str = "InformedRRTstar", *, seed: in
     if planner not in _SPECIFIC:
         raise ParameterError(f"unknown OMPL planner {planner!r}; choose one of {sorted(_SPECIFIC)}")
     p = _check_params(planner, params)
-    if max_iter is not None and (isinstance(max_iter, bool) or not isinstance(max_iter, (int, np.integer))
-                                 or max_iter < 1):
-        raise BudgetError(f"max_iter must be a positive integer, got {max_iter!r}")
-    if time_limit is None:
-        time_limit = DEFAULT_TIME_LIMIT if max_iter is None else 60.0
-    if not (isinstance(time_limit, (int, float, np.integer, np.floating)) and time_limit > 0):
-        raise BudgetError(f"time_limit must be a positive number of seconds, got {time_limit!r}")
-    seed = int(seed)
-    if not 1 <= seed < 2**32:
-        raise ParameterError(f"OMPL seeds must be in [1, 2**32), got {seed}")
-
+    time_limit, seed = _check_budget(max_iter, time_limit, seed)
     b = np.asarray(scenario.bounds, dtype=float)
     margin = p["extra_clearance"] if p["extra_clearance"] is not None else 0.01 * float(b[2, 1] - b[2, 0])
     val = _Validity(scenario, margin, p["check_spacing"])
@@ -318,82 +308,114 @@ def solve_ompl(scenario: Scenario, planner: str = "InformedRRTstar", *, seed: in
     ou.setLogLevel(ou.LOG_NONE)  # silences the "generation already started" notice and planner chatter
     try:
         ou.RNG.setSeed(seed)  # before the space, sampler, planner and simplifier create their generators
-        space = ob.RealVectorStateSpace(3)
-        rb = ob.RealVectorBounds(3)
-        for i in range(3):
-            rb.setLow(i, float(b[i, 0]))
-            rb.setHigh(i, float(b[i, 1]))
-        space.setBounds(rb)
-        si = ob.SpaceInformation(space)
-        si.setStateValidityChecker(val.state)
-
-        class _Motion(ob.MotionValidator):  # a vectorised segment check instead of state-by-state
-            def checkMotion(self, s1: Any, s2: Any) -> bool:  # noqa: N802 - OMPL's name
-                return val.motion(np.array([s1[0], s1[1], s1[2]]), np.array([s2[0], s2[1], s2[2]]))
-
-        motion = _Motion(si)
-        si.setMotionValidator(motion)
-        # the motion validator does the segment checks; this resolution is what OMPL's own helpers
-        # (e.g. PathGeometric.interpolate/check) use: the same spacing h as a fraction of the extent
-        si.setStateValidityCheckingResolution(min(0.5, val.h / space.getMaximumExtent()))
-        si.setup()
-        s_state, g_state = space.allocState(), space.allocState()
-        for i in range(3):
-            s_state[i] = float(start[i])
-            g_state[i] = float(goal[i])
-        pdef = ob.ProblemDefinition(si)
-        pdef.setStartAndGoalStates(s_state, g_state)
-        obj = ob.PathLengthOptimizationObjective(si)
-        pdef.setOptimizationObjective(obj)
-        pl = getattr(og, planner)(si)
-        for k, setter in _SPECIFIC[planner].items():
-            if p.get(k) is not None:
-                getattr(pl, setter)(p[k])
-        pl.setProblemDefinition(pdef)
-        pl.setup()
-        simplifier = og.PathSimplifier(si, pdef.getGoal(), obj)
-
-        # the clock budget covers solve + simplification: the simplifier gets the last 10 % (at most 0.25 s)
-        reserve = min(0.1 * float(time_limit), 0.25) if p["simplify"] else 0.0
-        deadline = time.perf_counter() + float(time_limit) - reserve
-        if max_iter is None:
-            ptc = ob.timedPlannerTerminationCondition(float(time_limit) - reserve)
-        else:
-            n_iter = int(max_iter)
-            ptc = ob.PlannerTerminationCondition(
-                lambda pl=pl: pl.numIterations() >= n_iter or time.perf_counter() >= deadline)
-        t0 = time.perf_counter()
-        pl.solve(ptc)
-        t1 = time.perf_counter()
-        exact = bool(pdef.hasExactSolution())
-        raw_length = length = float("nan")
-        vertices = np.vstack([start, goal])
-        if pdef.hasSolution():
-            path = pdef.getSolutionPath()
-            raw_length = float(path.length())
-            if exact and p["simplify"]:
-                if max_iter is None:  # clock-bounded run: bounded simplification
-                    simplifier.simplify(path, max(1e-3, reserve))
-                else:  # iteration-bounded run: simplify to convergence, reproducibly
-                    simplifier.simplifyMax(path)
-            length = float(path.length())
-            vertices = np.array([[path.getState(i)[j] for j in range(3)] for i in range(path.getStateCount())])
-        t2 = time.perf_counter()
-        iterations = int(pl.numIterations())
-        # break the Python <-> C++ reference cycle (checker closures held by C++ objects)
-        del ptc, pl, simplifier, pdef, obj, motion, si, space
+        run = _run_planner(ob, og, val, b, start, goal, planner, p, time_limit=time_limit, max_iter=max_iter)
     finally:
         ou.setLogLevel(level)
+    vertices = run["vertices"]
     if not np.allclose(vertices[0], start):
         vertices = np.vstack([start, vertices])
     if not np.allclose(vertices[-1], goal):
         vertices = np.vstack([vertices, goal])
     vertices[0], vertices[-1] = start, goal
     dense = _densify(vertices, p["densify"])
-    return OmplSolution(path=dense, vertices=vertices, exact=exact, raw_length=raw_length, length=length,
-                        iterations=iterations, state_checks=val.state_checks, motion_checks=val.motion_checks,
-                        solve_time=t1 - t0, simplify_time=t2 - t1, seed=seed,
+    return OmplSolution(path=dense, vertices=vertices, exact=run["exact"], raw_length=run["raw_length"],
+                        length=run["length"], iterations=run["iterations"], state_checks=val.state_checks,
+                        motion_checks=val.motion_checks, solve_time=run["solve_time"],
+                        simplify_time=run["simplify_time"], seed=seed,
                         params={**p, "extra_clearance": margin, "check_spacing": val.h})
+
+
+def _check_budget(max_iter: int | None, time_limit: float | None, seed: int) -> tuple[float, int]:
+    """The validated clock budget (default 1 s, or 60 s when only ``max_iter`` is given) and OMPL seed."""
+    if max_iter is not None and (isinstance(max_iter, bool) or not isinstance(max_iter, (int, np.integer))
+                                 or max_iter < 1):
+        raise BudgetError(f"max_iter must be a positive integer, got {max_iter!r}")
+    if time_limit is None:
+        time_limit = DEFAULT_TIME_LIMIT if max_iter is None else 60.0
+    if not (isinstance(time_limit, (int, float, np.integer, np.floating)) and time_limit > 0):
+        raise BudgetError(f"time_limit must be a positive number of seconds, got {time_limit!r}")
+    seed = int(seed)
+    if not 1 <= seed < 2**32:
+        raise ParameterError(f"OMPL seeds must be in [1, 2**32), got {seed}")
+    return float(time_limit), seed
+
+
+def _space_information(ob: Any, val: _Validity, b: NDArray[np.float64]) -> tuple[Any, Any, Any]:
+    """OMPL's state space over the box, and its ``SpaceInformation`` checking states and motions with ``val``."""
+    space = ob.RealVectorStateSpace(3)
+    rb = ob.RealVectorBounds(3)
+    for i in range(3):
+        rb.setLow(i, float(b[i, 0]))
+        rb.setHigh(i, float(b[i, 1]))
+    space.setBounds(rb)
+    si = ob.SpaceInformation(space)
+    si.setStateValidityChecker(val.state)
+
+    class _Motion(ob.MotionValidator):  # a vectorised segment check instead of state-by-state
+        def checkMotion(self, s1: Any, s2: Any) -> bool:  # noqa: N802 - OMPL's name
+            return val.motion(np.array([s1[0], s1[1], s1[2]]), np.array([s2[0], s2[1], s2[2]]))
+
+    motion = _Motion(si)
+    si.setMotionValidator(motion)
+    # the motion validator does the segment checks; this resolution is what OMPL's own helpers
+    # (e.g. PathGeometric.interpolate/check) use: the same spacing h as a fraction of the extent
+    si.setStateValidityCheckingResolution(min(0.5, val.h / space.getMaximumExtent()))
+    si.setup()
+    return space, si, motion
+
+
+def _run_planner(ob: Any, og: Any, val: _Validity, b: NDArray[np.float64], start: NDArray[np.float64],
+                 goal: NDArray[np.float64], planner: str, p: dict[str, Any], *, time_limit: float,
+                 max_iter: int | None) -> dict[str, Any]:
+    """Build the problem, solve it within the budget and simplify the solution (OMPL seeded by the caller)."""
+    space, si, motion = _space_information(ob, val, b)
+    s_state, g_state = space.allocState(), space.allocState()
+    for i in range(3):
+        s_state[i] = float(start[i])
+        g_state[i] = float(goal[i])
+    pdef = ob.ProblemDefinition(si)
+    pdef.setStartAndGoalStates(s_state, g_state)
+    obj = ob.PathLengthOptimizationObjective(si)
+    pdef.setOptimizationObjective(obj)
+    pl = getattr(og, planner)(si)
+    for k, setter in _SPECIFIC[planner].items():
+        if p.get(k) is not None:
+            getattr(pl, setter)(p[k])
+    pl.setProblemDefinition(pdef)
+    pl.setup()
+    simplifier = og.PathSimplifier(si, pdef.getGoal(), obj)
+
+    # the clock budget covers solve + simplification: the simplifier gets the last 10 % (at most 0.25 s)
+    reserve = min(0.1 * time_limit, 0.25) if p["simplify"] else 0.0
+    deadline = time.perf_counter() + time_limit - reserve
+    if max_iter is None:
+        ptc = ob.timedPlannerTerminationCondition(time_limit - reserve)
+    else:
+        n_iter = int(max_iter)
+        ptc = ob.PlannerTerminationCondition(
+            lambda pl=pl: pl.numIterations() >= n_iter or time.perf_counter() >= deadline)
+    t0 = time.perf_counter()
+    pl.solve(ptc)
+    t1 = time.perf_counter()
+    exact = bool(pdef.hasExactSolution())
+    raw_length = length = float("nan")
+    vertices = np.vstack([start, goal])
+    if pdef.hasSolution():
+        path = pdef.getSolutionPath()
+        raw_length = float(path.length())
+        if exact and p["simplify"]:
+            if max_iter is None:  # clock-bounded run: bounded simplification
+                simplifier.simplify(path, max(1e-3, reserve))
+            else:  # iteration-bounded run: simplify to convergence, reproducibly
+                simplifier.simplifyMax(path)
+        length = float(path.length())
+        vertices = np.array([[path.getState(i)[j] for j in range(3)] for i in range(path.getStateCount())])
+    t2 = time.perf_counter()
+    iterations = int(pl.numIterations())
+    # break the Python <-> C++ reference cycle (checker closures held by C++ objects)
+    del ptc, pl, simplifier, pdef, obj, motion, si, space
+    return {"vertices": vertices, "exact": exact, "raw_length": raw_length, "length": length,
+            "iterations": iterations, "solve_time": t1 - t0, "simplify_time": t2 - t1}
 
 
 def _plan_feasible(scenario: Scenario, ctrl: NDArray[np.float64], proof: ProofSettings | None = None) -> bool:

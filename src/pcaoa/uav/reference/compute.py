@@ -377,26 +377,14 @@ def compute_reference(
     >>> ref.lb0 <= ref.lb1 <= ref.ub  # doctest: +SKIP
     True
     """
-    options = {"lattice_spacing": lattice_spacing, "opt_step": opt_step, "final_step": final_step,
-               "max_vertices": max_vertices, "maxfev": maxfev, "n_routes": n_routes, "n_planes": n_planes,
-               "two_planes": two_planes, "chain": chain, "chain_threshold": chain_threshold}
-    if has_band(scenario):  # the band's ub (band_path.band_ub) is another algorithm: another cache entry
-        options["band_ub"] = "taut-string-2"
-    if any(v is not None for v in turn_limits(scenario)):  # the rounded track (_rounded_ub): another entry
-        options["turn_ub"] = "fillet-1"
+    options = _cache_options(scenario, lattice_spacing=lattice_spacing, opt_step=opt_step, final_step=final_step,
+                             max_vertices=max_vertices, maxfev=maxfev, n_routes=n_routes, n_planes=n_planes,
+                             two_planes=two_planes, chain=chain, chain_threshold=chain_threshold)
     key = scenario_key(scenario, **options)
     cdir = Path(cache_dir) if cache_dir is not None else default_cache_dir()
     cfile = _cache_file(cdir, key)
-    if use_cache and cfile.is_file():
-        try:
-            doc = json.loads(cfile.read_text())
-            if doc.get("version") == ALGORITHM_VERSION and doc.get("key") == key:
-                ref = Reference.from_dict(doc)
-                ref.scenario = str(getattr(scenario, "name", ref.scenario))
-                ref.cached = True
-                return ref
-        except (OSError, ValueError, KeyError):
-            pass  # unreadable cache entry: recompute and overwrite
+    if use_cache and (cached := _read_cache(cfile, key, scenario)) is not None:
+        return cached
     t0 = time.perf_counter()
     S, G = np.asarray(scenario.start, dtype=float), np.asarray(scenario.goal, dtype=float)
     lb0 = float(np.linalg.norm(G - S))
@@ -410,18 +398,7 @@ def compute_reference(
     if radius is not None or max_turn is not None:  # turn limits (SPEC 9.8): round the track's corners
         path, path_info["rounded"] = _rounded_ub(scenario, path, final_step=final_step * scale, scale=scale)
     t_ub = time.perf_counter() - t0
-    cert = polyline_certificate(scenario, path, spacing=SPACING_FACTOR * scale)  # the proof covers the band too
-    core = _core_certificate(scenario, path)
-    if core is not None:
-        cert["core"] = core
-        cert["limits_ok"] = bool(core["terms"].get("climb", 0.0) <= 1e-9 and core["terms"].get("turn", 0.0) <= 1e-9)
-        if any(v is not None for v in climb_limits(scenario)):  # climb limits are honoured by ub, not ignored
-            cert["feasible"] = bool(cert["feasible"] and core["terms"].get("climb", 0.0) <= 1e-9)
-        if radius is not None or max_turn is not None:  # so are the turn limits, on the rounded track
-            r_min, turn_max = track_turn_radius(path)
-            cert["turn_radius"], cert["max_turn_deg"] = r_min, turn_max
-            cert["feasible"] = bool(cert["feasible"] and (radius is None or r_min >= radius * (1 - 1e-9))
-                                    and (max_turn is None or turn_max <= max_turn + 1e-9))
+    cert = _ub_certificate(scenario, path, scale)
     ub = float(cert["length"])
     if cert["feasible"] and ub <= lb0 * (1 + 1e-12):  # the straight line is clear: the bracket is closed
         lb1, lb_info = lb0, {"plane": None, "plane_upper": lb0, "n_planes": 0}
@@ -451,14 +428,68 @@ def compute_reference(
         key=key,
     )
     if use_cache:
-        try:
-            cfile.parent.mkdir(parents=True, exist_ok=True)
-            tmp = cfile.with_suffix(".tmp")
-            tmp.write_text(json.dumps(ref.to_dict(), default=_json_default))
-            tmp.replace(cfile)
-        except OSError:
-            pass  # a read-only cache is not an error
+        _write_cache(cfile, ref)
     return ref
+
+
+def _cache_options(scenario: Scenario, **options: Any) -> dict[str, Any]:
+    """The options that key the cache entry: the arguments, and which ``ub`` variants the scenario needs."""
+    if has_band(scenario):  # the band's ub (band_path.band_ub) is another algorithm: another cache entry
+        options["band_ub"] = "taut-string-2"
+    if any(v is not None for v in turn_limits(scenario)):  # the rounded track (_rounded_ub): another entry
+        options["turn_ub"] = "fillet-1"
+    return options
+
+
+def _read_cache(cfile: Path, key: str, scenario: Scenario) -> Reference | None:
+    """The cached reference of ``key``, or ``None`` when there is none (or it is unreadable or stale)."""
+    if not cfile.is_file():
+        return None
+    try:
+        doc = json.loads(cfile.read_text())
+        if doc.get("version") == ALGORITHM_VERSION and doc.get("key") == key:
+            ref = Reference.from_dict(doc)
+            ref.scenario = str(getattr(scenario, "name", ref.scenario))
+            ref.cached = True
+            return ref
+    except (OSError, ValueError, KeyError):
+        pass  # unreadable cache entry: recompute and overwrite
+    return None
+
+
+def _write_cache(cfile: Path, ref: Reference) -> None:
+    """Write ``ref`` atomically (a temporary file, then a rename); a read-only cache is not an error."""
+    try:
+        cfile.parent.mkdir(parents=True, exist_ok=True)
+        tmp = cfile.with_suffix(".tmp")
+        tmp.write_text(json.dumps(ref.to_dict(), default=_json_default))
+        tmp.replace(cfile)
+    except OSError:
+        pass
+
+
+def _ub_certificate(scenario: Scenario, path: FloatArray, scale: float) -> dict[str, Any]:
+    """The continuous-safe certificate of the ``ub`` path, with the flight limits it honours.
+
+    The proof covers the box, terrain, threats, zones and band; climb limits (when set) and turn
+    limits (on the rounded track) are then checked by the UAV core's certification and the track's
+    discrete turn radius and heading changes.
+    """
+    cert = polyline_certificate(scenario, path, spacing=SPACING_FACTOR * scale)  # the proof covers the band too
+    core = _core_certificate(scenario, path)
+    if core is None:
+        return cert
+    radius, max_turn = turn_limits(scenario)
+    cert["core"] = core
+    cert["limits_ok"] = bool(core["terms"].get("climb", 0.0) <= 1e-9 and core["terms"].get("turn", 0.0) <= 1e-9)
+    if any(v is not None for v in climb_limits(scenario)):  # climb limits are honoured by ub, not ignored
+        cert["feasible"] = bool(cert["feasible"] and core["terms"].get("climb", 0.0) <= 1e-9)
+    if radius is not None or max_turn is not None:  # so are the turn limits, on the rounded track
+        r_min, turn_max = track_turn_radius(path)
+        cert["turn_radius"], cert["max_turn_deg"] = r_min, turn_max
+        cert["feasible"] = bool(cert["feasible"] and (radius is None or r_min >= radius * (1 - 1e-9))
+                                and (max_turn is None or turn_max <= max_turn + 1e-9))
+    return cert
 
 
 def _chain_stage(scenario: Scenario, lb1: float, lb_info: dict[str, Any], ub: float, *, n_add: int,

@@ -74,8 +74,50 @@ def lattice_routes(scenario: Scenario, *, spacing: float = 2.0, z_spacing: float
     list of ndarray
         Polylines ``(m, 3)`` from ``S`` to ``G``; empty if ``G`` is unreachable on the lattice.
     """
-    from scipy.sparse import coo_matrix
     from scipy.sparse.csgraph import dijkstra
+
+    S, G = np.asarray(scenario.start, dtype=float), np.asarray(scenario.goal, dtype=float)
+    coords, graph = _lattice_graph(scenario, spacing=spacing, z_spacing=z_spacing, margin=margin)
+    s_id, g_id = coords.shape[0] - 2, coords.shape[0] - 1
+    dist, pred = dijkstra(graph, directed=False, indices=[s_id, g_id], return_predecessors=True)
+    if not np.isfinite(dist[0, g_id]):
+        return []
+
+    def chain(src: int, node: int) -> list[int]:
+        out = [node]
+        while out[-1] != (s_id if src == 0 else g_id):
+            out.append(int(pred[src, out[-1]]))
+        return out
+
+    total = dist[0] + dist[1]
+    if np.hypot(*(G[:2] - S[:2])) < 1e-9:
+        return [coords[chain(0, g_id)[::-1]]]
+    found = _cut_minima(coords, total, S, G, spacing=spacing, n_routes=n_routes, cuts=cuts)
+    routes: list[FloatArray] = []
+    signatures: list[FloatArray] = []
+    for _, node in found:
+        if len(routes) >= n_routes:
+            break
+        path = coords[chain(0, node)[::-1] + chain(1, node)[1:]]
+        sig = _signature(path[:, :2])
+        if any(np.max(np.hypot(*(sig - o).T)) < 3 * spacing for o in signatures):
+            continue  # the same route seen from another cut
+        routes.append(path)
+        signatures.append(sig)
+    if not routes:
+        routes.append(coords[chain(0, g_id)[::-1]])
+    return routes
+
+
+def _lattice_graph(scenario: Scenario, *, spacing: float, z_spacing: float | None,
+                   margin: float | None) -> tuple[FloatArray, object]:
+    """The lattice of :func:`lattice_routes` as a sparse graph.
+
+    Returns the node coordinates ``(n + 2, 3)`` (lattice nodes, then ``S``, then ``G``) and the CSR
+    matrix of edge lengths between free nodes, with ``S`` and ``G`` joined to their certified
+    neighbours (and to each other when the straight segment is safe).
+    """
+    from scipy.sparse import coo_matrix
 
     b = np.asarray(scenario.bounds, dtype=float)
     S, G = np.asarray(scenario.start, dtype=float), np.asarray(scenario.goal, dtype=float)
@@ -106,9 +148,23 @@ def lattice_routes(scenario: Scenario, *, spacing: float = 2.0, z_spacing: float
         cols.append(ids[sl_b][ok])
         wts.append(np.full(int(ok.sum()), float(np.linalg.norm(steps * (dx, dy, dz)))))
     n_nodes = nx * ny * nz
-    s_id, g_id = n_nodes, n_nodes + 1
     coords = np.stack(np.meshgrid(xs, ys, zs, indexing="ij"), axis=-1).reshape(-1, 3)
-    free_flat = free.ravel()
+    _join_endpoints(scenario, coords, free.ravel(), spacing, rows, cols, wts)
+    r, c, w = np.concatenate(rows), np.concatenate(cols), np.concatenate(wts)
+    graph = coo_matrix((w, (r, c)), shape=(n_nodes + 2, n_nodes + 2)).tocsr()
+    return np.vstack([coords, S, G]), graph
+
+
+def _join_endpoints(scenario: Scenario, coords: FloatArray, free_flat: NDArray[np.bool_], spacing: float,
+                    rows: list, cols: list, wts: list) -> None:
+    """Append the edges from ``S`` (id ``n``) and ``G`` (id ``n + 1``) to the free nodes they see safely.
+
+    The neighbourhood grows (1.8, 3, 5 lattice steps) until it holds a certified segment; ``S`` and
+    ``G`` are joined directly when the straight segment is safe.
+    """
+    S, G = np.asarray(scenario.start, dtype=float), np.asarray(scenario.goal, dtype=float)
+    n_nodes = coords.shape[0]
+    s_id, g_id = n_nodes, n_nodes + 1
     for pt, pid in ((S, s_id), (G, g_id)):
         for radius in (1.8, 3.0, 5.0):
             near = np.flatnonzero(free_flat & (np.linalg.norm(coords - pt, axis=1) <= radius * spacing))
@@ -124,32 +180,24 @@ def lattice_routes(scenario: Scenario, *, spacing: float = 2.0, z_spacing: float
         rows.append(np.array([s_id]))
         cols.append(np.array([g_id]))
         wts.append(np.array([float(np.linalg.norm(G - S))]))
-    r, c, w = np.concatenate(rows), np.concatenate(cols), np.concatenate(wts)
-    graph = coo_matrix((w, (r, c)), shape=(n_nodes + 2, n_nodes + 2)).tocsr()
-    dist, pred = dijkstra(graph, directed=False, indices=[s_id, g_id], return_predecessors=True)
-    if not np.isfinite(dist[0, g_id]):
-        return []
-    all_coords = np.vstack([coords, S, G])
 
-    def chain(src: int, node: int) -> list[int]:
-        out = [node]
-        while out[-1] != (s_id if src == 0 else g_id):
-            out.append(int(pred[src, out[-1]]))
-        return out
 
-    total = dist[0] + dist[1]
-    # candidate routes: nodes near the perpendicular bisector of SG (ground projection)
+def _cut_minima(coords: FloatArray, total: FloatArray, S: FloatArray, G: FloatArray, *, spacing: float,
+                n_routes: int, cuts: tuple[float, ...]) -> list[tuple[float, int]]:
+    """Route candidates ``(length, node)``, shortest first: local minima across cuts of ``SG``.
+
+    At each cut (a fraction of ``SG``), the nodes within 0.75 steps of the cut line are binned by
+    their lateral coordinate; the shortest path through each bin gives a profile whose local minima,
+    at least 5 steps apart, are the candidates.
+    """
     d = G[:2] - S[:2]
-    dn = np.hypot(*d)
-    if dn < 1e-9:
-        return [all_coords[chain(0, g_id)[::-1]]]
-    u = d / dn
+    u = d / np.hypot(*d)
     perp = np.array([-u[1], u[0]])
     found: list[tuple[float, int]] = []
     for frac in cuts:
         centre = S[:2] + frac * d
-        along = (all_coords[:, :2] - centre) @ u
-        lateral = (all_coords[:, :2] - centre) @ perp
+        along = (coords[:, :2] - centre) @ u
+        lateral = (coords[:, :2] - centre) @ perp
         band = np.flatnonzero((np.abs(along) <= 0.75 * spacing) & np.isfinite(total))
         if band.size == 0:
             continue
@@ -170,20 +218,7 @@ def lattice_routes(scenario: Scenario, *, spacing: float = 2.0, z_spacing: float
                     picks.append(int(best_nodes[k]))
         found.extend((float(total[n]), n) for n in picks)
     found.sort()
-    routes: list[FloatArray] = []
-    signatures: list[FloatArray] = []
-    for _, node in found:
-        if len(routes) >= n_routes:
-            break
-        path = all_coords[chain(0, node)[::-1] + chain(1, node)[1:]]
-        sig = _signature(path[:, :2])
-        if any(np.max(np.hypot(*(sig - o).T)) < 3 * spacing for o in signatures):
-            continue  # the same route seen from another cut
-        routes.append(path)
-        signatures.append(sig)
-    if not routes:
-        routes.append(all_coords[chain(0, g_id)[::-1]])
-    return routes
+    return found
 
 
 def shortcut(scenario: Scenario, path: FloatArray, *, margin: float = 0.0, batch: int = 16) -> FloatArray:
