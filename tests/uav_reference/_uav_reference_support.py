@@ -87,3 +87,19 @@ def random_analytic_scenario(seed: int) -> Any:
     zg = float(terrain.height(38.0, 38.0)) + 5.0
     return Scenario(f"analytic-{seed}", np.array([[0.0, 40.0], [0.0, 40.0], [0.0, 40.0]]), np.array([2.0, 2.0, zs]),
                     np.array([38.0, 38.0, zg]), terrain)
+
+
+START, GOAL = [5.0, 30.0, 3.0], [55.0, 30.0, 3.0]
+
+
+def zone_scenario(zone: dict):
+    """Flat ground (one small hill off the route) in a 60 x 60 x 30 box, from (5, 30) to (55, 30) at z = 3."""
+    from pcaoa.uav import scenario_from_dict
+
+    return scenario_from_dict({
+        "version": 1, "name": "zone-across", "bounds": {"x": [0, 60], "y": [0, 60], "z": [0, 30]},
+        "start": START, "goal": GOAL,
+        "terrain": {"kind": "analytic", "combine": "sum", "base": dict.fromkeys("abcdefg", 0),
+                    "peaks": [{"x": 10, "y": 10, "height": 4, "sx": 3, "sy": 3}]},
+        "clearance": 0.5, "threats": [], "no_fly": [zone],
+        "limits": {"max_climb_deg": None, "max_turn_deg": None}})

@@ -27,6 +27,8 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ..errors import ParameterError
+from .threats import threat_index_of
+from .validity import validity_of
 
 if TYPE_CHECKING:
     from .planners.registry import PlannerOutput
@@ -152,7 +154,7 @@ def band_tube(scenario: Scenario, xy: NDArray[np.float64], margin: float) -> tup
     """Floor and ceiling of the band (shrunk by ``margin``, kept inside the box) at ground points ``(m, 2)``."""
     ground = np.asarray(scenario.terrain.height(xy[:, 0], xy[:, 1]), dtype=float)
     zlo, zhi = (float(v) for v in np.asarray(scenario.bounds, dtype=float)[2])
-    lower = np.maximum(ground + scenario.clearance + margin, zlo)
+    lower = np.maximum(validity_of(scenario).terrain_floor(xy[:, 0], xy[:, 1]) + margin, zlo)
     upper = np.full_like(ground, zhi)
     if getattr(scenario, "agl_max", None) is not None:
         upper = np.minimum(upper, ground + float(scenario.agl_max) - margin)
@@ -208,10 +210,8 @@ def band_profile(scenario: Scenario, track: NDArray[np.float64], *, margin: floa
     xy = resample(np.column_stack([tr, np.zeros(tr.shape[0])]), step)[:, :2]
     sarc = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(xy, axis=0), axis=1))])
     lower, upper = band_tube(scenario, xy, margin)
-    if threats:
-        for th in tuple(getattr(scenario, "threats", ()) or ()):
-            over = np.hypot(xy[:, 0] - th.x, xy[:, 1] - th.y) < th.radius + margin
-            lower = np.where(over, np.maximum(lower, float(th.top) + margin), lower)
+    if threats:  # margin above the highest top of the discs (widened by margin) the track crosses
+        lower = np.maximum(lower, threat_index_of(scenario).raised_floor(xy[:, 0], xy[:, 1], margin) + margin)
     lower[0], upper[0] = min(lower[0], start[2]), max(upper[0], start[2])
     lower[-1], upper[-1] = min(lower[-1], goal[2]), max(upper[-1], goal[2])
     if np.any(lower > upper):

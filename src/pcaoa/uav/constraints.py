@@ -35,6 +35,7 @@ from ..errors import ShapeError
 from .fillet import ground_vertices
 from .safety import decide, kinds
 from .safety import terms as _terms
+from .safety.turns import vertex_turns
 from .spline import SplineKind, control_net, smooth
 from .validity import FEAS_TOL, MAX_DEPTH, MAX_EVALS, Proof, validity_of
 from .vehicle import climb_excess, radius_excess
@@ -125,12 +126,8 @@ def turn_term(net: NDArray[np.float64], max_turn_deg: float | None) -> NDArray[n
         net = net[None]
     if max_turn_deg is None or net.shape[1] < 3:
         return np.zeros(net.shape[0])
-    leg = np.diff(net[..., :2], axis=1)  # (N, m-1, 2)
-    ln = np.linalg.norm(leg, axis=2)
-    a, b = leg[:, :-1], leg[:, 1:]
-    cross = a[..., 0] * b[..., 1] - a[..., 1] * b[..., 0]
-    dot = np.einsum("nkc,nkc->nk", a, b)
-    ang = np.abs(np.arctan2(cross, dot))  # 0 when a leg has no horizontal extent
+    ln = np.linalg.norm(np.diff(net[..., :2], axis=1), axis=2)  # (N, m-1) horizontal leg lengths
+    ang = vertex_turns(net)  # 0 when a leg has no horizontal extent
     excess = np.maximum(ang - np.radians(max_turn_deg), 0.0)
     return (excess * np.minimum(ln[:, :-1], ln[:, 1:])).sum(axis=1)
 

@@ -23,6 +23,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from ..errors import ShapeError
+from .safety.turns import heading_change
 
 __all__ = ["fillet_track", "track_turn_radius", "ground_vertices"]
 
@@ -35,7 +36,7 @@ def _turns(P: FloatArray) -> tuple[FloatArray, FloatArray, FloatArray]:
     ln = np.hypot(leg[:, 0], leg[:, 1])
     u = leg / np.where(ln > 0, ln, 1.0)[:, None]
     a, b = u[:-1], u[1:]
-    theta = np.arctan2(a[:, 0] * b[:, 1] - a[:, 1] * b[:, 0], np.einsum("ij,ij->i", a, b))
+    theta = heading_change(a[:, 0], a[:, 1], b[:, 0], b[:, 1])
     return ln, u, theta
 
 

@@ -23,6 +23,7 @@ import numpy as np
 
 from ..errors import ParameterError
 from .presets import PAPER_BASE
+from .safety.builtin import terrain_floor
 from .terrain import AnalyticTerrain, Peak
 
 __all__ = ["random_scenario"]
@@ -196,7 +197,7 @@ def _wall(start: np.ndarray, goal: np.ndarray, side: float) -> list[tuple[float,
 def _altitude(rng: np.random.Generator, terrain: AnalyticTerrain, xy: np.ndarray, clearance: float, side: float,
               top: float) -> float | None:
     """An altitude above the terrain + clearance at ``xy`` (1-15 % of the side above it), or None."""
-    ground = float(terrain.height(xy[0], xy[1])) + clearance
+    ground = float(terrain_floor(terrain, clearance, xy[0], xy[1]))
     z = ground + rng.uniform(0.01, 0.15) * side
     if z > top - 0.05 * side:
         return None

@@ -108,6 +108,43 @@ class ThreatIndex:
         pen = np.minimum(self._r[idx] - d, self._top[idx] - np.ravel(z)[:, None])
         return np.maximum(pen, 0.0).sum(axis=1).reshape(shape)
 
+    def containing(self, x: float, y: float, z: float) -> tuple[int, float] | None:
+        """The first threat whose cylinder holds the point (``d < r`` and ``z < top``), with the
+        point's horizontal distance ``d`` to its axis; ``None`` when the point is clear of every one."""
+        idx, d = self.near(np.array([float(x)]), np.array([float(y)]), 0.0)
+        hit = [(int(k), float(dk)) for k, dk in zip(idx[0], d[0], strict=True) if k < self.n and z < self._top[k]]
+        return min(hit) if hit else None
+
+    def track_distance(self, poly: FloatArray) -> FloatArray:
+        """Horizontal distance from a polyline's ground track ``(m, >= 2)`` to each threat's axis, ``(n,)``.
+
+        Less than a threat's radius: the track crosses its disc (a path along it flies over the
+        cylinder or through it).
+        """
+        P = np.asarray(poly, dtype=float)[:, :2]
+        p, d = P[:-1], P[1:] - P[:-1]
+        dd = np.maximum(np.einsum("kc,kc->k", d, d), 1e-300)
+        out = np.empty(self.n)
+        for i in range(self.n):  # one threat at a time: memory stays at the track's size
+            c = self.array[i, :2]
+            s = np.clip(np.einsum("kc,kc->k", c - p, d) / dd, 0.0, 1.0)
+            out[i] = float(np.min(np.linalg.norm(p + s[:, None] * d - c, axis=1)))
+        return out
+
+    def covering_top(self, e0: FloatArray, e1: FloatArray) -> FloatArray:
+        """Highest ``top`` of the threats whose disc holds both ends of each ground segment ``e0[i] -> e1[i]``.
+
+        A disc is convex, so such a threat covers the whole segment: every point above it lower than
+        that top is inside the cylinder. ``-inf`` where no disc covers the segment.
+        """
+        e0, e1 = np.atleast_2d(e0), np.atleast_2d(e1)
+        idx, _ = self.near(e0[:, 0], e0[:, 1], 0.0)
+        if idx.shape[1] == 0:
+            return np.full(e0.shape[0], -np.inf)
+        both = np.hypot(e1[:, 0, None] - np.append(self.x, 0.0)[idx], e1[:, 1, None] - np.append(self.y, 0.0)[idx]) \
+            < self._r[idx]
+        return np.where(both & (idx < self.n), self._top[idx], -np.inf).max(axis=1)  # type: ignore[no-any-return]
+
     def raised_floor(self, x: FloatArray, y: FloatArray, pad: float = 0.0) -> FloatArray:
         """Highest ``top`` of the threats whose disc (widened by ``pad``) contains each point (``-inf``: none)."""
         shape = np.shape(x)

@@ -54,6 +54,7 @@ from numpy.typing import ArrayLike, NDArray
 from ..errors import ShapeError
 from ._cache import cached_on
 from .safety import kinds
+from .safety.builtin import terrain_floor
 from .safety.constraint import Ground
 from .safety.feasible import FEAS_TOL
 from .safety.settings import SPACING_FACTOR, scale_of
@@ -295,11 +296,31 @@ class Validity:
         floor is sampled, so that a straight piece between two samples cannot cut a rim).
         """
         x, y = np.broadcast_arrays(np.asarray(x, dtype=float), np.asarray(y, dtype=float))
-        f = (self.height(x, y) if self._envelope is None else self._envelope(x, y)[1]) + self.clearance
+        f = self.terrain_floor(x, y)
         for c in self.constraints:  # a threat raises it to its top inside its disc, a zone to its ceiling
             raised = c.raised_floor(x, y, threat_pad)
             if raised is not None:
                 f = np.maximum(f, np.asarray(raised).reshape(f.shape))
+        return f
+
+    def terrain_floor(self, x: ArrayLike, y: ArrayLike) -> FloatArray:
+        """Terrain + clearance at ``(x, y)`` as the proof demands it (:func:`.safety.builtin.terrain_floor`)."""
+        return terrain_floor(self.terrain, self.clearance, x, y)
+
+    def piece_floor(self, e0: ArrayLike, e1: ArrayLike, low: ArrayLike) -> FloatArray:
+        """A certified floor over each whole ground segment ``e0[i] -> e1[i]`` (``(k, 2)`` each).
+
+        ``low`` (``(k,)``) is a lower bound of terrain + clearance over each segment; the result is
+        ``low`` raised by every constraint that covers the whole segment (a threat's top, a zone's
+        ceiling: see ``Constraint.piece_floor``, which receives the bound raised so far), so no
+        feasible point above a segment is lower.
+        """
+        E0, E1 = np.atleast_2d(np.asarray(e0, dtype=float)), np.atleast_2d(np.asarray(e1, dtype=float))
+        f = np.asarray(low, dtype=float)
+        for c in self.constraints:
+            raised = c.piece_floor(E0, E1, f)
+            if raised is not None:
+                f = np.maximum(f, raised)
         return f
 
     def slope_bound(self, x: ArrayLike, y: ArrayLike, radius: ArrayLike) -> FloatArray:

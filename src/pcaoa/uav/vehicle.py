@@ -60,6 +60,8 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ..errors import ScenarioError
+from .safety.builtin import band_excess  # noqa: F401  (the band constraint's violation; named here too)
+from .safety.turns import heading_change
 from .wind import Wind, wind_from_doc
 
 __all__ = ["Vehicle", "VehicleError", "vehicle_from_dict", "VEHICLE_KEYS", "DEFAULT_VEHICLE", "BAND_KEYS",
@@ -360,17 +362,6 @@ def turn_limits(scenario: Any) -> tuple[float | None, float | None]:
             getattr(getattr(scenario, "limits", None), "max_turn_deg", None))
 
 
-def band_excess(above: NDArray[np.float64], z: NDArray[np.float64], scenario: Any) -> NDArray[np.float64]:
-    """How far samples are above the band: ``max(0, (z - T) - agl_max) + max(0, z - alt_max)``."""
-    out = np.zeros_like(above)
-    agl_max, alt_max = getattr(scenario, "agl_max", None), getattr(scenario, "alt_max", None)
-    if agl_max is not None:
-        out += np.maximum(above - agl_max, 0.0)
-    if alt_max is not None:
-        out += np.maximum(z - alt_max, 0.0)
-    return out
-
-
 def climb_excess(dz: NDArray[np.float64], dxy: NDArray[np.float64], seg: NDArray[np.float64], scenario: Any
                  ) -> NDArray[np.float64]:
     """``Σ_k max(0, climb angle_k − max_climb) |segment_k|`` plus the same for descents (radians × length)."""
@@ -394,6 +385,6 @@ def radius_excess(dx: NDArray[np.float64], dy: NDArray[np.float64], radius: floa
     if dx.shape[0] < 2:
         return np.zeros(dx.shape[1:])
     ax, ay, bx, by = dx[:-1], dy[:-1], dx[1:], dy[1:]
-    theta = np.abs(np.arctan2(ax * by - ay * bx, ax * bx + ay * by))
+    theta = np.abs(heading_change(ax, ay, bx, by))
     half = 0.5 * (np.hypot(ax, ay) + np.hypot(bx, by))
     return np.asarray(np.maximum(radius * theta - half, 0.0).sum(axis=0), dtype=float)

@@ -16,6 +16,7 @@ from ...registries import Registry
 from ..geo import Georef, enu_georef, parse_origin
 from ..plan_io import PlanFileError, check_endpoints, validate_plan
 from ..safety.zones import zone_fences
+from ..threats import threat_index_of
 from ..validity import validity_of
 from ._common import _TOL, EXTRA_ITEMS, MAX_MISSION_ITEMS, ExportError
 from .home import HomeReturn
@@ -402,13 +403,9 @@ def _fence(scenario: Any, geo: Georef, poly: NDArray[np.float64]) -> dict[str, A
     lon, lat = geo.to_lonlat(cx, cy)
     out: dict[str, Any] = {"polygon": [[float(a), float(b)] for a, b in zip(lat, lon, strict=True)],
                            "circles": [], "skipped": []}
-    p, q = poly[:-1, :2], poly[1:, :2]
-    d = q - p
-    dd = np.maximum(np.einsum("kc,kc->k", d, d), 1e-300)
+    dist = threat_index_of(scenario).track_distance(poly)
     for i, t in enumerate(getattr(scenario, "threats", ()) or ()):
-        c = np.array([t.x, t.y])
-        s = np.clip(np.einsum("kc,kc->k", c - p, d) / dd, 0.0, 1.0)
-        near = float(np.min(np.linalg.norm(p + s[:, None] * d - c, axis=1)))
+        near = float(dist[i])
         if near < t.radius:  # the mission flies over this cylinder (above its top): a 2-D fence would be breached
             out["skipped"].append({"threat": i, "reason": f"flown over above its top ({near:.1f} from the axis)"})
             continue

@@ -15,6 +15,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from ..safety.turns import vertex_turns
 from ..vehicle import climb_limits
 from ._common import _TOL, EXTRA_ITEMS, MAX_MISSION_ITEMS, ExportError
 from .home import HomeReturn
@@ -24,10 +25,7 @@ __all__ = ["refuse_legs"]
 
 def _turns(poly: NDArray[np.float64]) -> NDArray[np.float64]:
     """Horizontal heading change (degrees) at each interior vertex; 0 where a leg has no horizontal extent."""
-    leg = np.diff(poly[:, :2], axis=0)
-    a, b = leg[:-1], leg[1:]
-    cross = a[:, 0] * b[:, 1] - a[:, 1] * b[:, 0]
-    return np.degrees(np.abs(np.arctan2(cross, np.einsum("kc,kc->k", a, b))))
+    return np.degrees(vertex_turns(poly))
 
 
 def _fillet_room(poly: NDArray[np.float64], radius: float) -> NDArray[np.float64]:

@@ -30,6 +30,7 @@ from ...optimizers.params import Choice, Float, Int, Param
 from ...result import History
 from ..problem import UAVProblem
 from ..scenario import Scenario
+from ..validity import validity_of
 from .registry import PlannerOutput, check_planner_params, register_planner
 
 __all__ = ["layer_nodes", "aca_planner", "ACA_DEFAULTS", "ACA_PARAMS"]
@@ -68,8 +69,7 @@ def layer_nodes(scenario: Scenario, n_layers: int, lateral: int = 15, vertical: 
     xy = centres[:, None, :] + t[..., None] * nrm  # (L, lateral, 2)
     xy[..., 0] = np.clip(xy[..., 0], b[0, 0], b[0, 1])
     xy[..., 1] = np.clip(xy[..., 1], b[1, 0], b[1, 1])
-    ground = np.asarray(scenario.terrain.height(xy[..., 0], xy[..., 1]), dtype=float)
-    z_lo = np.maximum(ground + scenario.clearance + lift, b[2, 0])
+    z_lo = np.maximum(validity_of(scenario).terrain_floor(xy[..., 0], xy[..., 1]) + lift, b[2, 0])
     z_hi = b[2, 1]
     v = np.linspace(0.0, 1.0, vertical) if vertical > 1 else np.array([0.0])
     z = z_lo[..., None] + (z_hi - z_lo)[..., None] * v  # (L, lateral, vertical)

@@ -6,11 +6,13 @@ Every path from ``S`` to ``G`` crosses each vertical plane that separates them, 
 such value over many planes is a valid lower bound on the length of every feasible path.
 
 The plane's feasible set is ``{z >= F(x, y)}`` inside the box, with ``F`` the floor (terrain +
-clearance, raised to a threat's top over its disc). The minimum over the plane is bracketed by
-branch and bound over pieces of the plane's ground line: on a piece of half-width ``w`` around
-``s_j`` the floor is at least ``F(s_j) - L w`` (slope bound ``L``), and the horizontal distances to
-``S`` and ``G`` are at least their distances to the piece, which gives a rigorous lower bound of the
-piece; pieces whose bound exceeds the best sampled value are dropped, the others are split.
+clearance, raised to a threat's top over its disc and to a no-fly zone's ceiling over its polygon;
+a zone with room under it counts only where its floor is at most terrain + clearance). The minimum
+over the plane is bracketed by branch and bound over pieces of the plane's ground line: on a piece
+of half-width ``w`` around ``s_j`` the floor is at least ``F(s_j) - L w`` (slope bound ``L``), and
+the horizontal distances to ``S`` and ``G`` are at least their distances to the piece, which gives
+a rigorous lower bound of the piece; pieces whose bound exceeds the best sampled value are dropped,
+the others are split.
 """
 
 from __future__ import annotations
@@ -22,7 +24,6 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 from numpy.typing import NDArray
 
-from ..threats import threat_index_of
 from ..validity import validity_of
 
 if TYPE_CHECKING:
@@ -88,19 +89,18 @@ def _sample_values(scenario: Scenario, c: FloatArray, v: FloatArray, s: FloatArr
     return np.where(f > zmax, np.inf, val)
 
 
-def _piece_floor_lb(scenario: Scenario, c: FloatArray, v: FloatArray, centres: FloatArray, w: float,
-                    thr: FloatArray) -> FloatArray:
-    """A lower bound of the floor over each piece ``c + s v``, ``|s - centre| <= w``."""
+def _piece_floor_lb(scenario: Scenario, c: FloatArray, v: FloatArray, centres: FloatArray, w: float) -> FloatArray:
+    """A lower bound of the floor over each piece ``c + s v``, ``|s - centre| <= w``.
+
+    Terrain + clearance at the centre less the slope bound times ``w``, raised where a threat's disc
+    or a no-fly zone covers the whole piece (:meth:`~pcaoa.uav.validity.Validity.piece_floor`).
+    """
     xy = c + centres[:, None] * v
-    t_floor = np.asarray(scenario.terrain.height(xy[:, 0], xy[:, 1]), dtype=float) + float(scenario.clearance)
-    L = validity_of(scenario).slope_bound(xy[:, 0], xy[:, 1], w)
-    lb_floor = t_floor - L * w  # the floor anywhere on the piece is above this
-    if len(thr):  # a threat raises the floor only where the whole piece is inside its (convex) disc
-        e0, e1 = c + (centres - w)[:, None] * v, c + (centres + w)[:, None] * v
-        for tx, ty, r, top in thr:
-            inside = (np.hypot(e0[:, 0] - tx, e0[:, 1] - ty) < r) & (np.hypot(e1[:, 0] - tx, e1[:, 1] - ty) < r)
-            lb_floor = np.where(inside, np.maximum(lb_floor, top), lb_floor)
-    return lb_floor
+    val = validity_of(scenario)
+    L = val.slope_bound(xy[:, 0], xy[:, 1], w)
+    lb_floor = val.terrain_floor(xy[:, 0], xy[:, 1]) - L * w  # the floor anywhere on the piece is above this
+    e0, e1 = c + (centres - w)[:, None] * v, c + (centres + w)[:, None] * v
+    return val.piece_floor(e0, e1, lb_floor)
 
 
 def _dist_to_piece(p: FloatArray, c: FloatArray, v: FloatArray, s_lo: FloatArray, s_hi: FloatArray) -> FloatArray:
@@ -140,7 +140,6 @@ def plane_lower_bound(scenario: Scenario, plane: CutPlane, *, h0: float = 0.1, t
     s0, s1 = _line_box(c, v, b[:2, 0], b[:2, 1])
     if s1 <= s0:
         return math.inf, math.inf
-    thr = threat_index_of(scenario).array
     n = max(1, int(math.ceil((s1 - s0) / h0)))
     w = 0.5 * (s1 - s0) / n
     centres = s0 + (2 * np.arange(n) + 1) * w
@@ -148,7 +147,7 @@ def plane_lower_bound(scenario: Scenario, plane: CutPlane, *, h0: float = 0.1, t
     dropped = math.inf
     lower = math.inf
     for _level in range(max_levels + 1):
-        lb_floor = _piece_floor_lb(scenario, c, v, centres, w, thr)
+        lb_floor = _piece_floor_lb(scenario, c, v, centres, w)
         a = _dist_to_piece(S[:2], c, v, centres - w, centres + w)
         bb = _dist_to_piece(G[:2], c, v, centres - w, centres + w)
         lb = np.where(lb_floor > zmax, np.inf, _best_z(a, bb, S[2], G[2], lb_floor))
@@ -417,7 +416,6 @@ def pair_lower_bound(scenario: Scenario, first: CutPlane, second: CutPlane, *, h
     b = np.asarray(scenario.bounds, dtype=float)
     S, G = np.asarray(scenario.start, dtype=float), np.asarray(scenario.goal, dtype=float)
     zmax = float(b[2, 1])
-    thr = threat_index_of(scenario).array
     c1, v1 = np.asarray(first.point, dtype=float), np.asarray(first.direction, dtype=float)
     c2, v2 = np.asarray(second.point, dtype=float), np.asarray(second.direction, dtype=float)
     r1, r2 = _line_box(c1, v1, b[:2, 0], b[:2, 1]), _line_box(c2, v2, b[:2, 0], b[:2, 1])
@@ -433,8 +431,8 @@ def pair_lower_bound(scenario: Scenario, first: CutPlane, second: CutPlane, *, h
         p1, p2 = c1 + u1[:, None] * v1, c2 + u2[:, None] * v2
         f1 = validity_of(scenario).floor(p1[:, 0], p1[:, 1])
         f2 = validity_of(scenario).floor(p2[:, 0], p2[:, 1])
-        m1 = _piece_floor_lb(scenario, c1, v1, u1, w1, thr)
-        m2 = _piece_floor_lb(scenario, c2, v2, u2, w2, thr)
+        m1 = _piece_floor_lb(scenario, c1, v1, u1, w1)
+        m2 = _piece_floor_lb(scenario, c2, v2, u2, w2)
         f1, f2 = np.where(f1 > zmax, np.inf, f1), np.where(f2 > zmax, np.inf, f2)
         m1, m2 = np.where(m1 > zmax, np.inf, m1), np.where(m2 > zmax, np.inf, m2)
         a_c = np.hypot(p1[:, 0] - S[0], p1[:, 1] - S[1])

@@ -35,7 +35,6 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 from numpy.typing import NDArray
 
-from ..threats import threat_index_of
 from ..validity import validity_of
 from .bound import CutPlane, _line_box, _piece_floor_lb, planes_ordered
 
@@ -88,7 +87,7 @@ class _Layer:
 
 
 def _make_layer(scenario: Scenario, c: FloatArray, v: FloatArray, s: FloatArray, zc: FloatArray, w: float,
-                h: float, thr: FloatArray, zmin: float, zmax: float, ends: tuple[FloatArray, FloatArray, float]
+                h: float, zmin: float, zmax: float, ends: tuple[FloatArray, FloatArray, float]
                 ) -> _Layer:
     """States ``(s, zc)`` of half-sizes ``(w, h)`` that can hold a feasible point of a short enough chain.
 
@@ -96,7 +95,7 @@ def _make_layer(scenario: Scenario, c: FloatArray, v: FloatArray, s: FloatArray,
     lower bound or above the box) or when every chain through it is longer than ``upper`` by the
     triangle inequality alone (``|S p| + |p G| > upper`` for every point ``p`` of the state).
     """
-    m = _piece_floor_lb(scenario, c, v, s, w, thr)  # rigorous floor lower bound over each piece
+    m = _piece_floor_lb(scenario, c, v, s, w)  # rigorous floor lower bound over each piece
     zlo = np.maximum(np.maximum(zc - h, m), zmin)
     zhi = np.minimum(zc + h, zmax)
     layer = _Layer(c, v, s, zc, w, h, zlo, zhi, np.empty((s.size, 3))).take(zlo <= zhi)
@@ -258,7 +257,6 @@ def chain_lower_bound(scenario: Scenario, planes: list[CutPlane], *, upper: floa
     b = np.asarray(scenario.bounds, dtype=float)
     S, G = np.asarray(scenario.start, dtype=float), np.asarray(scenario.goal, dtype=float)
     zmin, zmax = float(b[2, 0]), float(b[2, 1])
-    thr = threat_index_of(scenario).array
     layers: list[_Layer] = []
     for p in planes:
         c, v = np.asarray(p.point, dtype=float), np.asarray(p.direction, dtype=float)
@@ -268,7 +266,7 @@ def chain_lower_bound(scenario: Scenario, planes: list[CutPlane], *, upper: floa
         n_z = max(1, int(math.ceil((zmax - zmin) / (2 * h0))))
         h = 0.5 * (zmax - zmin) / n_z
         sc, zc = np.meshgrid(s0 + (2 * np.arange(n_s) + 1) * w, zmin + (2 * np.arange(n_z) + 1) * h, indexing="ij")
-        layers.append(_make_layer(scenario, c, v, sc.ravel(), zc.ravel(), w, h, thr, zmin, zmax, (S, G, upper)))
+        layers.append(_make_layer(scenario, c, v, sc.ravel(), zc.ravel(), w, h, zmin, zmax, (S, G, upper)))
     lower, best_upper, sampled = -math.inf, float(upper), math.inf
     sizes: list[int] = []
     t0 = time.perf_counter()
@@ -301,7 +299,7 @@ def chain_lower_bound(scenario: Scenario, planes: list[CutPlane], *, upper: floa
             dz = np.zeros(2) if along else np.array([-h, h])
             s = (layer.s[keep, None] + ds).ravel()
             zc = (layer.zc[keep, None] + dz).ravel()
-            new.append(_make_layer(scenario, layer.c, layer.v, s, zc, w, h, thr, zmin, zmax, (S, G, best_upper)))
+            new.append(_make_layer(scenario, layer.c, layer.v, s, zc, w, h, zmin, zmax, (S, G, best_upper)))
         layers = new
     return float(lower), float(best_upper), {"levels": level, "states": sizes, "n_planes": len(planes),
                                              "sampled": sampled}

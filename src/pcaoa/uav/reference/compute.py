@@ -21,7 +21,9 @@ scenario as JSON (key: sha256 of the canonical scenario document and of the algo
 What the reference honours and ignores
 --------------------------------------
 Honoured: the box, terrain + clearance, threat cylinders (obstacles in the lattice, exact
-segment-cylinder tests in every check, raised floor in the altitude profile and in ``lb1``).
+segment-cylinder tests in every check, raised floor in the altitude profile and in ``lb1``) and
+no-fly zones (the same, through the constraint list; ``lb1`` counts a zone where it covers a whole
+piece of a cut plane and leaves no room under it).
 Climb and descent limits: the hull profile has the smallest steepest slopes over its ground track;
 the certificate checks them and ``ub`` is infinite when they are broken. Turn limits
 (``min_turn_radius``, ``max_turn_deg``): the ground track's corners are rounded by fillets of the
@@ -71,7 +73,7 @@ __all__ = [
 ]
 
 #: bump when the computation changes so that cached results are recomputed
-ALGORITHM_VERSION = "reference-7"
+ALGORITHM_VERSION = "reference-8"  # 8: lb1 honours no-fly zones
 
 FloatArray = NDArray[np.float64]
 

@@ -4,7 +4,11 @@
 * :mod:`.builtin`: terrain + clearance, the box, the threat cylinders, the altitude band;
 * :mod:`.zones`: no-fly zones (SPEC §9.11), the first constraint added through the protocol;
 * :mod:`.settings`: :class:`ProofSettings`, the proof's and the cost's default spacings;
-* :mod:`.feasible`: :func:`decide`, the one function that says feasible (and why not).
+* :mod:`.feasible`: :func:`decide`, the one function that says feasible (and why not);
+* :mod:`.turns`: :func:`~.turns.heading_change`, the heading change between two legs.
+
+Terrain + clearance is :func:`.builtin.terrain_floor`; the threat cylinders' tests are the
+methods of :class:`pcaoa.uav.threats.ThreatIndex`.
 
 The proof engine itself is :class:`pcaoa.uav.validity.Validity`, which reads the constraints of
 its scenario from this list.

@@ -22,21 +22,46 @@ from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
-from numpy.typing import NDArray
+from numpy.typing import ArrayLike, NDArray
 
 from ..threats import threat_index_of
-from ..vehicle import band_excess
 from .constraint import Constraint, Ground, register_kind
 
-__all__ = ["TERRAIN", "BOX", "THREAT", "BAND"]
+__all__ = ["TERRAIN", "BOX", "THREAT", "BAND", "terrain_floor", "band_excess"]
 
 FloatArray = NDArray[np.float64]
+
+
+def terrain_floor(terrain: Any, clearance: float, x: ArrayLike, y: ArrayLike) -> FloatArray:
+    """Terrain + clearance at ``(x, y)``: the lowest altitude the terrain constraint allows.
+
+    The terrain's upper envelope when it has one (a DEM with a source-raster bound, SPEC §9.10),
+    else its height. :meth:`pcaoa.uav.validity.Validity.floor` raises it by the other constraints;
+    the validity model passes its own clearance (which includes the terrain's vertical error).
+    """
+    envelope = getattr(terrain, "envelope", None)
+    ground = terrain.height(x, y) if envelope is None else envelope(x, y)[1]
+    return np.asarray(ground, dtype=float) + clearance
+
+
+def band_excess(above: NDArray[np.float64], z: NDArray[np.float64], scenario: Any) -> NDArray[np.float64]:
+    """How far samples are above the band: ``max(0, (z - T) - agl_max) + max(0, z - alt_max)``."""
+    out = np.zeros_like(above)
+    agl_max, alt_max = getattr(scenario, "agl_max", None), getattr(scenario, "alt_max", None)
+    if agl_max is not None:
+        out += np.maximum(above - agl_max, 0.0)
+    if alt_max is not None:
+        out += np.maximum(z - alt_max, 0.0)
+    return out
 
 
 class _NoFloor:
     """Constraints that raise no floor beyond the terrain + clearance (which is the floor itself)."""
 
     def raised_floor(self, x: FloatArray, y: FloatArray, pad: float) -> FloatArray | None:
+        return None
+
+    def piece_floor(self, e0: FloatArray, e1: FloatArray, low: FloatArray) -> FloatArray | None:
         return None
 
 
@@ -80,6 +105,9 @@ class _Threats:
 
     def raised_floor(self, x: FloatArray, y: FloatArray, pad: float) -> FloatArray | None:
         return self.index.raised_floor(x, y, pad)  # type: ignore[no-any-return]
+
+    def piece_floor(self, e0: FloatArray, e1: FloatArray, low: FloatArray) -> FloatArray | None:
+        return self.index.covering_top(e0, e1)  # type: ignore[no-any-return]  # a cylinder reaches the ground
 
 
 @dataclass

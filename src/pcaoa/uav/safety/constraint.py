@@ -16,8 +16,10 @@ One ordered list, :data:`KINDS` (built in :mod:`pcaoa.uav.safety.builtin`, plus 
   when it is active in the scenario);
 * the proof's term names and Lipschitz constants (:class:`pcaoa.uav.validity.Validity`);
 * the lift (:data:`pcaoa.uav.lift.LIFTABLE`);
-* the floor of the lattice planners (:meth:`pcaoa.uav.validity.Validity.floor`) and the
-  viewer's marks of bad samples.
+* the floor of the lattice planners (:meth:`pcaoa.uav.validity.Validity.floor`: terrain +
+  clearance, :func:`pcaoa.uav.safety.builtin.terrain_floor`, raised by each ``raised_floor``),
+  the certified floor of the reference's lower bound (:meth:`~pcaoa.uav.validity.Validity.piece_floor`)
+  and the viewer's marks of bad samples.
 
 Adding a constraint is one module with a kind (see CONTRIBUTING.md).
 """
@@ -78,6 +80,15 @@ class Constraint(Protocol):
 
     def raised_floor(self, x: FloatArray, y: FloatArray, pad: float) -> FloatArray | None:
         """The floor this constraint imposes at ``(x, y)`` (``None``: none beyond the terrain's)."""
+        ...
+
+    def piece_floor(self, e0: FloatArray, e1: FloatArray, low: FloatArray) -> FloatArray | None:
+        """A floor this constraint imposes *everywhere* over each ground segment ``e0[i] -> e1[i]``.
+
+        ``low`` is a lower bound of every feasible altitude above each segment (terrain + clearance,
+        raised by the constraints before this one). The result must be one too (``-inf`` where this
+        constraint adds nothing; ``None``: nowhere): the reference's lower bound ``lb1`` reads it.
+        """
         ...
 
 

@@ -194,6 +194,31 @@ class NoFlyZones:
             out[hit] = np.maximum(out[hit], top)
         return out.reshape(shape)
 
+    def piece_floor(self, e0: FloatArray, e1: FloatArray, low: FloatArray, above_box: float) -> FloatArray:
+        """Highest ceiling of the zones that cover each whole ground segment ``e0[i] -> e1[i]`` and
+        leave no room under them (``-inf``: none); ``above_box`` for a zone without a ceiling.
+
+        A zone covers the segment when the segment's midpoint is inside the polygon farther than
+        half the segment's length from its boundary (a disc around the midpoint, inside the polygon,
+        holds the segment). There is no room under it when its floor is the ground or at most
+        ``low``, a lower bound of terrain + clearance over the segment: every feasible point above
+        the segment is then above the ceiling. A zone with room under it is left out (a valid,
+        weaker floor).
+        """
+        e0, e1 = np.atleast_2d(e0), np.atleast_2d(e1)
+        mid, half = 0.5 * (e0 + e1), 0.5 * np.hypot(e1[:, 0] - e0[:, 0], e1[:, 1] - e0[:, 1])
+        low = np.broadcast_to(np.asarray(low, dtype=float), half.shape)
+        out = np.full(half.shape, -math.inf)
+        for k in range(len(self.zones)):
+            sel = np.flatnonzero(self._near(k, mid[:, 0], mid[:, 1], 0.0) & (self._lo[k] <= low))
+            if not sel.size:
+                continue
+            dh, inside = polygon_distance(self._V[k], mid[sel, 0], mid[sel, 1])
+            hit = sel[inside & (dh > half[sel])]
+            top = above_box if math.isinf(self._hi[k]) else self._hi[k]
+            out[hit] = np.maximum(out[hit], top)
+        return out
+
     def project(self, Q: FloatArray, margin: float, zmax: float) -> FloatArray:
         """Move points ``Q`` ``(k, 3)`` at least ``margin`` out of every zone, in place (the corridor's band).
 
@@ -305,6 +330,9 @@ class _NoFly:
 
     def raised_floor(self, x: FloatArray, y: FloatArray, pad: float) -> FloatArray | None:
         return self.index.raised_floor(x, y, pad, self.above_box)
+
+    def piece_floor(self, e0: FloatArray, e1: FloatArray, low: FloatArray) -> FloatArray | None:
+        return self.index.piece_floor(e0, e1, low, self.above_box)
 
     def project(self, Q: FloatArray, margin: float, zmax: float) -> FloatArray:
         """Push points ``margin`` out of the zones (the corridor's taut string, as around threats)."""

@@ -33,6 +33,7 @@ from numpy.typing import NDArray
 from ...errors import ScenarioError
 from ..safety.zones import NoFlyZone, check_polygon, zone_containing
 from ..terrain import BASE_KEYS, AnalyticTerrain, Peak, Terrain
+from ..threats import ThreatIndex
 from ..vehicle import BAND_KEYS, band_endpoint_error, band_from_doc
 from . import geographic
 from .fields import MIN_BOX_WIDTH, Field, Obj, check_depth, read_bounds, show
@@ -286,11 +287,12 @@ def check_endpoint(f: Field, p: NDArray[np.float64], bounds: NDArray[np.float64]
             f"z = {p[2]:g} is {need - p[2]:.4g} too low (below terrain + clearance): the terrain there is "
             f"{ground:.4g} and the clearance {clearance:g}, so z must be >= {need:.4g}{also}")
     box(2)
-    for k, t in enumerate(threats):
-        d = float(np.hypot(p[0] - t.x, p[1] - t.y))
-        if d < t.radius and p[2] < t.top:
-            raise f.fail(f"lies inside threats[{k}] ({d:.4g} from its centre, radius {t.radius:g}, top {t.top:g}): "
-                         "every path would be infeasible; move the point or the threat")
+    inside = ThreatIndex(threats).containing(p[0], p[1], p[2])
+    if inside is not None:
+        k, d = inside
+        t = threats[k]
+        raise f.fail(f"lies inside threats[{k}] ({d:.4g} from its centre, radius {t.radius:g}, top {t.top:g}): "
+                     "every path would be infeasible; move the point or the threat")
 
 
 def _check_distinct(top: Obj, start: NDArray[np.float64], goal: NDArray[np.float64],
