@@ -21,7 +21,7 @@ from ..problem import UAVProblem
 from ..reference.compute import compute_reference
 from ..safety.settings import ProofSettings, proof_settings
 from ..spline import fit_control_points, smooth
-from ..validity import scale_of
+from ..validity import scale_of, validity_of
 from .registry import PlannerOutput, register_planner
 
 if TYPE_CHECKING:
@@ -53,6 +53,26 @@ def _lift_until_feasible(scenario: Scenario, ctrl: FloatArray, ds: float, spacin
     return None
 
 
+def _push_until_feasible(scenario: Scenario, ctrl: FloatArray, ds: float, spacing: float,
+                         scale: float) -> tuple[FloatArray, float, float] | None:
+    """Move the control points out of the constraints that can push points (no-fly zones), then lift.
+
+    Beside a zone without a ceiling no lift helps: the control points go sideways instead, out of
+    every zone widened by a margin that doubles (``0.5 * scale`` up to ``8 * scale``) until the
+    spline, lifted by the smallest of a few lifts, is certified.
+    """
+    movers = [c for c in validity_of(scenario).constraints if hasattr(c, "project")]
+    zmax = float(np.asarray(scenario.bounds, dtype=float)[2, 1])
+    for margin in (0.5 * scale * 2.0 ** k for k in range(5) if movers):
+        c = ctrl.copy()
+        for con in movers:
+            c = con.project(c, margin, zmax)
+        found = _lift_until_feasible(scenario, c, ds, spacing, (0.0, *(0.25 * scale * 4.0 ** k for k in range(-1, 3))))
+        if found is not None:
+            return found
+    return None
+
+
 def fit_reference_spline(scenario: Scenario, path: FloatArray, n_control: int, *, restarts: int = 6,
                          maxfev: int = 2000, time_limit: float | None = None, proof: ProofSettings | None = None
                          ) -> tuple[FloatArray, dict[str, Any]]:
@@ -63,7 +83,9 @@ def fit_reference_spline(scenario: Scenario, path: FloatArray, n_control: int, *
        that hugs the terrain, so the fit usually dips into it.
     2. Feasible fallback: the fit with every control point raised by the smallest lift in
        ``0.25, 0.5, 1, 2, ...`` that passes the plan's certification (curve at spacing 0.05 and
-       output polyline at ``ds``).
+       output polyline at ``ds``); when no lift does (beside a no-fly zone without a ceiling), the
+       control points are first pushed out of the zones by a growing margin
+       (:func:`_push_until_feasible`).
     3. Polish: Nelder-Mead (with ``restarts`` restarts of ``maxfev`` evaluations) on the plan's own
        cost (:class:`pcaoa.uav.problem.UAVProblem`) from the least-squares fit; the result, raised by
        the smallest lift in ``0, 0.01, 0.03, ...`` that certifies it, replaces the fallback if shorter.
@@ -86,6 +108,8 @@ def fit_reference_spline(scenario: Scenario, path: FloatArray, n_control: int, *
     fit = fit_control_points(path, n_control, scenario.start, scenario.goal, bounds=scenario.bounds)
     lifts = tuple(0.25 * scale * 2.0 ** k for k in range(10))
     base = _lift_until_feasible(scenario, fit, ds, spacing, (0.0, *lifts))
+    if base is None:  # beside a no-fly zone without a ceiling, say: sideways, not up
+        base = _push_until_feasible(scenario, fit, ds, spacing, scale)
     info: dict[str, Any] = {"n_control": int(n_control), "nfev": 0}
     best: tuple[FloatArray, float] | None = None
     if base is not None:
