@@ -308,7 +308,7 @@ def solve_ompl(scenario: Scenario, planner: str = "InformedRRTstar", *, seed: in
     ou.setLogLevel(ou.LOG_NONE)  # silences the "generation already started" notice and planner chatter
     try:
         ou.RNG.setSeed(seed)  # before the space, sampler, planner and simplifier create their generators
-        run = _run_planner(ob, og, val, b, start, goal, planner, p, time_limit=time_limit, max_iter=max_iter)
+        run = _solve_and_simplify(ob, og, val, b, start, goal, planner, p, time_limit=time_limit, max_iter=max_iter)
     finally:
         ou.setLogLevel(level)
     vertices = run["vertices"]
@@ -364,7 +364,7 @@ def _space_information(ob: Any, val: _Validity, b: NDArray[np.float64]) -> tuple
     return space, si, motion
 
 
-def _run_planner(ob: Any, og: Any, val: _Validity, b: NDArray[np.float64], start: NDArray[np.float64],
+def _solve_and_simplify(ob: Any, og: Any, val: _Validity, b: NDArray[np.float64], start: NDArray[np.float64],
                  goal: NDArray[np.float64], planner: str, p: dict[str, Any], *, time_limit: float,
                  max_iter: int | None) -> dict[str, Any]:
     """Build the problem, solve it within the budget and simplify the solution (OMPL seeded by the caller)."""
