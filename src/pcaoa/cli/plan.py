@@ -89,12 +89,11 @@ def control_points(text: str) -> int | str:
 
 
 def run(args: argparse.Namespace) -> int:
-    from ..uav.fleet.scenario import fleet_doc_of
     from ..uav.safety.zones import add_zone_file
     from ..uav.scenario import load_scenario
     from ._outdir import RunFolder
 
-    fleet = fleet_doc_of(args.scenario)
+    fleet = _fleet_of(args.scenario)
     if fleet is not None:
         from . import fleet as fleet_cli
 
@@ -105,11 +104,7 @@ def run(args: argparse.Namespace) -> int:
         if error is not None:
             raise error
         return 0
-    if args.deconfliction is not None:
-        from . import CliError
-
-        raise CliError(f"--deconfliction applies to fleet scenarios; {args.scenario!r} has one vehicle: drop "
-                       "--deconfliction")
+    _refuse_fleet_only_options(args)
     scenario = add_zone_file(load_scenario(args.scenario), args.no_fly)
     params = parse_params(args.param)
     _preflight(args, scenario)
@@ -120,10 +115,35 @@ def run(args: argparse.Namespace) -> int:
         _write(args, result, doc, scenario, folder.stage, None if error is not None else mission)
         files = folder.commit()
     if error is not None:
-        raise type(error)(f"{error} (plan.json and the figures of this run were written to {args.out}, no "
-                          "mission files)") from None
+        kept = "plan.json was" if args.no_plots else "plan.json and the figures of this run were"
+        raise type(error)(f"{error} ({kept} written to {args.out}, no mission files)") from None
     _report(args, result, doc, scenario, files, mission)
     return 0
+
+
+def _refuse_fleet_only_options(args: argparse.Namespace) -> None:
+    """Options a one-vehicle plan would ignore are refused, naming what to drop (never silently ignored)."""
+    from . import CliError
+
+    for flag, given in (("--deconfliction", args.deconfliction is not None),
+                        ("--workers", getattr(args, "workers", None) is not None),
+                        ("--dask-scheduler", getattr(args, "dask_scheduler", None) is not None)):
+        if given:
+            raise CliError(f"{flag} applies to fleet scenarios; {args.scenario!r} has one vehicle: drop {flag}")
+    if getattr(args, "force", False) and args.export is None:  # without --export the report is always written
+        raise CliError("--force only applies with --export; add --export FORMATS or drop --force")
+
+
+def _fleet_of(scenario: str) -> Any:
+    """The fleet document of ``--scenario`` (``None``: one vehicle); a single-vehicle preset name skips the
+    fleet package's import (its names and the fleet presets' are distinct: tests/test_cli_imports.py)."""
+    from ..uav.presets import preset_names, real_preset_names
+
+    if scenario in preset_names() or scenario in real_preset_names():
+        return None
+    from ..uav.fleet.scenario import fleet_doc_of
+
+    return fleet_doc_of(scenario)
 
 
 def _preflight(args: argparse.Namespace, scenario: Any) -> None:

@@ -211,6 +211,20 @@ def tile_info(path: Path, crs_override: str | None = None) -> TileInfo:
                     rows, cols, flip_x=a < 0, flip_y=e > 0)
 
 
+def _scaled(raw: NDArray[np.float64], ds: Any) -> NDArray[np.float64]:
+    """Heights from stored values: the band's scale and offset (GDAL metadata) applied, ``h = raw * scale + offset``.
+
+    Many national DEMs store integer decimetres or centimetres with a scale of 0.1 or 0.01; read
+    as metres they would put the terrain ten or a hundred times too high.
+    """
+    scale = float((ds.scales or (1.0,))[0] or 1.0)
+    offset = float((ds.offsets or (0.0,))[0] or 0.0)
+    if not (math.isfinite(scale) and math.isfinite(offset)) or scale <= 0.0:
+        raise DEMError(f"{Path(ds.name).name} has band scale {scale:g} and offset {offset:g}: heights cannot be "
+                       "read from it; fix its metadata (gdal_edit.py -scale / -offset)")
+    return raw if (scale == 1.0 and offset == 0.0) else raw * scale + offset
+
+
 def _read_block(info: TileInfo, r0: int, r1: int, c0: int, c1: int) -> NDArray[np.float64]:
     """Rows ``r0:r1`` and columns ``c0:c1`` of a tile (row 0 north, column 0 west), voids NaN."""
     if info.fmt == "hgt":
@@ -222,14 +236,20 @@ def _read_block(info: TileInfo, r0: int, r1: int, c0: int, c1: int) -> NDArray[n
     rasterio = _require_rasterio()
     from rasterio.windows import Window
 
-    with rasterio.open(info.path) as ds:
-        if info.flip_x or info.flip_y:  # rare: read it all, then orient north-up east-running
-            band = np.ma.filled(ds.read(1, masked=True).astype(np.float64), np.nan)
-            band = band[::-1 if info.flip_y else 1, ::-1 if info.flip_x else 1]
-            out = band[r0:r1, c0:c1]
-        else:
-            band = ds.read(1, window=Window(c0, r0, c1 - c0, r1 - r0), masked=True)
-            out = np.ma.filled(band.astype(np.float64), np.nan)
+    try:
+        with rasterio.open(info.path) as ds:
+            if info.flip_x or info.flip_y:  # rare: read it all, then orient north-up east-running
+                band = np.ma.filled(ds.read(1, masked=True).astype(np.float64), np.nan)
+                band = band[::-1 if info.flip_y else 1, ::-1 if info.flip_x else 1]
+                out = band[r0:r1, c0:c1]
+            else:
+                band = ds.read(1, window=Window(c0, r0, c1 - c0, r1 - r0), masked=True)
+                out = np.ma.filled(band.astype(np.float64), np.nan)
+            out = _scaled(out, ds)
+    except rasterio.errors.RasterioError as exc:  # a truncated or corrupt file: its header read, its data not
+        cause = exc.__cause__ or exc.__context__ or exc
+        raise DEMError(f"{info.path} could not be read (rows {r0}-{r1}, columns {c0}-{c1}: {cause}); the file is "
+                       "truncated or corrupt: copy or download it again") from None
     out[~np.isfinite(out)] = np.nan
     return out
 
@@ -268,6 +288,43 @@ def _window_in(crs: Any, window: tuple[float, float, float, float]) -> tuple[flo
     return float(x.min()), float(y.min()), float(x.max()), float(y.max())
 
 
+#: largest height difference (m) tolerated where two tiles hold the same sample (rounding of shared edge rows)
+OVERLAP_TOL_M = 0.5
+
+
+def _check_overlap(t: TileInfo, infos: list[TileInfo], sub: NDArray[np.float64], cov: NDArray[np.bool_],
+                   block: NDArray[np.float64]) -> None:
+    """Refuse tiles that hold the same samples with different heights: the proof would silently use one."""
+    both = cov & np.isfinite(sub) & np.isfinite(block)
+    if not both.any():
+        return
+    diff = np.abs(sub[both] - block[both])
+    if float(diff.max()) > OVERLAP_TOL_M:
+        others = ", ".join(i.path.name for i in infos[: infos.index(t)])
+        raise DEMError(f"tile {t.path.name} overlaps {others} on {int(both.sum())} samples whose heights differ by "
+                       f"up to {float(diff.max()):.4g} m (more than {OVERLAP_TOL_M:g} m): two versions of one area? "
+                       "give one tile per area (or tiles that only share their edge rows)")
+
+
+def _extent_text(crs: Any, extent: tuple[float, float, float, float]) -> str:
+    """The mosaic's extent for a message: in degrees, and in its own CRS when that is projected."""
+    w, s, e, n = extent
+    own = f"[{w:.6g}, {s:.6g}, {e:.6g}, {n:.6g}] in {crs.to_string()}"
+    if crs.is_geographic:
+        return f"lon {w:.6g}..{e:.6g}, lat {s:.6g}..{n:.6g} ({crs.to_string()})"
+    try:
+        t = np.linspace(0.0, 1.0, 17)
+        x = np.concatenate([w + t * (e - w), np.full_like(t, e), e - t * (e - w), np.full_like(t, w)])
+        y = np.concatenate([np.full_like(t, s), s + t * (n - s), np.full_like(t, n), n - t * (n - s)])
+        lon, lat = require_pyproj().Transformer.from_crs(crs, "EPSG:4326", always_xy=True).transform(x, y)
+        lon, lat = np.asarray(lon, dtype=float), np.asarray(lat, dtype=float)
+    except Exception:  # an extent that does not map to degrees is still worth naming in its own CRS
+        return own
+    if not (np.all(np.isfinite(lon)) and np.all(np.isfinite(lat))):
+        return own
+    return f"lon {lon.min():.6g}..{lon.max():.6g}, lat {lat.min():.6g}..{lat.max():.6g} ({own})"
+
+
 def read_mosaic(paths: list[Path], *, crs: str | None = None,
                 window: tuple[float, float, float, float] | None = None, max_cells: int | None = None,
                 pad: int = 1) -> Raster:
@@ -293,7 +350,9 @@ def read_mosaic(paths: list[Path], *, crs: str | None = None,
         r0 = max(0, int(math.floor((y0 - n) / dy + 1e-9)) - pad)
         r1 = min(nrow, int(math.ceil((y0 - s) / dy - 1e-9)) + 1 + pad)
         if c1 - c0 < 2 or r1 - r0 < 2:
-            raise DEMError(f"the window {list(window)} does not overlap the DEM tiles; move the bbox onto them")
+            raise DEMError(f"the window {list(window)} does not overlap the DEM tiles, which cover "
+                           f"{_extent_text(f.crs, (x0, y0 - (nrow - 1) * dy, x0 + (ncol - 1) * dx, y0))}; move the "
+                           "bbox onto them, or set terrain.crs if the file's CRS is wrong")
     if max_cells is not None and (c1 - c0) * (r1 - r0) > max_cells:
         raise DEMError(f"the DEM area to read has {r1 - r0}x{c1 - c0} samples (more than {max_cells}); give a bbox "
                        "around the mission so that only its corridor is read, or coarser tiles")
@@ -307,7 +366,8 @@ def read_mosaic(paths: list[Path], *, crs: str | None = None,
             continue
         block = _read_block(t, b0 - tr, b1 - tr, a0 - tc, a1 - tc)
         sub, cov = out[b0 - r0:b1 - r0, a0 - c0:a1 - c0], covered[b0 - r0:b1 - r0, a0 - c0:a1 - c0]
-        take = ~cov
+        _check_overlap(t, infos, sub, cov, block)
+        take = ~cov | ~np.isfinite(sub)  # a void of an earlier tile is filled from a later one
         sub[take] = block[take]
         cov |= True
     if not covered.all():
