@@ -162,6 +162,7 @@ class _Run:
     time_limit: float | None
     cut: list[str] = field(default_factory=list)
     stages: dict[str, Any] = field(default_factory=dict)
+    shortcuts: list[FloatArray] = field(default_factory=list)  # the lattice routes' shortcuts (free floor only)
 
     def repair(self, ctrl: FloatArray, tol: float) -> FloatArray | None:
         """Clear the samples by ``tol``: the smallest lift, or with climb limits the smallest reshaping."""
@@ -262,6 +263,8 @@ def _global_stage(run: _Run) -> tuple[list[Corridor], Any]:
         if found and not corridors and run.sloped:
             run.stages["global"] = {"time_s": time.perf_counter() - run.t0, **ginfo, "dropped": dropped}
             return [], _no_profile(run, dropped)
+    run.shortcuts = [] if run.banded or run.sloped or run.rounded else ginfo.pop("shortcuts", [])
+    ginfo.pop("shortcuts", None)  # polylines: not for plan.json
     run.stages["global"] = {"time_s": time.perf_counter() - run.t0, **ginfo,
                             "lengths": [c.length for c in corridors], **({"dropped": dropped} if dropped else {}),
                             "lattice_spacings": [*LATTICES, *ginfo["lattice"][1:]]}
@@ -298,6 +301,8 @@ def _fit_stage(run: _Run, corridors: list[Corridor]
     tracks += [(k, f"fit{k}u", c.info["unrepaired"]) for k, c in enumerate(corridors) if "unrepaired" in c.info]
     polys = [(f"poly{k}", c.path, k) for k, c in enumerate(corridors)]
     polys += [(f"poly{k}s", c.info["shortcut"], k) for k, c in enumerate(corridors) if "shortcut" in c.info]
+    # every lattice route's shortcut (a wall of threats misleads the ranking by tightened length), as corridor 0's
+    polys += [(f"route{r}s", P, 0) for r, P in enumerate(run.shortcuts)]
     taut = min(c.length for c in corridors)
     if not (run.banded or run.sloped or run.rounded):  # the free floor: the tracks' own shortest profiles too
         profiled = profiled_tracks(sc, corridors, scale=run.scale, lift=run.margin,

@@ -101,8 +101,8 @@ def find_corridors(scenario: Any, *, scale: float = 1.0, n_routes: int = 3, keep
     corridors : list of Corridor
         Empty when the lattice finds no route at its finest spacing.
     info : dict
-        ``lattice_spacing``, per-stage times (``lattice_s``, ``shortcut_s``, ``tighten_s``) and
-        the routes found.
+        ``lattice_spacing``, per-stage times (``lattice_s``, ``shortcut_s``, ``tighten_s``), the
+        routes found and every route's shortcut polyline (``shortcuts``).
     """
     info: dict[str, Any] = {}
     t0 = time.perf_counter()
@@ -160,6 +160,7 @@ def find_corridors(scenario: Any, *, scale: float = 1.0, n_routes: int = 3, keep
                                   **({"unrepaired": tinfo["unrepaired"]} if "unrepaired" in tinfo else {})}))
     out.sort(key=lambda c: c.length)
     info["tighten_s"] = time.perf_counter() - t2
+    info["shortcuts"] = cut  # every route's shortcut polyline (valid: the continuous segment check)
     info["routes"] = [{"route": k, "lattice_length": polyline_length(routes[k]),
                        "shortcut_length": polyline_length(cut[k]), "coarse_length": L} for L, k, _ in coarse]
     return out, info
