@@ -3,7 +3,7 @@
 Usage::
 
     PYTHONPATH=src nice python benchmarks/narrow_features.py [out.json] [--seeds 0,1,2,3,4]
-        [--families saddle,slalom,...] [--repeat 3]
+        [--families saddle,slalom,...] [--repeat 3] [--refs earlier.json]
 
 Worlds: the generator of ``tests/benchmarks/narrow_features.py`` (walls of threat cylinders with
 offset gaps, a ridge with a narrow saddle, a slalom between peaks, a box ceiling below a massif,
@@ -16,7 +16,9 @@ path's length, ``lb1`` the cut lower bound), cached in ``PCAOA_REF_CACHE`` (defa
 own cache). The reference's default lattice (spacing 2) finds no route through the walls of threats
 (``ub = inf``); for that family it is also run with ``lattice_spacing = 1`` (``ub1``). The gap is
 ``corridor / ub - 1`` (negative: corridor is shorter than the reference's path), and
-``corridor / lb1 - 1`` bounds the distance to the optimum from above.
+``corridor / lb1 - 1`` bounds the distance to the optimum from above. ``--refs`` takes ``lb1``, ``ub``
+(and ``ub1``) from an earlier output of this script instead of the reference (to measure a corridor
+change against the same numbers when the reference's cache was invalidated by a new reference version).
 
 Where corridor loses is shown per world by its stages: the lattice route after shortcutting, the
 tightened corridor, the shortest fitted (smooth) curve and the candidate the proof chose.
@@ -80,17 +82,22 @@ def _reference(sc: Any, cache: Path | None, **kw: Any) -> tuple[Any, float]:
     return ref, (math.nan if ref.cached else time.process_time() - t)
 
 
-def run(family: str, seed: int, *, repeat: int, cache: Path | None) -> dict[str, Any]:
-    """One world: corridor, the reference, and the gaps."""
+def run(family: str, seed: int, *, repeat: int, cache: Path | None, refs: dict[tuple[str, int], Any] | None = None
+        ) -> dict[str, Any]:
+    """One world: corridor, the reference (or its numbers from ``refs``), and the gaps."""
     sc = _scenario(family, seed)
     p, cpu = _corridor(sc, repeat)
-    ref, ref_cpu = _reference(sc, cache)
     row: dict[str, Any] = {"family": family, "seed": seed, "feasible": bool(p.feasible),
                            "proven": bool(p.certification.proven), "length": float(p.length) if p.feasible else None,
-                           "cpu_s": cpu, "lb1": ref.lb1, "ub": ref.ub, "ref_cpu_s": ref_cpu, **_stages(p)}
-    if family == "threat_walls":  # the default lattice misses the gaps: a finer one for a finite ub
-        ref1, ref1_cpu = _reference(sc, cache, lattice_spacing=1.0)
-        row.update(ub1=ref1.ub, ref1_cpu_s=ref1_cpu)
+                           "cpu_s": cpu, **_stages(p)}
+    if refs is not None:
+        row.update({k: refs[family, seed][k] for k in ("lb1", "ub", "ub1") if k in refs[family, seed]})
+    else:
+        ref, ref_cpu = _reference(sc, cache)
+        row.update(lb1=ref.lb1, ub=ref.ub, ref_cpu_s=ref_cpu)
+        if family == "threat_walls":  # the default lattice misses the gaps: a finer one for a finite ub
+            ref1, ref1_cpu = _reference(sc, cache, lattice_spacing=1.0)
+            row.update(ub1=ref1.ub, ref1_cpu_s=ref1_cpu)
     best_ub = min(row["ub"], row.get("ub1", math.inf))
     L = row["length"]
     row["gap_ub"] = (L / best_ub - 1.0) if L is not None and math.isfinite(best_ub) else None
@@ -133,17 +140,21 @@ def _arg(argv: list[str], name: str, default: str) -> str:
 def main(argv: list[str]) -> None:
     import pcaoa.uav.corridor  # noqa: F401  (registers the corridor planner)
 
-    out = next((a for a in argv if a.endswith(".json")), str(HERE / "results" / "narrow_features.json"))
+    out = next((a for i, a in enumerate(argv) if a.endswith(".json") and (i == 0 or argv[i - 1] != "--refs")),
+               str(HERE / "results" / "narrow_features.json"))
     seeds = [int(s) for s in _arg(argv, "--seeds", "0,1,2,3,4").split(",")]
     families = _arg(argv, "--families", ",".join(FAMILIES)).split(",")
     repeat = int(_arg(argv, "--repeat", "3"))
     cache = Path(os.environ["PCAOA_REF_CACHE"]) if "PCAOA_REF_CACHE" in os.environ else None
+    refs = None
+    if "--refs" in argv:
+        refs = {(r["family"], r["seed"]): r for r in json.loads(Path(_arg(argv, "--refs", "")).read_text())["rows"]}
     load0 = os.getloadavg()
     _corridor(_scenario("low_ceiling", 99), 1)  # warm-up: imports, the LP solver
     rows = []
     for fam in families:
         for seed in seeds:
-            r = run(fam, seed, repeat=repeat, cache=cache)
+            r = run(fam, seed, repeat=repeat, cache=cache, refs=refs)
             rows.append(r)
             print(f"{fam}-{seed}: corridor {r['length']} proven {r['proven']} ub {r['ub']} "
                   f"{'ub1 ' + str(r['ub1']) + ' ' if 'ub1' in r else ''}gap {_pct(r['gap_ub'])} "
