@@ -14,7 +14,7 @@ PKG = SRC / "pcaoa"
 MAX_LINES = 600
 MAX_FUNCTION_LINES = 80
 #: functions still over the limit, by ``module:qualified name`` (each entry is a split still to do)
-LONG_FUNCTIONS_ALLOWED = {"pcaoa.uav.corridor.planner:corridor_planner"}
+LONG_FUNCTIONS_ALLOWED: set[str] = set()
 
 
 def _module_name(path: Path) -> str:

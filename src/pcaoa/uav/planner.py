@@ -251,6 +251,12 @@ def resolve_n_control(scenario: Scenario, n_control: NControl, algorithm: str) -
     return int(n_control)
 
 
+def _with_search(reason: str | None, run_params: dict[str, Any]) -> str | None:
+    """An infeasible plan's reason, with what the planner searched (``params["searched"]``: corridor's lattices)."""
+    searched = run_params.get("searched")
+    return f"{reason} ({searched})" if reason and searched else reason
+
+
 def plan(
     scenario: Scenario | str,
     algorithm: str = DEFAULT_ALGORITHM,
@@ -373,9 +379,7 @@ def plan(
                      lift_reason=lifted.reason, cannot_fly=why_not)  # e.g. refused: lb1 = inf, no path exists
     feasible = verdict.feasible
     if not feasible:
-        cert.reason = verdict.reason
-        if run_params.get("searched") and cert.reason:  # a planner's own search, e.g. corridor's finest lattice
-            cert.reason = f"{cert.reason} ({run_params['searched']})"
+        cert.reason = _with_search(verdict.reason, run_params)
     length = float(np.linalg.norm(np.diff(curve, axis=0), axis=1).sum())  # Eq. (3) on the dense curve
     return Plan(
         scenario=sc, algorithm=algorithm, params=run_params, seed=rec_seed, nfev=nfev, time_s=elapsed,
