@@ -13,7 +13,8 @@ Two ways home are offered (``end`` of :func:`~pcaoa.uav.export.build_mission`):
 
         R >= max over the line goal -> home of (T(x, y) + clearance + vertical_error)
 
-    (raised to a threat's top where the line crosses its disc). The mission then carries a
+    (raised to a threat's top where the line crosses its disc). For a georeferenced scenario the
+    geodesic home is proven too (:func:`_lines_home`): autopilots differ in which of the two they fly. The mission then carries a
     climb item (a waypoint over the goal at ``R``) before the RTL item, and the return
     section states ``R`` above home, the value to set as the autopilot's return altitude.
     The return is *unsafe* when it cannot be proven, and it *breaks the band* when ``R``
@@ -162,24 +163,57 @@ def _times(scenario: Any, climb: float, horizontal: float, descent: float, groun
                  + (descent + ground_drop) / rate("descent_rate"))
 
 
-def _lowest_return(v: Validity, goal: FloatArray, start: FloatArray, h: float, pad: float
-                   ) -> tuple[float, Any]:
-    """The lowest altitude at which the straight line goal -> start is proven (sampled floor, raised by deficits)."""
-    dist = float(np.hypot(*(start[:2] - goal[:2])))
-    k = max(1, math.ceil(dist / h))
-    t = np.linspace(0.0, 1.0, k + 1)
-    xy = goal[:2] + t[:, None] * (start[:2] - goal[:2])
+def _lowest_return(v: Validity, line: FloatArray, h: float, pad: float) -> tuple[float, Any]:
+    """The lowest altitude at which the horizontal polyline ``line`` ``(m, 2)`` home is proven (sampled floor,
+    raised by the proof's deficits)."""
+    a2, b2 = line[:-1], line[1:]
+    k = np.maximum(np.ceil(np.hypot(*(b2 - a2).T) / h).astype(np.int64), 1)
+    row = np.repeat(np.arange(k.size), k + 1)
+    t = (np.arange(row.size) - np.repeat(np.cumsum(k + 1) - (k + 1), k + 1)) / np.repeat(k, k + 1)
+    xy = a2[row] + t[:, None] * (b2[row] - a2[row])
     z = float(np.max(v.floor(xy[:, 0], xy[:, 1]))) + pad  # Eq. SPEC 9.10: max(terrain + clearance + error)
     proof = None
     for _ in range(_RAISES):
-        a, b = np.array([goal[0], goal[1], z]), np.array([start[0], start[1], z])
-        proof = v.prove_segments(a[None], b[None], spacing=h)
+        zz = np.full((k.size, 1), z)
+        proof = v.prove_segments(np.hstack([a2, zz]), np.hstack([b2, zz]), spacing=h)
         assert proof.seg_lower is not None
-        low = float(proof.seg_lower[0])
+        low = float(np.min(proof.seg_lower))
         if low >= -FEAS_TOL:
             return z, proof
         z += -low + pad
     return z, proof
+
+
+#: vertex spacing (m) of the geodesic home as a polyline: its chords stay within about 1 mm of it
+GEODESIC_STEP_M = 200.0
+_EARTH_RADIUS_M = 6_371_000.0
+
+
+def _lines_home(scenario: Any, g: FloatArray, s: FloatArray) -> tuple[list[FloatArray], float]:
+    """The horizontal lines an autopilot may fly home, and the altitude pad covering their polyline chords.
+
+    The straight line of the local frame (ArduPilot's north-east offsets, a lon/lat-linear line on a
+    geographic DEM) and, for a georeferenced scenario, the geodesic (PX4 navigates in an azimuthal
+    projection about home, whose straight lines through home are great circles). They part by about
+    ``L² tan(lat) / (8 R)``: 13 m over 30 km and 585 m over 200 km at 37°, so both are proven. The
+    geodesic is a polyline with a vertex every :data:`GEODESIC_STEP_M`; the pad is ten times the
+    chords' largest distance to it (terrain slopes up to 84° inside that distance).
+    """
+    lines = [np.array([g[:2], s[:2]])]
+    geo = getattr(scenario, "geo", None)
+    dist = float(np.hypot(*(s[:2] - g[:2])))
+    if geo is None or not hasattr(geo, "to_lonlat") or dist <= GEODESIC_STEP_M:
+        return lines, 0.0
+    from ..geo import require_pyproj
+
+    lon, lat = geo.to_lonlat(np.array([g[0], s[0]]), np.array([g[1], s[1]]))
+    n = math.ceil(dist / GEODESIC_STEP_M) - 1
+    mid = require_pyproj().Geod(ellps="WGS84").npts(float(lon[0]), float(lat[0]), float(lon[1]), float(lat[1]), n)
+    mlon, mlat = np.array([p[0] for p in mid]), np.array([p[1] for p in mid])
+    mx, my = geo.from_lonlat(mlon, mlat)
+    lines.append(np.vstack([g[:2], np.column_stack([mx, my]), s[:2]]))
+    tan = max(1.0, float(np.max(np.abs(np.tan(np.radians(np.concatenate([lat, mlat])))))))
+    return lines, 10.0 * GEODESIC_STEP_M**2 * tan / (8.0 * _EARTH_RADIUS_M)
 
 
 def rtl_return(scenario: Any, goal: Any, start: Any, *, spacing: float, alt0: float = 0.0) -> HomeReturn:
@@ -206,12 +240,16 @@ def rtl_return(scenario: Any, goal: Any, start: Any, *, spacing: float, alt0: fl
     v = return_validity(scenario)
     h = float(spacing)
     pad = max(1e-6, 1e-4 * v.scale)
-    need, proof = _lowest_return(v, g, s, h, pad)
+    lines, chord_pad = _lines_home(scenario, g, s)
+    found = [_lowest_return(v, line, h, pad + (chord_pad if i else 0.0)) for i, line in enumerate(lines)]
+    need = max(z for z, _ in found)
+    worst = min(found, key=lambda zp: float(np.min(zp[1].seg_lower)) if zp[1].seg_lower is not None else -math.inf)
+    proof = worst[1]
     R = max(need, float(g[2]), float(s[2]))
     path = np.array([g, [g[0], g[1], R], [s[0], s[1], R], s])
     # every margin of ``v`` (terrain, threats, box sides) is non-decreasing in z: the line proven at ``need`` is
     # proven at R >= need, and each vertical piece is as clear as its lower end (the goal, the take-off point)
-    proven = bool(proof.seg_lower is not None and proof.seg_lower[0] >= -FEAS_TOL)
+    proven = all(p.seg_lower is not None and float(np.min(p.seg_lower)) >= -FEAS_TOL for _, p in found)
     agl_x, ceil_x = _band_excess(scenario, path, h)
     horizontal = float(np.hypot(*(s[:2] - g[:2])))
     climb, descent = R - float(g[2]), R - float(s[2])
@@ -233,7 +271,7 @@ def rtl_return(scenario: Any, goal: Any, start: Any, *, spacing: float, alt0: fl
                       return_z=R, required_z=need, climb=climb, horizontal=horizontal, descent=descent,
                       length=float(climb + horizontal + descent + max(0.0, float(s[2]) - ground)),
                       time_s=_times(scenario, climb, horizontal, descent, max(0.0, float(s[2]) - ground)),
-                      clearance_lower_bound=float(proof.lower["terrain"] + v.clearance + R - need),
+                      clearance_lower_bound=min(float(p.lower["terrain"] + v.clearance + R - z) for z, p in found),
                       agl_excess=agl_x, ceiling_excess=ceil_x, vertical_error=vertical_error_of(scenario),
                       reason=reason, waypoints=path[1:2] if climb > 1e-9 else np.zeros((0, 3)))
 
