@@ -82,3 +82,18 @@ def test_a_scaled_integer_geotiff_is_read_in_metres(tmp_path):
         ds.write(np.round((metres - 100.0) * 10.0).astype("int32"), 1)
         ds.scales, ds.offsets = (0.1,), (100.0,)
     np.testing.assert_allclose(read_mosaic([p]).heights, metres, atol=0.051)
+
+
+def test_undeclared_void_markers_are_refused_naming_the_fix(tmp_path):
+    """QA: -32768 voids in a file without a nodata tag were read as a 32 km deep pit (a 5 km plan took minutes)."""
+    pytest.importorskip("rasterio")
+    z = np.full((20, 20), 300.0)
+    z[5:8, 5:8] = -32768.0
+    p = write_geotiff(tmp_path / "untagged.tif", z, (7.0, 46.4, 0.001, 0.001), "EPSG:4326")
+    with pytest.raises(DEMError, match=r"9 samples at -32768 m, below any height on Earth, and declares no nodata.*"
+                                       r"gdal_edit\.py -a_nodata -32768"):
+        read_mosaic([p])
+    # a real deep-sea floor is a height, not a void
+    z[5:8, 5:8] = -10_900.0
+    q = write_geotiff(tmp_path / "trench.tif", z, (7.0, 46.4, 0.001, 0.001), "EPSG:4326")
+    assert float(np.nanmin(read_mosaic([q]).heights)) == pytest.approx(-10_900.0)

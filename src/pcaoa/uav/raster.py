@@ -225,6 +225,21 @@ def _scaled(raw: NDArray[np.float64], ds: Any) -> NDArray[np.float64]:
     return raw if (scale == 1.0 and offset == 0.0) else raw * scale + offset
 
 
+#: below the deepest point of the Earth's surface (the Challenger Deep, about -10,935 m): no height, a void marker
+LOWEST_HEIGHT_M = -12_000.0
+
+
+def _undeclared_voids(heights: NDArray[np.float64], ds: Any) -> None:
+    """Refuse void markers (e.g. -32768) that a file does not declare as nodata: read, they are pits km deep."""
+    low = np.isfinite(heights) & (heights < LOWEST_HEIGHT_M)
+    if low.any():
+        v = float(heights[low].min())
+        raise DEMError(f"{Path(ds.name).name} has {int(low.sum())} samples at {v:.6g} m, below any height on Earth, "
+                       f"and declares {'a nodata of ' + repr(ds.nodata) if ds.nodata is not None else 'no nodata'}: "
+                       f"they look like voids; declare them (gdal_edit.py -a_nodata {v:.6g} FILE) and they are filled "
+                       "and reported")
+
+
 def _read_block(info: TileInfo, r0: int, r1: int, c0: int, c1: int) -> NDArray[np.float64]:
     """Rows ``r0:r1`` and columns ``c0:c1`` of a tile (row 0 north, column 0 west), voids NaN."""
     if info.fmt == "hgt":
@@ -246,6 +261,7 @@ def _read_block(info: TileInfo, r0: int, r1: int, c0: int, c1: int) -> NDArray[n
                 band = ds.read(1, window=Window(c0, r0, c1 - c0, r1 - r0), masked=True)
                 out = np.ma.filled(band.astype(np.float64), np.nan)
             out = _scaled(out, ds)
+            _undeclared_voids(out, ds)
     except rasterio.errors.RasterioError as exc:  # a truncated or corrupt file: its header read, its data not
         cause = exc.__cause__ or exc.__context__ or exc
         raise DEMError(f"{info.path} could not be read (rows {r0}-{r1}, columns {c0}-{c1}: {cause}); the file is "

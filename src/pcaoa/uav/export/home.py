@@ -14,8 +14,8 @@ Two ways home are offered (``end`` of :func:`~pcaoa.uav.export.build_mission`):
         R >= max over the line goal -> home of (T(x, y) + clearance + vertical_error)
 
     (raised to a threat's top where the line crosses its disc). For a georeferenced scenario the
-    geodesic home is proven too (:func:`_lines_home`): autopilots differ in which of the two they fly. The mission then carries a
-    climb item (a waypoint over the goal at ``R``) before the RTL item, and the return
+    geodesic home is proven too (:func:`_lines_home`): autopilots differ in which of the two they fly.
+    The mission then carries a climb item (a waypoint over the goal at ``R``) before the RTL item, and the return
     section states ``R`` above home, the value to set as the autopilot's return altitude.
     The return is *unsafe* when it cannot be proven, and it *breaks the band* when ``R``
     is above ``agl_max`` over some point of the line (or above ``alt_max`` / the box

@@ -18,7 +18,15 @@ from ..plan_io import PlanFileError, check_endpoints, validate_plan
 from ..safety.zones import zone_fences
 from ..threats import threat_index_of
 from ..validity import validity_of
-from ._common import _TOL, EXTRA_ITEMS, MAX_MISSION_ITEMS, ExportError
+from ._common import _TOL, MAX_MISSION_ITEMS, ExportError
+from .checks import (
+    DEFAULT_CRUISE_SPEED,
+    _items_fit,
+    _mission_speed,
+    _positive,
+    _relative_frame,
+    _spacing_ok,
+)
 from .home import HomeReturn
 from .loiter import loiter_of
 from .waypoints import _home_return, _select_waypoints, refuse_legs
@@ -38,7 +46,6 @@ MAV_FRAME = {"amsl": 0, "relative": 3, "terrain": 10}
 END_ITEMS = ("rtl", "return", "land", "loiter", "none")
 DEFAULT_LEGS = 40
 MAX_CHECK_SAMPLES = 2_000_000
-DEFAULT_CRUISE_SPEED = 10.0
 SYNTHETIC_NOTE = ("synthetic terrain: this mission was planned over an analytic (made-up) terrain placed at --origin; "
                   "its altitudes do not refer to the real ground there")
 
@@ -277,32 +284,6 @@ def _check_ends(path: NDArray[np.float64], scenario: Any) -> None:
         raise ExportError(str(exc)) from None
 
 
-#: largest cruise speed written into a mission (m/s): beyond any multirotor or small fixed wing
-MAX_MISSION_SPEED = 150.0
-#: range of origin altitudes (m AMSL): the Dead Sea shore to above Everest
-ORIGIN_ALT_RANGE = (-500.0, 9000.0)
-
-
-def _flight_numbers(origin_alt: float | None, speed: float) -> None:
-    """Refuse an origin altitude or a cruise speed no aircraft flies (instead of writing it into the mission)."""
-    lo, hi = ORIGIN_ALT_RANGE
-    if origin_alt is not None and not lo <= origin_alt <= hi:
-        raise ExportError(f"--origin altitude {origin_alt:g} m is outside [{lo:g}, {hi:g}] m AMSL; give the "
-                          "ground altitude of the scenario's (0, 0) in metres, e.g. --origin 46.5,7.25,1200")
-    if speed > MAX_MISSION_SPEED:
-        raise ExportError(f"cruise speed {speed:g} m/s is above the {MAX_MISSION_SPEED:g} m/s a mission may "
-                          "request; give --cruise-speed in m/s (e.g. 10)")
-
-
-def _mission_speed(scenario: Any, cruise_speed: float | None, origin: Any) -> float:
-    """The cruise speed written into the mission (default: the vehicle's), with the origin altitude checked."""
-    if cruise_speed is None:
-        cruise_speed = getattr(getattr(scenario, "vehicle", None), "cruise_speed", None) or DEFAULT_CRUISE_SPEED
-    speed = _positive(cruise_speed, "cruise speed")
-    _flight_numbers(None if origin is None else parse_origin(origin)[2], speed)
-    return speed
-
-
 def _georef(scenario: Any, origin: Any) -> Georef:
     geo = getattr(scenario, "geo", None)
     if geo is not None:
@@ -320,23 +301,6 @@ def _georef(scenario: Any, origin: Any) -> Georef:
         return enu_georef(*parse_origin(origin))
     except PcaoaError as exc:
         raise ExportError(str(exc)) from None
-
-
-def _positive(value: Any, name: str) -> float:
-    if isinstance(value, bool) or not isinstance(value, int | float) or not (math.isfinite(value) and value > 0):
-        raise ExportError(f"{name} must be a positive finite number, got {value!r}")
-    return float(value)
-
-
-def _spacing_ok(length: float, spacing: float, what: str = "spacing") -> None:
-    """Refuse a spacing whose waypoints would not fit in a MAVLink mission (before allocating them)."""
-    room = MAX_MISSION_ITEMS - EXTRA_ITEMS
-    if length / spacing > room:
-        raise ExportError(
-            f"{what} {spacing:g} would need about {length / spacing:.3g} waypoints for a path of length "
-            f"{length:.6g}; a MAVLink mission holds at most {MAX_MISSION_ITEMS} items: use a spacing of at least "
-            f"{length / room:.3g}"
-        )
 
 
 def preflight(scenario: Scenario, formats: Any = None, *, origin: Any = None, spacing: float | None = None,
@@ -395,7 +359,8 @@ def preflight(scenario: Scenario, formats: Any = None, *, origin: Any = None, sp
     _mission_speed(scenario, cruise_speed, origin)  # the origin's altitude and the speed, before any planning
     if spacing is not None:
         s = _positive(spacing, "waypoint spacing")
-        _spacing_ok(float(np.linalg.norm(np.asarray(scenario.goal) - np.asarray(scenario.start))), s)
+        line = float(np.linalg.norm(np.asarray(scenario.goal) - np.asarray(scenario.start)))
+        _spacing_ok(line * (2.0 if end == "return" else 1.0), s)  # a planned return is at least as long again
     if end == "rtl" and not force:  # the line home runs from the goal to the start: known before planning
         from .home import rtl_return
 
@@ -526,6 +491,7 @@ def build_mission(
     speed = _mission_speed(scenario, cruise_speed, origin)
     if parts.feasible is False and not force:
         raise ExportError(f"the plan is not certified feasible ({parts.why}); re-plan, or export anyway with --force")
+    scenario, home_error = _relative_frame(scenario, altitude)
     length = _path_length(path)
     spacing = length / DEFAULT_LEGS if spacing is None else _positive(spacing, "waypoint spacing")
     _spacing_ok(length, spacing)
@@ -534,7 +500,13 @@ def build_mission(
     wp, poly, bad, worst, inserted = _select_waypoints(scenario, path, spacing, h, altitude, takeoff=True)
     leg_g = worst.pop("leg_g")
     flown = worst.pop("flown")
-    refuse_legs(scenario, bad, worst, leg_g, force)
+    try:
+        refuse_legs(scenario, bad, worst, leg_g, force)
+    except ExportError as exc:
+        if home_error:
+            raise ExportError(f"{exc} (in the relative frame the DEM's vertical error at home, {home_error:g} m, "
+                              "counts twice; --altitude amsl avoids that)") from None
+        raise
     home_return = None
     if end in ("rtl", "return"):
         home_return = _home_return(scenario, end, wp, poly, spacing, h, altitude, force, geo.alt0, return_kw)
@@ -551,7 +523,8 @@ def build_mission(
         "legs_proven": bool(worst["min_leg_proven"] >= -_TOL),
         "legs_clear": not bad and not worst["tight_turns"] and not worst["steep_legs"],
         "altitude": altitude, "frame": MAV_FRAME[altitude], "clearance": float(scenario.clearance),
-        "vertical_error": float(getattr(scenario.terrain, "vertical_error", 0.0)),  # SPEC 9.10, in every proof
+        "vertical_error": float(getattr(scenario.terrain, "vertical_error", 0.0)) - home_error,  # SPEC 9.10
+        "home_error": home_error,  # added once more in the relative frame (_relative_frame)
         "agl_max": _band(scenario)[0], "alt_max": _band(scenario)[1], "end": end, "cruise_speed": speed,
         "terrain": "synthetic" if synthetic else "dem", "georef": geo.to_dict(),
         "warnings": [SYNTHETIC_NOTE] if synthetic else [],
@@ -572,6 +545,7 @@ def build_mission(
         report["return"] = home_return.to_dict(geo.alt0, home[2])
         if not home_return.safe:
             report["warnings"].append(f"unsafe return (--force): {home_return.reason}")
+    _items_fit(wp.shape[0], ret_local.shape[0], spacing)
     loiter = loiter_of(plan, scenario, path, geo, force) if end == "loiter" else None
     if loiter is not None:
         report["loiter"] = loiter
