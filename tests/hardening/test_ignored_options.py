@@ -44,3 +44,11 @@ def test_an_origin_altitude_out_of_range_is_refused_before_planning(tmp_path, ca
                          "--origin", "46.5,7.5,-600"], capsys)
     assert_one_line(code, err, "--origin altitude -600 m is outside")
     assert not (tmp_path / "o").exists()
+
+
+def test_iterations_without_corridor_polish_are_named_as_without_effect(tmp_path, capsys):
+    code, err = run_cli(["plan", "-s", "paper", "-o", str(tmp_path / "o"), "--no-plots", "-n", "10"], capsys)
+    assert code == 0 and "warning: --iterations only bounds corridor's optional polish" in err
+    code, _ = run_cli(["plan", "-s", "paper", "-o", str(tmp_path / "p"), "--no-plots", "-q", "-n", "2",
+                       "-p", "refine=pcaoa"], capsys)
+    assert code == 0
