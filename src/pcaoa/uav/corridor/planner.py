@@ -48,6 +48,7 @@ from ..band_path import band_control_points, has_band, without_band
 from ..problem import scale_of
 from ..safety.settings import proof_settings
 from ..spline import smooth
+from ..validity import validity_of
 from ..vehicle import climb_limits, turn_limits
 from .band import polyline_length
 from .climb import has_climb_limits, shape_profile
@@ -89,13 +90,28 @@ CORRIDOR_PARAMS: dict[str, Any] = {
 #: mission while the band stays 90 m wide, and a floor margin of 36 m closed a 20-degree slope tube that
 #: a 5 m one leaves open (a 30 km mission on the jacksboro DEM)
 MARGIN_OF_BAND = 0.05
+#: samples per side of the grid the headroom of a box without a band is measured on (:func:`_band_room`)
+HEADROOM_GRID = 129
 FLOOR_MARGIN_OF_BAND = 0.2
 
 
 def _band_room(scenario: Any) -> float:
-    """The width of the altitude band above the floor (``agl_max - clearance``; infinite without one)."""
+    """The room above the floor: the band's width ``agl_max - clearance``, or without a band the headroom
+    between the highest floor in the box and its ceiling (the box top or ``alt_max``).
+
+    The margins are lengths of the box's scale; on a long real mission (200 km: 245 m of floor
+    margin) they would otherwise exceed the whole headroom and close an open sky (QA). Infinite
+    when the floor reaches the ceiling somewhere (no room to scale by).
+    """
     agl_max = getattr(scenario, "agl_max", None)
-    return math.inf if agl_max is None else max(float(agl_max) - float(scenario.clearance), 0.0)
+    if agl_max is not None:
+        return max(float(agl_max) - float(scenario.clearance), 0.0)
+    b = np.asarray(scenario.bounds, dtype=float)
+    top = float(b[2, 1]) if getattr(scenario, "alt_max", None) is None else min(float(b[2, 1]),
+                                                                                float(scenario.alt_max))
+    gx, gy = np.meshgrid(np.linspace(b[0, 0], b[0, 1], HEADROOM_GRID), np.linspace(b[1, 0], b[1, 1], HEADROOM_GRID))
+    room = top - float(np.max(validity_of(scenario).terrain_floor(gx.ravel(), gy.ravel())))
+    return room if room > 0.0 else math.inf
 
 
 def _options(params: dict[str, Any]) -> dict[str, Any]:

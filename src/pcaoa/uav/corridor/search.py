@@ -41,6 +41,27 @@ FALLBACK_LATTICE = (2.0, 2.0)
 FINEST_LATTICE = (1.0, 4.0)
 
 
+#: the lattice has at least this many levels over the box's height
+MIN_LEVELS = 10
+
+
+def _lattice_kw(scenario: Any, sp: float, hz: float, scale: float) -> dict[str, float]:
+    """Spacings and node margin of one lattice: ``(sp, hz) x scale``, the vertical ones capped by the box's height.
+
+    ``scale`` follows the box's horizontal size, so on a long real mission (200 km, a few hundred metres
+    of relief) ``hz x scale`` and the default node margin (half the horizontal spacing) exceed the
+    whole box's height and no node is free (QA: 200 km without a band found no corridor under an open
+    sky). The vertical spacing keeps :data:`MIN_LEVELS` levels and the margin at most half of it; on the
+    presets and generated worlds neither cap binds.
+    """
+    height = float(np.ptp(np.asarray(scenario.bounds, dtype=float)[2]))
+    z_spacing = min(hz * scale, height / MIN_LEVELS)
+    margin = 0.5 * sp * scale  # lattice_routes' default
+    if z_spacing < hz * scale:  # capped: the nodes keep at most half a level from the floor
+        margin = min(margin, 0.5 * z_spacing)
+    return {"spacing": sp * scale, "z_spacing": z_spacing, "margin": margin}
+
+
 @dataclass
 class Corridor:
     """One route from start to goal.
@@ -108,12 +129,12 @@ def find_corridors(scenario: Any, *, scale: float = 1.0, n_routes: int = 3, keep
     t0 = time.perf_counter()
     routes: list[FloatArray] = []
     for sp, hz in LATTICES:
-        routes += lattice_routes(scenario, spacing=sp * scale, z_spacing=hz * scale, n_routes=n_routes)
+        routes += lattice_routes(scenario, n_routes=n_routes, **_lattice_kw(scenario, sp, hz, scale))
     info["lattice"] = [list(LATTICES)]
     for sp, hz in (FALLBACK_LATTICE, FINEST_LATTICE):
         if routes:
             break
-        routes = lattice_routes(scenario, spacing=sp * scale, z_spacing=hz * scale, n_routes=n_routes)
+        routes = lattice_routes(scenario, n_routes=n_routes, **_lattice_kw(scenario, sp, hz, scale))
         info["lattice"].append((sp, hz))
     info["lattice_s"] = time.perf_counter() - t0
     info["n_routes"] = len(routes)
