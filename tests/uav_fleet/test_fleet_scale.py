@@ -147,3 +147,22 @@ def test_missions_built_on_dask_equal_the_local_ones(tmp_path) -> None:
     assert [f.name for f in remote.files] == [f.name for f in local.files]
     for f in local.files:
         assert (tmp_path / "b" / f.name).read_text() == f.read_text()
+
+
+@settings(max_examples=10, deadline=None)
+@given(seed=st.integers(0, 10_000), n=st.integers(2, 40))
+def test_the_slab_restricted_search_finds_the_same_conflicts_as_the_whole_grid(seed: int, n: int) -> None:
+    from pcaoa.uav.fleet.index import SlabIndex
+    from pcaoa.uav.fleet.separation import conflicts_near, grid_step
+
+    trs = _straight_fleet(seed, n, size=30.0)
+    sep, margin = 3.0, 0.05
+    dt = grid_step(trs, sep, margin)
+    lo, hi = min(t.t_dep for t in trs), max(t.t_arr for t in trs)
+    grid = np.linspace(lo, hi, int(np.ceil((hi - lo) / dt)) + 2)
+    idx = SlabIndex(grid, 20, (1 + margin) * sep, max(t.cruise_speed for t in trs))
+    for i in range(n):
+        full = find_conflicts(trs, sep, margin=margin, only=i, grid=grid, index=False)
+        assert conflicts_near(trs, i, idx, (1 + margin) * sep) == full
+        # every vehicle in conflict with i is among those the index finds near it
+        assert {c.b if c.a == i else c.a for c in full} <= set(idx.near(i, trs[i], n).tolist())

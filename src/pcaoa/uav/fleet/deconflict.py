@@ -54,7 +54,7 @@ import numpy as np
 
 from ...errors import ParameterError
 from .index import SlabIndex
-from .separation import INDEX_FROM, Conflict, find_conflicts, grid_step
+from .separation import INDEX_FROM, Conflict, conflicts_near, find_conflicts, grid_step
 from .trajectory import Trajectory
 
 __all__ = ["DeconflictionLimits", "DeconflictionResult", "deconflict", "METHODS"]
@@ -153,9 +153,11 @@ def _measure(trs: Sequence[Trajectory], i: int, ctx: _Ctx) -> tuple[float, list[
         out = g is None or any(t.t_dep < g[0] or t.t_arr > g[-1] for t in trs)
     if out:  # outside the cached grid
         cs = find_conflicts(trs, ctx.separation, margin=ctx.margin, only=i, dt=ctx.dt, index=False)
+    elif ctx.index is not None:  # only the slabs where another vehicle may come that close
+        cs = conflicts_near(trs, i, ctx.index, (1 + ctx.margin) * ctx.separation)
     else:
         cs = find_conflicts(trs, ctx.separation, margin=ctx.margin, only=i, grid=g, sampled=ctx.sampled,
-                            index=ctx.index if ctx.index is not None else False)
+                            index=False)
     return sum(c.t1 - c.t0 + ctx.dt for c in cs), cs
 
 
@@ -303,10 +305,36 @@ def _prioritized(ctx: _Ctx, rng: np.random.Generator, max_orders: int, max_steps
     return best
 
 
+def _conflicts(trs: list[Trajectory], ctx: _Ctx, left: list[Conflict] | None = None, moved: set[int] | None = None
+               ) -> list[Conflict]:
+    """Every conflict of ``trs``; with the index, only those of the ``moved`` vehicles are searched again.
+
+    ``left`` (the conflicts before the vehicles in ``moved`` changed) keeps the conflicts of the
+    pairs none of which moved; the moved ones are searched one against all on the index's grid
+    (:func:`~pcaoa.uav.fleet.separation.conflicts_near`). Without the index, or when a trajectory
+    leaves the index's grid, the whole fleet is searched again.
+    """
+    idx = ctx.index
+    if idx is not None:
+        idx.sync(trs)
+    if idx is None or idx.outside(len(trs)):
+        return find_conflicts(trs, ctx.separation, margin=ctx.margin, dt=ctx.dt)
+    thr = (1 + ctx.margin) * ctx.separation
+    if left is None or moved is None:
+        todo, out = range(len(trs)), []
+    else:
+        todo, out = sorted(moved), [c for c in left if c.a not in moved and c.b not in moved]
+    done: set[int] = set()
+    for i in todo:
+        out += [c for c in conflicts_near(trs, i, idx, thr) if (c.b if c.a == i else c.a) not in done]
+        done.add(i)
+    return sorted(out, key=lambda c: (c.t0, c.a, c.b))
+
+
 def _negotiate(ctx: _Ctx, rng: np.random.Generator, max_rounds: int) -> DeconflictionResult:
     trs = list(ctx.base)
     moves: list[dict[str, Any]] = []
-    left = find_conflicts(trs, ctx.separation, margin=ctx.margin, dt=ctx.dt)
+    left = _conflicts(trs, ctx)
     rounds = 0
     while left and rounds < max_rounds:
         rounds += 1
@@ -317,8 +345,12 @@ def _negotiate(ctx: _Ctx, rng: np.random.Generator, max_rounds: int) -> Deconfli
                 first.setdefault(me, c)
                 partners.setdefault(me, set()).add(other)
         proposals = []
+        bads = dict.fromkeys(first, 0.0)
+        for c in left:
+            bads[c.a] += c.t1 - c.t0 + ctx.dt
+            bads[c.b] += c.t1 - c.t0 + ctx.dt
         for i, c in first.items():  # every module proposes against the others' current trajectories
-            bad, _ = _measure(trs, i, ctx)
+            bad = bads[i] if ctx.index is not None else _measure(trs, i, ctx)[0]  # the same on the index's grid
             mv = _best_move(i, trs, c, ctx)
             if mv is not None and mv[0] < bad - 1e-12:
                 gain = bad - mv[0]
@@ -340,7 +372,7 @@ def _negotiate(ctx: _Ctx, rng: np.random.Generator, max_rounds: int) -> Deconfli
             trs[i] = mv[3]
             moved.add(i)
             moves.append({"vehicle": trs[i].id, "move": mv[2], "round": rounds})
-        left = find_conflicts(trs, ctx.separation, margin=ctx.margin, dt=ctx.dt)
+        left = _conflicts(trs, ctx, left, moved)
     return DeconflictionResult(trs, "negotiate", left, moves, rounds=rounds)
 
 

@@ -28,6 +28,8 @@ from .trajectory import Trajectory
 __all__ = ["candidate_pairs", "SlabIndex"]
 
 IntArray = NDArray[np.int64]
+#: slabs per block of the index's coarse level (a box of the slab centres per row and block)
+BLOCK = 16
 
 
 def _span(trs: Sequence[Trajectory]) -> tuple[float, float]:
@@ -107,13 +109,31 @@ class SlabIndex:
         self.hi = self.grid[np.minimum(self.starts + steps - 1, self.grid.size - 1)]
         self.centres = 0.5 * (self.lo + self.hi)
         self.reach = float(threshold) + 2.0 * float(vmax) * 0.5 * (steps - 1) * dt
+        self.steps = int(steps)
         self.rows: list[Trajectory | None] = []
         self.off = np.zeros(0, dtype=bool)  # row flies before the grid's start or after its end
         self.C = np.zeros((0, self.centres.size, 3))
         self.U = np.zeros((0, self.centres.size), dtype=bool)
+        nb = -(-self.centres.size // BLOCK)
+        self.B = np.zeros((0, nb, 2, 3))  # per block of BLOCK slabs: box of the airborne slab centres (lo, hi)
 
     def _row(self, tr: Trajectory) -> tuple[NDArray[np.float64], NDArray[np.bool_]]:
         return tr.position(self.centres), (self.hi >= tr.t_dep) & (self.lo <= tr.t_arr)
+
+    def _boxes(self, c: NDArray[np.float64], u: NDArray[np.bool_]) -> NDArray[np.float64]:
+        """Per block, the box ``(lo, hi)`` of the airborne slab centres (empty: ``lo = inf > hi = -inf``)."""
+        nb = self.B.shape[1]
+        pad = nb * BLOCK - c.shape[0]
+        cc = np.concatenate([c, np.zeros((pad, 3))]).reshape(nb, BLOCK, 3)
+        uu = np.concatenate([u, np.zeros(pad, dtype=bool)]).reshape(nb, BLOCK, 1)
+        return np.stack([np.where(uu, cc, np.inf).min(axis=1), np.where(uu, cc, -np.inf).max(axis=1)], axis=1)
+
+    def set(self, j: int, t: Trajectory) -> None:
+        """Make row ``j`` the slab-centre positions of ``t``."""
+        self.C[j], self.U[j] = self._row(t)
+        self.B[j] = self._boxes(self.C[j], self.U[j])
+        self.rows[j] = t
+        self.off[j] = t.t_dep < self.grid[0] or t.t_arr > self.grid[-1]
 
     def sync(self, trs: Sequence[Trajectory], skip: int | None = None) -> None:
         """Make row ``j`` the slab-centre positions of ``trs[j]`` (recomputed only for changed rows; not ``skip``)."""
@@ -124,11 +144,11 @@ class SlabIndex:
             self.off = np.concatenate([self.off, np.zeros(grow, dtype=bool)])
             self.C = np.concatenate([self.C, np.zeros((grow, self.centres.size, 3))])
             self.U = np.concatenate([self.U, np.zeros((grow, self.centres.size), dtype=bool)])
-        for j, t in enumerate(trs):
-            if j != skip and self.rows[j] is not t:
-                self.C[j], self.U[j] = self._row(t)
-                self.rows[j] = t
-                self.off[j] = t.t_dep < self.grid[0] or t.t_arr > self.grid[-1]
+            self.B = np.concatenate([self.B, np.zeros((grow,) + self.B.shape[1:])])
+        rows = self.rows
+        for j in [j for j, t in enumerate(trs) if rows[j] is not t]:
+            if j != skip:
+                self.set(j, trs[j])
 
     def outside(self, n: int, skip: int | None = None) -> bool:
         """Whether one of the first ``n`` rows (but ``skip``) flies outside the grid."""
@@ -137,13 +157,34 @@ class SlabIndex:
 
     def near(self, i: int, tr: Trajectory, n: int) -> IntArray:
         """Rows ``j != i`` among the first ``n`` that come within the reach of ``tr`` at some slab centre."""
+        return self.close_slabs(i, tr, n)[0]
+
+    def close_slabs(self, i: int, tr: Trajectory, n: int) -> tuple[IntArray, NDArray[np.bool_], int]:
+        """:meth:`near` with, per row found, the slabs ``s0 + k`` at whose centre it is within reach.
+
+        Returns ``(rows, close, s0)``, ``close[r, k]`` for row ``rows[r]`` and slab ``s0 + k``. Only in
+        those slabs can the row come within ``threshold`` of ``tr`` (the bound of the module
+        docstring), so a conflict search need not look anywhere else. A coarse level (the boxes of
+        the slab centres per block of :data:`BLOCK` slabs, grown by the reach) picks the rows whose
+        centres are compared.
+        """
+        empty = (np.zeros(0, dtype=np.int64), np.zeros((0, 0), dtype=bool), 0)
         c, u = self._row(tr)
         s = np.flatnonzero(u)
-        if s.size == 0:
-            return np.zeros(0, dtype=np.int64)
+        if s.size == 0 or n == 0:
+            return empty
         s0, s1 = int(s[0]), int(s[-1]) + 1
-        diff = self.C[:n, s0:s1] - c[None, s0:s1]
+        b0, b1 = s0 // BLOCK, (s1 - 1) // BLOCK + 1
+        q = self._boxes(c, u)[b0:b1]
+        B = self.B[:n, b0:b1]
+        r = self.reach
+        touch = ((B[:, :, 0] <= q[None, :, 1] + r) & (B[:, :, 1] >= q[None, :, 0] - r)).all(axis=2)
+        cand = np.flatnonzero(touch.any(axis=1))
+        cand = cand[cand != i]
+        if cand.size == 0:
+            return empty
+        diff = self.C[cand, s0:s1] - c[None, s0:s1]
         d2 = np.einsum("jsk,jsk->js", diff, diff)
-        close = (d2 <= self.reach**2) & self.U[:n, s0:s1] & u[None, s0:s1]
-        hit = np.flatnonzero(close.any(axis=1))
-        return hit[hit != i].astype(np.int64)
+        close = (d2 <= r**2) & self.U[cand, s0:s1] & u[None, s0:s1]
+        hit = close.any(axis=1)
+        return cand[hit].astype(np.int64), close[hit], s0

@@ -29,7 +29,7 @@ from .index import SlabIndex, candidate_pairs
 from .trajectory import Trajectory
 
 __all__ = ["PairProof", "SeparationProof", "prove_pair", "prove_separation", "closest_pair_series",
-           "Conflict", "find_conflicts", "grid_step", "INDEX_FROM"]
+           "Conflict", "find_conflicts", "conflicts_near", "grid_step", "INDEX_FROM"]
 
 FloatArray = NDArray[np.float64]
 #: fleets of more vehicles are proven and searched with the space-time index (:mod:`.index`) by default
@@ -320,6 +320,45 @@ def find_conflicts(trajectories: Sequence[Trajectory], separation: float, *, mar
             m = run[int(d[run].argmin())]
             a, b = (i, j) if i < j else (j, i)
             out.append(Conflict(a, b, float(t[run[0] + k0]), float(t[run[-1] + k0]), float(t[m + k0]), float(d[m])))
+    return sorted(out, key=lambda c: c.t0)
+
+
+def conflicts_near(trajectories: Sequence[Trajectory], only: int, index: SlabIndex, threshold: float
+                   ) -> list[Conflict]:
+    """:func:`find_conflicts` with ``only`` on the index's grid, looking only where the index cannot clear a pair.
+
+    ``index`` (a :class:`~pcaoa.uav.fleet.index.SlabIndex` of reach ``threshold + ...``, synced here)
+    names, per other vehicle, the slabs in which it may come within ``threshold`` of vehicle
+    ``only`` (:meth:`~pcaoa.uav.fleet.index.SlabIndex.close_slabs`); the grid instants of the other
+    slabs are farther apart than ``threshold`` by the index's bound, so the conflicts are the same
+    as those of :func:`find_conflicts` on that grid (same instants, same distances), at a cost that
+    grows with the time the vehicles spend near each other, not with the fleet.
+    """
+    trs = list(trajectories)
+    index.sync(trs, skip=only)
+    me = trs[only]
+    rows, close, s0 = index.close_slabs(only, me, len(trs))
+    t, steps, G = index.grid, index.steps, index.grid.size
+    offs = np.arange(steps)
+    out: list[Conflict] = []
+    for j, cl in zip(rows.tolist(), close, strict=True):
+        other = trs[j]
+        lo, hi = max(me.t_dep, other.t_dep), min(me.t_arr, other.t_arr)
+        if hi < lo:
+            continue
+        idx = (index.starts[np.flatnonzero(cl) + s0][:, None] + offs).ravel()
+        idx = idx[idx < G]
+        tt = t[idx]
+        diff = me.position(tt) - other.position(tt)
+        d = np.sqrt(np.einsum("ij,ij->i", diff, diff))
+        bad = (tt >= lo) & (tt <= hi) & (d < threshold)
+        if not bad.any():
+            continue
+        k = np.flatnonzero(bad)
+        for run in np.split(k, np.flatnonzero(np.diff(idx[k]) > 1) + 1):
+            m = run[int(d[run].argmin())]
+            a, b = (only, j) if only < j else (j, only)
+            out.append(Conflict(a, b, float(tt[run[0]]), float(tt[run[-1]]), float(tt[m]), float(d[m])))
     return sorted(out, key=lambda c: c.t0)
 
 
