@@ -237,20 +237,23 @@ def _best_move(i: int, trs: list[Trajectory], c: Conflict, ctx: _Ctx, gi: int | 
         return not e[5] or ctx.feasible(gi, e[3])
 
     for _ in range(ctx.depth):
-        level: list[tuple[float, float, str, Trajectory, list[Conflict], bool]] = []
+        todo: list[tuple[float, int, str, Trajectory, bool]] = []
         for _, _, names, tr, conflict in frontier:
             for name, cand, check in _candidates(gi, tr, conflict, ctx):
-                view[i] = cand
-                bad, cs = _measure(view, i, ctx)
-                level.append((bad, _cost(cand, base, ctx), f"{names} + {name}" if names else name, cand, cs, check))
-        level.sort(key=lambda e: (e[0], e[1]))
-        for e in sorted((e for e in level if not e[4]), key=lambda e: e[1]):  # cheapest conflict-free
-            if free is not None and e[1] >= free[1]:
+                todo.append((_cost(cand, base, ctx), len(todo), f"{names} + {name}" if names else name, cand, check))
+        todo.sort(key=lambda e: e[:2])
+        level: list[tuple[float, float, str, Trajectory, list[Conflict], bool, int]] = []
+        for cost, k, names, cand, check in todo:  # cheapest first: none at or above the best conflict-free one
+            if free is not None and cost >= free[1]:
                 break
-            if ok(e):
-                free = (0.0, e[1], e[2], e[3])
-                break
-        for e in level:  # fewest conflicts
+            view[i] = cand
+            bad, cs = _measure(view, i, ctx)
+            e = (bad, cost, names, cand, cs, check, k)
+            level.append(e)
+            if not cs and ok(e):
+                free = (0.0, cost, names, cand)
+        level.sort(key=lambda e: (e[0], e[1], e[6]))
+        for e in level if free is None else ():  # fewest conflicts (only wanted while none is conflict-free)
             if anyk is not None and (e[0], e[1]) >= anyk[:2]:
                 break
             if ok(e):
