@@ -44,7 +44,7 @@ def test_slower_segments_and_delays_move_the_closest_approach() -> None:
     b = _line("b", [20, -20, 10], [20, 20, 10])  # crossing at (20, 0) at t = 2 s for both
     assert not prove_pair(a, b, 2.0).proven
     assert prove_pair(a, b.with_delay(1.0), 2.0).proven
-    slow = b.with_slowdown(0, 10, 0.6, 6.0)  # first half at 6 instead of 10
+    slow = b.with_slowdown(0, 10, 0.6, 0.6)  # first half at 6 instead of 10
     assert slow.t_arr > b.t_arr and prove_pair(a, slow, 2.0).proven
 
 

@@ -47,7 +47,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import Any
 
 import numpy as np
@@ -186,7 +186,7 @@ def _candidates(i: int, tr: Trajectory, c: Conflict, ctx: _Ctx) -> list[tuple[st
         for mult in (0.25, 0.5, 1.0, 2.0):
             f = t_before / (t_before + mult * duration)
             if f >= lim.min_speed_ratio - 1e-12:
-                out.append((f"slow x{f:.3f}", tr.with_slowdown(0, k, f, lim.min_speed_ratio * tr.cruise_speed),
+                out.append((f"slow x{f:.3f}", tr.with_slowdown(0, k, f, lim.min_speed_ratio),
                             False))
     max_off = 2.5 * sep if lim.max_offset is None else lim.max_offset
     ramp = RAMP * sep
@@ -202,15 +202,14 @@ def _candidates(i: int, tr: Trajectory, c: Conflict, ctx: _Ctx) -> list[tuple[st
             moved = cand.path - base.path
             too_far = (np.abs(moved[:, 2]).max() > max_off * (1 + 1e-9)
                        or np.hypot(moved[:, 0], moved[:, 1]).max() > max_off * (1 + 1e-9))
-            if not too_far:
+            if not too_far and np.isfinite(cand.speeds).all():  # (in a wind, a moved leg may not be flyable)
                 out.append((f"{name} {abs(hh):.3g}", cand, True))
     if tr is not base:  # undo: back to the single plan's path, or to cruise speed
         if not np.array_equal(tr.path, base.path):
-            out.append(("path reset", Trajectory(tr.id, base.path, tr.speeds, tr.t_dep, tr.cruise_speed,
-                                                 tr.departure_s), False))
-        if (tr.speeds < tr.cruise_speed).any():
-            out.append(("speed reset", Trajectory(tr.id, tr.path, np.full_like(tr.speeds, tr.cruise_speed), tr.t_dep,
-                                                  tr.cruise_speed, tr.departure_s), False))
+            speeds = tr.speeds if tr.wind is None else base.full_speeds * (tr.speeds / tr.full_speeds)
+            out.append(("path reset", replace(tr, path=base.path, speeds=speeds), False))
+        if (tr.speeds < tr.full_speeds).any():
+            out.append(("speed reset", tr.at_full_speed(), False))
     for mult in (1.0, 2.0):
         d = mult * duration
         if lim.max_delay_s is None or tr.delay + d <= lim.max_delay_s + 1e-12:
@@ -431,7 +430,7 @@ def deconflict(
     hi = max(t.t_arr for t in base) + 2.0 * longest  # room for the later arrivals of the moves
     ctx.grid = np.linspace(lo, hi, int(np.ceil((hi - lo) / ctx.dt)) + 2)
     if len(base) > INDEX_FROM:
-        ctx.index = SlabIndex(ctx.grid, SLAB_STEPS, (1 + margin) * separation, max(t.cruise_speed for t in base))
+        ctx.index = SlabIndex(ctx.grid, SLAB_STEPS, (1 + margin) * separation, max(t.speed_bound for t in base))
     if method == "none":
         return DeconflictionResult(base, "none", find_conflicts(base, separation, margin=margin, dt=ctx.dt))
     if method == "prioritized":

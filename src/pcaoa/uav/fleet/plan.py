@@ -6,8 +6,11 @@ changes (:mod:`~pcaoa.uav.fleet.deconflict`), then proves
 
 * every vehicle's own feasibility on the polyline it actually flies (changed by deconfliction),
   with the proof of SPEC §9.7 (:func:`pcaoa.uav.constraints.certify`, ``feasible`` = proven), and
-* the separation of every pair (:func:`~pcaoa.uav.fleet.separation.prove_separation`).
+* the separation of every pair (:func:`~pcaoa.uav.fleet.separation.prove_separation`), and
+* with a battery, every vehicle's energy on its trajectory (:mod:`~pcaoa.uav.fleet.energy`).
 
+In a wind, the trajectories fly each leg at its ground speed (``cruise_speed`` is the airspeed).
+No-fly zones are always active for a fleet (their ``active`` windows are not used: conservative).
 The plan is ``feasible`` only if all of these hold.
 """
 
@@ -26,6 +29,7 @@ from ...result import _jsonable
 from ..constraints import Certification, certify
 from ..planner import Plan, scale_of
 from .deconflict import DeconflictionLimits, DeconflictionResult, deconflict
+from .energy import energy_reason, vehicle_energy
 from .scenario import FleetScenario, load_fleet
 from .separation import SeparationProof, prove_separation
 from .trajectory import Trajectory
@@ -47,11 +51,13 @@ class VehiclePlan:
     lb1: float | None
     own: Certification
     moves: list[str]
+    energy: dict[str, Any] | None = None
 
     @property
     def proven(self) -> bool:
-        """The vehicle's own flown polyline is proven feasible (:func:`pcaoa.uav.constraints.certify`)."""
-        return bool(self.own.feasible)
+        """The vehicle's own flown polyline is proven feasible (:func:`pcaoa.uav.constraints.certify`) and,
+        with a battery, its trajectory's energy fits (:func:`~pcaoa.uav.fleet.energy.vehicle_energy`)."""
+        return bool(self.own.feasible) and (self.energy is None or self.energy.get("fits") is not False)
 
     def to_dict(self) -> dict[str, Any]:
         tr = self.trajectory
@@ -62,6 +68,8 @@ class VehiclePlan:
             "cruise_speed": tr.cruise_speed, "slow_segments": tr.slow_segments(), "moves": list(self.moves),
             "clearance_lower_bound": self.own.clearance_lower_bound, "min_clearance": self.own.min_clearance,
             "trajectory": np.round(tr.samples(), 9).tolist(),
+            **({} if self.energy is None else {"energy": dict(self.energy)}),
+            **({} if tr.wind is None else {"ground_speeds": np.round(tr.speeds, 6).tolist()}),
         }
 
 
@@ -154,8 +162,11 @@ class FleetPlan:
                 parts.append(f"the separation of vehicles {p.a!r} and {p.b!r} is not proven (bound "
                              f"{p.lower_bound:.4g} < {self.proof.separation:g})")
         for v in self.vehicles:
-            if not v.proven:
+            if not v.own.feasible:
                 parts.append(f"vehicle {v.id!r}: its own path is not proven feasible ({v.own.reason})")
+            why = energy_reason(v.id, v.energy)
+            if why is not None:
+                parts.append(why)
         return "; ".join(parts) or None
 
     def to_dict(self) -> dict[str, Any]:
@@ -205,6 +216,7 @@ def plan_fleet(
     workers: int | None = None,
     dask_scheduler: Any = None,
     progress: Callable[[str], None] | None = None,
+    end: str = "rtl",
     **params: Any,
 ) -> FleetPlan:
     """Plan, deconflict and prove a fleet.
@@ -239,6 +251,9 @@ def plan_fleet(
         (default), ``workers`` local processes, or a Dask scheduler address / client. Same results.
     progress
         Called with one line of text at every stage and every tenth of the vehicles planned.
+    end
+        What follows each vehicle's goal, for its energy back (:func:`~pcaoa.uav.fleet.energy.vehicle_energy`;
+        only with a battery or a wind).
     **params
         Passed to :func:`pcaoa.uav.planner.plan` (default for ``reference``: one polish restart of 500
         evaluations).
@@ -267,8 +282,8 @@ def plan_fleet(
     singles = list(singles) if singles is not None else [r.plan for r in results]
     lbs = [r.lower_bound for r in results]
     t_plan = time.perf_counter() - t0
-    base = [Trajectory.at_cruise(v.id, p.path, v.cruise_speed, v.departure_s) for v, p in zip(fl.vehicles, singles,
-                                                                                            strict=True)]
+    base = [Trajectory.at_cruise(v.id, p.path, v.cruise_speed, v.departure_s, v.scenario.vehicle.wind)
+            for v, p in zip(fl.vehicles, singles, strict=True)]  # in a wind: each leg's ground speed
     cache: dict[tuple[int, bytes, float], Certification] = {}
     scales = [scale_of(v.scenario) for v in fl.vehicles]
 
@@ -293,7 +308,8 @@ def plan_fleet(
     vehicles = []
     for i, (v, tr) in enumerate(zip(fl.vehicles, dec.trajectories, strict=True)):
         vehicles.append(VehiclePlan(v.id, tr, base[i].length, lbs[i], certs[i],
-                                    [m["move"] for m in dec.moves if m["vehicle"] == v.id]))
+                                    [m["move"] for m in dec.moves if m["vehicle"] == v.id],
+                                    vehicle_energy(v.scenario, tr, end)))
     return FleetPlan(fleet=fl, algorithm=algorithm, method=method, seed=seed, vehicles=vehicles, proof=proof,
                      deconfliction=dec, limits=lim, longest_single_flight_s=max(t.flight_time for t in base),
                      scheduled_makespan_s=max(t.t_arr for t in base) - min(t.t_dep for t in base),

@@ -267,7 +267,7 @@ class Conflict:
 
 def grid_step(trajectories: Sequence[Trajectory], separation: float, margin: float) -> float:
     """Time step at which samples ``>= (1 + margin) separation`` prove ``>= separation`` for every pair."""
-    v = max(tr.cruise_speed for tr in trajectories)
+    v = max(tr.speed_bound for tr in trajectories)  # the cruise speed, or airspeed + wind
     return margin * separation / v  # V dt / 2 <= margin * separation with V <= 2 v
 
 

@@ -1,7 +1,8 @@
 """Space-time trajectories: a polyline flown at a piecewise-constant speed after a departure time.
 
 A :class:`Trajectory` is a polyline ``path`` (``m`` vertices) and one speed per segment
-(``speeds``, each ``<= cruise_speed``), flown from ``t_dep`` on. Position is linear in time on
+(``speeds``, each at most the leg's full speed: ``cruise_speed``, or in a wind the ground speed at
+that airspeed), flown from ``t_dep`` on. Position is linear in time on
 every segment, so the vertices with their times (:meth:`Trajectory.samples`) give the trajectory
 *exactly* under linear interpolation. The vehicle is airborne from ``t_dep`` to ``t_arr`` only.
 
@@ -19,6 +20,8 @@ from functools import cached_property
 import numpy as np
 from numpy.typing import NDArray
 
+from ..wind import Wind, WindError, leg_ground_speeds, max_ground_speed, wind_reason
+
 __all__ = ["Trajectory", "positions"]
 
 FloatArray = NDArray[np.float64]
@@ -35,13 +38,16 @@ class Trajectory:
     path
         ``(m, 3)`` vertices from start to goal.
     speeds
-        ``(m - 1,)`` speed on each segment (``0 < speeds <= cruise_speed``).
+        ``(m - 1,)`` ground speed on each segment (``0 < speeds <= full_speeds``).
     t_dep
         Departure time (seconds).
     cruise_speed
-        Largest allowed speed.
+        The airspeed; in calm air also the largest allowed speed.
     departure_s
         Earliest departure the scenario allows (``delay = t_dep - departure_s``).
+    wind
+        The wind (``None``: calm). Speeds are ground speeds; a leg's largest one is its ground
+        speed at ``cruise_speed`` airspeed (:attr:`full_speeds`, SPEC §9.12).
     """
 
     id: str
@@ -50,13 +56,28 @@ class Trajectory:
     t_dep: float
     cruise_speed: float
     departure_s: float = 0.0
+    wind: Wind | None = None
 
     @staticmethod
-    def at_cruise(vid: str, path: FloatArray, cruise_speed: float, departure_s: float = 0.0) -> Trajectory:
-        """The path flown at cruise speed from ``departure_s``."""
+    def at_cruise(vid: str, path: FloatArray, cruise_speed: float, departure_s: float = 0.0,
+                  wind: Wind | None = None) -> Trajectory:
+        """The path flown at full speed from ``departure_s``: ``cruise_speed`` (the airspeed) in calm air,
+        else each leg's ground speed in ``wind`` at that airspeed (:func:`pcaoa.uav.wind.leg_ground_speeds`).
+
+        Raises
+        ------
+        WindError
+            A leg cannot be flown in the wind (cross wind at least the airspeed, or blown backwards).
+        """
         p = np.asarray(path, dtype=float)
-        return Trajectory(vid, p, np.full(p.shape[0] - 1, float(cruise_speed)), float(departure_s),
-                          float(cruise_speed), float(departure_s))
+        tr = Trajectory(vid, p, np.full(p.shape[0] - 1, float(cruise_speed)), float(departure_s),
+                        float(cruise_speed), float(departure_s), None if wind is None or wind.calm else wind)
+        if tr.wind is None:
+            return tr
+        why = wind_reason(p, float(cruise_speed), tr.wind)
+        if why is not None:
+            raise WindError(f"vehicle {vid!r}: {why}")
+        return replace(tr, speeds=tr.full_speeds)
 
     # ----------------------------------------------------------------- geometry and timing
     # (cached: a trajectory never changes; the local changes below return new ones)
@@ -94,6 +115,18 @@ class Trajectory:
     def max_speed(self) -> float:
         return float(self.speeds.max())
 
+    @cached_property
+    def full_speeds(self) -> FloatArray:
+        """Each leg's speed at full airspeed: ``cruise_speed`` in calm air, else its ground speed in the wind."""
+        if self.wind is None:
+            return np.full(self.speeds.shape, self.cruise_speed)
+        return leg_ground_speeds(self.path, self.cruise_speed, self.wind)
+
+    @property
+    def speed_bound(self) -> float:
+        """A bound of every leg's speed whatever the path: ``cruise_speed + |wind|`` (:func:`~pcaoa.uav.wind.max_ground_speed`)."""
+        return max_ground_speed(self.cruise_speed, self.wind)
+
     def samples(self) -> FloatArray:
         """``(m, 4)`` rows ``[t, x, y, z]``: exact under linear interpolation in ``t``."""
         return np.column_stack([self.times, self.path])
@@ -109,7 +142,7 @@ class Trajectory:
     def slow_segments(self, tol: float = 1e-9) -> list[dict[str, float]]:
         """Runs of segments flown below cruise speed: ``{from_m, to_m, speed}`` (arc from the start)."""
         arc, out = self.arc, []
-        slow = self.speeds < self.cruise_speed * (1 - tol)
+        slow = self.speeds < self.full_speeds * (1 - tol)
         i, n = 0, len(self.speeds)
         while i < n:
             if not slow[i]:
@@ -148,12 +181,19 @@ class Trajectory:
             p[:, :2] += height * w[:, None] * left
         else:
             p[:, 2] += height * w
-        return replace(self, path=p)
+        if self.wind is None:
+            return replace(self, path=p)
+        moved = replace(self, path=p)  # in a wind, each leg keeps its fraction of the (new) full ground speed
+        return replace(moved, speeds=moved.full_speeds * (self.speeds / self.full_speeds))
 
-    def with_slowdown(self, i0: int, i1: int, factor: float, min_speed: float) -> Trajectory:
-        """Multiply the speeds of segments ``i0 .. i1 - 1`` by ``factor`` (never below ``min_speed``)."""
+    def at_full_speed(self) -> Trajectory:
+        """The same path and departure at full speed on every leg (slowdowns undone)."""
+        return replace(self, speeds=self.full_speeds.copy())
+
+    def with_slowdown(self, i0: int, i1: int, factor: float, min_ratio: float) -> Trajectory:
+        """Multiply the speeds of segments ``i0 .. i1 - 1`` by ``factor``, never below ``min_ratio`` x their full speed."""
         v = self.speeds.copy()
-        v[i0:i1] = np.maximum(v[i0:i1] * float(factor), float(min_speed))
+        v[i0:i1] = np.maximum(v[i0:i1] * float(factor), float(min_ratio) * self.full_speeds[i0:i1])
         return replace(self, speeds=v)
 
     def with_delay(self, extra: float) -> Trajectory:
