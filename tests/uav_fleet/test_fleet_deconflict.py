@@ -60,3 +60,21 @@ def test_limits_forbidding_every_change_leave_the_conflict() -> None:
     assert res.conflicts_left and (res.conflicts_left[0].a, res.conflicts_left[0].b) == (0, 1)
     for t, s in zip(res.trajectories, [a, b], strict=True):
         assert np.array_equal(t.path, s.path) and t.t_dep == s.t_dep
+
+
+def test_a_fleet_deconflicted_with_the_index_and_incremental_searches_is_proven_when_nothing_is_left() -> None:
+    """30 vehicles (above the index's threshold): after each round only the moved vehicles are searched again."""
+    from pcaoa.uav.fleet.separation import INDEX_FROM, find_conflicts
+
+    rng = np.random.default_rng(4)
+    trs = []
+    for k in range(30):
+        a, b = rng.uniform(0, 80, 3), rng.uniform(0, 80, 3)
+        a[2], b[2] = 10 + a[2] / 16, 10 + b[2] / 16
+        trs.append(Trajectory.at_cruise(f"v{k}", np.linspace(a, b, 25), 10.0, float(rng.uniform(0, 2))))
+    assert len(trs) > INDEX_FROM and find_conflicts(trs, 2.0)  # there is something to resolve
+    res = deconflict(trs, 2.0, rng=0, max_rounds=40)
+    assert not res.conflicts_left and res.moves
+    assert not find_conflicts(res.trajectories, 2.0, index=False)  # the whole fleet searched again, every pair
+    assert prove_separation(res.trajectories, 2.0, index=False).proven
+    assert _dense_min(res.trajectories) >= 2.0 - 1e-9

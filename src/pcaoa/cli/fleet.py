@@ -89,7 +89,7 @@ def run(args: argparse.Namespace, doc: dict[str, Any], base_dir: Path) -> PcaoaE
     fp = plan_fleet(fleet, algorithm, method=args.deconfliction or "negotiate", seed=args.seed,
                     n_control=args.control_points, kind=args.spline, bounds="reference" if args.reference else "cut",
                     workers=getattr(args, "workers", None), dask_scheduler=getattr(args, "dask_scheduler", None),
-                    progress=say, **params)
+                    progress=say, end=getattr(args, "end", None) or "rtl", **params)
     out = Path(getattr(args, "stage", None) or args.out)  # pcaoa plan's staging folder (cli/_outdir.py)
     out.mkdir(parents=True, exist_ok=True)
     d = fp.to_dict()
