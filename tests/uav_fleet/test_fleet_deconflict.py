@@ -78,3 +78,19 @@ def test_a_fleet_deconflicted_with_the_index_and_incremental_searches_is_proven_
     assert not find_conflicts(res.trajectories, 2.0, index=False)  # the whole fleet searched again, every pair
     assert prove_separation(res.trajectories, 2.0, index=False).proven
     assert _dense_min(res.trajectories) >= 2.0 - 1e-9
+
+
+def test_the_sweep_resolves_what_the_rounds_leave_by_later_departures_only() -> None:
+    """With no negotiation round at all (``max_rounds=0``), the sweep alone must leave a proven fleet."""
+    rng = np.random.default_rng(9)
+    trs = []
+    for k in range(24):
+        a, b = rng.uniform(0, 60, 3), rng.uniform(0, 60, 3)
+        a[2], b[2] = 10.0, 10.0 + rng.uniform(-1, 1)
+        trs.append(Trajectory.at_cruise(f"v{k}", np.linspace(a, b, 20), 10.0))
+    res = deconflict(trs, 2.0, rng=0, max_rounds=0)
+    assert res.moves and all("(sweep)" in m["move"] for m in res.moves)
+    assert not res.conflicts_left and prove_separation(res.trajectories, 2.0, index=False).proven
+    for tr, base in zip(res.trajectories, trs, strict=True):
+        assert np.array_equal(tr.path, base.path) and np.array_equal(tr.speeds, base.speeds) and tr.t_dep >= 0
+    assert _dense_min(res.trajectories) >= 2.0 - 1e-9

@@ -375,7 +375,50 @@ def _negotiate(ctx: _Ctx, rng: np.random.Generator, max_rounds: int) -> Deconfli
             moved.add(i)
             moves.append({"vehicle": trs[i].id, "move": mv[2], "round": rounds})
         left = _conflicts(trs, ctx, left, moved)
+    if left and ctx.index is not None:  # large fleets: what the rounds left, resolved by later departures
+        left = _sweep(ctx, trs, left, moves)
     return DeconflictionResult(trs, "negotiate", left, moves, rounds=rounds)
+
+
+def _sweep(ctx: _Ctx, trs: list[Trajectory], left: list[Conflict], moves: list[dict[str, Any]]) -> list[Conflict]:
+    """Resolve the conflicts the rounds left by delaying one vehicle of each until it is free of all others.
+
+    The delays tried double from the conflict's duration up to the last arrival of the others
+    (then every other vehicle has landed, so the delayed one meets nobody), within
+    ``max_delay_s``; of the two vehicles the one whose conflict-free delay costs less is delayed.
+    ``trs`` and ``moves`` are updated in place; returns the conflicts left.
+    """
+    lim = ctx.limits
+    for _ in range(2 * len(trs)):
+        if not left:
+            break
+        c = left[0]
+        best: tuple[float, int, Trajectory] | None = None
+        for me in (c.a, c.b):
+            tr = trs[me]
+            last = max(t.t_arr for j, t in enumerate(trs) if j != me) - tr.t_dep + ctx.dt
+            d = c.t1 - c.t0 + 2 * ctx.separation / tr.cruise_speed
+            while True:
+                d = min(d, last)
+                if lim.max_delay_s is not None and tr.delay + d > lim.max_delay_s + 1e-12:
+                    break
+                view = list(trs)
+                view[me] = tr.with_delay(d)
+                if not _measure(view, me, ctx)[1]:
+                    cost = _cost(view[me], ctx.base[me], ctx)
+                    if best is None or cost < best[0]:
+                        best = (cost, me, view[me])
+                    break
+                if d >= last:
+                    break
+                d *= 2
+        if best is None:
+            break
+        _, me, tr = best
+        trs[me] = tr
+        moves.append({"vehicle": tr.id, "move": f"delay {tr.delay:.3g}s (sweep)", "round": "sweep"})
+        left = _conflicts(trs, ctx, left, {me})
+    return left
 
 
 def deconflict(
