@@ -16,6 +16,7 @@ from ...registries import Registry
 from ..geo import Georef, enu_georef, parse_origin
 from ..plan_io import PlanFileError, check_endpoints, validate_plan
 from ..safety.zones import zone_fences
+from ..threats import threat_index_of
 from ..validity import validity_of
 from ._common import _TOL, EXTRA_ITEMS, MAX_MISSION_ITEMS, ExportError
 from .home import HomeReturn
@@ -191,10 +192,24 @@ class _PlanParts:
     why: str
 
 
-def _why_not(min_clearance: Any, terms: Any, reason: Any) -> str:
+def _why_not(min_clearance: Any, terms: Any, reason: Any, scenario: Any = None) -> str:
     """Why a plan is not feasible, for the refusal: the proof's own reason first (the sampled numbers
-    alone can all read as fine when only the proof, e.g. of the band's top, fails)."""
-    sampled = f"min_clearance {min_clearance}, terms {terms}"
+    alone can all read as fine when only the proof, e.g. of the band's top, fails), then the sampled
+    clearance beside what the proof needs, and only the terms that are violated (not every zero)."""
+    try:
+        sampled = f"min_clearance {float(min_clearance):.4g}"
+    except (TypeError, ValueError):
+        sampled = f"min_clearance {min_clearance}"
+    need = getattr(scenario, "clearance", None)
+    if isinstance(need, (int, float)):
+        from .home import vertical_error_of
+
+        ve = vertical_error_of(scenario)
+        sampled += (f" (needs >= {need + ve:.4g}: clearance {need:g} + vertical_error {ve:g})" if ve
+                    else f" (needs >= {need:g})")
+    if isinstance(terms, Mapping):
+        bad = [f"{k} {float(v):.4g}" for k, v in terms.items() if isinstance(v, (int, float)) and v > 0]
+        sampled += f", violated terms: {', '.join(bad)}" if bad else ", no sampled term violated"
     return f"{reason}; {sampled}" if isinstance(reason, str) and reason else sampled
 
 
@@ -220,13 +235,14 @@ def _plan_parts(plan: Plan | Mapping[str, Any], scenario: Scenario | None, base_
         name = str(plan.get("scenario") or getattr(scenario, "name", "pcaoa mission"))
         cert = plan.get("certification")
         why = _why_not(plan.get("min_clearance"), plan.get("terms"), cert.get("reason") if isinstance(cert, Mapping)
-                       else None)
+                       else None, scenario)
     elif hasattr(plan, "path") and hasattr(plan, "scenario"):
         scenario = plan.scenario if scenario is None else scenario
         path = np.asarray(plan.path, dtype=float)
         feasible, spacing = bool(plan.feasible), plan.problem.get("certification_spacing")
         cert = getattr(plan, "certification", None)
-        name, why = str(scenario.name), _why_not(plan.min_clearance, plan.terms, getattr(cert, "reason", None))
+        name, why = str(scenario.name), _why_not(plan.min_clearance, plan.terms, getattr(cert, "reason", None),
+                                               scenario)
     else:
         raise ExportError(f"a mission is made from a Plan or a plan.json document (a dict), got "
                           f"{type(plan).__name__}; pass pcaoa.uav.plan(...) or read_plan('plan.json')")
@@ -376,6 +392,7 @@ def preflight(scenario: Scenario, formats: Any = None, *, origin: Any = None, sp
     if cruise_speed is not None:
         _positive(cruise_speed, "cruise speed")
     geo = _georef(scenario, origin)
+    _mission_speed(scenario, cruise_speed, origin)  # the origin's altitude and the speed, before any planning
     if spacing is not None:
         s = _positive(spacing, "waypoint spacing")
         _spacing_ok(float(np.linalg.norm(np.asarray(scenario.goal) - np.asarray(scenario.start))), s)
@@ -402,13 +419,9 @@ def _fence(scenario: Any, geo: Georef, poly: NDArray[np.float64]) -> dict[str, A
     lon, lat = geo.to_lonlat(cx, cy)
     out: dict[str, Any] = {"polygon": [[float(a), float(b)] for a, b in zip(lat, lon, strict=True)],
                            "circles": [], "skipped": []}
-    p, q = poly[:-1, :2], poly[1:, :2]
-    d = q - p
-    dd = np.maximum(np.einsum("kc,kc->k", d, d), 1e-300)
+    dist = threat_index_of(scenario).track_distance(poly)
     for i, t in enumerate(getattr(scenario, "threats", ()) or ()):
-        c = np.array([t.x, t.y])
-        s = np.clip(np.einsum("kc,kc->k", c - p, d) / dd, 0.0, 1.0)
-        near = float(np.min(np.linalg.norm(p + s[:, None] * d - c, axis=1)))
+        near = float(dist[i])
         if near < t.radius:  # the mission flies over this cylinder (above its top): a 2-D fence would be breached
             out["skipped"].append({"threat": i, "reason": f"flown over above its top ({near:.1f} from the axis)"})
             continue
@@ -532,6 +545,7 @@ def build_mission(
     synthetic = getattr(scenario, "geo", None) is None
     report: dict[str, Any] = {
         "waypoints": int(wp.shape[0]), "inserted": int(inserted), "spacing": float(spacing),
+        "waypoints_per_km": float(wp.shape[0]) / (length / 1000.0) if length > 0 else None,  # as exported
         "length": length, "check_spacing": float(h), "min_waypoint_margin": float(point_g.min()),
         "min_leg_margin": float(np.min(leg_g)), **worst, "takeoff_z": float(poly[0, 2]),
         "legs_proven": bool(worst["min_leg_proven"] >= -_TOL),
