@@ -40,7 +40,15 @@ Two methods:
     cost per second of conflict removed (cheapest first; ordering by the conflict removed alone
     gave 6.4 % instead of 6.2 % above the lower bound and a 1.7x instead of 1.18x makespan on
     ``crossing-16``), one vehicle per conflicting pair, each re-checked against the moves accepted before it
-    in the round, until no conflict is left.
+    in the round, until no conflict is left. Above :data:`~pcaoa.uav.fleet.separation.INDEX_FROM`
+    vehicles, only the moved vehicles' conflicts are searched again after a round, and a conflict
+    the rounds cannot remove is resolved by a *sweep*: the smallest doubling departure delay that
+    frees one of its two vehicles from every other (at worst, after every other vehicle has landed).
+
+Above ``INDEX_FROM`` vehicles a vehicle's conflicts are searched only in the time slabs where the
+space-time index (:class:`~pcaoa.uav.fleet.index.SlabIndex`) cannot clear a pair
+(:func:`~pcaoa.uav.fleet.separation.conflicts_near`), and a move search measures its candidates
+cheapest first, stopping at the cost of the best conflict-free one.
 """
 
 from __future__ import annotations
