@@ -30,7 +30,7 @@ def test_hand_checked_ground_speeds_times_and_the_speed_bound() -> None:
     north = Trajectory.at_cruise("n", np.array([[0, 0, 10], [0, 1000, 10.0]]), 10.0, wind=w)
     assert east.speeds[0] == pytest.approx(14.0) and east.flight_time == pytest.approx(1000 / 14)
     assert west.speeds[0] == pytest.approx(6.0) and west.flight_time == pytest.approx(1000 / 6)
-    assert north.speeds[0] == pytest.approx(np.sqrt(100 - 16)) and north.flight_time == pytest.approx(1000 / np.sqrt(84))
+    assert north.speeds[0] == pytest.approx(np.sqrt(84)) and north.flight_time == pytest.approx(1000 / np.sqrt(84))
     assert east.speed_bound == pytest.approx(14.0) and not east.slow_segments()
     # a slowdown is a fraction of the leg's ground speed; undoing it gives the ground speed back
     slow = west.with_slowdown(0, 1, 0.5, 0.6)

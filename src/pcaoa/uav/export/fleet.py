@@ -105,7 +105,7 @@ def timed_mission(tr: Trajectory, scenario: Scenario, *, name: str | None = None
     times = np.interp(arcs, tr.arc, tr.times)
     dt = np.diff(times)
     speeds = np.diff(arcs) / np.maximum(dt, 1e-12)
-    speeds = np.minimum(np.round(speeds, 3), round(tr.speed_bound, 3))  # ground speeds (above the airspeed in a tail wind)
+    speeds = np.minimum(np.round(speeds, 3), round(tr.speed_bound, 3))  # ground speeds (> airspeed in a tail wind)
     if not np.all(speeds > 0):
         raise ExportError(f"vehicle {tr.id!r}: two waypoints of its mission coincide (a leg of zero length); "
                           "use a larger --export-spacing")

@@ -124,7 +124,7 @@ class Trajectory:
 
     @property
     def speed_bound(self) -> float:
-        """A bound of every leg's speed whatever the path: ``cruise_speed + |wind|`` (:func:`~pcaoa.uav.wind.max_ground_speed`)."""
+        """A bound of every leg's speed whatever the path: ``cruise_speed + |wind|`` (``max_ground_speed``)."""
         return max_ground_speed(self.cruise_speed, self.wind)
 
     def samples(self) -> FloatArray:
@@ -191,7 +191,7 @@ class Trajectory:
         return replace(self, speeds=self.full_speeds.copy())
 
     def with_slowdown(self, i0: int, i1: int, factor: float, min_ratio: float) -> Trajectory:
-        """Multiply the speeds of segments ``i0 .. i1 - 1`` by ``factor``, never below ``min_ratio`` x their full speed."""
+        """Multiply the speeds of segments ``i0 .. i1 - 1`` by ``factor``, never below ``min_ratio`` x full speed."""
         v = self.speeds.copy()
         v[i0:i1] = np.maximum(v[i0:i1] * float(factor), float(min_ratio) * self.full_speeds[i0:i1])
         return replace(self, speeds=v)
