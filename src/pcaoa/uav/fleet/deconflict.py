@@ -40,21 +40,29 @@ Two methods:
     cost per second of conflict removed (cheapest first; ordering by the conflict removed alone
     gave 6.4 % instead of 6.2 % above the lower bound and a 1.7x instead of 1.18x makespan on
     ``crossing-16``), one vehicle per conflicting pair, each re-checked against the moves accepted before it
-    in the round, until no conflict is left.
+    in the round, until no conflict is left. Above :data:`~pcaoa.uav.fleet.separation.INDEX_FROM`
+    vehicles, only the moved vehicles' conflicts are searched again after a round, and a conflict
+    the rounds cannot remove is resolved by a *sweep*: the smallest doubling departure delay that
+    frees one of its two vehicles from every other (at worst, after every other vehicle has landed).
+
+Above ``INDEX_FROM`` vehicles a vehicle's conflicts are searched only in the time slabs where the
+space-time index (:class:`~pcaoa.uav.fleet.index.SlabIndex`) cannot clear a pair
+(:func:`~pcaoa.uav.fleet.separation.conflicts_near`), and a move search measures its candidates
+cheapest first, stopping at the cost of the best conflict-free one.
 """
 
 from __future__ import annotations
 
 import math
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import Any
 
 import numpy as np
 
 from ...errors import ParameterError
 from .index import SlabIndex
-from .separation import INDEX_FROM, Conflict, find_conflicts, grid_step
+from .separation import INDEX_FROM, Conflict, conflicts_near, find_conflicts, grid_step
 from .trajectory import Trajectory
 
 __all__ = ["DeconflictionLimits", "DeconflictionResult", "deconflict", "METHODS"]
@@ -153,9 +161,11 @@ def _measure(trs: Sequence[Trajectory], i: int, ctx: _Ctx) -> tuple[float, list[
         out = g is None or any(t.t_dep < g[0] or t.t_arr > g[-1] for t in trs)
     if out:  # outside the cached grid
         cs = find_conflicts(trs, ctx.separation, margin=ctx.margin, only=i, dt=ctx.dt, index=False)
+    elif ctx.index is not None:  # only the slabs where another vehicle may come that close
+        cs = conflicts_near(trs, i, ctx.index, (1 + ctx.margin) * ctx.separation)
     else:
         cs = find_conflicts(trs, ctx.separation, margin=ctx.margin, only=i, grid=g, sampled=ctx.sampled,
-                            index=ctx.index if ctx.index is not None else False)
+                            index=False)
     return sum(c.t1 - c.t0 + ctx.dt for c in cs), cs
 
 
@@ -184,7 +194,7 @@ def _candidates(i: int, tr: Trajectory, c: Conflict, ctx: _Ctx) -> list[tuple[st
         for mult in (0.25, 0.5, 1.0, 2.0):
             f = t_before / (t_before + mult * duration)
             if f >= lim.min_speed_ratio - 1e-12:
-                out.append((f"slow x{f:.3f}", tr.with_slowdown(0, k, f, lim.min_speed_ratio * tr.cruise_speed),
+                out.append((f"slow x{f:.3f}", tr.with_slowdown(0, k, f, lim.min_speed_ratio),
                             False))
     max_off = 2.5 * sep if lim.max_offset is None else lim.max_offset
     ramp = RAMP * sep
@@ -200,15 +210,14 @@ def _candidates(i: int, tr: Trajectory, c: Conflict, ctx: _Ctx) -> list[tuple[st
             moved = cand.path - base.path
             too_far = (np.abs(moved[:, 2]).max() > max_off * (1 + 1e-9)
                        or np.hypot(moved[:, 0], moved[:, 1]).max() > max_off * (1 + 1e-9))
-            if not too_far:
+            if not too_far and np.isfinite(cand.speeds).all():  # (in a wind, a moved leg may not be flyable)
                 out.append((f"{name} {abs(hh):.3g}", cand, True))
     if tr is not base:  # undo: back to the single plan's path, or to cruise speed
         if not np.array_equal(tr.path, base.path):
-            out.append(("path reset", Trajectory(tr.id, base.path, tr.speeds, tr.t_dep, tr.cruise_speed,
-                                                 tr.departure_s), False))
-        if (tr.speeds < tr.cruise_speed).any():
-            out.append(("speed reset", Trajectory(tr.id, tr.path, np.full_like(tr.speeds, tr.cruise_speed), tr.t_dep,
-                                                  tr.cruise_speed, tr.departure_s), False))
+            speeds = tr.speeds if tr.wind is None else base.full_speeds * (tr.speeds / tr.full_speeds)
+            out.append(("path reset", replace(tr, path=base.path, speeds=speeds), False))
+        if (tr.speeds < tr.full_speeds).any():
+            out.append(("speed reset", tr.at_full_speed(), False))
     for mult in (1.0, 2.0):
         d = mult * duration
         if lim.max_delay_s is None or tr.delay + d <= lim.max_delay_s + 1e-12:
@@ -235,20 +244,23 @@ def _best_move(i: int, trs: list[Trajectory], c: Conflict, ctx: _Ctx, gi: int | 
         return not e[5] or ctx.feasible(gi, e[3])
 
     for _ in range(ctx.depth):
-        level: list[tuple[float, float, str, Trajectory, list[Conflict], bool]] = []
+        todo: list[tuple[float, int, str, Trajectory, bool]] = []
         for _, _, names, tr, conflict in frontier:
             for name, cand, check in _candidates(gi, tr, conflict, ctx):
-                view[i] = cand
-                bad, cs = _measure(view, i, ctx)
-                level.append((bad, _cost(cand, base, ctx), f"{names} + {name}" if names else name, cand, cs, check))
-        level.sort(key=lambda e: (e[0], e[1]))
-        for e in sorted((e for e in level if not e[4]), key=lambda e: e[1]):  # cheapest conflict-free
-            if free is not None and e[1] >= free[1]:
+                todo.append((_cost(cand, base, ctx), len(todo), f"{names} + {name}" if names else name, cand, check))
+        todo.sort(key=lambda e: e[:2])
+        level: list[tuple[float, float, str, Trajectory, list[Conflict], bool, int]] = []
+        for cost, k, names, cand, check in todo:  # cheapest first: none at or above the best conflict-free one
+            if free is not None and cost >= free[1]:
                 break
-            if ok(e):
-                free = (0.0, e[1], e[2], e[3])
-                break
-        for e in level:  # fewest conflicts
+            view[i] = cand
+            bad, cs = _measure(view, i, ctx)
+            e = (bad, cost, names, cand, cs, check, k)
+            level.append(e)
+            if not cs and ok(e):
+                free = (0.0, cost, names, cand)
+        level.sort(key=lambda e: (e[0], e[1], e[6]))
+        for e in level if free is None else ():  # fewest conflicts (only wanted while none is conflict-free)
             if anyk is not None and (e[0], e[1]) >= anyk[:2]:
                 break
             if ok(e):
@@ -303,10 +315,36 @@ def _prioritized(ctx: _Ctx, rng: np.random.Generator, max_orders: int, max_steps
     return best
 
 
+def _conflicts(trs: list[Trajectory], ctx: _Ctx, left: list[Conflict] | None = None, moved: set[int] | None = None
+               ) -> list[Conflict]:
+    """Every conflict of ``trs``; with the index, only those of the ``moved`` vehicles are searched again.
+
+    ``left`` (the conflicts before the vehicles in ``moved`` changed) keeps the conflicts of the
+    pairs none of which moved; the moved ones are searched one against all on the index's grid
+    (:func:`~pcaoa.uav.fleet.separation.conflicts_near`). Without the index, or when a trajectory
+    leaves the index's grid, the whole fleet is searched again.
+    """
+    idx = ctx.index
+    if idx is not None:
+        idx.sync(trs)
+    if idx is None or idx.outside(len(trs)):
+        return find_conflicts(trs, ctx.separation, margin=ctx.margin, dt=ctx.dt)
+    thr = (1 + ctx.margin) * ctx.separation
+    if left is None or moved is None:
+        todo, out = range(len(trs)), []
+    else:
+        todo, out = sorted(moved), [c for c in left if c.a not in moved and c.b not in moved]
+    done: set[int] = set()
+    for i in todo:
+        out += [c for c in conflicts_near(trs, i, idx, thr) if (c.b if c.a == i else c.a) not in done]
+        done.add(i)
+    return sorted(out, key=lambda c: (c.t0, c.a, c.b))
+
+
 def _negotiate(ctx: _Ctx, rng: np.random.Generator, max_rounds: int) -> DeconflictionResult:
     trs = list(ctx.base)
     moves: list[dict[str, Any]] = []
-    left = find_conflicts(trs, ctx.separation, margin=ctx.margin, dt=ctx.dt)
+    left = _conflicts(trs, ctx)
     rounds = 0
     while left and rounds < max_rounds:
         rounds += 1
@@ -317,8 +355,12 @@ def _negotiate(ctx: _Ctx, rng: np.random.Generator, max_rounds: int) -> Deconfli
                 first.setdefault(me, c)
                 partners.setdefault(me, set()).add(other)
         proposals = []
+        bads = dict.fromkeys(first, 0.0)
+        for c in left:
+            bads[c.a] += c.t1 - c.t0 + ctx.dt
+            bads[c.b] += c.t1 - c.t0 + ctx.dt
         for i, c in first.items():  # every module proposes against the others' current trajectories
-            bad, _ = _measure(trs, i, ctx)
+            bad = bads[i] if ctx.index is not None else _measure(trs, i, ctx)[0]  # the same on the index's grid
             mv = _best_move(i, trs, c, ctx)
             if mv is not None and mv[0] < bad - 1e-12:
                 gain = bad - mv[0]
@@ -340,8 +382,51 @@ def _negotiate(ctx: _Ctx, rng: np.random.Generator, max_rounds: int) -> Deconfli
             trs[i] = mv[3]
             moved.add(i)
             moves.append({"vehicle": trs[i].id, "move": mv[2], "round": rounds})
-        left = find_conflicts(trs, ctx.separation, margin=ctx.margin, dt=ctx.dt)
+        left = _conflicts(trs, ctx, left, moved)
+    if left and ctx.index is not None:  # large fleets: what the rounds left, resolved by later departures
+        left = _sweep(ctx, trs, left, moves)
     return DeconflictionResult(trs, "negotiate", left, moves, rounds=rounds)
+
+
+def _sweep(ctx: _Ctx, trs: list[Trajectory], left: list[Conflict], moves: list[dict[str, Any]]) -> list[Conflict]:
+    """Resolve the conflicts the rounds left by delaying one vehicle of each until it is free of all others.
+
+    The delays tried double from the conflict's duration up to the last arrival of the others
+    (then every other vehicle has landed, so the delayed one meets nobody), within
+    ``max_delay_s``; of the two vehicles the one whose conflict-free delay costs less is delayed.
+    ``trs`` and ``moves`` are updated in place; returns the conflicts left.
+    """
+    lim = ctx.limits
+    for _ in range(2 * len(trs)):
+        if not left:
+            break
+        c = left[0]
+        best: tuple[float, int, Trajectory] | None = None
+        for me in (c.a, c.b):
+            tr = trs[me]
+            last = max(t.t_arr for j, t in enumerate(trs) if j != me) - tr.t_dep + ctx.dt
+            d = c.t1 - c.t0 + 2 * ctx.separation / tr.cruise_speed
+            while True:
+                d = min(d, last)
+                if lim.max_delay_s is not None and tr.delay + d > lim.max_delay_s + 1e-12:
+                    break
+                view = list(trs)
+                view[me] = tr.with_delay(d)
+                if not _measure(view, me, ctx)[1]:
+                    cost = _cost(view[me], ctx.base[me], ctx)
+                    if best is None or cost < best[0]:
+                        best = (cost, me, view[me])
+                    break
+                if d >= last:
+                    break
+                d *= 2
+        if best is None:
+            break
+        _, me, tr = best
+        trs[me] = tr
+        moves.append({"vehicle": tr.id, "move": f"delay {tr.delay:.3g}s (sweep)", "round": "sweep"})
+        left = _conflicts(trs, ctx, left, {me})
+    return left
 
 
 def deconflict(
@@ -396,7 +481,7 @@ def deconflict(
     hi = max(t.t_arr for t in base) + 2.0 * longest  # room for the later arrivals of the moves
     ctx.grid = np.linspace(lo, hi, int(np.ceil((hi - lo) / ctx.dt)) + 2)
     if len(base) > INDEX_FROM:
-        ctx.index = SlabIndex(ctx.grid, SLAB_STEPS, (1 + margin) * separation, max(t.cruise_speed for t in base))
+        ctx.index = SlabIndex(ctx.grid, SLAB_STEPS, (1 + margin) * separation, max(t.speed_bound for t in base))
     if method == "none":
         return DeconflictionResult(base, "none", find_conflicts(base, separation, margin=margin, dt=ctx.dt))
     if method == "prioritized":
