@@ -104,11 +104,7 @@ def run(args: argparse.Namespace) -> int:
         if error is not None:
             raise error
         return 0
-    if args.deconfliction is not None:
-        from . import CliError
-
-        raise CliError(f"--deconfliction applies to fleet scenarios; {args.scenario!r} has one vehicle: drop "
-                       "--deconfliction")
+    _refuse_fleet_only_options(args)
     scenario = add_zone_file(load_scenario(args.scenario), args.no_fly)
     params = parse_params(args.param)
     _preflight(args, scenario)
@@ -119,10 +115,23 @@ def run(args: argparse.Namespace) -> int:
         _write(args, result, doc, scenario, folder.stage, None if error is not None else mission)
         files = folder.commit()
     if error is not None:
-        raise type(error)(f"{error} (plan.json and the figures of this run were written to {args.out}, no "
-                          "mission files)") from None
+        kept = "plan.json was" if args.no_plots else "plan.json and the figures of this run were"
+        raise type(error)(f"{error} ({kept} written to {args.out}, no mission files)") from None
     _report(args, result, doc, scenario, files, mission)
     return 0
+
+
+def _refuse_fleet_only_options(args: argparse.Namespace) -> None:
+    """Options a one-vehicle plan would ignore are refused, naming what to drop (never silently ignored)."""
+    from . import CliError
+
+    for flag, given in (("--deconfliction", args.deconfliction is not None),
+                        ("--workers", getattr(args, "workers", None) is not None),
+                        ("--dask-scheduler", getattr(args, "dask_scheduler", None) is not None)):
+        if given:
+            raise CliError(f"{flag} applies to fleet scenarios; {args.scenario!r} has one vehicle: drop {flag}")
+    if getattr(args, "force", False) and args.export is None:  # without --export the report is always written
+        raise CliError("--force only applies with --export; add --export FORMATS or drop --force")
 
 
 def _fleet_of(scenario: str) -> Any:
