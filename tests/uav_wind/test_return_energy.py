@@ -80,3 +80,20 @@ def test_check_spacing_is_the_exports():
     line = np.column_stack([np.linspace(0.0, 1e6, 3), np.zeros(3), np.zeros(3)])
     assert energy.check_spacing_of(line, 0.05) == pytest.approx(1e6 / mission.MAX_CHECK_SAMPLES)
     assert energy.check_spacing_of(line[:2] / 1e4, 0.05) == 0.05
+
+
+def test_geodesic_return_altitude_is_the_exports(tmp_path):
+    """A georeferenced 100 km return with a hill on the geodesic only: the energy's return climbs as the export's."""
+    pytest.importorskip("rasterio")
+    pytest.importorskip("pyproj")
+    from uav_mission.test_mission_rtl_geodesic import _scenario as geodesic_scenario
+
+    from pcaoa.uav.energy import energy_report
+    from pcaoa.uav.export.home import rtl_return
+
+    sc = geodesic_scenario(tmp_path, hill_north_m=380.0)
+    line = np.asarray(sc.start) + np.linspace(0.0, 1.0, 50)[:, None] * (np.asarray(sc.goal) - np.asarray(sc.start))
+    rep = energy_report(sc, line, "rtl", spacing=20.0)
+    ret = rtl_return(sc, sc.goal, sc.start, spacing=20.0)
+    assert rep["return_path"][1][2] == pytest.approx(ret.return_z, abs=1e-9)
+    assert ret.return_z > 500.0  # the hill on the geodesic, not the flat under the straight line

@@ -30,9 +30,11 @@ plus the energy of a return to launch from there fits the budget (``None`` when 
 does not, or there is no battery). The return from a point ``p`` is an RTL from ``p``, straight
 home and down to the ground, at ``p``'s own height or higher. With an RTL end (``rtl``,
 ``loiter``, ``none``) it flies at least at the mission's return altitude (the autopilot's RTL
-altitude is set to it). Where the line home is not proven at that height it flies at the lowest
-altitude proven for the line ``p -> home`` (:func:`~pcaoa.uav.export.home.lowest_returns`);
-points whose line home cannot be proven are not points of return. The search proves the returns
+altitude is set to it). Where the straight line home is not proven at that height it flies at the
+lowest altitude proven for the line ``p -> home`` (:func:`~pcaoa.uav.export.return_line.lowest_returns`);
+points whose line home cannot be proven are not points of return. (The goal's own return, like
+the export's, is also proven on the geodesic home of a georeferenced scenario; the points' returns
+are proven on the straight line only.) The search proves the returns
 of every :data:`PNR_STRIDE`-th of at most :data:`MAX_PNR_POINTS` points along the path, then of
 the points between the last of them that fits and the next.
 """
@@ -106,28 +108,23 @@ def return_energy(scenario: Scenario, points: ArrayLike, z: ArrayLike) -> tuple[
     return e[keep].reshape(-1, 4).sum(axis=1) / 3600.0, t[keep].reshape(-1, 4).sum(axis=1)
 
 
-def _rtl_z(scenario: Scenario, points: FloatArray, h: float, floor: float | None = None
-           ) -> tuple[FloatArray, NDArray[np.bool_]]:
-    """Return altitude of the RTL from each point and whether its line home is proven (see the module doc).
+def _rtl_z(scenario: Scenario, points: FloatArray, h: float, floor: float) -> tuple[FloatArray, NDArray[np.bool_]]:
+    """Return altitude of the RTL from each point and whether its straight line home is proven there.
 
-    Without ``floor``: the lowest proven (:func:`~pcaoa.uav.export.home.lowest_returns`, as the export's
-    :func:`~pcaoa.uav.export.home.rtl_return`), or the point's or the start's height if higher. With
-    ``floor`` (the mission's return altitude, or ``-inf``): the highest of ``floor`` and those heights
-    where the line home is proven there, else the lowest proven as above.
+    The highest of ``floor`` (the mission's return altitude, or ``-inf``), the point's and the start's
+    heights where the line home is proven at it, else the lowest altitude proven for the line
+    (:func:`~pcaoa.uav.export.return_line.lowest_returns`) if higher.
     """
     from .export.return_line import lowest_returns, return_validity
     from .validity import FEAS_TOL
 
     s = np.asarray(scenario.start, dtype=float)
-    z = np.maximum(points[:, 2], s[2])
-    proven = np.zeros(points.shape[0], dtype=bool)
-    if floor is not None:
-        z = np.maximum(z, floor)
-        v = return_validity(scenario)
-        a, b = np.column_stack([points[:, :2], z]), np.column_stack([np.broadcast_to(s[:2], (z.size, 2)), z])
-        low = v.prove_segments(a, b, spacing=2.0 * v.scale).seg_lower  # a decision: coarse pieces, refined by need
-        assert low is not None
-        proven = low >= -FEAS_TOL
+    z = np.maximum(np.maximum(points[:, 2], s[2]), floor)
+    v = return_validity(scenario)
+    a, b = np.column_stack([points[:, :2], z]), np.column_stack([np.broadcast_to(s[:2], (z.size, 2)), z])
+    low = v.prove_segments(a, b, spacing=2.0 * v.scale).seg_lower  # a decision: coarse pieces, refined by need
+    assert low is not None
+    proven = low >= -FEAS_TOL
     todo = np.flatnonzero(~proven)
     if todo.size:
         need, ok = lowest_returns(scenario, points[todo], s, spacing=h)
@@ -168,7 +165,9 @@ def _back(scenario: Scenario, curve: FloatArray, end: str, loiter: dict[str, Any
         lap = np.column_stack([c[0] + r * np.cos(ang), c[1] + r * np.sin(ang), np.full(ang.size, loiter["z"])])
         e0, t0 = _energy_wh(lap, v)
         p = np.array([goal[0], goal[1], float(loiter["z"])])  # the RTL leaves the circle at its height
-    (z,), _ = _rtl_z(scenario, p[None], h)
+    from .export.return_line import rtl_need
+
+    z = max(rtl_need(scenario, p, s, spacing=h), float(p[2]), float(s[2]))  # the export's rtl_return altitude
     (e,), (t,) = return_energy(scenario, p[None], z)
     path = np.array([p, [p[0], p[1], z], [s[0], s[1], z], s, home_ground])
     return e0 + float(e), t0 + float(t), path.tolist(), float(z)

@@ -14,8 +14,9 @@ Two ways home are offered (``end`` of :func:`~pcaoa.uav.export.build_mission`):
         R >= max over the line goal -> home of (T(x, y) + clearance + vertical_error)
 
     (raised to a threat's top where the line crosses its disc). For a georeferenced scenario the
-    geodesic home is proven too (:func:`_lines_home`): autopilots differ in which of the two they fly. The mission then carries a
-    climb item (a waypoint over the goal at ``R``) before the RTL item, and the return
+    geodesic home is proven too (:func:`~pcaoa.uav.export.return_line.lines_home`): autopilots
+    differ in which of the two they fly. The mission then carries a climb item (a waypoint over
+    the goal at ``R``) before the RTL item, and the return
     section states ``R`` above home, the value to set as the autopilot's return altitude.
     The return is *unsafe* when it cannot be proven, and it *breaks the band* when ``R``
     is above ``agl_max`` over some point of the line (or above ``alt_max`` / the box
@@ -41,11 +42,13 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from ..validity import FEAS_TOL, Validity, validity_of
-from .return_line import RAISES as _RAISES
-from .return_line import lowest_returns, return_validity, vertical_error_of
+from ..validity import FEAS_TOL, validity_of
+from .return_line import GEODESIC_STEP_M, lowest_returns, return_validity, vertical_error_of
+from .return_line import lines_home as _lines_home
+from .return_line import lowest_return as _lowest_return
 
-__all__ = ["HomeReturn", "rtl_return", "planned_return", "vertical_error_of", "return_validity", "lowest_returns"]
+__all__ = ["HomeReturn", "rtl_return", "planned_return", "vertical_error_of", "return_validity", "lowest_returns",
+           "GEODESIC_STEP_M"]
 
 FloatArray = NDArray[np.float64]
 
@@ -161,59 +164,6 @@ def _times(scenario: Any, climb: float, horizontal: float, descent: float, groun
 
     return float(climb / rate("climb_rate") + horizontal / rate("cruise_speed")
                  + (descent + ground_drop) / rate("descent_rate"))
-
-
-def _lowest_return(v: Validity, line: FloatArray, h: float, pad: float) -> tuple[float, Any]:
-    """The lowest altitude at which the horizontal polyline ``line`` ``(m, 2)`` home is proven (sampled floor,
-    raised by the proof's deficits)."""
-    a2, b2 = line[:-1], line[1:]
-    k = np.maximum(np.ceil(np.hypot(*(b2 - a2).T) / h).astype(np.int64), 1)
-    row = np.repeat(np.arange(k.size), k + 1)
-    t = (np.arange(row.size) - np.repeat(np.cumsum(k + 1) - (k + 1), k + 1)) / np.repeat(k, k + 1)
-    xy = a2[row] + t[:, None] * (b2[row] - a2[row])
-    z = float(np.max(v.floor(xy[:, 0], xy[:, 1]))) + pad  # Eq. SPEC 9.10: max(terrain + clearance + error)
-    proof = None
-    for _ in range(_RAISES):
-        zz = np.full((k.size, 1), z)
-        proof = v.prove_segments(np.hstack([a2, zz]), np.hstack([b2, zz]), spacing=h)
-        assert proof.seg_lower is not None
-        low = float(np.min(proof.seg_lower))
-        if low >= -FEAS_TOL:
-            return z, proof
-        z += -low + pad
-    return z, proof
-
-
-#: vertex spacing (m) of the geodesic home as a polyline: its chords stay within about 1 mm of it
-GEODESIC_STEP_M = 200.0
-_EARTH_RADIUS_M = 6_371_000.0
-
-
-def _lines_home(scenario: Any, g: FloatArray, s: FloatArray) -> tuple[list[FloatArray], float]:
-    """The horizontal lines an autopilot may fly home, and the altitude pad covering their polyline chords.
-
-    The straight line of the local frame (ArduPilot's north-east offsets, a lon/lat-linear line on a
-    geographic DEM) and, for a georeferenced scenario, the geodesic (PX4 navigates in an azimuthal
-    projection about home, whose straight lines through home are great circles). They part by about
-    ``L² tan(lat) / (8 R)``: 13 m over 30 km and 585 m over 200 km at 37°, so both are proven. The
-    geodesic is a polyline with a vertex every :data:`GEODESIC_STEP_M`; the pad is ten times the
-    chords' largest distance to it (terrain slopes up to 84° inside that distance).
-    """
-    lines = [np.array([g[:2], s[:2]])]
-    geo = getattr(scenario, "geo", None)
-    dist = float(np.hypot(*(s[:2] - g[:2])))
-    if geo is None or not hasattr(geo, "to_lonlat") or dist <= GEODESIC_STEP_M:
-        return lines, 0.0
-    from ..geo import require_pyproj
-
-    lon, lat = geo.to_lonlat(np.array([g[0], s[0]]), np.array([g[1], s[1]]))
-    n = math.ceil(dist / GEODESIC_STEP_M) - 1
-    mid = require_pyproj().Geod(ellps="WGS84").npts(float(lon[0]), float(lat[0]), float(lon[1]), float(lat[1]), n)
-    mlon, mlat = np.array([p[0] for p in mid]), np.array([p[1] for p in mid])
-    mx, my = geo.from_lonlat(mlon, mlat)
-    lines.append(np.vstack([g[:2], np.column_stack([mx, my]), s[:2]]))
-    tan = max(1.0, float(np.max(np.abs(np.tan(np.radians(np.concatenate([lat, mlat])))))))
-    return lines, 10.0 * GEODESIC_STEP_M**2 * tan / (8.0 * _EARTH_RADIUS_M)
 
 
 def rtl_return(scenario: Any, goal: Any, start: Any, *, spacing: float, alt0: float = 0.0) -> HomeReturn:

@@ -19,7 +19,8 @@ from numpy.typing import NDArray
 
 from ..validity import FEAS_TOL, Validity, validity_of
 
-__all__ = ["vertical_error_of", "return_validity", "lowest_returns", "RAISES"]
+__all__ = ["vertical_error_of", "return_validity", "lowest_returns", "lowest_return", "lines_home", "rtl_need",
+           "RAISES", "GEODESIC_STEP_M"]
 
 FloatArray = NDArray[np.float64]
 #: how many times the return altitude is raised by the proof's deficit before giving up
@@ -88,3 +89,67 @@ def lowest_returns(scenario: Any, points: Any, start: Any, *, spacing: float) ->
         proven[todo[ok]] = True
         z[todo[~ok]] += -low[~ok] + pad
     return z, proven
+
+
+def lowest_return(v: Validity, line: FloatArray, h: float, pad: float) -> tuple[float, Any]:
+    """The lowest altitude at which the horizontal polyline ``line`` ``(m, 2)`` home is proven (sampled floor,
+    raised by the proof's deficits)."""
+    a2, b2 = line[:-1], line[1:]
+    k = np.maximum(np.ceil(np.hypot(*(b2 - a2).T) / h).astype(np.int64), 1)
+    row = np.repeat(np.arange(k.size), k + 1)
+    t = (np.arange(row.size) - np.repeat(np.cumsum(k + 1) - (k + 1), k + 1)) / np.repeat(k, k + 1)
+    xy = a2[row] + t[:, None] * (b2[row] - a2[row])
+    z = float(np.max(v.floor(xy[:, 0], xy[:, 1]))) + pad  # Eq. SPEC 9.10: max(terrain + clearance + error)
+    proof = None
+    for _ in range(RAISES):
+        zz = np.full((k.size, 1), z)
+        proof = v.prove_segments(np.hstack([a2, zz]), np.hstack([b2, zz]), spacing=h)
+        assert proof.seg_lower is not None
+        low = float(np.min(proof.seg_lower))
+        if low >= -FEAS_TOL:
+            return z, proof
+        z += -low + pad
+    return z, proof
+
+
+#: vertex spacing (m) of the geodesic home as a polyline: its chords stay within about 1 mm of it
+GEODESIC_STEP_M = 200.0
+_EARTH_RADIUS_M = 6_371_000.0
+
+
+def lines_home(scenario: Any, g: FloatArray, s: FloatArray) -> tuple[list[FloatArray], float]:
+    """The horizontal lines an autopilot may fly home, and the altitude pad covering their polyline chords.
+
+    The straight line of the local frame (ArduPilot's north-east offsets, a lon/lat-linear line on a
+    geographic DEM) and, for a georeferenced scenario, the geodesic (PX4 navigates in an azimuthal
+    projection about home, whose straight lines through home are great circles). They part by about
+    ``L² tan(lat) / (8 R)``: 13 m over 30 km and 585 m over 200 km at 37°, so both are proven. The
+    geodesic is a polyline with a vertex every :data:`GEODESIC_STEP_M`; the pad is ten times the
+    chords' largest distance to it (terrain slopes up to 84° inside that distance).
+    """
+    lines = [np.array([g[:2], s[:2]])]
+    geo = getattr(scenario, "geo", None)
+    dist = float(np.hypot(*(s[:2] - g[:2])))
+    if geo is None or not hasattr(geo, "to_lonlat") or dist <= GEODESIC_STEP_M:
+        return lines, 0.0
+    from ..geo import require_pyproj
+
+    lon, lat = geo.to_lonlat(np.array([g[0], s[0]]), np.array([g[1], s[1]]))
+    n = math.ceil(dist / GEODESIC_STEP_M) - 1
+    mid = require_pyproj().Geod(ellps="WGS84").npts(float(lon[0]), float(lat[0]), float(lon[1]), float(lat[1]), n)
+    mlon, mlat = np.array([p[0] for p in mid]), np.array([p[1] for p in mid])
+    mx, my = geo.from_lonlat(mlon, mlat)
+    lines.append(np.vstack([g[:2], np.column_stack([mx, my]), s[:2]]))
+    tan = max(1.0, float(np.max(np.abs(np.tan(np.radians(np.concatenate([lat, mlat])))))))
+    return lines, 10.0 * GEODESIC_STEP_M**2 * tan / (8.0 * _EARTH_RADIUS_M)
+
+
+def rtl_need(scenario: Any, goal: Any, start: Any, *, spacing: float) -> float:
+    """:func:`~pcaoa.uav.export.home.rtl_return`'s ``required_z``: the lowest altitude at which every line home
+    an autopilot may fly (:func:`lines_home`) is proven, without the rest of the return."""
+    g, s = np.asarray(goal, dtype=float), np.asarray(start, dtype=float)
+    v = return_validity(scenario)
+    pad = max(1e-6, 1e-4 * v.scale)
+    lines, chord_pad = lines_home(scenario, g, s)
+    return max(lowest_return(v, line, float(spacing), pad + (chord_pad if i else 0.0))[0]
+               for i, line in enumerate(lines))
