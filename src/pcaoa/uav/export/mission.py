@@ -424,6 +424,39 @@ def _path_length(path: NDArray[np.float64]) -> float:
     return length
 
 
+def _refuse_legs_in_frame(scenario: Any, bad: set[int], worst: dict[str, Any], leg_g: NDArray[np.float64], force: bool,
+                          home_error: float) -> None:
+    """:func:`~pcaoa.uav.export.waypoints.refuse_legs`, naming the relative frame's doubled error when it applies."""
+    try:
+        refuse_legs(scenario, bad, worst, leg_g, force)
+    except ExportError as exc:
+        if home_error:
+            raise ExportError(f"{exc} (in the relative frame the DEM's vertical error at home, {home_error:g} m, "
+                              "counts twice; --altitude amsl avoids that)") from None
+        raise
+
+
+def _add_voids(report: dict[str, Any], scenario: Any, poly: NDArray[np.float64]) -> None:
+    """The DEM voids under the flown legs into the report, with their warning (proven on the filled surface only)."""
+    from ..voids import void_statement, void_warning
+
+    voids = void_statement(scenario.terrain, poly)
+    if voids is not None:
+        report["voids"] = voids
+        report["warnings"].append(void_warning(voids))
+
+
+def _add_return(report: dict[str, Any], home_return: HomeReturn | None, end: str, alt0: float,
+                home_amsl: float) -> NDArray[np.float64]:
+    """The way home into the report (with a warning if it is unsafe); returns its waypoints after the goal."""
+    if home_return is None:
+        return np.zeros((0, 3))
+    report["return"] = home_return.to_dict(alt0, home_amsl)
+    if not home_return.safe:
+        report["warnings"].append(f"unsafe return (--force): {home_return.reason}")
+    return home_return.path[1:] if end == "rtl" else home_return.waypoints
+
+
 def build_mission(
     plan: Plan | Mapping[str, Any],
     *,
@@ -500,13 +533,7 @@ def build_mission(
     wp, poly, bad, worst, inserted = _select_waypoints(scenario, path, spacing, h, altitude, takeoff=True)
     leg_g = worst.pop("leg_g")
     flown = worst.pop("flown")
-    try:
-        refuse_legs(scenario, bad, worst, leg_g, force)
-    except ExportError as exc:
-        if home_error:
-            raise ExportError(f"{exc} (in the relative frame the DEM's vertical error at home, {home_error:g} m, "
-                              "counts twice; --altitude amsl avoids that)") from None
-        raise
+    _refuse_legs_in_frame(scenario, bad, worst, leg_g, force, home_error)
     home_return = None
     if end in ("rtl", "return"):
         home_return = _home_return(scenario, end, wp, poly, spacing, h, altitude, force, geo.alt0, return_kw)
@@ -529,22 +556,12 @@ def build_mission(
         "terrain": "synthetic" if synthetic else "dem", "georef": geo.to_dict(),
         "warnings": [SYNTHETIC_NOTE] if synthetic else [],
     }
-    from ..voids import void_statement, void_warning
-
-    voids = void_statement(scenario.terrain, poly)
-    if voids is not None:  # proven against the filled surface only
-        report["voids"] = voids
-        report["warnings"].append(void_warning(voids))
+    _add_voids(report, scenario, poly)
     report["legs"] = flown.rows()
     report["leg_extremes"] = flown.summary()
     fence = _fence(scenario, geo, poly if home_return is None else np.vstack([poly, home_return.path]))
     report["fence"] = {"circles": len(fence["circles"]), "zones": len(fence["zones"]), "skipped": fence["skipped"]}
-    ret_local = np.zeros((0, 3))
-    if home_return is not None:
-        ret_local = home_return.path[1:] if end == "rtl" else home_return.waypoints
-        report["return"] = home_return.to_dict(geo.alt0, home[2])
-        if not home_return.safe:
-            report["warnings"].append(f"unsafe return (--force): {home_return.reason}")
+    ret_local = _add_return(report, home_return, end, geo.alt0, home[2])
     _items_fit(wp.shape[0], ret_local.shape[0], spacing)
     loiter = loiter_of(plan, scenario, path, geo, force) if end == "loiter" else None
     if loiter is not None:
