@@ -53,13 +53,20 @@ def test_the_slowed_vehicle_mission_replayed_from_its_items_matches_and_keeps_se
         if v in slow:
             assert min(speeds) < v.trajectory.cruise_speed * 0.99  # the slowdown is in the file
             assert len(speeds) >= 2  # ... and the return to cruise speed
+        timing = ex.missions[v.id].report["timing"]
+        climb, lead = timing["climb_s"], timing["time_zero_offset_s"]
+        assert climb > 0.0 and lead >= climb - v.trajectory.t_dep - 1e-9
         assert items[0]["command"] == MAV_CMD["delay"]
-        assert items[0]["params"][0] == pytest.approx(v.trajectory.t_dep, abs=1e-3)
+        assert items[0]["params"][0] == pytest.approx(v.trajectory.t_dep - climb + lead, abs=1e-3)
+        assert items[1]["command"] == MAV_CMD["speed"] and items[1]["params"][:2] == [2, timing["climb_rate"]]
         rp = _replay_file(f, ex, v.id, v.trajectory)
-        # the replay reaches every waypoint when the plan's trajectory does (within 1 s; here far less)
+        # the replay climbs straight up from the ground and reaches the take-off point at the departure time,
+        # then every waypoint when the plan's trajectory does (within 1 s; here far less)
         tr = v.trajectory
+        assert rp.path[0, :2] == pytest.approx(rp.path[1, :2]) and rp.path[0, 2] < rp.path[1, 2]
+        assert rp.times[1] == pytest.approx(tr.t_dep, abs=1e-3)
         want = np.interp(waypoint_arcs(tr.path, rp.path[1:]), tr.arc, tr.times)  # the plan's times there
-        want = np.concatenate([[tr.t_dep], want])
+        want = np.concatenate([[tr.t_dep - climb], want])
         assert np.max(np.abs(rp.times - want)) <= TIMING_TOL_S
         # and is where the trajectory is at those instants (the chords stay close to the path)
         assert np.max(np.linalg.norm(v.trajectory.position(rp.times[1:]) - rp.path[1:], axis=1)) < 0.5
@@ -90,9 +97,10 @@ def test_the_start_time_is_in_plan_json_and_the_mission_files(tmp_path: Path) ->
     assert b["start_time_s"] == pytest.approx(b["departure_s"]) and b["departure_s"] >= 0.2
     notes = json.loads((out / "plan-b.plan").read_text())["pcaoa"]["timing"]
     assert notes["start_time_s"] == pytest.approx(b["departure_s"])
+    assert notes["start_delay_s"] == pytest.approx(b["departure_s"] - notes["climb_s"] + notes["time_zero_offset_s"])
     rows = (out / "plan-b.waypoints").read_text().splitlines()
     assert rows[2].split("\t")[3] == str(MAV_CMD["delay"]) and float(rows[2].split("\t")[4]) == pytest.approx(
-        b["departure_s"], abs=1e-3)
+        notes["start_delay_s"], abs=1e-3)
     assert d["export"]["separation_proven"] is True
 
 
@@ -148,3 +156,27 @@ def test_evals_are_honoured_by_an_optimizer(tmp_path: Path) -> None:
     assert main(["plan", "--scenario", str(f), "--out", str(out), "--no-plots", "-q", "--algorithm", "pcaoa",
                  "--evals", "200"]) == 0
     assert json.loads((out / "plan.json").read_text())["algorithm"] == "pcaoa"
+
+
+def test_take_off_climbs_of_different_heights_keep_the_planned_relative_timing(tmp_path: Path) -> None:
+    """QA: the timing began at the end of each take-off climb, so vehicles climbing 14 and 19 m were seconds
+    apart from the plan and a proven 5.3 separation became 0.8 as flown. Now each climb starts early by its
+    own duration, at the climb rate the mission sets, and the replay (climbs included) keeps the plan's timing."""
+    from pcaoa.uav.export.fleet import export_fleet
+
+    low_high = [{"id": "low", "start": [2, 10, 2], "goal": [38, 30, 10]},
+                {"id": "high", "start": [2, 30, 18], "goal": [38, 10, 10]}]
+    fl = fleet_from_dict(flat_fleet(low_high, separation=2.0))
+    fp = plan_fleet(fl, bounds="lb0")
+    assert fp.feasible
+    ex = export_fleet(fp, tmp_path, "qgc-plan", origin=ORIGIN)
+    t = {vid: ex.missions[vid].report["timing"] for vid in ("low", "high")}
+    assert t["high"]["climb_s"] > t["low"]["climb_s"] + 1.0  # 18 m against 2 m at the default 5 m/s: 3.2 s apart
+    lead = t["high"]["time_zero_offset_s"]
+    assert lead == pytest.approx(max(t[v.id]["climb_s"] - v.trajectory.t_dep for v in fp.vehicles), abs=1e-9)
+    assert t["low"]["time_zero_offset_s"] == lead  # one clock for the whole fleet
+    for v in fp.vehicles:
+        rp = _replay_file(tmp_path / f"plan-{v.id}.plan", ex, v.id, v.trajectory)
+        assert rp.times[1] == pytest.approx(v.trajectory.t_dep, abs=1e-3)  # at the take-off point on time
+        assert rp.times[0] == pytest.approx(v.trajectory.t_dep - t[v.id]["climb_s"], abs=1e-3)
+    assert ex.report["separation_proven"] and ex.report["timing_ok"]

@@ -93,12 +93,13 @@ def test_the_exported_speeds_are_ground_speeds_and_replay_the_windy_trajectory(p
     for v in windy.vehicles:
         items = json.loads((tmp_path / f"plan-{v.id}.plan").read_text())["mission"]["items"]
         sp = [it["params"] for it in items if it["command"] == MAV_CMD["speed"]]
-        assert sp and all(p[0] == 1 for p in sp)  # speed type 1: ground speed
+        assert sp[0][0] == 2  # the take-off's climb speed first
+        assert sp[1:] and all(p[0] == 1 for p in sp[1:])  # then the legs' speeds, type 1: ground speed
         rp = replay_items(items, ex.missions[v.id], v.id, v.trajectory.cruise_speed, v.trajectory.departure_s)
         assert abs(rp.t_arr - v.trajectory.t_arr) < 1.0
     east = next(v for v in windy.vehicles if v.id == "a")
     items = json.loads((tmp_path / "plan-a.plan").read_text())["mission"]["items"]
-    first = next(it["params"][1] for it in items if it["command"] == MAV_CMD["speed"])
+    first = next(it["params"][1] for it in items if it["command"] == MAV_CMD["speed"] and it["params"][0] == 1)
     assert first > east.trajectory.cruise_speed  # the tail wind's ground speed, not the airspeed
 
 

@@ -13,9 +13,17 @@ on that polyline, plus what makes the timing:
   (178) precedes every leg whose speed differs from the one before
   (:func:`~pcaoa.uav.export.formats.mission_items`).
 
-The timed trajectory starts at the take-off point when the take-off climb ends (the climb's
-duration is the autopilot's; SPEC §9.9 counts a vehicle from its departure only). Flown at
-its speeds, a leg (a chord of the dense path) is never longer than its arc, so the replay is
+The timed trajectory starts at the take-off point at its departure time. The take-off climb
+before it is part of the mission as flown: the vehicle climbs straight up from the ground at
+its start at the vehicle's ``climb_rate`` (set by a ``DO_CHANGE_SPEED`` of type 2, climb speed,
+before the take-off), so its ``NAV_DELAY`` is the departure time less the climb's duration,
+and it reaches the take-off point exactly at its departure whatever its climb height. When some
+vehicle's climb would have to start before the fleet's time zero, every delay grows by the same
+``time_zero_offset_s``: the missions' clock then starts that much before the plan's time zero
+(in ``timing``). The replay includes the climbs, so separation is proven on them too. An
+autopilot that ignores the climb-speed item must have its climb speed set to ``climb_rate``
+(ArduPilot ``WPNAV_SPEED_UP``, PX4 ``MPC_Z_V_AUTO_UP``) for the timing to hold. Flown at its
+speeds, a leg (a chord of the dense path) is never longer than its arc, so the replay is
 early by at most the summed chord shortfall over the speed.
 
 :func:`export_fleet` builds every mission, replays each one **from its items**
@@ -46,7 +54,8 @@ if TYPE_CHECKING:
     from ..fleet.trajectory import Trajectory
     from ..scenario import Scenario
 
-__all__ = ["timed_mission", "replay_items", "export_fleet", "FleetExport", "waypoint_arcs", "TIMING_TOL_S"]
+__all__ = ["timed_mission", "replay_items", "export_fleet", "FleetExport", "waypoint_arcs", "TIMING_TOL_S", "climb_of",
+           "set_lead"]
 
 FloatArray = NDArray[np.float64]
 #: largest allowed difference (s) between a replayed mission's waypoint times and the trajectory's
@@ -72,8 +81,28 @@ def waypoint_arcs(path: FloatArray, points: FloatArray) -> FloatArray:
     return out
 
 
+def climb_of(m: Mission, scenario: Scenario) -> tuple[float, float]:
+    """The take-off climb of a mission: its duration (s) from the ground under the take-off point, its rate (m/s)."""
+    from ..vehicle import DEFAULT_VEHICLE
+
+    veh = getattr(scenario, "vehicle", None) or DEFAULT_VEHICLE
+    rate = float(getattr(veh, "climb_rate", None) or DEFAULT_VEHICLE.climb_rate)
+    ground = float(np.asarray(m.ground, dtype=float)[0]) - m.geo.alt0
+    return max(0.0, float(m.takeoff_z) - ground) / rate, rate
+
+
+def set_lead(m: Mission, lead_s: float) -> None:
+    """Start the missions' clock ``lead_s`` before the plan's time zero: the ground hold before the climb grows."""
+    t = m.report["timing"]
+    delay = t["start_time_s"] - t["climb_s"] + float(lead_s)
+    if delay < -1e-9:
+        raise ExportError(f"vehicle mission {m.name!r}: its take-off climb ({t['climb_s']:.3g} s) would start before "
+                          f"the missions' clock (lead {lead_s:g} s)")
+    t["start_delay_s"], t["time_zero_offset_s"] = max(0.0, delay), float(lead_s)
+
+
 def timed_mission(tr: Trajectory, scenario: Scenario, *, name: str | None = None, force: bool = False,
-                  **build_kw: Any) -> Mission:
+                  lead_s: float | None = None, **build_kw: Any) -> Mission:
     """The mission of a timed trajectory (see the module docstring).
 
     Parameters
@@ -86,6 +115,10 @@ def timed_mission(tr: Trajectory, scenario: Scenario, *, name: str | None = None
         Mission name (default: the trajectory's id).
     force
         As for :func:`~pcaoa.uav.export.mission.build_mission`.
+    lead_s
+        How long before the plan's time zero the missions' clock starts (``time_zero_offset_s``;
+        default: just long enough for this mission's take-off climb; :func:`export_fleet` sets one
+        lead for the whole fleet with :func:`set_lead`).
     **build_kw
         :func:`~pcaoa.uav.export.mission.build_mission`'s keywords (``origin``, ``spacing``,
         ``altitude``, ``end``, ...); ``cruise_speed`` defaults to the trajectory's.
@@ -110,10 +143,13 @@ def timed_mission(tr: Trajectory, scenario: Scenario, *, name: str | None = None
         raise ExportError(f"vehicle {tr.id!r}: two waypoints of its mission coincide (a leg of zero length); "
                           "use a larger --export-spacing")
     changes = 1 + int(np.count_nonzero(np.diff(speeds)))
-    m.report["timing"] = {"start_time_s": float(tr.t_dep), "start_delay_s": float(tr.t_dep),
+    climb_s, rate = climb_of(m, scenario)
+    m.report["timing"] = {"start_time_s": float(tr.t_dep), "climb_s": climb_s, "climb_rate": rate,
                           "arrival_s": float(tr.t_arr), "leg_speeds": speeds.tolist(),
                           "waypoint_times_s": times.tolist(), "speed_changes": changes,
-                          "time_zero": "the moment every mission of the fleet is started"}
+                          "time_zero": "the moment every mission of the fleet is started, time_zero_offset_s before "
+                                       "the plan's time zero"}
+    set_lead(m, max(0.0, climb_s - float(tr.t_dep)) if lead_s is None else lead_s)
     return m
 
 
@@ -132,13 +168,15 @@ def replay_items(items: Sequence[Mapping[str, Any]], mission: Mission, vid: str,
     geo = mission.geo
     if geo is None:
         raise ExportError("the mission has no georeference to replay its items with")
-    t_dep, speed, pts, speeds = 0.0, float(cruise_speed), [], []
+    t_dep, speed, climb, pts, speeds = 0.0, float(cruise_speed), None, [], []
     for it in items:
         if len(speeds) == mission.local.shape[0] - 1:  # the goal: the way home after it is not timed
             break
         cmd, p = int(it["command"]), it["params"]
         if cmd == MAV_CMD["delay"] and not pts:
             t_dep = float(p[0])
+        elif cmd == MAV_CMD["speed"] and int(p[0]) == 2:  # climb speed: the take-off's
+            climb = float(p[1])
         elif cmd == MAV_CMD["speed"]:
             speed = float(p[1])
         elif cmd in (MAV_CMD["takeoff"], MAV_CMD["waypoint"]):
@@ -154,7 +192,13 @@ def replay_items(items: Sequence[Mapping[str, Any]], mission: Mission, vid: str,
     else:
         amsl = alt + np.asarray(mission.ground, dtype=float)[: len(alt)]  # the take-off is over waypoint 0
     path = np.column_stack([x, y, amsl - geo.alt0])
-    return Trajectory(vid, path, np.asarray(speeds, dtype=float), t_dep, float(cruise_speed), float(departure_s))
+    lead = float((mission.report.get("timing") or {}).get("time_zero_offset_s", 0.0))
+    if climb is not None:  # the climb from the ground under the take-off point, at the item's climb speed
+        ground = float(np.asarray(mission.ground, dtype=float)[0]) - geo.alt0
+        path = np.vstack([[path[0, 0], path[0, 1], min(ground, path[0, 2])], path])
+        speeds.insert(0, climb)
+    return Trajectory(vid, path, np.asarray(speeds, dtype=float), t_dep - lead, float(cruise_speed),
+                      float(departure_s))
 
 
 @dataclass
@@ -187,9 +231,10 @@ class FleetExport:
 def _check_replay(tr: Trajectory, m: Mission, rp: Trajectory) -> dict[str, float]:
     """Timing and position differences of a replay ``rp`` against its trajectory ``tr`` at the waypoints."""
     want = np.asarray(m.report["timing"]["waypoint_times_s"], dtype=float)
-    got = rp.times
+    skip = rp.times.size - want.size  # the take-off climb's ground point, when the replay has it
+    got, where = rp.times[skip:], rp.path[skip:]
     err_t = float(np.max(np.abs(got - want)))
-    err_p = float(np.max(np.linalg.norm(tr.position(got) - rp.path, axis=1)))
+    err_p = float(np.max(np.linalg.norm(tr.position(got) - where, axis=1)))
     return {"max_timing_error_s": err_t, "max_position_error": err_p}
 
 
@@ -208,10 +253,17 @@ def _build_all(fp: FleetPlan, idx: Sequence[int], spacing: list[float], force: b
     else:
         built = [_mission_job(*a) for a in args]
     for i, m in zip(idx, built, strict=True):
-        v = fp.vehicles[i]
-        missions[v.id] = m
-        replayed[i] = replay_items(mission_items(m), m, v.id, v.trajectory.cruise_speed,
-                                   v.trajectory.departure_s)
+        missions[fp.vehicles[i].id] = m
+    lead = max(m.report["timing"]["climb_s"] - m.report["timing"]["start_time_s"] for m in missions.values())
+    lead = max(0.0, lead)  # one clock for the fleet: every climb fits before its departure
+    for i, v in enumerate(fp.vehicles):
+        m = missions.get(v.id)
+        if m is None:
+            continue
+        if i in idx or m.report["timing"]["time_zero_offset_s"] != lead:
+            set_lead(m, lead)
+            replayed[i] = replay_items(mission_items(m), m, v.id, v.trajectory.cruise_speed,
+                                       v.trajectory.departure_s)
 
 
 def export_fleet(fp: FleetPlan, out_dir: str | Path, formats: str | Sequence[str], *, force: bool = False,

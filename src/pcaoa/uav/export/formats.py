@@ -115,7 +115,8 @@ def mission_items(m: Mission) -> list[dict[str, Any]]:
 
     A timed mission (a fleet vehicle's, :mod:`pcaoa.uav.export.fleet`: ``m.report["timing"]``
     with ``start_delay_s`` and one speed per leg in ``leg_speeds``) waits on the ground for
-    ``start_delay_s`` before the take-off (``NAV_DELAY``, 93) and has a ``DO_CHANGE_SPEED`` before every leg whose
+    ``start_delay_s`` before the take-off (``NAV_DELAY``, 93), sets its climb speed (``DO_CHANGE_SPEED``
+    type 2) to ``climb_rate`` when the timing gives one, and has a ``DO_CHANGE_SPEED`` before every leg whose
     speed differs from the one before.
     """
     frame = MAV_FRAME[m.altitude]
@@ -131,6 +132,9 @@ def mission_items(m: Mission) -> list[dict[str, Any]]:
     if "start_delay_s" in timing:  # on the ground before take-off; param1: seconds, param2..4 = -1: no time of day
         items.append({"command": MAV_CMD["delay"], "frame": MAV_FRAME_MISSION, "nav": False,
                       "params": [_r(timing["start_delay_s"], 3), -1, -1, -1, 0, 0, 0]})
+    if "climb_rate" in timing:  # the take-off climbs at the rate its timing assumes (param1 2 = climb speed)
+        items.append({"command": MAV_CMD["speed"], "frame": MAV_FRAME_MISSION, "nav": False,
+                      "params": [2, _r(timing["climb_rate"], 3), -1, 0, 0, 0, 0]})
     items += [{"command": MAV_CMD["takeoff"], "frame": frame, "nav": True,
                "params": [0, 0, 0, None, _r(m.lat[0], 8), _r(m.lon[0], 8), _up(m.takeoff_alt)]}, speed(speeds[0])]
     for i in range(1, m.local.shape[0]):
