@@ -13,11 +13,11 @@ import math
 
 import numpy as np
 
-from pcaoa.uav.dem import DEMTerrain
-from pcaoa.uav.sample_dem import sample_terrain
 from pcaoa.uav.scenario import Scenario
 from pcaoa.uav.scenario.model import Limits
 from pcaoa.uav.vehicle import DEFAULT_VEHICLE
+from pcaoa.uav.world.dem import DEMTerrain
+from pcaoa.uav.world.sample_dem import sample_terrain
 
 AGL = (30.0, 120.0)  # the band above ground (clearance is the floor)
 

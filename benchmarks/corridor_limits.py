@@ -26,11 +26,11 @@ from pathlib import Path
 
 import numpy as np
 
-import pcaoa.uav.corridor  # noqa: F401  (registers the corridor planner)
-from pcaoa.uav.limits import sampled_limits
+import pcaoa.uav.planners.corridor  # noqa: F401  (registers the corridor planner)
 from pcaoa.uav.planner import plan
+from pcaoa.uav.planners.reference import compute_reference
 from pcaoa.uav.random_scenarios import random_scenario
-from pcaoa.uav.reference import compute_reference
+from pcaoa.uav.safety.limits import sampled_limits
 from pcaoa.uav.scenario import load_scenario, scenario_from_dict
 from pcaoa.uav.spline import smooth
 

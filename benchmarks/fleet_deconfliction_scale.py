@@ -43,11 +43,11 @@ def _singles(kind: str, n: int, seed: int, cache: Path) -> dict[str, Any]:
 
 
 def row(kind: str, n: int, seed: int, cache: Path) -> dict[str, Any]:
-    from pcaoa.uav.constraints import certify
     from pcaoa.uav.fleet import fleet_from_dict, prove_separation
     from pcaoa.uav.fleet.deconflict import deconflict
     from pcaoa.uav.fleet.trajectory import Trajectory
     from pcaoa.uav.planner import scale_of
+    from pcaoa.uav.safety.constraints import certify
 
     d = _singles(kind, n, seed, cache)
     fl = fleet_from_dict(d["doc"])

@@ -11,7 +11,7 @@ a 400 x 400 DEM of 1 m cells), each with several seeds.
 
 Per world: ``plan(scenario, "corridor", seed=1)`` (its proof is the plan's own, SPEC §9.7), its CPU
 time (``time.process_time``, median of ``--repeat`` runs in this process after one warm-up plan),
-and the reference (:func:`~pcaoa.uav.reference.compute_reference`: ``ub`` the certified feasible
+and the reference (:func:`~pcaoa.uav.planners.reference.compute_reference`: ``ub`` the certified feasible
 path's length, ``lb1`` the cut lower bound), cached in ``PCAOA_REF_CACHE`` (default: the reference's
 own cache). The reference's default lattice (spacing 2) finds no route through the walls of threats
 (``ub = inf``); for that family it is also run with ``lattice_spacing = 1`` (``ub1``). The gap is
@@ -75,7 +75,7 @@ def _corridor(sc: Any, repeat: int) -> tuple[Any, float]:
 
 
 def _reference(sc: Any, cache: Path | None, **kw: Any) -> tuple[Any, float]:
-    from pcaoa.uav.reference import compute_reference
+    from pcaoa.uav.planners.reference import compute_reference
 
     t = time.process_time()
     ref = compute_reference(sc, cache_dir=cache, **kw)
@@ -138,7 +138,7 @@ def _arg(argv: list[str], name: str, default: str) -> str:
 
 
 def main(argv: list[str]) -> None:
-    import pcaoa.uav.corridor  # noqa: F401  (registers the corridor planner)
+    import pcaoa.uav.planners.corridor  # noqa: F401  (registers the corridor planner)
 
     out = next((a for i, a in enumerate(argv) if a.endswith(".json") and (i == 0 or argv[i - 1] != "--refs")),
                str(HERE / "results" / "narrow_features.json"))

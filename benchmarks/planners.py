@@ -173,8 +173,8 @@ def run_plan(scenario: Any, e: Entry, seed: int) -> dict[str, Any]:
 
 def score_vector(scenario: Any, x: list[float]) -> dict[str, Any]:
     """Length and certification of a decision vector, exactly as plan() scores control points."""
-    from pcaoa.uav.constraints import certify
     from pcaoa.uav.problem import UAVProblem
+    from pcaoa.uav.safety.constraints import certify
     from pcaoa.uav.spline import smooth
 
     prob = UAVProblem(scenario, n_control=N_CONTROL)
@@ -439,10 +439,10 @@ def main(argv: list[str] | None = None) -> int:
     scens = load_scenarios(a.smoke, a.files, a.scenarios)
 
     from pcaoa.uav import planner as P
-    from pcaoa.uav.planners.reference import reference_planner
-    from pcaoa.uav.reference import compute_reference
+    from pcaoa.uav.planners.reference import compute_reference
+    from pcaoa.uav.planners.reference.planner import reference_planner
 
-    if "reference" not in P.list_planners():  # registered by uav/reference.py once it does; same function
+    if "reference" not in P.list_planners():  # registered by planners/reference/planner.py once it does
         P.register_planner("reference", reference_planner, "certified reference ub polyline (SPEC 9.5)", "SPEC 9.5")
     if not a.report_only:  # first calls pay lazy imports (scipy's LP, OMPL, the spline code): not timed
         for e in ents:

@@ -95,7 +95,7 @@ def summary(rows: list[dict[str, Any]]) -> dict[str, Any]:
 
 def main(a: Any) -> int:
     from pcaoa.uav.planner import plan
-    from pcaoa.uav.reference import compute_reference
+    from pcaoa.uav.planners.reference import compute_reference
 
     n_seeds = a.seeds if a.seeds is not None else 5
     seeds = list(range(n_seeds))

@@ -6,8 +6,8 @@ Usage::
     python benchmarks/proof_speed.py --write    # also update BENCHMARKS.md (section "proof")
 
 For each preset: the default plan (PCAOA, seed 1), then the median time of the proof of its curve
-(:meth:`~pcaoa.uav.validity.Validity.prove_spline`) and of its output polyline
-(:meth:`~pcaoa.uav.validity.Validity.prove_polyline`), the proven bound of ``z - T`` beside the
+(:meth:`~pcaoa.uav.safety.validity.Validity.prove_spline`) and of its output polyline
+(:meth:`~pcaoa.uav.safety.validity.Validity.prove_polyline`), the proven bound of ``z - T`` beside the
 sampled minimum, and the bound the former global-slope formula gave on the same curve (the
 segment bound ``(c0 + c1 - L h - |dz|) / 2`` with the terrain's global ``L``, the pre-§9.7
 ``clearance_lower_bound``). Last, one cost evaluation with 10,000 threat cylinders.
@@ -39,9 +39,9 @@ def _median_time(fn, repeats: int) -> float:
 
 def proofs(repeats: int) -> list[str]:
     from pcaoa.uav.planner import plan
+    from pcaoa.uav.safety.validity import Validity, scale_of
     from pcaoa.uav.scenario import list_presets
     from pcaoa.uav.spline import smooth
-    from pcaoa.uav.validity import Validity, scale_of
 
     rows = ["| preset | plan proven | lifted | sampled min z - T | proven bound | former global bound | "
             "curve proof (s) | polyline proof (s) |", "|---|---|---|---:|---:|---:|---:|---:|"]

@@ -46,7 +46,7 @@ CLEARANCES = (30.0, 40.0)
 def greedy_legs(validity: Any, points: np.ndarray, max_slope: float) -> list[int]:
     """Greedy waypoints among ``points`` (indices): from each, the farthest later point whose straight leg is proven.
 
-    A leg is accepted when :meth:`~pcaoa.uav.validity.Validity.prove_segments` proves it (terrain +
+    A leg is accepted when :meth:`~pcaoa.uav.safety.validity.Validity.prove_segments` proves it (terrain +
     clearance, band, box) and its slope is within ``max_slope`` (tangent). The farthest point is found
     by doubling then bisection on the index (the usual greedy simplification; provability is not
     monotone in the index, so this is a greedy baseline, not the minimum).
@@ -89,7 +89,7 @@ def greedy_band_polyline(scenario: Any, track_xy: np.ndarray, *, step: float = 3
     waypoint the greedy step takes the farthest sample (any of its altitudes) reachable by a proven leg
     within the climb / descent limits; the next search starts from the altitude it reached.
     """
-    from pcaoa.uav.validity import validity_of
+    from pcaoa.uav.safety.validity import validity_of
     from pcaoa.uav.vehicle import climb_limits
 
     v = validity_of(scenario)
@@ -151,7 +151,7 @@ def run_one(length: float, heading: float, clearance: float, *, reference: bool 
     from _real_dem import mission
 
     from pcaoa.uav.planner import plan
-    from pcaoa.uav.validity import validity_of
+    from pcaoa.uav.safety.validity import validity_of
 
     sc = mission(length, clearance=clearance, angle_deg=heading)
     t = time.process_time()
@@ -177,7 +177,7 @@ def run_one(length: float, heading: float, clearance: float, *, reference: bool 
     row["baseline_waypoints"] = greedy_band_polyline(sc, dense[:, :2])
     row["waypoint_ratio"] = row["waypoints"] / row["baseline_waypoints"]
     if reference:
-        from pcaoa.uav.reference import compute_reference
+        from pcaoa.uav.planners.reference import compute_reference
 
         t = time.process_time()
         ref = compute_reference(sc, use_cache=False)

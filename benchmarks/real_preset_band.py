@@ -18,7 +18,7 @@ import sys
 import time
 
 from pcaoa.uav.planner import plan
-from pcaoa.uav.reference import compute_reference
+from pcaoa.uav.planners.reference import compute_reference
 from pcaoa.uav.scenario import load_scenario
 
 

@@ -30,9 +30,9 @@ import numpy as np
 
 def _former_grid(res: float = 90.0):
     """The grid the former sample loader built: ENU tangent plane at the SW sample, bilinear resample."""
-    from pcaoa.uav.dem import _bilinear
-    from pcaoa.uav.geo import enu_georef
-    from pcaoa.uav.sample_dem import read_sample
+    from pcaoa.uav.world.dem import _bilinear
+    from pcaoa.uav.world.geo import enu_georef
+    from pcaoa.uav.world.sample_dem import read_sample
 
     d = read_sample("jacksboro")
     z = d["elevation"][::-1]
@@ -49,8 +49,8 @@ def _former_grid(res: float = 90.0):
 
 
 def jacksboro() -> None:
-    from pcaoa.uav.dem import _bilinear
-    from pcaoa.uav.sample_dem import sample_terrain
+    from pcaoa.uav.world.dem import _bilinear
+    from pcaoa.uav.world.sample_dem import sample_terrain
 
     grid, res, geo, z, d, lat_s, lon_w = _former_grid()
     rng = np.random.default_rng(0)
@@ -77,9 +77,9 @@ def jacksboro() -> None:
 
 
 def mosaic(km: float, planner: str | None = None) -> None:
-    from pcaoa.uav.sample_dem import mirrored_tiling, read_sample
+    from pcaoa.uav.safety.validity import Validity
     from pcaoa.uav.scenario import scenario_from_dict
-    from pcaoa.uav.validity import Validity
+    from pcaoa.uav.world.sample_dem import mirrored_tiling, read_sample
 
     s = read_sample("jacksboro")
     span_lat = km / math.sqrt(2) / 111.0

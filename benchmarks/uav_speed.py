@@ -72,7 +72,7 @@ def default_plan(seeds: int) -> dict[str, float]:
 
 
 def reference_time() -> dict[str, float]:
-    from pcaoa.uav.reference import compute_reference
+    from pcaoa.uav.planners.reference import compute_reference
     from pcaoa.uav.scenario import get_preset
 
     with tempfile.TemporaryDirectory() as cache:

@@ -11,7 +11,7 @@ import matplotlib.pyplot as plt
 
 from pcaoa.uav import get_preset
 from pcaoa.uav.planner import plan
-from pcaoa.uav.reference import compute_reference
+from pcaoa.uav.planners.reference import compute_reference
 
 ref = compute_reference(get_preset("paper"))
 print(f"lb0 = {ref.lb0:.3f} <= lb1 = {ref.lb1:.3f} <= optimum <= ub = {ref.ub:.3f}")

@@ -53,7 +53,8 @@ def test_plan_without_plots_imports_neither_plotting_nor_scipy_optimize(tmp_path
     mods = doc["modules"]
     assert _loaded(mods, "matplotlib", "mpl_toolkits", "plotly") == []
     # scipy.optimize (0.13-0.25 s to import) only when a lift LP is not certified by its one-column optimum
-    # (pcaoa.uav.lift_lp); the presets' lifts are. scipy.special comes with the optimizers, not needed by corridor.
+    # (pcaoa.uav.safety.lift_lp); the presets' lifts are. scipy.special comes with the optimizers, not
+    # needed by corridor.
     assert _loaded(mods, "scipy.optimize", "scipy.special", "scipy.interpolate", "scipy.spatial") == []
     assert _loaded(mods, "pcaoa.optimizers.compact", "pcaoa.viz", "pcaoa.uav.fleet") == []  # one vehicle, no figures
 

@@ -58,5 +58,5 @@ class ScenarioError(PcaoaError, ValueError):
     """A scenario document or file is invalid; the message names the field and the fix.
 
     Raised by every scenario reader (analytic, DEM, geographic) and by DEM loading
-    (:class:`pcaoa.uav.dem.DEMError` derives from it).
+    (:class:`pcaoa.uav.world.dem.DEMError` derives from it).
     """

@@ -29,8 +29,8 @@ BUILTIN: dict[str, tuple[str, ...]] = {
     "optimizer": tuple(f"pcaoa.optimizers.{m}" for m in (
         "aoa", "apaoa", "caoa", "cmaes", "de", "mvo", "pcaoa", "pcsca", "pso", "sca", "ssa")) + (
         "pcaoa.registry:load_plugins",),
-    "planner": ("pcaoa.uav.planners.aca", "pcaoa.uav.planners.reference", "pcaoa.uav.planners.ompl",
-                "pcaoa.uav.planners.terrain_follow", "pcaoa.uav.corridor"),
+    "planner": ("pcaoa.uav.planners.aca", "pcaoa.uav.planners.reference.planner", "pcaoa.uav.planners.ompl",
+                "pcaoa.uav.planners.terrain_follow", "pcaoa.uav.planners.corridor"),
     "format": ("pcaoa.uav.export.formats",),
 }
 

@@ -85,8 +85,8 @@ def low_ceiling(rng: int = 0, *, z_top: float = 40.0) -> dict[str, Any]:
 
 def fine_dem(rng: int = 0, *, size: int = 400, cell: float = 1.0) -> Any:
     """A ``size`` x ``size`` DEM of ``cell``-metre cells: a rough hillside with a ridge and a boulder field."""
-    from pcaoa.uav.dem import DEMTerrain
     from pcaoa.uav.scenario import Scenario
+    from pcaoa.uav.world.dem import DEMTerrain
 
     g = np.random.default_rng(rng)
     x, y = np.meshgrid(np.arange(size) * cell, np.arange(size) * cell)

@@ -7,8 +7,8 @@ import pytest
 from narrow_features import GENERATORS, saddle, threat_walls
 
 from pcaoa.uav.planner import plan
+from pcaoa.uav.safety.validity import validity_of
 from pcaoa.uav.scenario import Scenario, scenario_from_dict
-from pcaoa.uav.validity import validity_of
 
 
 def _gap_path(doc: dict) -> np.ndarray:

@@ -116,12 +116,12 @@ def test_uav_targets_dispatch_with_the_executor_options(tmp_path, monkeypatch):
     import types
 
     calls = []
-    fake = types.ModuleType("pcaoa.uav.reproduce")
+    fake = types.ModuleType("pcaoa.experiments.uav")
     fake.run = lambda name, out, **kw: calls.append((name, out, kw)) or [out / "x.md"]
-    monkeypatch.setitem(sys.modules, "pcaoa.uav.reproduce", fake)
-    import pcaoa.uav as uav
+    monkeypatch.setitem(sys.modules, "pcaoa.experiments.uav", fake)
+    import pcaoa.experiments as experiments
 
-    monkeypatch.setattr(uav, "reproduce", fake, raising=False)
+    monkeypatch.setattr(experiments, "uav", fake, raising=False)
     assert reproduce("table6", tmp_path, quiet=True) == [tmp_path / "x.md"]
     assert calls[0][0] == "table6" and calls[0][2]["runs"] is None and calls[0][1] == tmp_path
     reproduce("fig7", tmp_path, runs=3, variant="paper", quiet=True)

@@ -341,7 +341,7 @@ def test_default_margin_is_finite_for_absurd_widths():
 
     from pcaoa.uav.cost import default_margin
     from pcaoa.uav.scenario import get_preset
-    from pcaoa.uav.terrain import AnalyticTerrain, Peak
+    from pcaoa.uav.world.terrain import AnalyticTerrain, Peak
 
     s = get_preset("paper")
     for w in (1e-200, 1e-160, 1e-3):

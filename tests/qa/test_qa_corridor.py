@@ -26,7 +26,7 @@ def test_a_unit_box_is_planned_at_its_own_scale() -> None:
     # QA: scale_of was clamped to >= 1, so in a 1 x 1 x 1 box the corridor lattice and the sampling
     # were 100x too coarse: 'scenario random --seed 7 --size 1' came back infeasible (violated)
     from pcaoa.uav import random_scenario
-    from pcaoa.uav.validity import scale_of
+    from pcaoa.uav.safety.validity import scale_of
 
     sc = scenario_from_dict(random_scenario(7, size=1.0))
     assert scale_of(sc) < 0.1
@@ -45,7 +45,7 @@ def test_global_corridor_is_valid_and_the_plan_is_near_lb1() -> None:
     import numpy as np
 
     from pcaoa.uav import random_scenario
-    from pcaoa.uav.validity import Validity
+    from pcaoa.uav.safety.validity import Validity
 
     sc = scenario_from_dict(random_scenario(113, peaks=25))
     res = plan(sc, algorithm="corridor", seed=1)

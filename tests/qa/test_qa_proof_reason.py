@@ -3,8 +3,8 @@
 from __future__ import annotations
 
 from pcaoa.uav import get_preset
+from pcaoa.uav.safety.validity import Validity
 from pcaoa.uav.scenario import scenario_from_dict
-from pcaoa.uav.validity import Validity
 
 
 def test_violated_reason_names_the_violated_term() -> None:

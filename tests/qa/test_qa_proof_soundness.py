@@ -8,8 +8,8 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from pcaoa.uav import random_scenario
+from pcaoa.uav.safety.validity import Validity
 from pcaoa.uav.scenario import scenario_from_dict
-from pcaoa.uav.validity import Validity
 
 
 @settings(max_examples=25, deadline=None)

@@ -1,4 +1,4 @@
-"""The smallest total lift: the certified one-column optimum is HiGHS's optimum (pcaoa.uav.lift_lp)."""
+"""The smallest total lift: the certified one-column optimum is HiGHS's optimum (pcaoa.uav.safety.lift_lp)."""
 
 from __future__ import annotations
 
@@ -9,7 +9,7 @@ from hypothesis import strategies as st
 from scipy.optimize import linprog
 from scipy.sparse import csr_matrix
 
-from pcaoa.uav.lift_lp import _one_column, smallest_lift
+from pcaoa.uav.safety.lift_lp import _one_column, smallest_lift
 from pcaoa.uav.spline import basis_rows
 
 

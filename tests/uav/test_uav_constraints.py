@@ -3,9 +3,9 @@
 import numpy as np
 import pytest
 
-from pcaoa.uav.constraints import certify, resample
 from pcaoa.uav.presets import preset_doc
 from pcaoa.uav.problem import UAVProblem
+from pcaoa.uav.safety.constraints import certify, resample
 from pcaoa.uav.scenario import get_preset, scenario_from_dict
 from pcaoa.uav.spline import smooth
 

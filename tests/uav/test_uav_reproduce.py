@@ -1,4 +1,4 @@
-"""uav/reproduce.py: Table 6 and Figures 6-8 with a tiny budget, through the experiment store."""
+"""experiments/uav.py: Table 6 and Figures 6-8 with a tiny budget, through the experiment store."""
 
 import csv
 import json
@@ -6,7 +6,7 @@ from types import SimpleNamespace
 
 import pytest
 
-import pcaoa.uav.reproduce as R
+import pcaoa.experiments.uav as R
 from pcaoa.experiments.store import TIMING_COLUMNS, ResultStore
 
 

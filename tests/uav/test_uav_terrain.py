@@ -9,7 +9,7 @@ from hypothesis import strategies as st
 
 from pcaoa.uav.presets import PAPER_BASE, preset_names
 from pcaoa.uav.scenario import get_preset, terrain_from_dict
-from pcaoa.uav.terrain import AnalyticTerrain, Peak
+from pcaoa.uav.world.terrain import AnalyticTerrain, Peak
 
 
 def hand_m1(x, y, a, b, c, d, e, f, g):

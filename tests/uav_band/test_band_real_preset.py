@@ -24,7 +24,7 @@ def scen():
 
 @pytest.fixture(scope="module")
 def result(scen):
-    import pcaoa.uav.corridor  # noqa: F401  (registers the default planner, corridor)
+    import pcaoa.uav.planners.corridor  # noqa: F401  (registers the default planner, corridor)
 
     return plan(scen, "corridor", seed=1)
 

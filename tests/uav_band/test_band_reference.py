@@ -4,11 +4,11 @@ from __future__ import annotations
 
 import numpy as np
 
-from pcaoa.uav.band_path import band_path, taut_string
-from pcaoa.uav.constraints import certify, turn_term
 from pcaoa.uav.planner import plan
+from pcaoa.uav.planners.band_path import band_path, taut_string
+from pcaoa.uav.planners.reference import compute_reference
 from pcaoa.uav.random_scenarios import random_scenario
-from pcaoa.uav.reference import compute_reference
+from pcaoa.uav.safety.constraints import certify, turn_term
 from pcaoa.uav.scenario import scenario_from_dict
 
 
@@ -47,7 +47,7 @@ def test_ub_satisfies_the_band_and_lb1_stays_below_band_feasible_plans(tmp_path)
     cert = certify(sc, ref.path, 0.01)  # the ub path itself, densely, against every term
     assert cert.terms["band"] == 0.0 and cert.terms["climb"] == 0.0 and cert.min_clearance >= sc.clearance - 1e-9
     assert cert.proven and cert.lower_bounds["agl"] >= -1e-9
-    import pcaoa.uav.corridor  # noqa: F401  (registers the corridor planner)
+    import pcaoa.uav.planners.corridor  # noqa: F401  (registers the corridor planner)
 
     cor = plan(sc, "corridor", seed=1)
     cc = cor.certification

@@ -7,9 +7,9 @@ import copy
 import numpy as np
 import pytest
 
-from pcaoa.uav.constraints import certify
 from pcaoa.uav.cost import PathCost
 from pcaoa.uav.presets import preset_doc
+from pcaoa.uav.safety.constraints import certify
 from pcaoa.uav.scenario import ScenarioError, scenario_from_dict
 
 
@@ -97,7 +97,7 @@ def test_the_export_keeps_every_leg_in_the_band():
 
 
 def test_vehicle_limits_are_proven_on_the_curve():
-    from pcaoa.uav.limits import prove_limits
+    from pcaoa.uav.safety.limits import prove_limits
 
     goal = np.array([100.0, 100.0, 40.0])
     gentle = np.array([1.0, 1.0, 1.0]) + np.array([0.25, 0.5, 0.75])[:, None] * (goal - [1, 1, 1])  # a 15.6 deg line

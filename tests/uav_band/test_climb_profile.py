@@ -9,12 +9,12 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-import pcaoa.uav.corridor  # noqa: F401  (registers the corridor planner)
-from pcaoa.uav.band_path import SlopeError, band_profile, slope_envelope, taut_string
-from pcaoa.uav.corridor.climb import shape_profile
-from pcaoa.uav.limits import prove_limits, sampled_limits
+import pcaoa.uav.planners.corridor  # noqa: F401  (registers the corridor planner)
 from pcaoa.uav.planner import plan
+from pcaoa.uav.planners.band_path import SlopeError, band_profile, slope_envelope, taut_string
+from pcaoa.uav.planners.corridor.climb import shape_profile
 from pcaoa.uav.random_scenarios import random_scenario
+from pcaoa.uav.safety.limits import prove_limits, sampled_limits
 from pcaoa.uav.scenario import scenario_from_dict
 from pcaoa.uav.spline import smooth
 
@@ -165,9 +165,9 @@ def test_limits_proven_is_null_without_limits():
 @pytest.mark.parametrize(("seed", "agl_max"), [(3, None), (6, 40.0)])
 def test_fillets_do_not_cut_into_a_threat_the_corridor_passes_beside(seed, agl_max):
     """A turn radius wider than a threat cylinder the corridor hugs: rounded around a virtual cylinder instead."""
-    from pcaoa.uav.corridor.rounding import round_corridors
-    from pcaoa.uav.corridor.search import find_corridors
     from pcaoa.uav.fillet import fillet_track
+    from pcaoa.uav.planners.corridor.rounding import round_corridors
+    from pcaoa.uav.planners.corridor.search import find_corridors
 
     doc = random_scenario(seed, peaks=6, clearance=1.0, threats=2)
     doc["vehicle"] = {"min_turn_radius": RADIUS}

@@ -5,12 +5,12 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-import pcaoa.uav.corridor  # noqa: F401  (registers the corridor planner)
+import pcaoa.uav.planners.corridor  # noqa: F401  (registers the corridor planner)
 from pcaoa.uav.fillet import fillet_track, track_turn_radius
-from pcaoa.uav.limits import prove_limits
 from pcaoa.uav.planner import plan
+from pcaoa.uav.planners.reference import compute_reference
 from pcaoa.uav.random_scenarios import random_scenario
-from pcaoa.uav.reference import compute_reference
+from pcaoa.uav.safety.limits import prove_limits
 from pcaoa.uav.scenario import scenario_from_dict
 from pcaoa.uav.spline import smooth
 
@@ -57,7 +57,7 @@ def test_reference_ub_and_corridor_honour_every_vehicle_limit(seed, tmp_path):
 def test_an_unproven_limit_makes_the_curve_infeasible():
     sc = scenario_from_dict(random_scenario(3, peaks=1) | {"vehicle": {"min_turn_radius": 40.0}})
     zig = np.array([[80, 5, 95.0], [5, 80, 95.0], [95, 60, 95.0]])
-    from pcaoa.uav.constraints import certify
+    from pcaoa.uav.safety.constraints import certify
 
     cert = certify(sc, smooth(zig, sc.start, sc.goal, ds=0.05), control_points=zig, kind="bspline")
     assert not cert.feasible and "turn radius" in cert.reason

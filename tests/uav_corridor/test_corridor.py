@@ -13,9 +13,9 @@ from hypothesis import strategies as st
 from pcaoa.cli import main
 from pcaoa.errors import ParameterError, UnknownAlgorithmError
 from pcaoa.uav import random_scenario, scenario_from_dict
-from pcaoa.uav.corridor import auto_control_points, prove
 from pcaoa.uav.planner import DEFAULT_ALGORITHM, plan
-from pcaoa.uav.reference.bound import cut_lower_bound
+from pcaoa.uav.planners.corridor import auto_control_points, prove
+from pcaoa.uav.planners.reference.bound import cut_lower_bound
 from pcaoa.uav.scenario import get_preset, list_presets
 
 

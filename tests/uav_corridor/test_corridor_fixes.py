@@ -7,12 +7,12 @@ import pytest
 
 from pcaoa.errors import ParameterError
 from pcaoa.uav import random_scenario, scenario_from_dict
-from pcaoa.uav.corridor.band import tighten
-from pcaoa.uav.corridor.fit import lift_control_points
 from pcaoa.uav.planner import plan
-from pcaoa.uav.reference.path import lattice_routes, shortcut
+from pcaoa.uav.planners.corridor.band import tighten
+from pcaoa.uav.planners.corridor.fit import lift_control_points
+from pcaoa.uav.planners.reference.path import lattice_routes, shortcut
+from pcaoa.uav.safety.validity import Validity
 from pcaoa.uav.scenario import get_preset
-from pcaoa.uav.validity import Validity
 
 
 def test_tighten_keeps_proven_shortcut_routes_valid() -> None:

@@ -42,8 +42,8 @@ def test_the_same_with_a_20_degree_climb_limit():
 
 
 def test_the_margins_are_capped_by_the_headroom_only_when_it_is_smaller():
-    from pcaoa.uav.corridor.planner import _band_room
-    from pcaoa.uav.corridor.search import _lattice_kw
+    from pcaoa.uav.planners.corridor.planner import _band_room
+    from pcaoa.uav.planners.corridor.search import _lattice_kw
     from pcaoa.uav.presets import preset_doc
     from pcaoa.uav.scenario import scenario_from_dict
 

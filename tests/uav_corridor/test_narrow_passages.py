@@ -11,12 +11,12 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from pcaoa.uav.corridor.band import polyline_length
-from pcaoa.uav.corridor.reprofile import PROFILE_GAP, profiled_tracks, simplify_track
-from pcaoa.uav.corridor.search import find_corridors
 from pcaoa.uav.planner import plan
+from pcaoa.uav.planners.corridor.band import polyline_length
+from pcaoa.uav.planners.corridor.reprofile import PROFILE_GAP, profiled_tracks, simplify_track
+from pcaoa.uav.planners.corridor.search import find_corridors
+from pcaoa.uav.safety.validity import validity_of
 from pcaoa.uav.scenario import scenario_from_dict
-from pcaoa.uav.validity import validity_of
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "benchmarks"))
 from narrow_features import saddle, threat_walls  # noqa: E402

@@ -34,7 +34,7 @@ def _write_ridges(tmp_path: Path, *, length_m: float = 55_000.0, res: float = 15
 
 def test_a_55_km_band_mission_with_a_climb_limit_is_planned_and_proven(tmp_path):
     _write_ridges(tmp_path)
-    from pcaoa.uav.dem import DEMTerrain
+    from pcaoa.uav.world.dem import DEMTerrain
 
     t = DEMTerrain.from_file(tmp_path / "ridges.tif")
     x0, y0 = 2000.0, 0.5 * t.y_max
@@ -63,7 +63,7 @@ def test_fixed_control_points_are_honoured_by_corridor():
 
 
 def test_too_many_control_points_are_refused_before_any_work(monkeypatch):
-    import pcaoa.uav.corridor.planner as cp
+    import pcaoa.uav.planners.corridor.planner as cp
 
     def boom(*a, **k):
         raise AssertionError("planning started")

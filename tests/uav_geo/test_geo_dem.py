@@ -11,8 +11,8 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from pcaoa.errors import PcaoaError, ScenarioError
-from pcaoa.uav.dem import DEMError, DEMTerrain, fill_voids, read_hgt
 from pcaoa.uav.scenario import terrain_from_dict
+from pcaoa.uav.world.dem import DEMError, DEMTerrain, fill_voids, read_hgt
 
 pytest.importorskip("pyproj")
 

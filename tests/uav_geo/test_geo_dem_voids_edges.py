@@ -11,7 +11,7 @@ from _geo_synth import write_geotiff
 from pcaoa.cli import main
 from pcaoa.errors import PcaoaError
 from pcaoa.uav.scenario import scenario_from_dict
-from pcaoa.uav.voids import length_over_voids, void_cells
+from pcaoa.uav.world.voids import length_over_voids, void_cells
 
 pytest.importorskip("rasterio")
 pytest.importorskip("pyproj")

@@ -10,7 +10,7 @@ import pytest
 
 planner = pytest.importorskip("pcaoa.uav.planner")
 scenario_mod = pytest.importorskip("pcaoa.uav.scenario")
-constraints = pytest.importorskip("pcaoa.uav.constraints")
+constraints = pytest.importorskip("pcaoa.uav.safety.constraints")
 
 
 def test_plan_certify_export_on_a_dem(tmp_path, hgt_bump):

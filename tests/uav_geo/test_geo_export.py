@@ -19,7 +19,7 @@ from pcaoa.uav.export import (
     parse_formats,
     render,
 )
-from pcaoa.uav.geo import enu_georef
+from pcaoa.uav.world.geo import enu_georef
 
 
 class _Hill:

@@ -65,7 +65,7 @@ def test_cli_refuses_non_plans(tmp_path, capsys):
 def test_cli_exports_a_dem_plan(tmp_path, hgt_bump, capsys):
     pytest.importorskip("pyproj")
     mavwp = pytest.importorskip("pymavlink.mavwp")
-    from pcaoa.uav.dem import DEMTerrain
+    from pcaoa.uav.world.dem import DEMTerrain
 
     doc = {"version": 1, "name": "dem", "terrain": {"kind": "dem", "path": str(hgt_bump), "resolution": 300.0},
            "bbox": [7.3, 46.35, 7.7, 46.65], "clearance": 40.0,

@@ -10,7 +10,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from pcaoa.errors import ParameterError
-from pcaoa.uav.geo import Georef, enu_georef, georef_from_dict, parse_origin, utm_crs_for
+from pcaoa.uav.world.geo import Georef, enu_georef, georef_from_dict, parse_origin, utm_crs_for
 
 
 @settings(max_examples=60, deadline=None)
@@ -73,7 +73,7 @@ def test_missing_extra_names_the_install_command(monkeypatch, tmp_path):
     import sys
 
     from pcaoa.errors import MissingDependencyError
-    from pcaoa.uav.dem import DEMTerrain
+    from pcaoa.uav.world.dem import DEMTerrain
 
     monkeypatch.setitem(sys.modules, "pyproj", None)  # import pyproj now raises ImportError
     with pytest.raises(MissingDependencyError, match=r"pip install pcaoa\[geo\]"):

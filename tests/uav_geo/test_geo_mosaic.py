@@ -6,9 +6,9 @@ import numpy as np
 import pytest
 from _geo_synth import bump_lonlat, hgt_grid, write_geotiff, write_hgt
 
-from pcaoa.uav.dem import DEMError, load_dem
-from pcaoa.uav.raster import read_hgt
 from pcaoa.uav.scenario import scenario_from_dict
+from pcaoa.uav.world.dem import DEMError, load_dem
+from pcaoa.uav.world.raster import read_hgt
 
 pytest.importorskip("pyproj")
 pytest.importorskip("rasterio")
@@ -17,7 +17,7 @@ pytest.importorskip("rasterio")
 @pytest.fixture(scope="module")
 def four_tiles(tmp_path_factory):
     pytest.importorskip("matplotlib")
-    from pcaoa.uav.sample_dem import mirrored_tiling, read_sample
+    from pcaoa.uav.world.sample_dem import mirrored_tiling, read_sample
 
     d = tmp_path_factory.mktemp("tiles")
     paths = mirrored_tiling(d, tiles=(2, 2), tile_samples=70)
@@ -137,7 +137,7 @@ def test_bad_tile_sets_give_typed_errors_naming_the_fix(tmp_path):
 
 def test_mirrored_tiling_writes_srtm_tiles_that_join(tmp_path):
     pytest.importorskip("matplotlib")
-    from pcaoa.uav.sample_dem import mirrored_tiling
+    from pcaoa.uav.world.sample_dem import mirrored_tiling
 
     paths = mirrored_tiling(tmp_path, tiles=(2, 1), fmt="hgt")
     assert [p.name for p in paths] == ["N36W085.hgt", "N36W084.hgt"]

@@ -7,8 +7,8 @@ import pytest
 from _geo_synth import write_geotiff
 
 from pcaoa.errors import ScenarioError
-from pcaoa.uav.raster import DEMError, read_mosaic
 from pcaoa.uav.scenario import scenario_from_dict
+from pcaoa.uav.world.raster import DEMError, read_mosaic
 
 
 def test_truncated_geotiff_names_the_file_and_the_fix(tmp_path):

@@ -7,8 +7,8 @@ import pytest
 from _geo_synth import bump_lonlat, scenario_module
 
 from pcaoa.errors import PcaoaError
-from pcaoa.uav.dem import DEFAULT_Z_MARGIN, DEMTerrain
 from pcaoa.uav.scenario import scenario_from_dict as scenario_from_geo_dict
+from pcaoa.uav.world.dem import DEFAULT_Z_MARGIN, DEMTerrain
 
 pytest.importorskip("pyproj")
 

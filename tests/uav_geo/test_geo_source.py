@@ -11,9 +11,9 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from pcaoa.errors import ScenarioError
-from pcaoa.uav.dem import DEMError, DEMTerrain, _bilinear, coarse_error
+from pcaoa.uav.safety.validity import Validity
 from pcaoa.uav.scenario import scenario_from_dict
-from pcaoa.uav.validity import Validity
+from pcaoa.uav.world.dem import DEMError, DEMTerrain, _bilinear, coarse_error
 
 pytest.importorskip("pyproj")
 
@@ -52,7 +52,7 @@ def test_per_cell_bound_is_the_supremum_of_a_dense_comparison(seed, sy, sx, ny, 
 @settings(max_examples=20, deadline=None)
 @given(seed=st.integers(0, 2**32 - 1))
 def test_envelope_slope_bound_is_a_lipschitz_constant_of_both_envelopes(seed):
-    from pcaoa.uav.slopes import slope_bound_of
+    from pcaoa.uav.world.slopes import slope_bound_of
 
     rng = np.random.default_rng(seed)
     t = _coarsened(rng.normal(0.0, 15.0, size=(13, 10)), (3, 3))
@@ -129,7 +129,7 @@ def test_vertical_error_changes_the_margins_by_exactly_that_amount():
 
 def test_jacksboro_is_planned_on_its_own_samples():
     pytest.importorskip("matplotlib")
-    from pcaoa.uav.sample_dem import read_sample
+    from pcaoa.uav.world.sample_dem import read_sample
 
     sc = scenario_from_dict(_band_doc())
     t, d = sc.terrain, read_sample("jacksboro")
@@ -168,7 +168,7 @@ def test_vertical_error_is_required_of_the_start_and_goal_and_of_the_band():
 def test_the_certified_clearance_bound_is_the_same_whatever_the_vertical_error():
     """``clearance_lower_bound`` bounds ``z - terrain`` of the path itself: the vertical error moves the requirement."""
     pytest.importorskip("matplotlib")
-    from pcaoa.uav.constraints import certify
+    from pcaoa.uav.safety.constraints import certify
 
     a, b = scenario_from_dict(_band_doc()), scenario_from_dict(_band_doc(vertical_error=12.5))
     x = np.linspace(a.start[0], a.goal[0], 300)

@@ -11,7 +11,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from pcaoa.uav.export.legs import REPORT_TOL, flown_legs
-from pcaoa.uav.validity import scale_of
+from pcaoa.uav.safety.validity import scale_of
 
 
 class _Bowl:

@@ -32,8 +32,8 @@ def test_a_fixed_wing_is_not_exported_faster_than_planned_or_below_stall(speed, 
 def test_relative_frame_proves_legs_with_the_error_at_home_added():
     from pcaoa.uav.export.checks import _relative_frame
     from pcaoa.uav.presets import preset_doc
+    from pcaoa.uav.safety.validity import validity_of
     from pcaoa.uav.scenario import scenario_from_dict
-    from pcaoa.uav.validity import validity_of
 
     doc = preset_doc("jacksboro")
     doc["terrain"]["vertical_error"] = 5.0

@@ -75,7 +75,7 @@ def random_scenario(seed: int) -> DuckScenario:
 def random_analytic_scenario(seed: int) -> Any:
     """Like :func:`random_scenario` but with the UAV core's AnalyticTerrain (local slope bounds apply)."""
     from pcaoa.uav.scenario import Scenario
-    from pcaoa.uav.terrain import AnalyticTerrain, Peak
+    from pcaoa.uav.world.terrain import AnalyticTerrain, Peak
 
     rng = np.random.default_rng(seed)
     k = int(rng.integers(2, 6))

@@ -1,4 +1,4 @@
-"""The chain-of-planes lower bound (pcaoa.uav.reference.chain)."""
+"""The chain-of-planes lower bound (pcaoa.uav.planners.reference.chain)."""
 
 from __future__ import annotations
 
@@ -10,8 +10,8 @@ from _uav_reference_support import Threat, hill_scenario, random_analytic_scenar
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from pcaoa.uav.reference import compute_reference
-from pcaoa.uav.reference.bound import (
+from pcaoa.uav.planners.reference import compute_reference
+from pcaoa.uav.planners.reference.bound import (
     _plane,
     _sample_values,
     pair_lower_bound,
@@ -19,7 +19,7 @@ from pcaoa.uav.reference.bound import (
     plane_lower_bound,
     planes_ordered,
 )
-from pcaoa.uav.reference.chain import chain_lower_bound, grow_chain, separates
+from pcaoa.uav.planners.reference.chain import chain_lower_bound, grow_chain, separates
 
 
 def _cylinder_scenario(r: float = 8.0):

@@ -1,4 +1,4 @@
-"""Flight-constraint terms of SPEC §9.3 (pcaoa.uav.constraints): each one violated and satisfied.
+"""Flight-constraint terms of SPEC §9.3 (pcaoa.uav.safety.constraints): each one violated and satisfied.
 
 The terms are computed by the UAV core; these tests pin, for every term, one path that violates it
 (positive term, certification fails) and one that satisfies it (term zero, certification passes).
@@ -9,10 +9,10 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-constraints = pytest.importorskip("pcaoa.uav.constraints")
+constraints = pytest.importorskip("pcaoa.uav.safety.constraints")
 scenario_mod = pytest.importorskip("pcaoa.uav.scenario")
 
-from pcaoa.uav.reference.hull import polyline_certificate  # noqa: E402
+from pcaoa.uav.planners.reference.hull import polyline_certificate  # noqa: E402
 
 FLAT = {"a": 0, "b": 0, "c": 0, "d": 0, "e": 0, "f": 0, "g": 0}  # leaves sin(y): ground within [-1, 1]
 

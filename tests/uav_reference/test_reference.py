@@ -12,11 +12,11 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 import pcaoa
-from pcaoa.uav.reference import attach_reference, compute_reference, scenario_key
-from pcaoa.uav.reference import compute as refmod
-from pcaoa.uav.reference.bound import CutPlane, _sample_values, cut_lower_bound, plane_lower_bound
-from pcaoa.uav.reference.hull import polyline_certificate, track_profile_path, upper_hull
-from pcaoa.uav.validity import validity_of
+from pcaoa.uav.planners.reference import attach_reference, compute_reference, scenario_key
+from pcaoa.uav.planners.reference import compute as refmod
+from pcaoa.uav.planners.reference.bound import CutPlane, _sample_values, cut_lower_bound, plane_lower_bound
+from pcaoa.uav.planners.reference.hull import polyline_certificate, track_profile_path, upper_hull
+from pcaoa.uav.safety.validity import validity_of
 
 FAST = {"maxfev": 600, "max_vertices": 5, "n_routes": 2, "n_planes": 40}
 
@@ -255,7 +255,7 @@ def test_certificate_reports_flight_angles():
 @given(t1=st.floats(0.1, 0.45), t2=st.floats(0.55, 0.9), th1=st.floats(-0.5, 0.5), th2=st.floats(-0.5, 0.5),
        seed=st.integers(0, 10), analytic=st.booleans())
 def test_pair_lower_bound_is_below_the_sampled_pair_minimum(t1, t2, th1, th2, seed, analytic):
-    from pcaoa.uav.reference.bound import _plane, pair_lower_bound, pair_min_estimate, planes_ordered
+    from pcaoa.uav.planners.reference.bound import _plane, pair_lower_bound, pair_min_estimate, planes_ordered
 
     sc = random_analytic_scenario(seed) if analytic else random_scenario(seed)
     p1, p2 = _plane(sc, t1, th1), _plane(sc, t2, th2)
@@ -269,7 +269,7 @@ def test_pair_lower_bound_is_below_the_sampled_pair_minimum(t1, t2, th1, th2, se
 
 
 def test_planes_ordered():
-    from pcaoa.uav.reference.bound import _plane, planes_ordered
+    from pcaoa.uav.planners.reference.bound import _plane, planes_ordered
 
     sc = hill_scenario()
     assert planes_ordered(sc, _plane(sc, 0.2, 0.0), _plane(sc, 0.6, 0.0))
@@ -280,8 +280,8 @@ def test_planes_ordered():
 @settings(max_examples=30, deadline=None)
 @given(seed=st.integers(0, 10_000), radius=st.floats(0.01, 20.0))
 def test_local_slope_bound_of_the_analytic_terrain(seed, radius):
-    terrain_mod = pytest.importorskip("pcaoa.uav.terrain")
-    from pcaoa.uav.slopes import local_slope_bound
+    terrain_mod = pytest.importorskip("pcaoa.uav.world.terrain")
+    from pcaoa.uav.world.slopes import local_slope_bound
 
     rng = np.random.default_rng(seed)
     peaks = [terrain_mod.Peak(*rng.uniform(0, 100, 2), float(rng.uniform(-50, 100)), *rng.uniform(2, 12, 2))
@@ -313,7 +313,7 @@ def test_a_wall_above_the_box_is_proved_infeasible():
 
 
 def test_gap_table_means_per_algorithm(hill_ref):
-    from pcaoa.uav.reference import gap_table
+    from pcaoa.uav.planners.reference import gap_table
 
     ub, lb1 = hill_ref.ub, hill_ref.lb1
     tab = gap_table({"a": [ub, ub * 1.02], "b": [None, float("inf")], "c": [ub * 1.1]}, hill_ref)

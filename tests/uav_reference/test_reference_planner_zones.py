@@ -6,9 +6,9 @@ import numpy as np
 import pytest
 from _uav_reference_support import GOAL, START, zone_scenario
 
-from pcaoa.uav.lift import prove_curve
-from pcaoa.uav.planners.reference import _lift_until_feasible, fit_reference_spline
-from pcaoa.uav.reference.hull import polyline_certificate
+from pcaoa.uav.planners.reference.hull import polyline_certificate
+from pcaoa.uav.planners.reference.planner import _lift_until_feasible, fit_reference_spline
+from pcaoa.uav.safety.lift import prove_curve
 from pcaoa.uav.safety.settings import proof_settings
 from pcaoa.uav.spline import fit_control_points
 

@@ -10,7 +10,7 @@ import pytest
 scenario_mod = pytest.importorskip("pcaoa.uav.scenario")
 
 from pcaoa.cli import main  # noqa: E402
-from pcaoa.uav.reference import compute_reference  # noqa: E402
+from pcaoa.uav.planners.reference import compute_reference  # noqa: E402
 
 FAST = {"maxfev": 600, "max_vertices": 5, "n_routes": 2, "n_planes": 40}
 
@@ -102,7 +102,7 @@ def test_plan_cli_reference_flag_adds_the_gaps(tmp_path, monkeypatch):
 
 
 def _dem_scenario(height: float = 900.0):
-    dem = pytest.importorskip("pcaoa.uav.dem")
+    dem = pytest.importorskip("pcaoa.uav.world.dem")
     x = np.arange(41) * 50.0
     X, Y = np.meshgrid(x, x)
     H = 200 + height * np.exp(-((X - 1000) ** 2 + (Y - 1000) ** 2) / 300**2)
@@ -122,7 +122,7 @@ def test_reference_on_a_dem_terrain_in_metres():
 
 
 def test_dem_grids_with_the_same_document_have_different_keys():
-    from pcaoa.uav.reference import scenario_key
+    from pcaoa.uav.planners.reference import scenario_key
 
     a, b = _dem_scenario(900.0), _dem_scenario(800.0)
     assert a.to_dict()["terrain"] == b.to_dict()["terrain"]

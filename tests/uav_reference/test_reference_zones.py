@@ -8,9 +8,9 @@ from _uav_reference_support import GOAL, START, zone_scenario
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from pcaoa.uav.reference import compute_reference
-from pcaoa.uav.reference.bound import cut_lower_bound
-from pcaoa.uav.reference.hull import polyline_certificate
+from pcaoa.uav.planners.reference import compute_reference
+from pcaoa.uav.planners.reference.bound import cut_lower_bound
+from pcaoa.uav.planners.reference.hull import polyline_certificate
 
 FAST = {"maxfev": 400, "max_vertices": 3, "n_routes": 2, "n_planes": 30, "chain": 0}
 

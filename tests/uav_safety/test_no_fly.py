@@ -10,13 +10,13 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from pcaoa.errors import ScenarioError
-from pcaoa.uav.constraints import TERMS, certify
 from pcaoa.uav.cost import default_weights
 from pcaoa.uav.planner import plan
 from pcaoa.uav.presets import preset_doc
+from pcaoa.uav.safety.constraints import TERMS, certify
+from pcaoa.uav.safety.validity import validity_of
 from pcaoa.uav.safety.zones import NoFlyZone, NoFlyZones, polygon_distance, with_zones, zones_from_geojson
 from pcaoa.uav.scenario import scenario_from_dict
-from pcaoa.uav.validity import validity_of
 
 shapely = pytest.importorskip("shapely")
 from shapely.geometry import Point, Polygon  # noqa: E402

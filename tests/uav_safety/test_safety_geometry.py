@@ -1,4 +1,4 @@
-"""The one place for heading change, the cylinder tests and terrain + clearance (uav/safety, uav/threats)."""
+"""The one place for heading change, the cylinder tests and terrain + clearance (uav/safety, uav/safety/threats)."""
 
 from __future__ import annotations
 
@@ -10,11 +10,11 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from pcaoa.uav.safety.builtin import terrain_floor
+from pcaoa.uav.safety.threats import DENSE_MAX, ThreatIndex
 from pcaoa.uav.safety.turns import heading_change, vertex_turns
+from pcaoa.uav.safety.validity import validity_of
 from pcaoa.uav.safety.zones import NoFlyZone, NoFlyZones
 from pcaoa.uav.scenario import Threat, get_preset
-from pcaoa.uav.threats import DENSE_MAX, ThreatIndex
-from pcaoa.uav.validity import validity_of
 
 
 def test_heading_change_is_signed_and_zero_without_a_horizontal_leg():

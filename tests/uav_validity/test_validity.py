@@ -8,15 +8,15 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from pcaoa.uav.constraints import certify
-from pcaoa.uav.dem import DEMTerrain
-from pcaoa.uav.lift import lift_to_proof
+from pcaoa.uav.safety.constraints import certify
+from pcaoa.uav.safety.lift import lift_to_proof
+from pcaoa.uav.safety.threats import DENSE_MAX, ThreatIndex
+from pcaoa.uav.safety.validity import Validity
 from pcaoa.uav.scenario import Scenario, Threat
-from pcaoa.uav.slopes import SlopeBound
 from pcaoa.uav.spline import basis_at, control_net, smooth
-from pcaoa.uav.terrain import AnalyticTerrain, Peak
-from pcaoa.uav.threats import DENSE_MAX, ThreatIndex
-from pcaoa.uav.validity import Validity
+from pcaoa.uav.world.dem import DEMTerrain
+from pcaoa.uav.world.slopes import SlopeBound
+from pcaoa.uav.world.terrain import AnalyticTerrain, Peak
 
 FLAT = {"a": 0.0, "b": 0.0, "c": 0.0, "d": 1.0, "e": 0.0, "f": 1.0, "g": 0.0}  # T = sin(y) + peaks
 

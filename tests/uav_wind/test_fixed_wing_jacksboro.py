@@ -9,11 +9,11 @@ import pytest
 
 pytest.importorskip("matplotlib")  # the DEM ships with matplotlib's sample data
 
-from pcaoa.uav.limits import sampled_limits  # noqa: E402
 from pcaoa.uav.planner import plan  # noqa: E402
 from pcaoa.uav.presets import preset_doc  # noqa: E402
+from pcaoa.uav.safety.limits import sampled_limits  # noqa: E402
+from pcaoa.uav.safety.validity import validity_of  # noqa: E402
 from pcaoa.uav.scenario import load_scenario  # noqa: E402
-from pcaoa.uav.validity import validity_of  # noqa: E402
 
 R_TURN = 20.0**2 / (9.80665 * math.tan(math.radians(30.0)))  # 70.648 m
 

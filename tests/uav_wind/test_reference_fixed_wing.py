@@ -5,7 +5,7 @@ from __future__ import annotations
 import pytest
 
 from pcaoa.uav.planner import plan
-from pcaoa.uav.planners.reference import LIMIT_SLACK, _polish_scenario
+from pcaoa.uav.planners.reference.planner import LIMIT_SLACK, _polish_scenario
 from pcaoa.uav.presets import preset_doc
 from pcaoa.uav.scenario import load_scenario
 

@@ -173,7 +173,7 @@ def _plan(args: argparse.Namespace, scenario: Any, params: dict[str, Any]) -> tu
     doc = result.to_dict()
     _voids(args, scenario, result, doc)
     if args.reference:
-        from ..uav.reference import attach_reference, compute_reference
+        from ..uav.planners.reference import attach_reference, compute_reference
 
         with ticker("computing the reference bounds (10 s to a few minutes the first time, cached after)",
                     quiet=args.quiet):
@@ -186,7 +186,7 @@ def _voids(args: argparse.Namespace, scenario: Any, result: Any, doc: dict[str, 
 
     An export states it among its own warnings (printed with them).
     """
-    from ..uav.voids import void_statement, void_warning
+    from ..uav.world.voids import void_statement, void_warning
 
     stmt = void_statement(scenario.terrain, result.path)
     if stmt is None:

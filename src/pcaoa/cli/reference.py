@@ -31,7 +31,7 @@ def add_parser(sub: Any) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from ..uav.reference import compute_reference
+    from ..uav.planners.reference import compute_reference
     from ..uav.scenario import load_scenario
 
     scenario = load_scenario(args.scenario)

@@ -4,7 +4,7 @@
 500 iterations, population 40, 30-D or the fixed dimension, 30 runs) stored in one
 database, so the figures reuse the tables' runs. ``table5`` is the 100-D comparison;
 ``bias`` runs Kudela's plain-vs-moved test; ``table6`` / ``fig6`` – ``fig8`` belong to
-the UAV planner (:mod:`pcaoa.uav.reproduce`).
+the UAV planner (:mod:`pcaoa.experiments.uav`).
 """
 
 from __future__ import annotations
@@ -378,7 +378,7 @@ def _bias_report(out: Path, target: Target, rows: list[dict[str, Any]], labels: 
 
 def _uav(name: str, out_dir: str | Path | None, *, runs: int | None, seed: int, variant: str,
          quiet: bool, workers: int | None = None, dask_scheduler: str | None = None) -> list[Path]:
-    from ..uav import reproduce as uav_reproduce
+    from . import uav as uav_reproduce
     out = Path(out_dir) if out_dir is not None else Path("results") / "uav"  # the UAV targets share their runs
     return list(uav_reproduce.run(name, out, runs=runs, seed=seed, variant=variant, quiet=quiet, workers=workers,
                                   dask_scheduler=dask_scheduler))

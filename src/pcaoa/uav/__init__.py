@@ -1,8 +1,8 @@
 """UAV path planning in mountain areas (SPEC §9): terrain, scenarios, path model, cost, planners.
 
-The parts compose like OMPL's: a :class:`~pcaoa.uav.terrain.Terrain` and a
+The parts compose like OMPL's: a :class:`~pcaoa.uav.world.terrain.Terrain` and a
 :class:`~pcaoa.uav.scenario.Scenario` describe the world; :mod:`~pcaoa.uav.spline`
-turns control points into a smooth path; :mod:`~pcaoa.uav.constraints` and
+turns control points into a smooth path; :mod:`~pcaoa.uav.safety.constraints` and
 :mod:`~pcaoa.uav.cost` score it; :class:`~pcaoa.uav.problem.UAVProblem` makes it a
 :class:`pcaoa.Problem` any registered optimizer minimises; :func:`plan` runs a planner
 and certifies the result.
@@ -12,9 +12,9 @@ from __future__ import annotations
 
 from typing import Any
 
-from .constraints import Certification, certify
 from .problem import UAVProblem
 from .random_scenarios import random_scenario
+from .safety.constraints import Certification, certify
 from .scenario import (
     Limits,
     Scenario,
@@ -27,7 +27,7 @@ from .scenario import (
     terrain_from_dict,
 )
 from .spline import bspline_basis, fit_control_points, smooth
-from .terrain import AnalyticTerrain, Peak, Terrain
+from .world.terrain import AnalyticTerrain, Peak, Terrain
 
 __all__ = [
     "AnalyticTerrain", "Peak", "Terrain", "terrain_from_dict", "Scenario", "Threat", "Limits", "ScenarioError",

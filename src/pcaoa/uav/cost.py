@@ -1,7 +1,7 @@
 """Batch path cost: smooth a population of control nets and score it (SPEC §9.3).
 
 ``cost = L + penalty · V`` where ``L`` is the length (Eq. 3) and ``V`` the weighted sum
-of the violation terms of :mod:`pcaoa.uav.constraints` (Eq. 4 and the optional
+of the violation terms of :mod:`pcaoa.uav.safety.constraints` (Eq. 4 and the optional
 threat / climb / turn terms). Feasible paths are thus ranked by length and
 infeasible ones by violation.
 
@@ -20,8 +20,8 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ..errors import ParameterError
-from .constraints import TERMS, path_terms, turn_term
 from .safety import kinds
+from .safety.constraints import TERMS, path_terms, turn_term
 from .spline import LOCAL_MIN_CONTROL, SplineKind, curve_points, grid_basis, grid_params, sub_counts
 from .vehicle import climb_limits
 

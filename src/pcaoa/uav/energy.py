@@ -116,7 +116,7 @@ def _rtl_z(scenario: Scenario, points: FloatArray, h: float, floor: float) -> tu
     (:func:`~pcaoa.uav.export.return_line.lowest_returns`) if higher.
     """
     from .export.return_line import lowest_returns, return_validity
-    from .validity import FEAS_TOL
+    from .safety.validity import FEAS_TOL
 
     s = np.asarray(scenario.start, dtype=float)
     z = np.maximum(np.maximum(points[:, 2], s[2]), floor)

@@ -14,7 +14,7 @@ without one; a helix of ``laps_to_alt`` laps, itself proven like a path) and loi
 helix holds for a climb at the limit angle: the autopilot's loiter climb must not be slower.
 
 The circle at the goal's height is proven like a path (SPEC §9.7, the engine of
-:class:`~pcaoa.uav.validity.Validity`): it is cut into arcs, each of arc length ``ℓ = r Δθ``
+:class:`~pcaoa.uav.safety.validity.Validity`): it is cut into arcs, each of arc length ``ℓ = r Δθ``
 (exact), and every margin (terrain + clearance, threats, zones, the box, the band) is bounded
 on each arc by the tent bound, arcs bisected until proven, violated or at the depth limit.
 A vehicle without a turn radius (a multirotor) hovers at the goal: the "circle" has radius 0
@@ -29,7 +29,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from .validity import validity_of
+from .safety.validity import validity_of
 from .vehicle import climb_limits
 
 if TYPE_CHECKING:

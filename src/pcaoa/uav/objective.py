@@ -12,7 +12,7 @@ and ``violation`` the weighted constraint terms of the length cost without its s
 sampled four times finer (the same penalty, converted to ``F``'s units; the proof afterwards is
 what decides). The search (:func:`_descend`) takes at most ``max_iter`` steps of a gradient step
 and random moves evaluated as one batch (seeded: the same seed gives the same polish). The
-result is proven like any plan (:func:`pcaoa.uav.lift.lift_to_proof`) and kept only when it is
+result is proven like any plan (:func:`pcaoa.uav.safety.lift.lift_to_proof`) and kept only when it is
 feasible and its ``F`` on the dense curve is lower than the planner's; otherwise earlier iterates
 are tried (the one halfway along the descent, a quarter, ...; each raised by twice its dip first
 where its dense samples dip below the terrain), and else the planner's curve stays.
@@ -30,8 +30,8 @@ from numpy.typing import NDArray
 
 from ..errors import ParameterError
 from .flight import flight_of
-from .lift import LiftResult, lift_to_proof
 from .problem import UAVProblem
+from .safety.lift import LiftResult, lift_to_proof
 from .spline import smooth
 
 __all__ = ["OBJECTIVES", "objective_value", "polish_objective", "check_objective"]

@@ -6,8 +6,8 @@ Every optimizer name of :func:`pcaoa.list_optimizers` is a planner through
 :func:`register_planner` (:mod:`pcaoa.uav.planners.registry`, re-exported here).
 
 Whatever produced them, the control points are smoothed and scored by the same cost,
-and the curve is proven valid (:mod:`pcaoa.uav.validity`, SPEC §9.7), lifted first if its
-proof needs it (:mod:`pcaoa.uav.lift`).
+and the curve is proven valid (:mod:`pcaoa.uav.safety.validity`, SPEC §9.7), lifted first if its
+proof needs it (:mod:`pcaoa.uav.safety.lift`).
 """
 
 from __future__ import annotations
@@ -26,10 +26,8 @@ from .._progress import report
 from ..errors import ParameterError, UnknownAlgorithmError
 from ..registries import kind_of
 from ..result import History, _jsonable
-from .constraints import Certification
 from .energy import END_MODES, plan_flight
 from .flight import Flight
-from .lift import lift_to_proof
 from .objective import check_objective
 from .plandoc import PLAN_SCHEMA_VERSION, PlanDocument
 from .planners.registry import (
@@ -45,9 +43,11 @@ from .planners.registry import (
 from .problem import UAVProblem, check_n_control_cap
 from .request import PlanRequest, make_request
 from .safety import decide
+from .safety.constraints import Certification
+from .safety.lift import lift_to_proof
+from .safety.validity import scale_of
 from .scenario import Scenario, load_scenario
 from .spline import SplineKind, fit_control_points, smooth
-from .validity import scale_of
 
 __all__ = ["Plan", "PlannerOutput", "plan", "register_planner", "list_planners", "get_planner", "describe_planners",
            "scale_of", "PLANNER_MODULES", "DEFAULT_ALGORITHM", "resolve_n_control", "NControl"]
@@ -103,7 +103,7 @@ class Plan:
     cost
         Value of the cost of Eq. (3) at the plan.
     certification
-        The :class:`~pcaoa.uav.constraints.Certification` (proof status, proven bound, samples).
+        The :class:`~pcaoa.uav.safety.constraints.Certification` (proof status, proven bound, samples).
     problem
         The path-model options (control points, sample spacing, spline kind, penalty).
     extra
@@ -228,7 +228,7 @@ def resolve_n_control(scenario: Scenario, n_control: NControl, algorithm: str) -
 
     ``None`` is the algorithm's default (``"auto"`` for ``corridor``, 5 otherwise); ``"auto"`` for
     any other algorithm is the number of control points the corridor planner's global stage and
-    adaptive fit choose for this scenario (:func:`pcaoa.uav.corridor.auto_control_points`).
+    adaptive fit choose for this scenario (:func:`pcaoa.uav.planners.corridor.auto_control_points`).
 
     Raises
     ------
@@ -242,7 +242,7 @@ def resolve_n_control(scenario: Scenario, n_control: NControl, algorithm: str) -
             raise ParameterError(f"n_control must be a positive integer or 'auto', got {n_control!r}")
         if algorithm == "corridor":
             return "auto"
-        from .corridor import auto_control_points
+        from .planners.corridor import auto_control_points
 
         return auto_control_points(scenario)
     if isinstance(n_control, bool) or not isinstance(n_control, (int, np.integer)) or n_control < 1:
@@ -309,7 +309,7 @@ def plan(
         When the curve's dense samples pass but its proof does not (it dips between samples, or
         touches the terrain too closely to prove), the interior control points are lifted by the
         unproven amount and the curve proven again, at most this many times
-        (:func:`pcaoa.uav.lift.lift_to_proof`); ``0`` only proves.
+        (:func:`pcaoa.uav.safety.lift.lift_to_proof`); ``0`` only proves.
     end
         What the vehicle does after the goal (``"rtl"``, ``"return"``, ``"land"``, ``"loiter"``, ``"none"``):
         decides the return energy of the reserve check and, for ``"loiter"``, adds a proven loiter

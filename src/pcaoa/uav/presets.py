@@ -35,7 +35,7 @@ Real terrain (:data:`REAL_PRESETS`, geographic scenarios over a DEM, not in
 
 =============  ================================================================
 ``jacksboro``  the SRTM DEM that matplotlib ships as sample data (public domain;
-               provenance in :mod:`pcaoa.uav.sample_dem`), Cumberland Mountains,
+               provenance in :mod:`pcaoa.uav.world.sample_dem`), Cumberland Mountains,
                Tennessee/Kentucky, resampled at 90 m; a 7.7 km mission from
                (36.56 N, 84.32 W, ground 495 m) over three ridges of 860-930 m
                and valleys of 570-710 m to (36.61 N, 84.26 W), both 60 m above

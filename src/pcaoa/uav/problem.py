@@ -10,12 +10,12 @@ from numpy.typing import ArrayLike, NDArray
 
 from ..errors import ParameterError
 from ..problem import Problem
-from .constraints import Certification, certify
 from .cost import PathCost
+from .safety.constraints import Certification, certify
 from .safety.settings import DS_FACTOR
+from .safety.validity import scale_of
 from .scenario import Scenario, load_scenario
 from .spline import SplineKind, smooth
-from .validity import scale_of
 
 __all__ = ["UAVProblem", "scale_of", "MAX_N_CONTROL", "MAX_N_CONTROL_MODEL", "check_n_control_cap"]
 

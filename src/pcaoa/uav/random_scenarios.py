@@ -24,7 +24,7 @@ import numpy as np
 from ..errors import ParameterError
 from .presets import PAPER_BASE
 from .safety.builtin import terrain_floor
-from .terrain import AnalyticTerrain, Peak
+from .world.terrain import AnalyticTerrain, Peak
 
 __all__ = ["random_scenario"]
 

@@ -233,7 +233,7 @@ def derivative_tools(n_control: int, kind: str = "bspline") -> tuple[Any, NDArra
     degree below 2).
 
     On a knot span a cubic's second derivative is linear, so ``max |C''|`` over the span is at one
-    of its ends: the speed bound of :mod:`pcaoa.uav.validity` uses this (through
+    of its ends: the speed bound of :mod:`pcaoa.uav.safety.validity` uses this (through
     :func:`span_bounds`, which needs no dense matrix).
     """
     _check(n_control, kind)

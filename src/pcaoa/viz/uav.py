@@ -68,10 +68,10 @@ INFEASIBLE_TAG = "(infeasible)"
 def violations(scenario: Scenario, p: NDArray[np.float64]) -> NDArray[np.bool_]:
     """Samples of a path that break a point constraint (terrain + clearance, box, threats, band, no-fly zones).
 
-    The rule of the proof's point margins (:meth:`pcaoa.uav.validity.Validity.points_ok`), so the
+    The rule of the proof's point margins (:meth:`pcaoa.uav.safety.validity.Validity.points_ok`), so the
     marks agree with the certification.
     """
-    from ..uav.validity import validity_of
+    from ..uav.safety.validity import validity_of
 
     return ~validity_of(scenario).points_ok(np.asarray(p, dtype=float).reshape(-1, 3))
 

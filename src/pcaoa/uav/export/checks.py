@@ -11,7 +11,7 @@ import math
 from dataclasses import replace
 from typing import Any
 
-from ..geo import parse_origin
+from ..world.geo import parse_origin
 from ._common import EXTRA_ITEMS, MAX_MISSION_ITEMS, ExportError
 
 #: default cruise speed written into a mission (m/s) when the scenario has no vehicle

@@ -8,7 +8,7 @@ Two ways home are offered (``end`` of :func:`~pcaoa.uav.export.build_mission`):
     current altitude if that is higher. :func:`rtl_return` finds the lowest *return
     altitude* ``R`` (local ``z``) for which the climb at the goal, the straight line home
     at ``R`` and the descent over home are **proven** by the project's prover
-    (:meth:`pcaoa.uav.validity.Validity.prove_polyline`) against terrain + clearance +
+    (:meth:`pcaoa.uav.safety.validity.Validity.prove_polyline`) against terrain + clearance +
     vertical error and the threat cylinders::
 
         R >= max over the line goal -> home of (T(x, y) + clearance + vertical_error)
@@ -42,7 +42,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from ..validity import FEAS_TOL, validity_of
+from ..safety.validity import FEAS_TOL, validity_of
 from .return_line import GEODESIC_STEP_M, lowest_returns, return_validity, vertical_error_of
 from .return_line import lines_home as _lines_home
 from .return_line import lowest_return as _lowest_return

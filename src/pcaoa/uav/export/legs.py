@@ -4,7 +4,7 @@ An autopilot flies each leg between two waypoints as a straight line *in the alt
 frame of the mission*:
 
 * ``"amsl"`` and ``"relative"`` (to home): a straight line in 3-D, ``z(t) = z0 + t Δz``. Its
-  margins are proven by the project's prover (:meth:`pcaoa.uav.validity.Validity.leg_margins`);
+  margins are proven by the project's prover (:meth:`pcaoa.uav.safety.validity.Validity.leg_margins`);
   its gradient is constant.
 * ``"terrain"`` (MAV_FRAME_GLOBAL_TERRAIN_ALT): the height *above the terrain* varies
   linearly, ``z(t) = T(p(t)) + a0 + t Δa``, with ``p(t)`` the straight ground track. The
@@ -32,7 +32,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from ..validity import FEAS_TOL, LegMargins, Validity, validity_of
+from ..safety.validity import FEAS_TOL, LegMargins, Validity, validity_of
 
 __all__ = ["FlownLegs", "flown_legs", "REPORT_TOL"]
 
@@ -53,7 +53,7 @@ class FlownLegs:
     altitude
         The altitude frame (``"amsl"``, ``"relative"``, ``"terrain"``).
     margins
-        Sampled and proven margins of the legs (:class:`~pcaoa.uav.validity.LegMargins`:
+        Sampled and proven margins of the legs (:class:`~pcaoa.uav.safety.validity.LegMargins`:
         terrain + clearance, threats, band, box).
     agl_min_bound, agl_max_bound
         Rigorous lower / upper bounds of ``z - T`` over each leg (``clearance`` and ``top`` of

@@ -8,7 +8,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 from numpy.typing import NDArray
 
-from ..geo import Georef
+from ..world.geo import Georef
 from ._common import ExportError
 
 if TYPE_CHECKING:

@@ -13,11 +13,11 @@ from numpy.typing import NDArray
 
 from ...errors import PcaoaError
 from ...registries import Registry
-from ..geo import Georef, enu_georef, parse_origin
 from ..plan_io import PlanFileError, check_endpoints, validate_plan
+from ..safety.threats import threat_index_of
+from ..safety.validity import validity_of
 from ..safety.zones import zone_fences
-from ..threats import threat_index_of
-from ..validity import validity_of
+from ..world.geo import Georef, enu_georef, parse_origin
 from ._common import _TOL, MAX_MISSION_ITEMS, ExportError
 from .checks import (
     DEFAULT_CRUISE_SPEED,
@@ -290,7 +290,7 @@ def _georef(scenario: Any, origin: Any) -> Georef:
         if origin is not None:
             raise ExportError("this scenario is already georeferenced (a DEM scenario); drop --origin")
         if not isinstance(geo, Georef):
-            raise ExportError(f"scenario.geo is a {type(geo).__name__}, not a pcaoa.uav.geo.Georef")
+            raise ExportError(f"scenario.geo is a {type(geo).__name__}, not a pcaoa.uav.world.geo.Georef")
         return geo
     if origin is None:
         raise ExportError(
@@ -438,7 +438,7 @@ def _refuse_legs_in_frame(scenario: Any, bad: set[int], worst: dict[str, Any], l
 
 def _add_voids(report: dict[str, Any], scenario: Any, poly: NDArray[np.float64]) -> None:
     """The DEM voids under the flown legs into the report, with their warning (proven on the filled surface only)."""
-    from ..voids import void_statement, void_warning
+    from ..world.voids import void_statement, void_warning
 
     voids = void_statement(scenario.terrain, poly)
     if voids is not None:

@@ -17,7 +17,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from ..validity import FEAS_TOL, Validity, validity_of
+from ..safety.validity import FEAS_TOL, Validity, validity_of
 
 __all__ = ["vertical_error_of", "return_validity", "lowest_returns", "lowest_return", "lines_home", "rtl_need",
            "RAISES", "GEODESIC_STEP_M"]
@@ -132,7 +132,7 @@ def lines_home(scenario: Any, g: FloatArray, s: FloatArray) -> tuple[list[FloatA
     dist = float(np.hypot(*(s[:2] - g[:2])))
     if geo is None or not hasattr(geo, "to_lonlat") or dist <= GEODESIC_STEP_M:
         return lines, 0.0
-    from ..geo import require_pyproj
+    from ..world.geo import require_pyproj
 
     lon, lat = geo.to_lonlat(np.array([g[0], s[0]]), np.array([g[1], s[1]]))
     n = math.ceil(dist / GEODESIC_STEP_M) - 1

@@ -19,7 +19,7 @@ Shifts accumulate, but no vertex ends up more than ``max_offset`` away from the 
 vertically or horizontally.
 
 Geometric moves are kept only if the vehicle's changed path is still proven feasible (the
-``feasible`` callback; the proof of :func:`pcaoa.uav.constraints.certify` in ``plan_fleet``). A
+``feasible`` callback; the proof of :func:`pcaoa.uav.safety.constraints.certify` in ``plan_fleet``). A
 move search combines up to ``depth`` moves (beam search, ``beam`` partial combinations per level,
 each level attacking the earliest conflict left) and returns the cheapest conflict-free
 combination, else the one leaving the least conflicting time. The cost, with ``v`` the cruise

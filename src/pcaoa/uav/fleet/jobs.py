@@ -11,11 +11,11 @@ returns them in the fleet's order, whatever the executor:
 
 Lower bounds (``bounds``):
 
-* ``"cut"`` (default): the one-plane cut bound of :func:`pcaoa.uav.reference.bound.cut_lower_bound`
+* ``"cut"`` (default): the one-plane cut bound of :func:`pcaoa.uav.planners.reference.bound.cut_lower_bound`
   (``two_planes=False`` on a coarser plane grid, :data:`CUT_PLANES`: about a quarter of a second
   a vehicle, certified, never below ``lb0``), with the two-plane search on top for a vehicle whose
   single plan is more than :data:`TIGHTEN_ABOVE` above it (2-3 s more);
-* ``"reference"``: ``lb1`` of :func:`pcaoa.uav.reference.compute_reference` (tighter, cached on
+* ``"reference"``: ``lb1`` of :func:`pcaoa.uav.planners.reference.compute_reference` (tighter, cached on
   disk, minutes per vehicle on first use);
 * ``"lb0"``: the straight start-goal distance; ``"none"``: no bound.
 """
@@ -84,11 +84,11 @@ def lower_bound(scenario: Any, bounds: str, length: float | None = None) -> floa
     if bounds == "lb0":
         return float(np.linalg.norm(np.asarray(scenario.goal, float) - np.asarray(scenario.start, float)))
     if bounds == "reference":
-        from ..reference import compute_reference
+        from ..planners.reference import compute_reference
 
         return float(compute_reference(scenario).lb1)
     from ..planner import scale_of
-    from ..reference.bound import cut_lower_bound
+    from ..planners.reference.bound import cut_lower_bound
 
     kw = {"n_t": CUT_PLANES[0], "n_theta": CUT_PLANES[1], "scale": scale_of(scenario)}
     lb, _ = cut_lower_bound(scenario, two_planes=False, **kw)

@@ -5,7 +5,7 @@ flies each path at cruise speed from its earliest departure, resolves the confli
 changes (:mod:`~pcaoa.uav.fleet.deconflict`), then proves
 
 * every vehicle's own feasibility on the polyline it actually flies (changed by deconfliction),
-  with the proof of SPEC §9.7 (:func:`pcaoa.uav.constraints.certify`, ``feasible`` = proven), and
+  with the proof of SPEC §9.7 (:func:`pcaoa.uav.safety.constraints.certify`, ``feasible`` = proven), and
 * the separation of every pair (:func:`~pcaoa.uav.fleet.separation.prove_separation`), and
 * with a battery, every vehicle's energy on its trajectory (:mod:`~pcaoa.uav.fleet.energy`).
 
@@ -26,8 +26,8 @@ import numpy as np
 
 from ...errors import ParameterError
 from ...result import _jsonable
-from ..constraints import Certification, certify
 from ..planner import Plan, scale_of
+from ..safety.constraints import Certification, certify
 from .deconflict import DeconflictionLimits, DeconflictionResult, deconflict
 from .energy import energy_reason, vehicle_energy
 from .scenario import FleetScenario, load_fleet
@@ -55,7 +55,7 @@ class VehiclePlan:
 
     @property
     def proven(self) -> bool:
-        """The vehicle's own flown polyline is proven feasible (:func:`pcaoa.uav.constraints.certify`) and,
+        """The vehicle's own flown polyline is proven feasible (:func:`pcaoa.uav.safety.constraints.certify`) and,
         with a battery, its trajectory's energy fits (:func:`~pcaoa.uav.fleet.energy.vehicle_energy`)."""
         return bool(self.own.feasible) and (self.energy is None or self.energy.get("fits") is not False)
 
@@ -238,7 +238,7 @@ def plan_fleet(
     bounds
         Each vehicle's lower bound for ``lower_bound_total``: ``"cut"`` (default, the one-plane cut
         bound, well under a second), ``"reference"`` (``lb1`` of
-        :func:`pcaoa.uav.reference.compute_reference`, cached on disk, minutes the first time),
+        :func:`pcaoa.uav.planners.reference.compute_reference`, cached on disk, minutes the first time),
         ``"lb0"`` or ``"none"`` (see :mod:`~pcaoa.uav.fleet.jobs`).
     singles
         The vehicles' single plans if already made (e.g. ``FleetPlan.singles`` of another method's run);

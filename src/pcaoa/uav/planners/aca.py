@@ -29,8 +29,8 @@ from ...errors import BudgetError
 from ...optimizers.params import Choice, Float, Int, Param
 from ...result import History
 from ..problem import UAVProblem
+from ..safety.validity import validity_of
 from ..scenario import Scenario
-from ..validity import validity_of
 from .registry import PlannerOutput, check_planner_params, register_planner
 
 __all__ = ["layer_nodes", "aca_planner", "ACA_DEFAULTS", "ACA_PARAMS"]

@@ -12,7 +12,7 @@ OMPL's path-length objective. A state is valid when it lies inside the box, at l
 cylinder (``margin`` is the ``extra_clearance`` parameter, default 1 % of the box height,
 tapering linearly to 0 within ``10 * margin`` of the start and the goal, which may sit
 just ``clearance`` above the ground). Motions (straight segments) are checked by a
-motion validator that calls the project's validity model (:mod:`pcaoa.uav.validity`): a
+motion validator that calls the project's validity model (:mod:`pcaoa.uav.safety.validity`): a
 segment is valid when it is *proven* (adaptive bisection with local terrain slope bounds, not
 samples) to keep half of its smallest tapered margin everywhere. The margin is there because the
 returned polyline is then fitted by the project's B-spline model (SPEC §9.3), which
@@ -66,7 +66,7 @@ from numpy.typing import NDArray
 from ...errors import BudgetError, MissingDependencyError, ParameterError
 from ...optimizers.params import Bool, Float, Int, Param
 from ..safety.settings import ProofSettings, proof_settings
-from ..validity import validity_of
+from ..safety.validity import validity_of
 from .registry import PlannerOutput, register_planner
 
 if TYPE_CHECKING:
@@ -159,7 +159,7 @@ class OmplSolution:
 
 
 class _Validity:
-    """OMPL's state and motion checks: :class:`pcaoa.uav.validity.Validity` with the planning margin.
+    """OMPL's state and motion checks: :class:`pcaoa.uav.safety.validity.Validity` with the planning margin.
 
     A state needs ``margin`` (tapering to 0 within ``10 * margin`` of the start and the goal) above
     the clearance and outside every threat and no-fly zone, and to satisfy the other constraints
@@ -420,7 +420,7 @@ def _solve_and_simplify(ob: Any, og: Any, val: _Validity, b: NDArray[np.float64]
 
 def _plan_feasible(scenario: Scenario, ctrl: NDArray[np.float64], proof: ProofSettings | None = None) -> bool:
     """The check :func:`pcaoa.uav.planner.plan` applies: the curve and its ``ds`` polyline, proven."""
-    from ..lift import prove_curve
+    from ..safety.lift import prove_curve
 
     proof = proof_settings(scenario) if proof is None else proof
     cert, poly, _ = prove_curve(scenario, ctrl, kind="bspline", ds=proof.ds, spacing=proof.spacing)
@@ -438,7 +438,7 @@ def fit_and_lift(scenario: Scenario, path: NDArray[np.float64], n_control: int, 
     each sample by ``B(u_k) @ delta`` (the basis is non-negative), so the smallest total
     lift that puts every sample at least ``clearance + tol`` above the terrain and above
     the top of every threat it flies over is a linear programme
-    (:func:`pcaoa.uav.corridor.fit.lift_control_points`, scipy's HiGHS). Samples are taken
+    (:func:`pcaoa.uav.planners.corridor.fit.lift_control_points`, scipy's HiGHS). Samples are taken
     at arc spacing ``<= ds``; the result is re-checked as :func:`pcaoa.uav.planner.plan` will
     check it (the curve, and the polyline of its samples
     at the cost spacing, both densely certified), and the lift is repeated with a doubled
@@ -468,8 +468,8 @@ def fit_and_lift(scenario: Scenario, path: NDArray[np.float64], n_control: int, 
     certified : bool
         The returned curve passed the dense certification.
     """
-    from ..corridor.fit import lift_control_points  # the LP lift, shared with the corridor planner
     from ..spline import fit_control_points
+    from .corridor.fit import lift_control_points  # the LP lift, shared with the corridor planner
 
     b = np.asarray(scenario.bounds, dtype=float)
     S, G = np.asarray(scenario.start, dtype=float), np.asarray(scenario.goal, dtype=float)

@@ -1,9 +1,9 @@
-"""The ``terrain-follow`` planner: the taut string inside the altitude band (:mod:`pcaoa.uav.band_path`)."""
+"""The ``terrain-follow`` planner: the taut string inside the altitude band (:mod:`pcaoa.uav.planners.band_path`)."""
 
 from __future__ import annotations
 
 from ...optimizers.params import Float, Param
-from ..band_path import terrain_follow
+from .band_path import terrain_follow
 from .registry import register_planner
 
 __all__ = ["TERRAIN_FOLLOW_PARAMS"]

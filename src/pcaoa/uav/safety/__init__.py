@@ -8,9 +8,9 @@
 * :mod:`.turns`: :func:`~.turns.heading_change`, the heading change between two legs.
 
 Terrain + clearance is :func:`.builtin.terrain_floor`; the threat cylinders' tests are the
-methods of :class:`pcaoa.uav.threats.ThreatIndex`.
+methods of :class:`pcaoa.uav.safety.threats.ThreatIndex`.
 
-The proof engine itself is :class:`pcaoa.uav.validity.Validity`, which reads the constraints of
+The proof engine itself is :class:`pcaoa.uav.safety.validity.Validity`, which reads the constraints of
 its scenario from this list.
 """
 

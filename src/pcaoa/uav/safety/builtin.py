@@ -1,7 +1,7 @@
 """The built-in constraint kinds: terrain + clearance, the box, the threat cylinders, the altitude band.
 
 Each kind implements :class:`~pcaoa.uav.safety.constraint.ConstraintKind` with the margins of
-:mod:`pcaoa.uav.validity`'s docstring and the cost terms of :mod:`pcaoa.uav.constraints`'s:
+:mod:`pcaoa.uav.safety.validity`'s docstring and the cost terms of :mod:`pcaoa.uav.safety.constraints`'s:
 
 ========  ==========  ==========================  ==============  ========
 cost      proof       margin                      Lipschitz       lift
@@ -24,8 +24,8 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from ..threats import threat_index_of
 from .constraint import Constraint, Ground, register_kind
+from .threats import threat_index_of
 
 __all__ = ["TERRAIN", "BOX", "THREAT", "BAND", "terrain_floor", "band_excess"]
 
@@ -36,7 +36,7 @@ def terrain_floor(terrain: Any, clearance: float, x: ArrayLike, y: ArrayLike) ->
     """Terrain + clearance at ``(x, y)``: the lowest altitude the terrain constraint allows.
 
     The terrain's upper envelope when it has one (a DEM with a source-raster bound, SPEC §9.10),
-    else its height. :meth:`pcaoa.uav.validity.Validity.floor` raises it by the other constraints;
+    else its height. :meth:`pcaoa.uav.safety.validity.Validity.floor` raises it by the other constraints;
     the validity model passes its own clearance (which includes the terrain's vertical error).
     """
     envelope = getattr(terrain, "envelope", None)

@@ -10,15 +10,15 @@ cost term, ``band``) and gives the cost's sampled violation.
 One ordered list, :data:`KINDS` (built in :mod:`pcaoa.uav.safety.builtin`, plus the zones of
 :mod:`pcaoa.uav.safety.zones`), drives:
 
-* the cost terms, :data:`pcaoa.uav.constraints.TERMS` (with the flight-limit terms
+* the cost terms, :data:`pcaoa.uav.safety.constraints.TERMS` (with the flight-limit terms
   ``climb``, ``turn``, ``radius``, which are not point constraints), in ``rank`` order;
 * the cost's default weights (:func:`pcaoa.uav.cost.default_weights`: a kind's weight is 1
   when it is active in the scenario);
-* the proof's term names and Lipschitz constants (:class:`pcaoa.uav.validity.Validity`);
-* the lift (:data:`pcaoa.uav.lift.LIFTABLE`);
-* the floor of the lattice planners (:meth:`pcaoa.uav.validity.Validity.floor`: terrain +
+* the proof's term names and Lipschitz constants (:class:`pcaoa.uav.safety.validity.Validity`);
+* the lift (:data:`pcaoa.uav.safety.lift.LIFTABLE`);
+* the floor of the lattice planners (:meth:`pcaoa.uav.safety.validity.Validity.floor`: terrain +
   clearance, :func:`pcaoa.uav.safety.builtin.terrain_floor`, raised by each ``raised_floor``),
-  the certified floor of the reference's lower bound (:meth:`~pcaoa.uav.validity.Validity.piece_floor`)
+  the certified floor of the reference's lower bound (:meth:`~pcaoa.uav.safety.validity.Validity.piece_floor`)
   and the viewer's marks of bad samples.
 
 Adding a constraint is one module with a kind (see CONTRIBUTING.md).
@@ -100,9 +100,9 @@ class ConstraintKind(Protocol):
     term
         Cost term name (a key of ``Plan.terms``).
     rank
-        Position in :data:`~pcaoa.uav.constraints.TERMS` (report order).
+        Position in :data:`~pcaoa.uav.safety.constraints.TERMS` (report order).
     liftable
-        Whether a lift can repair it (:data:`pcaoa.uav.lift.LIFTABLE`).
+        Whether a lift can repair it (:data:`pcaoa.uav.safety.lift.LIFTABLE`).
     proof_terms
         The names of its proof terms (:attr:`Constraint.name`).
     """
@@ -122,7 +122,7 @@ class ConstraintKind(Protocol):
         ...
 
     def constraints(self, validity: Any) -> list[Constraint]:
-        """The proof terms of this kind for a :class:`~pcaoa.uav.validity.Validity` (empty if inactive)."""
+        """The proof terms of this kind for a :class:`~pcaoa.uav.safety.validity.Validity` (empty if inactive)."""
         ...
 
 

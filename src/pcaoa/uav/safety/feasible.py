@@ -3,7 +3,7 @@
 A certification is feasible when its proof (SPEC §9.7: every point-constraint term over the
 whole curve) holds and the flight limits hold: the sampled ``climb``, ``turn`` and ``radius``
 terms are within :data:`FEAS_TOL` and, where one was made, the proof of the limits on the curve
-(:func:`pcaoa.uav.limits.prove_limits`) holds. A plan is feasible when its curve's certification
+(:func:`pcaoa.uav.safety.limits.prove_limits`) holds. A plan is feasible when its curve's certification
 and every other part (its output polyline) are, and no planner refused the scenario (e.g.
 ``lb1 = inf``, no path exists).
 """

@@ -2,7 +2,7 @@
 
 The horizontal heading turns from leg ``a`` to leg ``b`` by the signed angle
 ``atan2(a × b, a · b)`` (counter-clockwise positive, in ``[-π, π]``), which is 0 when either leg has
-no horizontal extent. The turn term of the cost (:func:`pcaoa.uav.constraints.turn_term`), the
+no horizontal extent. The turn term of the cost (:func:`pcaoa.uav.safety.constraints.turn_term`), the
 turn-radius term (:func:`pcaoa.uav.vehicle.radius_excess`), the fillets
 (:mod:`pcaoa.uav.fillet`) and the export's turn checks (:mod:`pcaoa.uav.export.waypoints`) use it.
 """

@@ -375,7 +375,7 @@ def zones_from_geojson(doc: Any, geo: Any, *, source: str = "GeoJSON") -> tuple[
         (metres AMSL; absent or null: the ground / no top). Holes are filled (the zone is their
         outer ring: conservative).
     geo
-        The scenario's georeference (:class:`~pcaoa.uav.geo.Georef`): ``from_lonlat`` and ``alt0``.
+        The scenario's georeference (:class:`~pcaoa.uav.world.geo.Georef`): ``from_lonlat`` and ``alt0``.
     source
         Named in error messages (the file name).
 

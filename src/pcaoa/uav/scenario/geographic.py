@@ -31,8 +31,8 @@ from pathlib import Path
 import numpy as np
 from numpy.typing import NDArray
 
-from ..dem import DEFAULT_Z_MARGIN, FILL_METHODS, DEMTerrain
-from ..geo import Georef
+from ..world.dem import DEFAULT_Z_MARGIN, FILL_METHODS, DEMTerrain
+from ..world.geo import Georef
 from .fields import Field, Obj, read_bounds
 
 __all__ = ["read_world", "dem_terrain", "threat_center", "World", "THREAT_KEYS"]
@@ -64,14 +64,14 @@ def _spec_path(text: str, base_dir: Path | str | None) -> str:
 
 def dem_terrain(f: Field, base_dir: Path | str | None,
                 window: tuple[float, float, float, float] | None = None) -> DEMTerrain:
-    """The :class:`~pcaoa.uav.dem.DEMTerrain` of a ``terrain`` object with ``"kind": "dem"``.
+    """The :class:`~pcaoa.uav.world.dem.DEMTerrain` of a ``terrain`` object with ``"kind": "dem"``.
 
     ``{"kind": "dem", "sample": NAME, "resolution": metres}`` is a DEM shipped as a dependency's
-    sample data (:mod:`pcaoa.uav.sample_dem`, the real presets) instead of a file. ``window``
+    sample data (:mod:`pcaoa.uav.world.sample_dem`, the real presets) instead of a file. ``window``
     (degrees) is what to read when the object gives none (the scenario's ``bbox``).
     """
     if f.is_object() and "sample" in f.value:
-        from ..sample_dem import sample_terrain
+        from ..world.sample_dem import sample_terrain
 
         o = f.obj(_SAMPLE_KEYS, ("kind", "sample"))
         o.number("vertical_error", 0.0, low=0.0, unit="metres")

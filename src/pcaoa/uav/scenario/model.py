@@ -14,8 +14,8 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ..safety.zones import NoFlyZone
-from ..terrain import Terrain
 from ..vehicle import DEFAULT_VEHICLE, Vehicle, band_to_doc
+from ..world.terrain import Terrain
 
 __all__ = ["Threat", "Limits", "Scenario", "SCHEMA_VERSION"]
 
@@ -69,7 +69,7 @@ class Scenario:
     start, goal
         ``(3,)`` points inside the box, at least ``clearance`` above the terrain.
     terrain
-        Any :class:`~pcaoa.uav.terrain.Terrain`.
+        Any :class:`~pcaoa.uav.world.terrain.Terrain`.
     clearance
         Required height above the terrain.
     threats
@@ -77,7 +77,7 @@ class Scenario:
     limits
         Climb / turn limits (``None`` = unlimited).
     geo
-        Georeference of a DEM scenario (defined by :mod:`pcaoa.uav.dem`), else ``None``.
+        Georeference of a DEM scenario (defined by :mod:`pcaoa.uav.world.dem`), else ``None``.
     description
         Free text.
     agl_max, alt_max

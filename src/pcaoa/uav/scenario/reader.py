@@ -31,10 +31,10 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ...errors import ScenarioError
+from ..safety.threats import ThreatIndex
 from ..safety.zones import NoFlyZone, check_polygon, zone_containing
-from ..terrain import BASE_KEYS, AnalyticTerrain, Peak, Terrain
-from ..threats import ThreatIndex
 from ..vehicle import BAND_KEYS, band_endpoint_error, band_from_doc
+from ..world.terrain import BASE_KEYS, AnalyticTerrain, Peak, Terrain
 from . import geographic
 from .fields import MIN_BOX_WIDTH, Field, Obj, check_depth, read_bounds, show
 from .model import SCHEMA_VERSION, Limits, Scenario, Threat
@@ -75,7 +75,7 @@ def scenario_from_dict(doc: Any, base_dir: Path | str | None = None) -> Scenario
     Raises
     ------
     ScenarioError
-        Naming the offending field and the fix (:class:`~pcaoa.uav.dem.DEMError`, a
+        Naming the offending field and the fix (:class:`~pcaoa.uav.world.dem.DEMError`, a
         subclass, when a DEM file cannot be used).
 
     Examples

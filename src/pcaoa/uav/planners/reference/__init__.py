@@ -1,0 +1,25 @@
+"""Reference optimum, certified lower bound and optimality gap of a scenario (SPEC §9.5).
+
+* :mod:`.bound`: the cut lower bound ``lb1`` (one plane, ordered pairs);
+* :mod:`.chain`: longer ordered chains of planes, grown where the pair bound leaves a loose bracket;
+* :mod:`.path`: lattice routes, shortcuts and ground-track refinement of ``ub``;
+* :mod:`.hull`: the altitude profile over a ground track (upper convex hull) and the polyline report;
+* :mod:`.compute`: :func:`compute_reference` with its cache, and the gap helpers.
+
+The ``reference`` planner built on it is :mod:`pcaoa.uav.planners.reference.planner`.
+"""
+
+from __future__ import annotations
+
+from .compute import (
+    ALGORITHM_VERSION,
+    Reference,
+    attach_reference,
+    compute_reference,
+    default_cache_dir,
+    gap_table,
+    scenario_key,
+)
+
+__all__ = ["ALGORITHM_VERSION", "Reference", "attach_reference", "compute_reference", "default_cache_dir",
+           "gap_table", "scenario_key"]
