@@ -7,6 +7,7 @@ modules cannot be understood or changed apart); only ``if TYPE_CHECKING:`` block
 from __future__ import annotations
 
 import ast
+import re
 from pathlib import Path
 
 SRC = Path(__file__).resolve().parents[1] / "src"
@@ -143,3 +144,73 @@ def test_module_level_import_graph_has_no_cycle():
 def test_import_graph_has_no_cycle_counting_imports_inside_functions():
     cycles = _cycles(module_level=False)
     assert not cycles, "import cycles (function-level imports included): " + "; ".join(" -> ".join(c) for c in cycles)
+
+
+# --- rooms (docs/ARCHITECTURE.md): imports run one way, world <- safety <- planners <- plan() <- edges ---
+UAV = "pcaoa.uav"
+#: room -> module prefixes it must not import (function-level imports count)
+ROOM_RULES: dict[str, tuple[str, ...]] = {
+    f"{UAV}.world": (f"{UAV}.safety", f"{UAV}.planners", f"{UAV}.scenario", f"{UAV}.planner", f"{UAV}.fleet",
+                     f"{UAV}.export", f"{UAV}.problem", f"{UAV}.cost", "pcaoa.cli", "pcaoa.viz", "pcaoa.experiments"),
+    f"{UAV}.safety": (f"{UAV}.planners", f"{UAV}.planner", f"{UAV}.fleet", f"{UAV}.export", f"{UAV}.problem",
+                      f"{UAV}.cost", "pcaoa.cli", "pcaoa.viz", "pcaoa.experiments"),
+    f"{UAV}.planners": (f"{UAV}.planner", f"{UAV}.fleet", f"{UAV}.export", "pcaoa.cli", "pcaoa.viz",
+                        "pcaoa.experiments"),
+}
+
+
+def _in(mod: str, prefix: str) -> bool:
+    return mod == prefix or mod.startswith(prefix + ".")
+
+
+def _room_breaches(module_level: bool, rules: dict[str, tuple[str, ...]]) -> list[str]:
+    mods = _modules()
+    known = set(mods)
+    bad = []
+    for m, p in sorted(mods.items()):
+        for room, banned in rules.items():
+            if _in(m, room):
+                bad += [f"{m} -> {t}" for t in sorted(_imports(m, p, known, module_level=module_level))
+                        if any(_in(t, b) for b in banned)]
+    return bad
+
+
+def test_rooms_import_one_way():
+    bad = _room_breaches(False, ROOM_RULES)
+    assert not bad, "imports against the rooms' flow (docs/ARCHITECTURE.md): " + "; ".join(bad)
+
+
+def test_world_model_imports_only_itself_and_the_cache():
+    mods = _modules()
+    known = set(mods)
+    bad = [f"{m} -> {t}" for m, p in sorted(mods.items()) if _in(m, f"{UAV}.world")
+           for t in sorted(_imports(m, p, known))
+           if _in(t, UAV) and not (_in(t, f"{UAV}.world") or t == f"{UAV}._cache")]
+    assert not bad, "the world model imports the UAV package outside it: " + "; ".join(bad)
+
+
+def test_uav_does_not_import_the_edges_at_module_level():
+    bad = _room_breaches(True, {UAV: ("pcaoa.cli", "pcaoa.viz", "pcaoa.experiments")})
+    assert not bad, "pcaoa.uav imports an edge at module level (import it inside the function): " + "; ".join(bad)
+
+
+#: modules that moved into the rooms (issue 23); written as parts so that no tool rewrites them
+_FORMER_MODULES = ["terrain", "dem", "geo", "slopes", "raster", "sample_dem", "voids", "validity", "constraints",
+                   "threats", "limits", "lift", "band_path", "reproduce"]
+_FORMER_PACKAGES = ["corridor", "reference"]
+
+
+def test_former_module_places_are_gone():
+    uav = PKG / "uav"
+    back = [f for f in [*(uav / f"{m}.py" for m in _FORMER_MODULES), uav / "planners" / "reference.py",
+                        *(uav / pkg for pkg in _FORMER_PACKAGES)] if f.exists()]
+    assert not back, f"a module is back at its former place (import the new one): {back}"
+    old = [f"{UAV}.{m}" for m in [*_FORMER_MODULES, *_FORMER_PACKAGES]]
+    found = [(m, name) for m, p in sorted(_modules().items()) for name in old
+             if re.search(re.escape(name) + r"(?![\w])", p.read_text())]
+    assert not found, f"former module paths still named in src/: {found}"
+
+
+def test_room_check_sees_an_import_against_the_flow():
+    """The room check is not vacuous: planners do import the safety room, which a rule can forbid."""
+    assert _room_breaches(False, {f"{UAV}.planners": (f"{UAV}.safety",)})

@@ -1,5 +1,14 @@
-"""Planners that are not optimizers: ACA (:mod:`.aca`), the reference planner (:mod:`.reference`),
-OMPL's sampling planners (:mod:`.ompl`), and their registry (:mod:`.registry`)."""
+"""Every planner that is not an optimizer, and their registry (:mod:`.registry`).
+
+* :mod:`.corridor`: the default planner (lattice corridors, adaptive B-spline, polish, proof);
+* :mod:`.band_path`: the taut string inside the altitude band, and the ``terrain-follow`` planner
+  on it (:mod:`.terrain_follow`);
+* :mod:`.reference`: the reference optimum (the bounds ``lb1`` / ``ub``) and the ``reference``
+  planner (:mod:`.reference.planner`);
+* :mod:`.aca`: ant colony; :mod:`.ompl`: OMPL's sampling planners.
+
+The planners import the safety room and the world model, never the edges (``cli``, ``viz``).
+"""
 
 from __future__ import annotations
 

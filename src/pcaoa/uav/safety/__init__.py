@@ -5,13 +5,20 @@
 * :mod:`.zones`: no-fly zones (SPEC §9.11), the first constraint added through the protocol;
 * :mod:`.settings`: :class:`ProofSettings`, the proof's and the cost's default spacings;
 * :mod:`.feasible`: :func:`decide`, the one function that says feasible (and why not);
-* :mod:`.turns`: :func:`~.turns.heading_change`, the heading change between two legs.
+* :mod:`.turns`: :func:`~.turns.heading_change`, the heading change between two legs;
+* :mod:`.validity`: :class:`~.validity.Validity`, the one prover (SPEC §9.7), which reads the
+  constraints of its scenario from this list; :mod:`.threats` indexes the threat cylinders for it;
+* :mod:`.constraints`: the cost's sampled terms (``TERMS``) and :func:`~.constraints.certify`;
+* :mod:`.limits`: the proof of the climb / descent and turn-radius limits (SPEC §9.8);
+* :mod:`.lift`: raising a curve by what its proof lacks, and proving it again (:mod:`.lift_lp`:
+  its linear programme).
 
 Terrain + clearance is :func:`.builtin.terrain_floor`; the threat cylinders' tests are the
 methods of :class:`pcaoa.uav.safety.threats.ThreatIndex`.
 
-The proof engine itself is :class:`pcaoa.uav.safety.validity.Validity`, which reads the constraints of
-its scenario from this list.
+This room imports the world model (:mod:`pcaoa.uav.world`) and the path model, never a planner
+(tests/test_source_layout.py). Importing the package loads the constraint kinds only; the prover
+and the rest are imported by name.
 """
 
 from __future__ import annotations

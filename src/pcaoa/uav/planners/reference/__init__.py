@@ -4,9 +4,9 @@
 * :mod:`.chain`: longer ordered chains of planes, grown where the pair bound leaves a loose bracket;
 * :mod:`.path`: lattice routes, shortcuts and ground-track refinement of ``ub``;
 * :mod:`.hull`: the altitude profile over a ground track (upper convex hull) and the polyline report;
-* :mod:`.compute`: :func:`compute_reference` with its cache, and the gap helpers.
-
-The ``reference`` planner built on it is :mod:`pcaoa.uav.planners.reference.planner`.
+* :mod:`.compute`: :func:`compute_reference` with its cache, and the gap helpers;
+* :mod:`.planner`: the ``reference`` planner built on it (registered when that module is imported,
+  through :data:`pcaoa.registries.BUILTIN`; importing this package does not register it).
 """
 
 from __future__ import annotations
