@@ -1,4 +1,4 @@
-"""A user's broken inputs give one clear error naming the fix (truncated files, a mislabelled CRS, a vertical-only mission)."""
+"""A user's broken DEM inputs give one clear error naming the fix (truncated, mislabelled, scaled, overlapping)."""
 
 from __future__ import annotations
 
