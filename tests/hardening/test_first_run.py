@@ -20,7 +20,7 @@ def test_plan_without_matplotlib_writes_plan_json_and_one_hint(tmp_path, monkeyp
     monkeypatch.setitem(sys.modules, "matplotlib", None)  # import matplotlib -> ImportError
     monkeypatch.setitem(sys.modules, "mpl_toolkits", None)  # shipped by matplotlib
     monkeypatch.chdir(tmp_path)
-    assert main(["plan", "-n", "5"]) == 0
+    assert main(["plan"]) == 0
     captured = capsys.readouterr()
     out = tmp_path / "pcaoa-out"
     assert sorted(p.name for p in out.iterdir()) == ["plan.json", "run.json"]  # run.json: the manifest
