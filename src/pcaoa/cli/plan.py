@@ -163,13 +163,13 @@ def _plan(args: argparse.Namespace, scenario: Any, params: dict[str, Any]) -> tu
     from ..uav.planner import DEFAULT_ALGORITHM, plan
 
     algorithm = args.algorithm or DEFAULT_ALGORITHM
-    if algorithm == "corridor" and args.iterations is not None and not params.get("refine") and not args.quiet:
-        print("pcaoa: warning: --iterations only bounds corridor's optional polish (-p refine=NAME, e.g. pcaoa); "
-              "without it the plan is the same", file=sys.stderr)
     with ticker(f"planning {algorithm} on {scenario.name!r}", quiet=args.quiet):
         result = plan(scenario, algorithm, seed=args.seed, max_iter=args.iterations, max_evals=args.evals,
                       n_control=args.control_points, time_limit=args.time_limit, kind=args.spline, end=args.end,
                       objective=args.objective, **params)
+    if algorithm == "corridor" and args.iterations is not None and not params.get("refine") and not args.quiet:
+        print("pcaoa: warning: --iterations only bounds corridor's optional polish (-p refine=NAME, e.g. pcaoa); "
+              "without it the plan is the same", file=sys.stderr)  # after planning: an error stays one line
     doc = result.to_dict()
     _voids(args, scenario, result, doc)
     if args.reference:
