@@ -180,3 +180,16 @@ def test_take_off_climbs_of_different_heights_keep_the_planned_relative_timing(t
         assert rp.times[1] == pytest.approx(v.trajectory.t_dep, abs=1e-3)  # at the take-off point on time
         assert rp.times[0] == pytest.approx(v.trajectory.t_dep - t[v.id]["climb_s"], abs=1e-3)
     assert ex.report["separation_proven"] and ex.report["timing_ok"]
+
+
+def test_replayed_waypoint_times_follow_the_trajectory_to_the_speed_rounding(slowed) -> None:
+    """Each leg's speed is its chord over the trajectory's time: the replay reaches every waypoint on time
+    (before, arc length over time made every replay early by the chords' shortfall, 0.6 s at 200 vehicles)."""
+    fp, ex, _ = slowed
+    for v in fp.vehicles:
+        t = ex.missions[v.id].report["timing"]
+        n = len(t["leg_speeds"])
+        # speeds rounded to 1 mm/s, positions to about 1 mm (latitude / longitude to 1e-8 degrees, heights up)
+        bound = sum(0.0005 * dt / s + 0.003 / s
+                    for dt, s in zip(np.diff(t["waypoint_times_s"]), t["leg_speeds"], strict=True))
+        assert ex.report["vehicles"][v.id]["max_timing_error_s"] <= bound and n >= 2

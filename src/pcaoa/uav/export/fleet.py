@@ -8,8 +8,9 @@ on that polyline, plus what makes the timing:
 * a ``NAV_DELAY`` (93) first, on the ground: the vehicle's departure time relative to the
   fleet's time zero, the moment every mission is started (also in the ``.plan`` / GeoJSON /
   KML notes as ``timing.start_time_s``);
-* one speed per leg, ``arc length of the leg along the trajectory / the trajectory's time on
-  it``, so the vehicle reaches every waypoint when the trajectory does; a ``DO_CHANGE_SPEED``
+* one speed per leg, ``the leg's length (the chord the autopilot flies) / the trajectory's time
+  between its waypoints``, so the vehicle reaches every waypoint when the trajectory does (to
+  the speeds' rounding to 1 mm/s); a ``DO_CHANGE_SPEED``
   (178) precedes every leg whose speed differs from the one before
   (:func:`~pcaoa.uav.export.formats.mission_items`).
 
@@ -22,9 +23,11 @@ vehicle's climb would have to start before the fleet's time zero, every delay gr
 ``time_zero_offset_s``: the missions' clock then starts that much before the plan's time zero
 (in ``timing``). The replay includes the climbs, so separation is proven on them too. An
 autopilot that ignores the climb-speed item must have its climb speed set to ``climb_rate``
-(ArduPilot ``WPNAV_SPEED_UP``, PX4 ``MPC_Z_V_AUTO_UP``) for the timing to hold. Flown at its
-speeds, a leg (a chord of the dense path) is never longer than its arc, so the replay is
-early by at most the summed chord shortfall over the speed.
+(ArduPilot ``WPNAV_SPEED_UP``, PX4 ``MPC_Z_V_AUTO_UP``) for the timing to hold. Between two
+waypoints the replay is on the chord while the trajectory follows the dense path's arc; that
+difference in position is what the separation proof on the replays sees. (Speeds of arc length
+over time, as before, made every replay early by the summed chord shortfall: 0.6 s on a
+200-vehicle depot fleet, whose exports then failed their proof.)
 
 :func:`export_fleet` builds every mission, replays each one **from its items**
 (:func:`replay_items`: positions back from latitude / longitude / altitude, times from the
@@ -137,7 +140,8 @@ def timed_mission(tr: Trajectory, scenario: Scenario, *, name: str | None = None
     arcs[0] = 0.0
     times = np.interp(arcs, tr.arc, tr.times)
     dt = np.diff(times)
-    speeds = np.diff(arcs) / np.maximum(dt, 1e-12)
+    chords = np.linalg.norm(np.diff(m.local, axis=0), axis=1)  # what the autopilot flies between waypoints
+    speeds = chords / np.maximum(dt, 1e-12)
     speeds = np.minimum(np.round(speeds, 3), round(tr.speed_bound, 3))  # ground speeds (> airspeed in a tail wind)
     if not np.all(speeds > 0):
         raise ExportError(f"vehicle {tr.id!r}: two waypoints of its mission coincide (a leg of zero length); "
