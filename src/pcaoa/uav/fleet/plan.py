@@ -10,7 +10,8 @@ changes (:mod:`~pcaoa.uav.fleet.deconflict`), then proves
 * with a battery, every vehicle's energy on its trajectory (:mod:`~pcaoa.uav.fleet.energy`).
 
 In a wind, the trajectories fly each leg at its ground speed (``cruise_speed`` is the airspeed).
-No-fly zones are always active for a fleet (their ``active`` windows are not used: conservative).
+A no-fly zone with a time window (``active: [t0, t1]``) holds only during it: a vehicle may cross
+it at other times, proven on its trajectory (:mod:`~pcaoa.uav.fleet.windows`).
 The plan is ``feasible`` only if all of these hold.
 """
 
@@ -33,6 +34,7 @@ from .energy import energy_reason, vehicle_energy
 from .scenario import FleetScenario, load_fleet
 from .separation import SeparationProof, prove_separation
 from .trajectory import Trajectory
+from .windows import relaxed, violated_zones, window_certification, windowed, with_zones_always_active
 
 __all__ = ["FleetPlan", "VehiclePlan", "plan_fleet", "DEFAULT_ALGORITHM", "DEFAULT_PARAMS"]
 
@@ -203,6 +205,29 @@ class FleetPlan:
                 f"{self.longest_single_flight_s:.2f} s)")
 
 
+def _keep_windows(fl: FleetScenario, singles: list[Plan], seeds: Sequence[int | None], algorithm: str,
+                  kw: Mapping[str, Any], scales: Sequence[float], say: Callable[[str], None]) -> list[Trajectory]:
+    """The vehicles' trajectories at cruise speed; a vehicle inside a windowed zone during its window at that
+    timing is planned again with the zone always active (``singles`` is updated in place)."""
+    from ..planner import plan
+
+    base = []
+    for k, v in enumerate(fl.vehicles):
+        wind = v.scenario.vehicle.wind
+        tr = Trajectory.at_cruise(v.id, singles[k].path, v.cruise_speed, v.departure_s, wind)  # ground speeds
+        held: tuple[Any, ...] = ()
+        for _ in range(len(windowed(v.scenario))):
+            bad = violated_zones(v.scenario, tr, 0.05 * scales[k])
+            if not bad:
+                break
+            held += bad
+            say(f"vehicle {v.id!r} crosses {', '.join(repr(z.name) for z in bad)} while active: planned around it")
+            singles[k] = plan(with_zones_always_active(v.scenario, held), algorithm, seed=seeds[k], **dict(kw))
+            tr = Trajectory.at_cruise(v.id, singles[k].path, v.cruise_speed, v.departure_s, wind)
+        base.append(tr)
+    return base
+
+
 def plan_fleet(
     fleet: FleetScenario | str,
     algorithm: str = DEFAULT_ALGORITHM,
@@ -269,8 +294,8 @@ def plan_fleet(
     n = len(fl.vehicles)
     t0 = time.perf_counter()
     seeds = vehicle_seeds(seed, n)
-    jobs = [VehicleJob(k, v.scenario, algorithm, seeds[k], kw, bounds, singles is None)
-            for k, v in enumerate(fl.vehicles)]
+    jobs = [VehicleJob(k, relaxed(v.scenario), algorithm, seeds[k], kw, bounds, singles is None)
+            for k, v in enumerate(fl.vehicles)]  # windowed zones: planned through, then checked in time
     step = max(1, n // 10)
 
     def tick(done: int, total: int) -> None:
@@ -282,16 +307,18 @@ def plan_fleet(
     singles = list(singles) if singles is not None else [r.plan for r in results]
     lbs = [r.lower_bound for r in results]
     t_plan = time.perf_counter() - t0
-    base = [Trajectory.at_cruise(v.id, p.path, v.cruise_speed, v.departure_s, v.scenario.vehicle.wind)
-            for v, p in zip(fl.vehicles, singles, strict=True)]  # in a wind: each leg's ground speed
-    cache: dict[tuple[int, bytes, float], Certification] = {}
     scales = [scale_of(v.scenario) for v in fl.vehicles]
+    base = _keep_windows(fl, singles, seeds, algorithm, kw, scales, say)
+    cache: dict[tuple[int, bytes, float, bytes], Certification] = {}
 
     def cert(i: int, tr: Trajectory, spacing: float = 0.05) -> Certification:
-        """The proof of SPEC 9.7 of vehicle ``i``'s polyline (``spacing``: of its initial samples, x scale)."""
-        key = (i, tr.path.tobytes(), spacing)
+        """The proof of SPEC 9.7 of vehicle ``i``'s polyline (``spacing``: of its initial samples, x scale),
+        and of its keeping out of every windowed zone during the window (:mod:`~pcaoa.uav.fleet.windows`)."""
+        key = (i, tr.path.tobytes(), spacing, tr.times.tobytes() if windowed(fl.vehicles[i].scenario) else b"")
         if key not in cache:
-            cache[key] = certify(fl.vehicles[i].scenario, tr.path, spacing * scales[i])
+            sc = fl.vehicles[i].scenario
+            c = certify(relaxed(sc), tr.path, spacing * scales[i])
+            cache[key] = (window_certification(sc, tr, spacing * scales[i]) or c) if c.feasible else c
         return cache[key]
 
     say(f"deconfliction ({method}) of {n} vehicles")
