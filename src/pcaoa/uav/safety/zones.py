@@ -21,8 +21,8 @@ over or around, never under, by those planners (a conservative choice; the proof
 use the exact prism).
 
 Time windows (``active = (t0, t1)``, seconds) are data only here: :meth:`NoFlyZone.active_at`
-and :meth:`NoFlyZone.intervals` tell a fleet when a zone holds; a single plan treats every
-zone as always active.
+and :meth:`NoFlyZone.intervals` tell when a zone holds; fleets apply them
+(:mod:`pcaoa.uav.fleet.windows`), and a single plan treats every zone as always active.
 """
 
 from __future__ import annotations
