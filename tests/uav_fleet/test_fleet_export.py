@@ -180,6 +180,8 @@ def test_take_off_climbs_of_different_heights_keep_the_planned_relative_timing(t
         assert rp.times[1] == pytest.approx(v.trajectory.t_dep, abs=1e-3)  # at the take-off point on time
         assert rp.times[0] == pytest.approx(v.trajectory.t_dep - t[v.id]["climb_s"], abs=1e-3)
     assert ex.report["separation_proven"] and ex.report["timing_ok"]
+    # the take-off climbs to the first waypoint's height, so the first leg starts there, not at the start's z
+    assert ex.report["max_timing_error_s"] < 0.01
 
 
 def test_replayed_waypoint_times_follow_the_trajectory_to_the_speed_rounding(slowed) -> None:
@@ -193,3 +195,20 @@ def test_replayed_waypoint_times_follow_the_trajectory_to_the_speed_rounding(slo
         bound = sum(0.0005 * dt / s + 0.003 / s
                     for dt, s in zip(np.diff(t["waypoint_times_s"]), t["leg_speeds"], strict=True))
         assert ex.report["vehicles"][v.id]["max_timing_error_s"] <= bound and n >= 2
+
+
+def test_the_first_leg_starts_where_the_take_off_climb_ends() -> None:
+    """The take-off climbs to the first waypoint's height: the first leg's speed is timed from there
+    (timed from the start's own height it was 0.3 s early on depot-50)."""
+    from pcaoa.uav.export.fleet import replay_items, timed_mission
+    from pcaoa.uav.export.formats import mission_items
+    from pcaoa.uav.fleet.trajectory import Trajectory
+
+    sc = fleet_from_dict(flat_fleet([{"id": "a", "start": [2, 10, 2], "goal": [38, 10, 8]},
+                                     {"id": "b", "start": [2, 30, 2], "goal": [38, 30, 8]}])).vehicles[0].scenario
+    tr = Trajectory.at_cruise("a", np.array([[2.0, 10.0, 2.0], [3.0, 10.0, 8.0], [38.0, 10.0, 8.0]]), 10.0)
+    m = timed_mission(tr, sc, origin=ORIGIN, spacing=5.0)
+    assert m.takeoff_z > tr.path[0, 2] + 1.0  # the climb goes above the start's own height
+    rp = replay_items(mission_items(m), m, "a", tr.cruise_speed, tr.departure_s)
+    want = np.asarray(m.report["timing"]["waypoint_times_s"])
+    assert np.max(np.abs(rp.times[rp.times.size - want.size:] - want)) < 0.01

@@ -140,7 +140,9 @@ def timed_mission(tr: Trajectory, scenario: Scenario, *, name: str | None = None
     arcs[0] = 0.0
     times = np.interp(arcs, tr.arc, tr.times)
     dt = np.diff(times)
-    chords = np.linalg.norm(np.diff(m.local, axis=0), axis=1)  # what the autopilot flies between waypoints
+    flown = np.array(m.local, dtype=float)
+    flown[0, 2] = m.takeoff_z  # the take-off climbs to the first waypoint's height, then the first leg starts
+    chords = np.linalg.norm(np.diff(flown, axis=0), axis=1)  # what the autopilot flies between waypoints
     speeds = chords / np.maximum(dt, 1e-12)
     speeds = np.minimum(np.round(speeds, 3), round(tr.speed_bound, 3))  # ground speeds (> airspeed in a tail wind)
     if not np.all(speeds > 0):
