@@ -41,10 +41,10 @@ def test_a_hill_beside_the_straight_line_but_on_the_geodesic_raises_the_return(t
     hill_top = 700.0  # the hill's peak, local z = AMSL here
     assert ret.return_z >= hill_top - 60.0  # the geodesic passes near the top: the return clears the hill
     # the straight line alone would stay low: the hill is 380 m from it, the flat is at 100 m
-    from pcaoa.uav.export.home import _lowest_return, return_validity
+    from pcaoa.uav.export.return_line import lowest_return, return_validity
 
     v = return_validity(sc)
-    straight, _ = _lowest_return(v, np.array([sc.goal[:2], sc.start[:2]]), 20.0, 1e-3)
+    straight, _ = lowest_return(v, np.array([sc.goal[:2], sc.start[:2]]), 20.0, 1e-3)
     assert straight < 200.0 < ret.return_z
 
 

@@ -43,9 +43,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ..safety.validity import FEAS_TOL, validity_of
-from .return_line import GEODESIC_STEP_M, lowest_returns, return_validity, vertical_error_of
-from .return_line import lines_home as _lines_home
-from .return_line import lowest_return as _lowest_return
+from .return_line import GEODESIC_STEP_M, line_proofs, lowest_returns, return_validity, vertical_error_of
 
 __all__ = ["HomeReturn", "rtl_return", "planned_return", "vertical_error_of", "return_validity", "lowest_returns",
            "GEODESIC_STEP_M"]
@@ -187,11 +185,8 @@ def rtl_return(scenario: Any, goal: Any, start: Any, *, spacing: float, alt0: fl
         not proven.
     """
     g, s = np.asarray(goal, dtype=float), np.asarray(start, dtype=float)
-    v = return_validity(scenario)
     h = float(spacing)
-    pad = max(1e-6, 1e-4 * v.scale)
-    lines, chord_pad = _lines_home(scenario, g, s)
-    found = [_lowest_return(v, line, h, pad + (chord_pad if i else 0.0)) for i, line in enumerate(lines)]
+    v, found = line_proofs(scenario, g, s, spacing=h)
     need = max(z for z, _ in found)
     worst = min(found, key=lambda zp: float(np.min(zp[1].seg_lower)) if zp[1].seg_lower is not None else -math.inf)
     proof = worst[1]

@@ -19,8 +19,8 @@ from numpy.typing import NDArray
 
 from ..safety.validity import FEAS_TOL, Validity, validity_of
 
-__all__ = ["vertical_error_of", "return_validity", "lowest_returns", "lowest_return", "lines_home", "rtl_need",
-           "RAISES", "GEODESIC_STEP_M"]
+__all__ = ["vertical_error_of", "return_validity", "lowest_returns", "lowest_return", "lines_home", "line_proofs",
+           "rtl_need", "RAISES", "GEODESIC_STEP_M"]
 
 FloatArray = NDArray[np.float64]
 #: how many times the return altitude is raised by the proof's deficit before giving up
@@ -56,6 +56,15 @@ def return_validity(scenario: Any) -> Validity:
     return v
 
 
+def _segment_samples(a: FloatArray, b: FloatArray, h: float) -> tuple[NDArray[np.int64], FloatArray]:
+    """Points every ``<= h`` along the segments ``a[i] -> b[i]`` (``(k, 2)`` each), ends included, and the
+    segment each point belongs to."""
+    k = np.maximum(np.ceil(np.hypot(*(b - a).T) / h).astype(np.int64), 1)
+    row = np.repeat(np.arange(k.size), k + 1)
+    t = (np.arange(row.size) - np.repeat(np.cumsum(k + 1) - (k + 1), k + 1)) / np.repeat(k, k + 1)
+    return row, a[row] + t[:, None] * (b[row] - a[row])
+
+
 def lowest_returns(scenario: Any, points: Any, start: Any, *, spacing: float) -> tuple[FloatArray, NDArray[np.bool_]]:
     """The lowest proven return altitude of the straight line home from each of ``points`` ``(k, 3)``.
 
@@ -69,10 +78,7 @@ def lowest_returns(scenario: Any, points: Any, start: Any, *, spacing: float) ->
     v = return_validity(scenario)
     h = float(spacing)
     pad = max(1e-6, 1e-4 * v.scale)
-    k = np.maximum(np.ceil(np.hypot(*(s[:2] - P[:, :2]).T) / h).astype(np.int64), 1)
-    row = np.repeat(np.arange(P.shape[0]), k + 1)
-    t = (np.arange(row.size) - np.repeat(np.cumsum(k + 1) - (k + 1), k + 1)) / np.repeat(k, k + 1)
-    xy = P[row, :2] + t[:, None] * (s[:2] - P[row, :2])
+    row, xy = _segment_samples(P[:, :2], np.broadcast_to(s[:2], (P.shape[0], 2)), h)
     z = np.full(P.shape[0], -np.inf)
     np.maximum.at(z, row, v.floor(xy[:, 0], xy[:, 1]))
     z += pad  # Eq. SPEC 9.10, as the export's return to launch
@@ -95,14 +101,11 @@ def lowest_return(v: Validity, line: FloatArray, h: float, pad: float) -> tuple[
     """The lowest altitude at which the horizontal polyline ``line`` ``(m, 2)`` home is proven (sampled floor,
     raised by the proof's deficits)."""
     a2, b2 = line[:-1], line[1:]
-    k = np.maximum(np.ceil(np.hypot(*(b2 - a2).T) / h).astype(np.int64), 1)
-    row = np.repeat(np.arange(k.size), k + 1)
-    t = (np.arange(row.size) - np.repeat(np.cumsum(k + 1) - (k + 1), k + 1)) / np.repeat(k, k + 1)
-    xy = a2[row] + t[:, None] * (b2[row] - a2[row])
+    _, xy = _segment_samples(a2, b2, h)
     z = float(np.max(v.floor(xy[:, 0], xy[:, 1]))) + pad  # Eq. SPEC 9.10: max(terrain + clearance + error)
     proof = None
     for _ in range(RAISES):
-        zz = np.full((k.size, 1), z)
+        zz = np.full((a2.shape[0], 1), z)
         proof = v.prove_segments(np.hstack([a2, zz]), np.hstack([b2, zz]), spacing=h)
         assert proof.seg_lower is not None
         low = float(np.min(proof.seg_lower))
@@ -144,12 +147,17 @@ def lines_home(scenario: Any, g: FloatArray, s: FloatArray) -> tuple[list[FloatA
     return lines, 10.0 * GEODESIC_STEP_M**2 * tan / (8.0 * _EARTH_RADIUS_M)
 
 
-def rtl_need(scenario: Any, goal: Any, start: Any, *, spacing: float) -> float:
-    """:func:`~pcaoa.uav.export.home.rtl_return`'s ``required_z``: the lowest altitude at which every line home
-    an autopilot may fly (:func:`lines_home`) is proven, without the rest of the return."""
+def line_proofs(scenario: Any, goal: Any, start: Any, *, spacing: float) -> tuple[Validity, list[tuple[float, Any]]]:
+    """Every line home an autopilot may fly (:func:`lines_home`) with its lowest proven altitude and proof,
+    and the validity model they are proven against."""
     g, s = np.asarray(goal, dtype=float), np.asarray(start, dtype=float)
     v = return_validity(scenario)
     pad = max(1e-6, 1e-4 * v.scale)
     lines, chord_pad = lines_home(scenario, g, s)
-    return max(lowest_return(v, line, float(spacing), pad + (chord_pad if i else 0.0))[0]
-               for i, line in enumerate(lines))
+    return v, [lowest_return(v, line, float(spacing), pad + (chord_pad if i else 0.0)) for i, line in enumerate(lines)]
+
+
+def rtl_need(scenario: Any, goal: Any, start: Any, *, spacing: float) -> float:
+    """:func:`~pcaoa.uav.export.home.rtl_return`'s ``required_z``: the lowest altitude at which every line home
+    an autopilot may fly (:func:`lines_home`) is proven, without the rest of the return."""
+    return max(z for z, _ in line_proofs(scenario, goal, start, spacing=spacing)[1])

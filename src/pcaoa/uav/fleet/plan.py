@@ -310,15 +310,17 @@ def plan_fleet(
     scales = [scale_of(v.scenario) for v in fl.vehicles]
     base = _keep_windows(fl, singles, seeds, algorithm, kw, scales, say)
     cache: dict[tuple[int, bytes, float, bytes], Certification] = {}
+    open_sky = [relaxed(v.scenario) for v in fl.vehicles]  # built once: certify's validity model follows it
 
     def cert(i: int, tr: Trajectory, spacing: float = 0.05) -> Certification:
         """The proof of SPEC 9.7 of vehicle ``i``'s polyline (``spacing``: of its initial samples, x scale),
         and of its keeping out of every windowed zone during the window (:mod:`~pcaoa.uav.fleet.windows`)."""
         key = (i, tr.path.tobytes(), spacing, tr.times.tobytes() if windowed(fl.vehicles[i].scenario) else b"")
         if key not in cache:
-            sc = fl.vehicles[i].scenario
-            c = certify(relaxed(sc), tr.path, spacing * scales[i])
-            cache[key] = (window_certification(sc, tr, spacing * scales[i]) or c) if c.feasible else c
+            c = certify(open_sky[i], tr.path, spacing * scales[i])
+            if c.feasible:
+                c = window_certification(fl.vehicles[i].scenario, tr, spacing * scales[i]) or c
+            cache[key] = c
         return cache[key]
 
     say(f"deconfliction ({method}) of {n} vehicles")

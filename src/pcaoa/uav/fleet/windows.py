@@ -16,6 +16,7 @@ A zone without a window is always active, as for single plans.
 
 from __future__ import annotations
 
+from collections.abc import Iterator
 from dataclasses import replace
 from typing import TYPE_CHECKING, Any
 
@@ -58,8 +59,8 @@ def during(tr: Trajectory, t0: float, t1: float) -> NDArray[np.float64] | None:
     return pts
 
 
-def window_certification(scenario: Any, tr: Trajectory, spacing: float) -> Certification | None:
-    """The failing proof of the first windowed zone the trajectory enters during its window (``None``: none)."""
+def _failures(scenario: Any, tr: Trajectory, spacing: float) -> Iterator[tuple[NoFlyZone, Certification]]:
+    """Each windowed zone the trajectory is not proven to keep out of during its window, with the failing proof."""
     from ..safety.constraints import certify
 
     for z in windowed(scenario):
@@ -72,17 +73,14 @@ def window_certification(scenario: Any, tr: Trajectory, spacing: float) -> Certi
             sub = np.vstack([sub[0], sub[0] + np.array([1e-6, 0.0, 0.0])])  # inside: a tiny piece, to fail
         cert = certify(with_zones_always_active(scenario, (z,)), sub, spacing)
         if not cert.feasible:
-            return cert
-    return None
+            yield z, cert
+
+
+def window_certification(scenario: Any, tr: Trajectory, spacing: float) -> Certification | None:
+    """The failing proof of the first windowed zone the trajectory enters during its window (``None``: none)."""
+    return next((cert for _, cert in _failures(scenario, tr, spacing)), None)
 
 
 def violated_zones(scenario: Any, tr: Trajectory, spacing: float) -> tuple[NoFlyZone, ...]:
     """The windowed zones the trajectory is not proven to keep out of during their windows."""
-    from ..safety.constraints import certify
-
-    out = []
-    for z in windowed(scenario):
-        sub = during(tr, *z.active)
-        if sub is not None and not certify(with_zones_always_active(scenario, (z,)), sub, spacing).feasible:
-            out.append(z)
-    return tuple(out)
+    return tuple(z for z, _ in _failures(scenario, tr, spacing))

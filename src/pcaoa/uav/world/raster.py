@@ -288,15 +288,20 @@ def _check_compatible(infos: list[TileInfo]) -> None:
                            f"(offset {ox:.4g}, {oy:.4g} samples); resample them onto one grid (gdalwarp -tap)")
 
 
+def _outline(w: float, s: float, e: float, n: float, k: int) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """``k`` points along each side of the rectangle ``[w, e] x [s, n]`` (to project its outline)."""
+    t = np.linspace(0.0, 1.0, k)
+    return (np.concatenate([w + t * (e - w), np.full_like(t, e), e - t * (e - w), np.full_like(t, w)]),
+            np.concatenate([np.full_like(t, s), s + t * (n - s), np.full_like(t, n), n - t * (n - s)]))
+
+
 def _window_in(crs: Any, window: tuple[float, float, float, float]) -> tuple[float, float, float, float]:
     w, s, e, n = (float(v) for v in window)
     if not (-180 <= w < e <= 180 and -90 <= s < n <= 90):
         raise DEMError(f"the window {list(window)} is empty or not degrees: need west < east and south < north")
     if crs.is_geographic:
         return w, s, e, n
-    t = np.linspace(0.0, 1.0, 65)
-    lon = np.concatenate([w + t * (e - w), np.full_like(t, e), e - t * (e - w), np.full_like(t, w)])
-    lat = np.concatenate([np.full_like(t, s), s + t * (n - s), np.full_like(t, n), n - t * (n - s)])
+    lon, lat = _outline(w, s, e, n, 65)
     x, y = require_pyproj().Transformer.from_crs("EPSG:4326", crs, always_xy=True).transform(lon, lat)
     x, y = np.asarray(x, dtype=float), np.asarray(y, dtype=float)
     if not (np.all(np.isfinite(x)) and np.all(np.isfinite(y))):
@@ -329,9 +334,7 @@ def _extent_text(crs: Any, extent: tuple[float, float, float, float]) -> str:
     if crs.is_geographic:
         return f"lon {w:.6g}..{e:.6g}, lat {s:.6g}..{n:.6g} ({crs.to_string()})"
     try:
-        t = np.linspace(0.0, 1.0, 17)
-        x = np.concatenate([w + t * (e - w), np.full_like(t, e), e - t * (e - w), np.full_like(t, w)])
-        y = np.concatenate([np.full_like(t, s), s + t * (n - s), np.full_like(t, n), n - t * (n - s)])
+        x, y = _outline(w, s, e, n, 17)
         lon, lat = require_pyproj().Transformer.from_crs(crs, "EPSG:4326", always_xy=True).transform(x, y)
         lon, lat = np.asarray(lon, dtype=float), np.asarray(lat, dtype=float)
     except Exception:  # an extent that does not map to degrees is still worth naming in its own CRS
