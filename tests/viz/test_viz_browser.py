@@ -103,9 +103,13 @@ def test_fleet_slider_moves_the_vehicles(browser, doc, tmp_path):
     v.page.mouse.click(rail["x"] + 0.5 * rail["width"], rail["y"] + rail["height"] / 2)
     v.page.wait_for_function(f"document.getElementById('fig3d')._fullLayout.sliders[0].active >= {FRAMES // 3}",
                              timeout=20_000)
-    now = v.page.evaluate(read)
+    for _ in range(50):  # the slider's index moves first; the frame's data follows when its transition ends
+        now = v.page.evaluate(read)
+        want = positions_at(trajs, float(times[now["active"]]))[0]
+        if np.allclose(np.column_stack([now["x"], now["y"], now["z"]]), want, atol=1e-3):
+            break
+        v.page.wait_for_timeout(100)
     assert abs(now["active"] - FRAMES // 2) <= 2
-    want = positions_at(trajs, float(times[now["active"]]))[0]
     assert np.allclose(np.column_stack([now["x"], now["y"], now["z"]]), want, atol=1e-3)
     assert not np.allclose(np.column_stack([now["x"], now["y"]]), np.column_stack([before["x"], before["y"]]))
     assert "w2" in v.page.inner_text("#vehicles") and "2.500" in v.page.inner_text("#summary-separation")
